@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(cera_cranium VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+# CERA_SANITIZER: "" (none), "address" (AddressSanitizer + UndefinedBehaviorSanitizer) or "thread".
+set(CERA_SANITIZER "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) or 'thread' (TSan)")
+set_property(CACHE CERA_SANITIZER PROPERTY STRINGS "" address thread)
+if(CERA_SANITIZER STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(CERA_SANITIZER STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(NOT CERA_SANITIZER STREQUAL "")
+  message(FATAL_ERROR "CERA_SANITIZER must be '', 'address' or 'thread', not '${CERA_SANITIZER}'")
+endif()
+
+add_compile_options(-Wall -Wextra)
+
+# The project's root, so that programs and tests find models/ and scenarios/ from a build tree.
+set(CERA_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+
+find_package(Threads REQUIRED)
+
+add_subdirectory(src/cranium)
+add_subdirectory(src/cera)
+add_subdirectory(src/robots)
+add_subdirectory(render)
+add_subdirectory(src/experiments)
+
+option(CERA_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(CERA_BUILD_BENCH "Build the benchmarks in bench/" ON)
+if(CERA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CERA_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs the Debian packages the build needs, but only those that are missing.
+set -euo pipefail
+
+packages=(
+  cmake g++ make pkg-config
+  libmujoco-dev libmujoco-samples libqhull-dev
+  libosmesa6-dev libeigen3-dev libopencv-dev libtinyxml2-dev
+  libgtest-dev nlohmann-json3-dev
+  ffmpeg
+  clang libclang-rt-14-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if (( ${#missing[@]} > 0 )); then
+  echo "setup: installing ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}"
+fi

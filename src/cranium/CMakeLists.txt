@@ -1,0 +1,1 @@
+# src/cranium: filled in by its issue

@@ -1,0 +1,42 @@
+#pragma once
+// A small streaming JSON writer. Numbers are written in their shortest round-trip form, so
+// the same values always give the same bytes (traces are compared byte for byte).
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace cranium {
+
+class JsonWriter {
+ public:
+  JsonWriter& begin_object();
+  JsonWriter& end_object();
+  JsonWriter& begin_array();
+  JsonWriter& end_array();
+  JsonWriter& key(std::string_view k);
+
+  JsonWriter& value(std::string_view s);
+  JsonWriter& value(const char* s) { return value(std::string_view(s)); }
+  JsonWriter& value(double d);           // NaN and infinities are written as null
+  JsonWriter& value(std::int64_t i);
+  JsonWriter& value(std::uint64_t u);
+  JsonWriter& value(int i) { return value(static_cast<std::int64_t>(i)); }
+  JsonWriter& value(bool b);
+  JsonWriter& null();
+  JsonWriter& values(std::span<const double> ds);  // an array of numbers
+
+  template <class T>
+  JsonWriter& field(std::string_view k, const T& v) { key(k); return value(v); }
+
+  const std::string& str() const { return out_; }
+  std::string take() { return std::move(out_); }
+  void clear();
+
+ private:
+  void comma();
+  std::string out_;
+  bool need_comma_ = false;
+};
+
+}  // namespace cranium

@@ -1,0 +1,81 @@
+#pragma once
+// Specialized processors: the paper's "demons". A processor declares the types it is
+// triggered by (inputs), the types it may look up in the workspace (queries) and the types
+// it may submit (outputs). The workspace checks the wiring when it is built and checks every
+// submission and query against the declaration at run time.
+//
+// A processor is never run on two threads at once, so its own state needs no locking.
+// Processors never create threads: the workspace's executor runs them.
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cranium/item.hpp"
+
+namespace cranium {
+
+struct Ports {
+  std::vector<ItemType> inputs;   // new items of these types trigger process()
+  std::vector<ItemType> queries;  // types the processor may read with ProcessorContext::items()
+  std::vector<ItemType> outputs;  // types it may post
+};
+
+// Thrown when a processor submits or queries a type it did not declare.
+class PortViolation : public std::logic_error {
+ public:
+  using std::logic_error::logic_error;
+};
+
+class ProcessorContext;
+
+class SpecializedProcessor {
+ public:
+  explicit SpecializedProcessor(std::string name) : name_(std::move(name)) {}
+  virtual ~SpecializedProcessor() = default;
+  SpecializedProcessor(const SpecializedProcessor&) = delete;
+  SpecializedProcessor& operator=(const SpecializedProcessor&) = delete;
+
+  const std::string& name() const { return name_; }
+  virtual Ports ports() const = 0;
+
+  // Called with the new items of its input types that are at or above the item threshold,
+  // highest activation first (ties: oldest first). Exceptions propagate to the caller of
+  // Workspace::run_cycle() (rounds) or are recorded in WorkspaceStats (free running).
+  virtual void process(ProcessorContext& ctx, std::span<const ItemView> inputs) = 0;
+
+ private:
+  std::string name_;
+};
+
+// What a running processor sees of its workspace.
+class ProcessorContext {
+ public:
+  virtual ~ProcessorContext() = default;
+
+  virtual TimeMs now() const = 0;
+  virtual const std::string& processor_name() const = 0;
+
+  // Submits an item; the type must be one of the processor's outputs (else PortViolation).
+  // In rounds scheduling the item is committed at the end of the round, in a fixed order.
+  virtual void post(ItemType type, std::shared_ptr<const Payload> payload, PostOptions options) = 0;
+
+  template <class T>
+  void post(T payload, PostOptions options = {}) {
+    post(type_of<T>(), std::make_shared<const T>(std::move(payload)), std::move(options));
+  }
+
+  // Live items of a type (one of the processor's inputs or queries, else PortViolation), with
+  // their current activations, newest first. Items under the item threshold are left out.
+  virtual std::vector<ItemView> items(ItemType type) const = 0;
+  template <class T>
+  std::vector<ItemView> items() const { return items(type_of<T>()); }
+
+  // The context command currently in force, if any.
+  virtual std::optional<ContextCommand> context() const = 0;
+};
+
+}  // namespace cranium

@@ -1,0 +1,1 @@
+# src/experiments: filled in by its issue

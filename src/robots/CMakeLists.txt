@@ -1,0 +1,1 @@
+# src/robots: filled in by its issue

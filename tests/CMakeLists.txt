@@ -1,0 +1,9 @@
+find_package(GTest REQUIRED)
+include(${CERA_SOURCE_DIR}/cmake/CeraTesting.cmake)
+
+# One folder per module, mirroring src/ (and render/).
+foreach(module cranium cera robots render experiments)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt")
+    add_subdirectory(${module})
+  endif()
+endforeach()
