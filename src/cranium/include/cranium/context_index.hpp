@@ -102,15 +102,15 @@ enum class LocationMetric {
 struct ContextWeights {
   double location = 1.0;  // against the target's primary referent
   double time = 0.0;      // per second of difference
-  std::vector<std::pair<Dimension, double>> dimensions;
+  std::vector<std::pair<Dimension, double>> dimensions{};
 };
 
 // A context command: the contextual J-index that the workspace must activate.
 struct ContextCommand {
-  ContextIndex target;
-  ContextWeights weights;
+  ContextIndex target{};
+  ContextWeights weights{};
   LocationMetric metric = LocationMetric::euclidean;
-  Kernel kernel;
+  Kernel kernel{};
 };
 
 // The weighted distance between an item's index and a command's target:

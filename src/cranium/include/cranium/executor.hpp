@@ -12,7 +12,8 @@
 namespace cranium {
 
 namespace detail {
-// Implemented by Workspace: runs the invocation of one processor slot.
+// Implemented by Workspace: runs one of its tasks (in rounds, the invocation of one processor
+// slot; in free running, a drain that runs the workspace's queued processors).
 class TaskOwner {
  public:
   virtual void run_task(std::uint32_t slot) = 0;

@@ -104,11 +104,11 @@ struct ItemView {
 
 // What a poster gives besides the payload.
 struct PostOptions {
-  ContextIndex index;
-  std::vector<ItemId> provenance;
-  std::optional<double> salience;  // default: the workspace's (signal_salience for signals)
-  std::optional<Signal> signal;    // default: the type's kSignal
-  std::optional<TimeMs> ttl_ms;    // default: the workspace's item_ttl_ms
+  ContextIndex index{};
+  std::vector<ItemId> provenance{};
+  std::optional<double> salience{};  // default: the workspace's (signal_salience for signals)
+  std::optional<Signal> signal{};    // default: the type's kSignal
+  std::optional<TimeMs> ttl_ms{};    // default: the workspace's item_ttl_ms
 };
 
 }  // namespace cranium

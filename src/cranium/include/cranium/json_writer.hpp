@@ -5,6 +5,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 namespace cranium {
 
@@ -22,6 +23,13 @@ class JsonWriter {
   JsonWriter& value(std::int64_t i);
   JsonWriter& value(std::uint64_t u);
   JsonWriter& value(int i) { return value(static_cast<std::int64_t>(i)); }
+  // Any other integer type (unsigned, std::uint32_t, long long, ...), exactly.
+  template <class I>
+    requires(std::is_integral_v<I> && !std::is_same_v<I, bool>)
+  JsonWriter& value(I i) {
+    if constexpr (std::is_signed_v<I>) return value(static_cast<std::int64_t>(i));
+    else return value(static_cast<std::uint64_t>(i));
+  }
   JsonWriter& value(bool b);
   JsonWriter& null();
   JsonWriter& values(std::span<const double> ds);  // an array of numbers

@@ -19,9 +19,9 @@
 namespace cranium {
 
 struct Ports {
-  std::vector<ItemType> inputs;   // new items of these types trigger process()
-  std::vector<ItemType> queries;  // types the processor may read with ProcessorContext::items()
-  std::vector<ItemType> outputs;  // types it may post
+  std::vector<ItemType> inputs{};   // new items of these types trigger process()
+  std::vector<ItemType> queries{};  // types the processor may read with ProcessorContext::items()
+  std::vector<ItemType> outputs{};  // types it may post
 };
 
 // Thrown when a processor submits or queries a type it did not declare.

@@ -2,6 +2,44 @@
 // Trace sinks receive one JSON object per line: posts, activation changes, wins, context
 // and parameter commands, dispatches, evictions. Layers above CRANIUM (CERA) write their own
 // events to the same sink. Sinks are thread-safe.
+//
+// Trace format (JSON Lines). Every line is one object whose first three fields are
+//   "t"  agent time in ms (the workspace clock when the line was written)
+//   "ws" the workspace's name
+//   "ev" the event, one of the following; its other fields, in this order:
+//
+//   post        an item was committed                                     (kTracePost)
+//               "id" item id, "type" type name, "by" producer (processor, outside source or
+//               "link:<workspace>"), "activation" at commit, "salience", "signal" (only
+//               when not none: "match", "mismatch", "novelty"), "from" provenance ids (array,
+//               may be empty), "j" referents as [[x,y,z],...], "time" the index's time (ms),
+//               "dims" {name: value} (only when the index has named dimensions), "data" the
+//               payload's describe() fields (object, may be empty)
+//   activation  after a context command: "items" [[id, activation], ...], every live item,
+//               oldest first                                              (kTraceActivation)
+//   win         the winner set changed: "winners" [[id, activation], ...], in rank order;
+//               an empty array when nothing wins any more                 (kTraceWin)
+//   context     a context command was applied: "target" {"j", "time" if set, "dims" if
+//               any}, "weights" {"location", "time", "dims" if any}, "metric" ("euclidean"
+//               or "bearing"), "kernel" ("inverse", "gaussian" or "linear"), "scale"
+//                                                                         (kTraceCommand)
+//   params      a parameter command was applied: only the fields it set, among
+//               "item_threshold", "processor_threshold", "decay_rate_per_s", "capacity",
+//               "winners_per_cycle", "item_ttl_ms"                        (kTraceCommand)
+//   dispatch    a processor was handed input: "proc" its name, "activation" the processor's
+//               activation, "inputs" the item ids, in the order given     (kTraceDispatch)
+//   evict       an item was dropped for capacity: "id", "type", "activation"  (kTraceDrop)
+//   expire      an item was dropped for age: "id", "type"                 (kTraceDrop)
+//   forward     an item was sent over a link: "id" (here), "type", "to" the target
+//               workspace, "policy" ("every_item" or "winners"); the copy's own post line,
+//               in the target, has "by":"link:<this workspace>" and "from":[id]
+//                                                                         (kTraceForward)
+//   error       a processor threw: "proc", "what" the exception's message (kTraceError)
+//
+// Numbers are in their shortest round-trip form (NaN and infinities as null), ids are
+// unsigned 64-bit integers (the workspace id is in the top 16 bits), strings are escaped as
+// JSON requires. In rounds scheduling, the same input (posts, commands, clock values) gives
+// byte-identical lines whatever the executor and its worker count.
 #include <cstdint>
 #include <fstream>
 #include <memory>
@@ -20,6 +58,8 @@ enum TraceEvent : std::uint32_t {
   kTraceCommand = 1u << 3,     // context and parameter commands
   kTraceDispatch = 1u << 4,
   kTraceDrop = 1u << 5,        // evictions and expiries
+  kTraceForward = 1u << 6,     // items sent over links
+  kTraceError = 1u << 7,       // exceptions thrown by processors
   kTraceAll = 0xffffffffu,
 };
 

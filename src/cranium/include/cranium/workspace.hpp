@@ -24,8 +24,11 @@
 //    processor is ready or max_rounds_per_cycle is reached. What processors post in a round
 //    is committed at the round's end in a fixed order (by processor registration order, then
 //    by sequence), so the result does not depend on the executor or its worker count.
-//  - free_running: posts are committed at once and processors are submitted to the executor
-//    (which must be a ThreadPoolExecutor) as their input arrives; highest activation first.
+//  - free_running: posts are committed at once and processors are queued as their input
+//    arrives, highest activation first, and run on the executor (which must be a
+//    ThreadPoolExecutor): the workspace keeps at most one task per worker there, each running
+//    queued processors one after another and re-submitting itself, with the priority of the
+//    highest queued processor, after 64 invocations or 1 ms.
 //    run_cycle() then only expires, evicts and runs the competition.
 // Each run_cycle() ends with the competition: the top winners_per_cycle items (of the
 // competing types) above item_threshold win and become explicit content: winner listeners
@@ -99,7 +102,8 @@ struct WorkspaceStats {
   std::uint64_t forwarded = 0;           // items sent over links
   std::uint64_t context_commands = 0;
   std::uint64_t parameter_commands = 0;
-  std::uint64_t processor_errors = 0;    // exceptions thrown by processors (free running)
+  std::uint64_t processor_errors = 0;    // exceptions thrown by processors (rounds: they also
+                                         // propagate out of run_cycle())
   std::size_t live_items = 0;
 };
 
@@ -173,11 +177,18 @@ class Workspace {
 
   // Forwards items of `types` to `target`, which must accept them from outside (else
   // WiringError). The forwarded copy has a new id in the target and the original's id as its
-  // provenance. Rounds: it lands in the target's inbox.
+  // provenance. Rounds: it lands in the target's inbox. The target must outlive this
+  // workspace's last cycle and last running processor.
   void link(Workspace& target, std::vector<ItemType> types, LinkPolicy policy);
 
   // Called at the end of every run_cycle() with that cycle's winners (possibly empty).
   void on_winners(std::function<void(std::span<const ItemView>)> listener);
+
+  // Called with every item of `type` committed from now on (with its activation at commit),
+  // on the committing thread, in commit order, after the workspace's lock is released (so it
+  // may read the workspace). The type must be one this workspace can hold: output by a
+  // processor or accepted from outside (else WiringError).
+  void observe(ItemType type, std::function<void(const ItemView&)> observer);
 
   // Copy-out reads.
   std::vector<ItemView> items(ItemType type = nullptr) const;  // nullptr: every type

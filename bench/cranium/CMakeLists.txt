@@ -1,0 +1,6 @@
+# cranium_bench: prints CRANIUM's throughput, latency and recompute figures (not a test).
+add_executable(cranium_bench
+  cranium_bench.cpp
+  baseline_queue.cpp
+)
+target_link_libraries(cranium_bench PRIVATE cranium)

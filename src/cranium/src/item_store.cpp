@@ -1,0 +1,81 @@
+#include "item_store.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <utility>
+
+namespace cranium::detail {
+
+ItemRef ItemStore::insert(ItemPtr item, std::uint32_t type_index, double base, double growth) {
+  std::uint32_t slot;
+  if (!free_.empty()) {
+    slot = free_.back();
+    free_.pop_back();
+  } else {
+    slot = static_cast<std::uint32_t>(slots_.size());
+    slots_.emplace_back();
+    places_.emplace_back();
+  }
+  Place& place = places_[slot];
+  const auto referents = item->index.referents();
+  place.count = static_cast<std::uint8_t>(referents.size());
+  std::copy(referents.begin(), referents.end(), place.referents.begin());
+  place.time = item->index.time().value_or(item->created_ms);
+
+  StoredItem& s = slots_[slot];
+  s.sequence = sequence_of(item->id);
+  s.salience = item->salience;
+  s.base = base;
+  s.growth = growth;
+  s.key = base * growth;
+  s.type_index = type_index;
+  s.won = false;
+  s.all_position = all_.append(s.sequence, slot);
+  s.type_position = by_type_[type_index].append(s.sequence, slot);
+  by_activation_.push({s.key, s.sequence, slot, s.generation});
+  by_expiry_.push({item->expires_ms, s.sequence, slot, s.generation});
+  no_expiry_before_ = std::min(no_expiry_before_, item->expires_ms);
+  s.item = std::move(item);
+  ++size_;
+  sweep_if_needed();
+  return {slot, s.generation};
+}
+
+ItemPtr ItemStore::erase(std::uint32_t slot) {
+  StoredItem& s = slots_[slot];
+  all_.erase(s.all_position, [&](std::uint32_t moved, std::uint32_t to) { slots_[moved].all_position = to; });
+  by_type_[s.type_index].erase(s.type_position, [&](std::uint32_t moved, std::uint32_t to) {
+    slots_[moved].type_position = to;
+  });
+  ++s.generation;  // the heaps' entries for it are stale from now on
+  --size_;
+  free_.push_back(slot);
+  return std::exchange(s.item, {});
+}
+
+std::uint32_t ItemStore::lowest() {
+  return by_activation_.first([&](const Ranked& e) { return stale(e); })->slot;
+}
+
+std::optional<std::uint32_t> ItemStore::find_expired(TimeMs now) {
+  const Expiring* e = by_expiry_.first([&](const Expiring& x) { return stale(x); });
+  if (e == nullptr) {
+    no_expiry_before_ = std::numeric_limits<TimeMs>::max();
+    return std::nullopt;
+  }
+  if (e->expires > now) {
+    no_expiry_before_ = e->expires;  // removals only raise the minimum; insert() lowers it
+    return std::nullopt;
+  }
+  return e->slot;
+}
+
+void ItemStore::sweep_if_needed() {
+  // stale entries are dropped as they reach the front; this bounds those that never do
+  const std::size_t bound = 2 * size_ + 64;
+  const auto is_stale = [&](const auto& e) { return stale(e); };
+  if (by_activation_.size() > bound) by_activation_.sweep(is_stale);
+  if (by_expiry_.size() > bound) by_expiry_.sweep(is_stale);
+}
+
+}  // namespace cranium::detail

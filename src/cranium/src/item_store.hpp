@@ -1,0 +1,147 @@
+#pragma once
+// The live items of one workspace: slots with their activation bookkeeping, ordered three
+// ways: by commit (newest-first reads, lookup by id, per type), by activation (the next item
+// to evict) and by expiry time (the next item to expire). Every operation is O(1) or
+// O(log n) amortised, and a context command's recompute walks contiguous memory. Not
+// thread-safe: the workspace holds its lock around every call.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "commit_order.hpp"
+#include "cranium/item.hpp"
+#include "ordered_queue.hpp"
+
+namespace cranium::detail {
+
+// The part of an item's index that a context command reads first, copied next to the other
+// items' so that a recompute does not chase a pointer per item.
+struct Place {
+  std::array<Referent, ContextIndex::kMaxReferents> referents{};
+  std::uint8_t count = 0;
+  TimeMs time = 0;
+  std::span<const Referent> span() const { return {referents.data(), count}; }
+};
+
+struct StoredItem {
+  ItemPtr item;                  // empty when the slot is free
+  double salience = 0.0;         // the item's, kept here for recomputes
+  double base = 0.0;             // activation at age 0 under the context in force
+  double growth = 1.0;           // see activation.hpp
+  double key = 0.0;              // base * growth: the order of activations at any instant
+  std::uint64_t sequence = 0;
+  std::uint32_t type_index = 0;
+  std::uint32_t generation = 0;  // changes when the slot is freed, so stale references miss
+  std::uint32_t all_position = 0;
+  std::uint32_t type_position = 0;
+  bool won = false;              // has won the competition at least once
+};
+
+// A reference that stays safe after its item is gone (get() then returns nullptr).
+struct ItemRef {
+  std::uint32_t slot = 0;
+  std::uint32_t generation = 0;
+};
+
+class ItemStore {
+ public:
+  explicit ItemStore(std::size_t type_count) : by_type_(type_count) {}
+  ItemStore(const ItemStore&) = delete;
+  ItemStore& operator=(const ItemStore&) = delete;
+
+  ItemRef insert(ItemPtr item, std::uint32_t type_index, double base, double growth);
+  // Frees the slot and hands back the item, so that the caller can let it go after
+  // releasing its lock.
+  ItemPtr erase(std::uint32_t slot);
+
+  std::size_t size() const { return size_; }
+  StoredItem& at(std::uint32_t slot) { return slots_[slot]; }
+  const StoredItem& at(std::uint32_t slot) const { return slots_[slot]; }
+  const StoredItem* get(ItemRef ref) const {
+    const StoredItem& s = slots_[ref.slot];
+    return s.item && s.generation == ref.generation ? &s : nullptr;
+  }
+  std::optional<std::uint32_t> find(std::uint64_t sequence) const { return all_.find(sequence); }
+
+  // The lowest-activation item (ties: the oldest); the store must not be empty.
+  std::uint32_t lowest();
+  // An item whose expiry time is at or before now, if any.
+  std::optional<std::uint32_t> first_expired(TimeMs now) {
+    if (now < no_expiry_before_) return std::nullopt;  // the common case: one comparison
+    return find_expired(now);
+  }
+
+  // set(StoredItem&, const Place&) gives every item a new base and growth; then the items
+  // are re-ordered by activation.
+  template <class Set>
+  void rekey(Set&& set) {
+    by_activation_.rebuild([&](std::vector<Ranked>& ranked) {
+      ranked.reserve(size_);
+      for (std::uint32_t slot = 0; slot < slots_.size(); ++slot) {
+        StoredItem& s = slots_[slot];
+        if (!s.item) continue;
+        set(s, places_[slot]);
+        s.key = s.base * s.growth;
+        ranked.push_back({s.key, s.sequence, slot, s.generation});
+      }
+    });
+  }
+
+  template <class F>
+  void newest_first(F&& f) const { all_.newest_first(f); }
+  template <class F>
+  void oldest_first(F&& f) const { all_.oldest_first(f); }
+  template <class F>
+  void newest_first_of_type(std::uint32_t type_index, F&& f) const {
+    by_type_[type_index].newest_first(f);
+  }
+  // f(slot) for each live slot, in slot order (the cheapest walk, for scans).
+  template <class F>
+  void each(F&& f) const {
+    for (std::uint32_t i = 0; i < slots_.size(); ++i) {
+      if (slots_[i].item) f(i);
+    }
+  }
+
+ private:
+  struct Ranked {
+    double key;
+    std::uint64_t sequence;
+    std::uint32_t slot;
+    std::uint32_t generation;
+    bool operator<(const Ranked& o) const {
+      return key < o.key || (key == o.key && sequence < o.sequence);
+    }
+  };
+  struct Expiring {
+    TimeMs expires;
+    std::uint64_t sequence;
+    std::uint32_t slot;
+    std::uint32_t generation;
+    bool operator<(const Expiring& o) const {
+      return expires < o.expires || (expires == o.expires && sequence < o.sequence);
+    }
+  };
+  template <class Entry>
+  bool stale(const Entry& e) const {
+    const StoredItem& s = slots_[e.slot];
+    return !s.item || s.generation != e.generation;
+  }
+  void sweep_if_needed();
+  std::optional<std::uint32_t> find_expired(TimeMs now);
+
+  std::vector<StoredItem> slots_;
+  std::vector<Place> places_;  // by slot
+  std::vector<std::uint32_t> free_;
+  std::size_t size_ = 0;
+  CommitOrder all_;
+  std::vector<CommitOrder> by_type_;
+  OrderedQueue<Ranked> by_activation_;
+  OrderedQueue<Expiring> by_expiry_;
+  TimeMs no_expiry_before_ = 0;  // a lower bound of the live items' expiry times
+};
+
+}  // namespace cranium::detail

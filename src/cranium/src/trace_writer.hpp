@@ -1,0 +1,50 @@
+#pragma once
+// Formats a workspace's trace lines (the format is documented in cranium/trace.hpp). Callers
+// ask wants(event) first, so that with no sink, or with the event filtered out, no line is
+// formatted at all. Not thread-safe: the workspace holds its lock around every call.
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+
+#include "cranium/clock.hpp"
+#include "cranium/item.hpp"
+#include "cranium/json_writer.hpp"
+#include "cranium/trace.hpp"
+#include "cranium/workspace.hpp"
+
+namespace cranium::detail {
+
+class TraceWriter {
+ public:
+  TraceWriter(TraceSink* sink, std::uint32_t events, const std::string& workspace,
+              const AgentClock& clock)
+      : sink_(sink), events_(events), workspace_(workspace), clock_(clock) {}
+
+  bool wants(std::uint32_t event) const { return sink_ != nullptr && (events_ & event) != 0; }
+
+  void post(const ContentItem& item, double activation);
+  void activations(std::span<const std::pair<ItemId, double>> items);
+  void win(std::span<const ItemView> winners);
+  void context(const ContextCommand& command);
+  void parameters(const ParameterCommand& command);
+  void dispatch(std::string_view processor, double activation, std::span<const ItemView> inputs);
+  void evict(const ContentItem& item, double activation);
+  void expire(const ContentItem& item);
+  void forward(const ContentItem& item, std::string_view target, LinkPolicy policy);
+  void error(std::string_view processor, std::string_view what);
+
+ private:
+  JsonWriter& begin(std::string_view event);
+  void end();
+  void index(const ContextIndex& index);  // "j", "time" and "dims" fields
+
+  TraceSink* sink_;
+  std::uint32_t events_;
+  const std::string& workspace_;
+  const AgentClock& clock_;
+  JsonWriter out_;  // reused, so a line costs no allocation once the buffer has grown
+};
+
+}  // namespace cranium::detail

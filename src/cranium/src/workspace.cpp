@@ -1,0 +1,401 @@
+// Workspace: the public API, posting and committing, reads, and the cycle's outline.
+#include "cranium/workspace.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+#include "activation.hpp"
+#include "checks.hpp"
+#include "spin_lock.hpp"
+#include "workspace_core.hpp"
+
+namespace cranium {
+
+// --- Workspace: forwards to its core ----------------------------------------------------
+
+Workspace::Workspace(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Workspace::~Workspace() = default;  // the core waits for its running tasks
+
+const std::string& Workspace::name() const { return impl_->name(); }
+std::uint16_t Workspace::id() const { return impl_->id(); }
+Scheduling Workspace::scheduling() const { return impl_->scheduling(); }
+void Workspace::post(ItemType type, std::shared_ptr<const Payload> payload, PostOptions options) {
+  impl_->post_external(type, std::move(payload), std::move(options));
+}
+void Workspace::command(const ContextCommand& command) { impl_->command(command); }
+void Workspace::command(const ParameterCommand& command) { impl_->command(command); }
+CycleReport Workspace::run_cycle() { return impl_->run_cycle(); }
+void Workspace::wait_idle() { impl_->wait_idle(); }
+void Workspace::link(Workspace& target, std::vector<ItemType> types, LinkPolicy policy) {
+  impl_->link(*target.impl_, types, policy);
+}
+void Workspace::on_winners(std::function<void(std::span<const ItemView>)> listener) {
+  impl_->on_winners(std::move(listener));
+}
+void Workspace::observe(ItemType type, std::function<void(const ItemView&)> observer) {
+  impl_->observe(type, std::move(observer));
+}
+std::vector<ItemView> Workspace::items(ItemType type) const { return impl_->items(type, false); }
+std::optional<ItemView> Workspace::find(ItemId id) const { return impl_->find(id); }
+double Workspace::processor_activation(std::string_view processor) const {
+  return impl_->processor_activation(processor);
+}
+std::optional<ContextCommand> Workspace::context() const { return impl_->context(); }
+WorkspaceParams Workspace::params() const { return impl_->params(); }
+WorkspaceStats Workspace::stats() const { return impl_->stats(); }
+TimeMs Workspace::now() const { return impl_->now(); }
+
+}  // namespace cranium
+
+namespace cranium::detail {
+
+namespace {
+
+constexpr std::uint32_t kUnknownType = std::numeric_limits<std::uint32_t>::max();
+
+bool starts_high(Signal s) { return s == Signal::mismatch || s == Signal::novelty; }
+
+TimeMs saturating_add(TimeMs a, TimeMs b) {
+  return a > std::numeric_limits<TimeMs>::max() - b ? std::numeric_limits<TimeMs>::max() : a + b;
+}
+
+}  // namespace
+
+std::string describe_exception(const std::exception_ptr& error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (...) {
+    return "an exception not derived from std::exception";
+  }
+}
+
+// --- construction -----------------------------------------------------------------------
+
+WorkspaceCore::WorkspaceCore(Description d)
+    : name_(std::move(d.name)),
+      id_(d.id),
+      scheduling_(d.scheduling),
+      clock_(*d.clock),
+      executor_(*d.executor),
+      types_(std::move(d.types)),
+      params_(d.params),
+      store_(types_.size()),
+      trace_(d.sink, d.trace_events, name_, clock_),
+      max_drains_(std::max<std::size_t>(1, executor_.worker_count())) {
+  for (std::uint32_t i = 0; i < types_.size(); ++i) type_lookup_.emplace(types_[i].type, i);
+  for (auto& [processor, ports] : d.processors) {
+    const auto index = static_cast<std::uint32_t>(processors_.size());
+    processors_.push_back(
+        std::make_unique<ProcessorSlot>(*this, index, std::move(processor), std::move(ports)));
+    ProcessorSlot& slot = *processors_.back();
+    for (const ItemType t : slot.ports.outputs) slot.outputs.emplace_back(t, type_index_of(t));
+    processor_lookup_.emplace(slot.processor->name(), index);
+  }
+}
+
+WorkspaceCore::~WorkspaceCore() { shutdown(); }
+
+void WorkspaceCore::shutdown() {
+  std::unique_lock lock(mutex_);
+  closing_ = true;
+  idle_.wait(lock, [&] { return drains_ == 0; });
+}
+
+ProcessorSlot::ProcessorSlot(WorkspaceCore& w, std::uint32_t i,
+                             std::unique_ptr<SpecializedProcessor> p, Ports declared)
+    : ws(w), index(i), processor(std::move(p)), ports(std::move(declared)) {}
+
+// --- posting ----------------------------------------------------------------------------
+
+std::uint32_t WorkspaceCore::type_index_of(ItemType type) const {
+  const auto it = type_lookup_.find(type);
+  return it == type_lookup_.end() ? kUnknownType : it->second;
+}
+
+void WorkspaceCore::check_submission(ItemType type, const Payload* payload,
+                                     const PostOptions& options) const {
+  const auto fail = [&](const std::string& what) {
+    throw std::invalid_argument("workspace '" + name_ + "': a post of type '" + type_name(type) +
+                                "' " + what);
+  };
+  if (payload == nullptr) fail("has no payload");
+  if (options.salience && !(*options.salience >= 0.0 && *options.salience <= 1.0)) {
+    fail("has salience " + std::to_string(*options.salience) + "; expected a value in [0, 1]");
+  }
+  if (options.ttl_ms && *options.ttl_ms <= 0) {
+    fail("has ttl " + std::to_string(*options.ttl_ms) + " ms; expected a ttl > 0");
+  }
+  if (!is_finite(options.index)) fail("has a context index with a NaN or infinite value");
+}
+
+void WorkspaceCore::post_external(ItemType type, std::shared_ptr<const Payload> payload,
+                                  PostOptions options) {
+  const std::uint32_t t = type_index_of(type);
+  if (t == kUnknownType || !types_[t].external_source) {
+    throw WiringError("workspace '" + name_ + "': type '" + type_name(type) +
+                      "' is not accepted from outside (declare it with accept_external)");
+  }
+  check_submission(type, payload.get(), options);
+  submit(Submission{t, std::move(payload), std::move(options), *types_[t].external_source});
+}
+
+void WorkspaceCore::post_from(ProcessorSlot& slot, ItemType type,
+                              std::shared_ptr<const Payload> payload, PostOptions& options) {
+  std::uint32_t t = kUnknownType;
+  for (const auto& [declared, index] : slot.outputs) {
+    if (declared == type) t = index;
+  }
+  if (t == kUnknownType) {
+    throw PortViolation("workspace '" + name_ + "': processor '" + slot.processor->name() +
+                        "' posted type '" + type_name(type) +
+                        "', which is not among its declared outputs");
+  }
+  check_submission(type, payload.get(), options);
+  if (scheduling_ == Scheduling::rounds) {
+    // committed at the end of the round
+    slot.outbox.push_back(Submission{t, std::move(payload), std::move(options), slot.processor->name()});
+    return;
+  }
+  {
+    const auto lock = lock_soon(mutex_);
+    const TimeMs now = clock_.now();
+    expire_locked(now, slot.effects);
+    commit_locked(t, std::move(payload), options, slot.processor->name(), now, slot.effects);
+  }
+  flush(slot.effects);
+}
+
+void WorkspaceCore::submit(Submission s) {
+  if (scheduling_ == Scheduling::rounds) {
+    std::lock_guard lock(mutex_);
+    inbox_.push_back(std::move(s));
+    return;
+  }
+  Effects fx;
+  {
+    const auto lock = lock_soon(mutex_);
+    const TimeMs now = clock_.now();
+    expire_locked(now, fx);
+    commit_locked(s.type_index, std::move(s.payload), s.options, s.producer, now, fx);
+  }
+  flush(fx);
+}
+
+void WorkspaceCore::receive_forward(const ContentItem& original, std::string_view producer) {
+  PostOptions options;
+  options.index = original.index;
+  options.provenance = {original.id};
+  options.salience = original.salience;
+  options.signal = original.signal;
+  submit(Submission{type_index_of(original.type), original.payload, std::move(options), producer});
+}
+
+void WorkspaceCore::commit_locked(std::uint32_t type_index,
+                                  std::shared_ptr<const Payload>&& payload, PostOptions& options,
+                                  std::string_view producer, TimeMs now, Effects& fx) {
+  const TypeInfo& info = types_[type_index];
+  const Signal signal = options.signal.value_or(info.type->signal);
+  const double salience = options.salience.value_or(
+      starts_high(signal) ? params_.signal_salience : params_.default_salience);
+  // built in place (parenthesised aggregate initialisation, in ContentItem's field order)
+  auto item = std::make_shared<ContentItem>(
+      (static_cast<ItemId>(id_) << 48) | next_sequence_++, info.type, options.index, signal,
+      salience, now, saturating_add(now, options.ttl_ms.value_or(params_.item_ttl_ms)), producer,
+      std::move(options.provenance), std::move(payload));
+  if (!item->index.time()) item->index.set_time(now);
+
+  const ContextIndex& index = item->index;
+  const double r = relevance(index.referents(), *index.time(),
+                             [&](Dimension d) { return index.get(d); }, context_,
+                             params_.neutral_relevance);
+  const double base = base_activation(item->salience, r, params_.salience_weight);
+  const ContentItem& committed = *item;
+  const ItemRef ref = store_.insert(std::move(item), type_index, base, growth_locked(now));
+  ++stats_.posted;
+  ++committed_since_cycle_;
+  if (trace_.wants(kTracePost)) trace_.post(committed, base);
+  for (const std::uint32_t link : info.every_item_links) forward_locked(link, store_.at(ref.slot), fx);
+  for (const auto& observer : info.observers) {
+    fx.observations.push_back(Observation{observer, ItemView{store_.at(ref.slot).item, base}});
+  }
+
+  evict_to_capacity_locked(now, fx);
+  if (store_.get(ref) == nullptr) return;  // it was itself the lowest
+  for (const std::uint32_t consumer : info.consumers) offer_locked(consumer, ref, base, fx);
+}
+
+double WorkspaceCore::growth_locked(TimeMs created) {
+  const double decay = params_.decay_rate_per_s;
+  if (decay * AgentClock::to_seconds(created - epoch_) > kMaxGrowthExponent) {
+    epoch_ = created;  // move the epoch on before growth overflows
+    rekey_locked(false, true);
+  }
+  if (!growth_memo_valid_ || created != growth_memo_ms_) {
+    growth_memo_valid_ = true;
+    growth_memo_ms_ = created;
+    growth_memo_ = growth_since(epoch_, created, decay);
+  }
+  return growth_memo_;
+}
+
+void WorkspaceCore::expire_locked(TimeMs now, Effects& fx) {
+  while (const std::optional<std::uint32_t> slot = store_.first_expired(now)) {
+    if (trace_.wants(kTraceDrop)) trace_.expire(*store_.at(*slot).item);
+    ++stats_.expired;
+    fx.released.push_back(store_.erase(*slot));
+  }
+}
+
+void WorkspaceCore::evict_to_capacity_locked(TimeMs now, Effects& fx) {
+  while (store_.size() > params_.capacity) {
+    const std::uint32_t slot = store_.lowest();
+    const StoredItem& s = store_.at(slot);
+    if (trace_.wants(kTraceDrop)) trace_.evict(*s.item, activation_locked(s, now));
+    ++stats_.evicted;
+    fx.released.push_back(store_.erase(slot));
+  }
+}
+
+double WorkspaceCore::activation_locked(const StoredItem& s, TimeMs now) const {
+  return activation_at(s.base, s.item->created_ms, now, params_.decay_rate_per_s);
+}
+
+void WorkspaceCore::flush(Effects& fx) {
+  for (const Task& task : fx.tasks) executor_.submit(task);
+  for (const Forward& f : fx.forwards) f.target->receive_forward(*f.item, f.producer);
+  for (const Observation& o : fx.observations) (*o.observer)(o.item);
+  fx.clear();
+}
+
+// --- the cycle --------------------------------------------------------------------------
+
+CycleReport WorkspaceCore::run_cycle() {
+  CycleReport report;
+  Effects fx;
+  std::exception_ptr error;
+  decltype(listeners_) listeners;
+  {
+    std::unique_lock lock(mutex_);
+    if (in_cycle_) {
+      throw std::logic_error("workspace '" + name_ +
+                             "': run_cycle() called while another run_cycle() is running");
+    }
+    in_cycle_ = true;
+    struct EndCycle {
+      bool& flag;
+      ~EndCycle() { flag = false; }  // runs with the lock held: declared after it
+    } end_cycle{in_cycle_};
+
+    const TimeMs now = clock_.now();
+    if (scheduling_ == Scheduling::rounds) {
+      std::vector<InboxEntry> inbox = std::exchange(inbox_, {});
+      apply_inbox_locked(inbox, now, fx);
+    }
+    expire_locked(now, fx);
+    if (scheduling_ == Scheduling::rounds) report.rounds = run_rounds(lock, fx, error);
+    if (!error) {
+      report.winners = compete_locked(clock_.now(), fx);
+      listeners = listeners_;
+    }
+    report.committed = std::exchange(committed_since_cycle_, 0);
+  }
+  flush(fx);
+  if (error) std::rethrow_exception(error);
+  for (const auto& listener : listeners) (*listener)(report.winners);
+  return report;
+}
+
+void WorkspaceCore::wait_idle() {
+  if (scheduling_ == Scheduling::rounds) return;
+  std::unique_lock lock(mutex_);
+  idle_.wait(lock, [&] { return drains_ == 0; });
+}
+
+// --- reads ------------------------------------------------------------------------------
+
+std::vector<ItemView> WorkspaceCore::items(ItemType type, bool above_threshold_only) const {
+  std::vector<ItemView> out;
+  std::lock_guard lock(mutex_);
+  const TimeMs now = clock_.now();
+  const auto visit = [&](std::uint32_t slot) {
+    const StoredItem& s = store_.at(slot);
+    if (s.item->expires_ms <= now) return true;
+    const double a = activation_locked(s, now);
+    if (!above_threshold_only || a >= params_.item_threshold) out.push_back(ItemView{s.item, a});
+    return true;
+  };
+  if (type == nullptr) {
+    store_.newest_first(visit);
+  } else if (const std::uint32_t t = type_index_of(type); t != kUnknownType) {
+    store_.newest_first_of_type(t, visit);
+  }
+  return out;
+}
+
+std::optional<ItemView> WorkspaceCore::find(ItemId id) const {
+  if (workspace_of(id) != id_) return std::nullopt;
+  std::lock_guard lock(mutex_);
+  const std::optional<std::uint32_t> slot = store_.find(sequence_of(id));
+  if (!slot) return std::nullopt;
+  const StoredItem& s = store_.at(*slot);
+  const TimeMs now = clock_.now();
+  if (s.item->expires_ms <= now) return std::nullopt;
+  return ItemView{s.item, activation_locked(s, now)};
+}
+
+double WorkspaceCore::processor_activation(std::string_view processor) {
+  const auto it = processor_lookup_.find(processor);
+  if (it == processor_lookup_.end()) {
+    throw std::invalid_argument("workspace '" + name_ + "' has no processor named '" +
+                                std::string(processor) + "'");
+  }
+  std::lock_guard lock(mutex_);
+  return pending_activation_locked(*processors_[it->second], clock_.now());
+}
+
+std::optional<ContextCommand> WorkspaceCore::context() const {
+  std::lock_guard lock(mutex_);
+  return context_;
+}
+
+WorkspaceParams WorkspaceCore::params() const {
+  std::lock_guard lock(mutex_);
+  return params_;
+}
+
+WorkspaceStats WorkspaceCore::stats() const {
+  std::lock_guard lock(mutex_);
+  WorkspaceStats s = stats_;
+  s.live_items = store_.size();
+  return s;
+}
+
+// --- what a processor sees --------------------------------------------------------------
+
+TimeMs ProcessorSlot::now() const { return ws.now(); }
+
+void ProcessorSlot::post(ItemType type, std::shared_ptr<const Payload> payload,
+                         PostOptions options) {
+  ws.post_from(*this, type, std::move(payload), options);
+}
+
+std::vector<ItemView> ProcessorSlot::items(ItemType type) const {
+  const auto declared = [&](const std::vector<ItemType>& types) {
+    return std::find(types.begin(), types.end(), type) != types.end();
+  };
+  if (type == nullptr || (!declared(ports.inputs) && !declared(ports.queries))) {
+    throw PortViolation("workspace '" + ws.name() + "': processor '" + processor->name() +
+                        "' queried type '" + type_name(type) +
+                        "', which is not among its declared inputs or queries");
+  }
+  return ws.items(type, true);
+}
+
+std::optional<ContextCommand> ProcessorSlot::context() const { return ws.context(); }
+
+}  // namespace cranium::detail

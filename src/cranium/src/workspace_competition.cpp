@@ -1,0 +1,131 @@
+// The competition for explicit content, winner listeners and links between workspaces.
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+#include "activation.hpp"
+#include "checks.hpp"
+#include "workspace_core.hpp"
+
+namespace cranium::detail {
+
+std::vector<ItemView> WorkspaceCore::compete_locked(TimeMs now, Effects& fx) {
+  struct Candidate {
+    double key;
+    std::uint64_t sequence;
+    std::uint32_t slot;
+  };
+  std::vector<ItemView> winners;
+  std::vector<std::uint32_t> winner_slots;
+  const std::size_t k = params_.winners_per_cycle;
+  if (k > 0 && store_.size() > 0) {
+    // the order of keys is the order of activations, so no activation is computed here
+    std::vector<Candidate> candidates;
+    store_.each([&](std::uint32_t slot) {
+      const StoredItem& s = store_.at(slot);
+      if (types_[s.type_index].competes) candidates.push_back({s.key, s.sequence, slot});
+    });
+    const std::size_t n = std::min(k, candidates.size());
+    std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(n),
+                      candidates.end(), [](const Candidate& a, const Candidate& b) {
+                        return a.key > b.key || (a.key == b.key && a.sequence < b.sequence);
+                      });
+    for (std::size_t i = 0; i < n; ++i) {
+      const StoredItem& s = store_.at(candidates[i].slot);
+      const double a = activation_locked(s, now);
+      if (a < params_.item_threshold) break;  // the rest are lower still
+      winners.push_back(ItemView{s.item, a});
+      winner_slots.push_back(candidates[i].slot);
+    }
+  }
+
+  stats_.wins += winners.size();
+  for (const std::uint32_t slot : winner_slots) {
+    StoredItem& s = store_.at(slot);
+    if (s.won) continue;
+    s.won = true;  // winners-policy links forward an item the first time it wins
+    for (const std::uint32_t link : types_[s.type_index].winner_links) forward_locked(link, s, fx);
+  }
+
+  std::vector<ItemId> ids;
+  for (const ItemView& w : winners) ids.push_back(w->id);
+  std::sort(ids.begin(), ids.end());
+  if (ids != last_winners_) {
+    if (trace_.wants(kTraceWin)) trace_.win(winners);
+    last_winners_ = std::move(ids);
+  }
+  return winners;
+}
+
+void WorkspaceCore::forward_locked(std::uint32_t link, const StoredItem& s, Effects& fx) {
+  const Link& l = links_[link];
+  ++stats_.forwarded;
+  if (trace_.wants(kTraceForward)) trace_.forward(*s.item, l.target->name(), l.policy);
+  fx.forwards.push_back(Forward{l.target, l.producer, s.item});
+}
+
+void WorkspaceCore::link(WorkspaceCore& target, const std::vector<ItemType>& types,
+                         LinkPolicy policy) {
+  const std::string what = "workspace '" + name_ + "': cannot link to workspace '" + target.name_ + "'";
+  if (&target == this) throw WiringError(what + ": a workspace cannot link to itself");
+  if (types.empty()) throw WiringError(what + " without any type");
+  std::vector<std::uint32_t> source_types;
+  for (const ItemType t : types) {
+    const std::string type = type_name(t);
+    const std::uint32_t in_target = target.type_index_of(t);
+    if (in_target == std::numeric_limits<std::uint32_t>::max() ||
+        !target.types_[in_target].external_source) {
+      throw WiringError(what + ": it does not accept type '" + type +
+                        "' from outside (declare it there with accept_external)");
+    }
+    const std::uint32_t here = type_index_of(t);
+    if (here == std::numeric_limits<std::uint32_t>::max()) {
+      throw WiringError(what + ": type '" + type + "' can never be in '" + name_ +
+                        "' (no processor outputs it and it is not accepted from outside)");
+    }
+    source_types.push_back(here);
+  }
+  const std::string_view producer = target.link_producer(name_);
+  std::lock_guard lock(mutex_);
+  const auto index = static_cast<std::uint32_t>(links_.size());
+  links_.push_back(Link{&target, producer, policy});
+  for (const std::uint32_t t : source_types) {
+    auto& links = policy == LinkPolicy::every_item ? types_[t].every_item_links
+                                                   : types_[t].winner_links;
+    if (std::find(links.begin(), links.end(), index) == links.end()) links.push_back(index);
+  }
+}
+
+std::string_view WorkspaceCore::link_producer(const std::string& source) {
+  const std::string name = "link:" + source;
+  std::lock_guard lock(mutex_);
+  for (const std::string& existing : link_producers_) {
+    if (existing == name) return existing;
+  }
+  return link_producers_.emplace_back(name);
+}
+
+void WorkspaceCore::on_winners(std::function<void(std::span<const ItemView>)> listener) {
+  if (!listener) throw std::invalid_argument("workspace '" + name_ + "': on_winners needs a listener");
+  std::lock_guard lock(mutex_);
+  listeners_.push_back(std::make_shared<const std::function<void(std::span<const ItemView>)>>(
+      std::move(listener)));
+}
+
+}  // namespace cranium::detail
+
+namespace cranium::detail {
+
+void WorkspaceCore::observe(ItemType type, Observer observer) {
+  if (!observer) throw std::invalid_argument("workspace '" + name_ + "': observe needs an observer");
+  const std::uint32_t t = type_index_of(type);
+  if (t == std::numeric_limits<std::uint32_t>::max()) {
+    throw WiringError("workspace '" + name_ + "': cannot observe type '" + type_name(type) +
+                      "': no processor outputs it and it is not accepted from outside");
+  }
+  std::lock_guard lock(mutex_);
+  types_[t].observers.push_back(std::make_shared<const Observer>(std::move(observer)));
+}
+
+}  // namespace cranium::detail

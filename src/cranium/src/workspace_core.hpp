@@ -1,0 +1,275 @@
+#pragma once
+// The workspace's implementation, shared by the workspace_*.cpp files (Workspace::Impl is a
+// thin subclass of WorkspaceCore). Description (fixed at build) and state (under `mutex`) are
+// kept apart. Methods named *_locked expect the caller to hold the lock; work that must run
+// without it (submitting tasks, forwarding over links, releasing items) is collected in an
+// Effects and carried out by flush() after the lock is released, so that a workspace never
+// holds its own lock while it takes another's.
+#include <condition_variable>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <variant>
+#include <vector>
+
+#include "cranium/executor.hpp"
+#include "cranium/processor.hpp"
+#include "cranium/workspace.hpp"
+#include "item_store.hpp"
+#include "ordered_queue.hpp"
+#include "trace_writer.hpp"
+
+namespace cranium::detail {
+
+class WorkspaceCore;
+
+// A submission not yet committed: an outside post in the rounds inbox, or a processor's
+// output in a round.
+struct Submission {
+  std::uint32_t type_index = 0;
+  std::shared_ptr<const Payload> payload;
+  PostOptions options;
+  std::string_view producer;
+};
+
+struct Forward {
+  WorkspaceCore* target = nullptr;
+  std::string_view producer;  // "link:<source>", owned by the target
+  ItemPtr item;
+};
+
+using Observer = std::function<void(const ItemView&)>;
+
+struct Observation {
+  std::shared_ptr<const Observer> observer;
+  ItemView item;
+};
+
+// What to do once the lock is released.
+struct Effects {
+  std::vector<Task> tasks;
+  std::vector<Forward> forwards;
+  std::vector<Observation> observations;
+  std::vector<ItemPtr> released;  // dropped items: their payloads are freed outside the lock
+  void clear() {
+    tasks.clear();
+    forwards.clear();
+    observations.clear();
+    released.clear();
+  }
+};
+
+struct Link {
+  WorkspaceCore* target = nullptr;
+  std::string_view producer;
+  LinkPolicy policy = LinkPolicy::every_item;
+};
+
+struct TypeInfo {
+  ItemType type = nullptr;
+  std::vector<std::uint32_t> consumers;       // processor slots with this type as an input
+  std::optional<std::string> external_source; // accepted from outside, under this producer
+  bool competes = true;
+  std::vector<std::uint32_t> every_item_links;  // indexes into WorkspaceCore::links_
+  std::vector<std::uint32_t> winner_links;
+  std::vector<std::shared_ptr<const Observer>> observers;  // added under the lock
+};
+
+// One registered processor and what the workspace keeps about it. It is the processor's
+// ProcessorContext too.
+class ProcessorSlot final : public ProcessorContext {
+ public:
+  ProcessorSlot(WorkspaceCore& ws, std::uint32_t index, std::unique_ptr<SpecializedProcessor> p,
+                Ports ports);
+
+  // ProcessorContext
+  TimeMs now() const override;
+  const std::string& processor_name() const override { return processor->name(); }
+  void post(ItemType type, std::shared_ptr<const Payload> payload, PostOptions options) override;
+  std::vector<ItemView> items(ItemType type) const override;
+  std::optional<ContextCommand> context() const override;
+
+  WorkspaceCore& ws;
+  const std::uint32_t index;  // registration order
+  const std::unique_ptr<SpecializedProcessor> processor;
+  const Ports ports;
+  std::vector<std::pair<ItemType, std::uint32_t>> outputs;  // declared type -> type index
+
+  // state, under the workspace's lock
+  enum class RunState : std::uint8_t { idle, queued, running };
+  RunState state = RunState::idle;   // queued: waiting to run (rounds: in the ready list)
+  std::uint32_t ticket = 0;          // free running: which runnable_ entry is current
+  double queued_activation = 0.0;    // free running: the priority it is queued with
+  std::vector<ItemRef> pending;      // committed input not yet handed over
+  std::size_t compact_pending_at = 16;
+
+  // touched only by the thread that runs the processor
+  std::vector<ItemView> inputs;       // the current invocation's input
+  std::vector<Submission> outbox;     // rounds: submissions of the current round
+  std::exception_ptr error;           // rounds: what the current invocation threw
+  Effects effects;                    // free running: effects of the processor's posts
+};
+
+class WorkspaceCore : public TaskOwner {
+ public:
+  struct Description {
+    std::string name;
+    std::uint16_t id = 0;
+    Scheduling scheduling = Scheduling::rounds;
+    const AgentClock* clock = nullptr;
+    Executor* executor = nullptr;
+    TraceSink* sink = nullptr;
+    std::uint32_t trace_events = kTraceAll;
+    WorkspaceParams params;
+    std::vector<TypeInfo> types;
+    std::vector<std::pair<std::unique_ptr<SpecializedProcessor>, Ports>> processors;
+  };
+
+  explicit WorkspaceCore(Description d);
+  ~WorkspaceCore();
+  WorkspaceCore(const WorkspaceCore&) = delete;
+  WorkspaceCore& operator=(const WorkspaceCore&) = delete;
+
+  // --- the public API (workspace.cpp, workspace_commands.cpp, workspace_competition.cpp) ---
+  const std::string& name() const { return name_; }
+  std::uint16_t id() const { return id_; }
+  Scheduling scheduling() const { return scheduling_; }
+  void post_external(ItemType type, std::shared_ptr<const Payload> payload, PostOptions options);
+  void command(const ContextCommand& command);
+  void command(const ParameterCommand& command);
+  CycleReport run_cycle();
+  void wait_idle();
+  void link(WorkspaceCore& target, const std::vector<ItemType>& types, LinkPolicy policy);
+  void on_winners(std::function<void(std::span<const ItemView>)> listener);
+  void observe(ItemType type, Observer observer);
+  std::vector<ItemView> items(ItemType type, bool above_threshold_only) const;
+  std::optional<ItemView> find(ItemId id) const;
+  double processor_activation(std::string_view processor);
+  std::optional<ContextCommand> context() const;
+  WorkspaceParams params() const;
+  WorkspaceStats stats() const;
+  TimeMs now() const { return clock_.now(); }
+
+  // --- for processor slots ---
+  void post_from(ProcessorSlot& slot, ItemType type, std::shared_ptr<const Payload> payload,
+                 PostOptions& options);
+  void run_task(std::uint32_t slot) override;
+
+  // Waits for this workspace's queued and running tasks; none start after it.
+  void shutdown();
+
+ private:
+  friend class ProcessorSlot;
+  using InboxEntry = std::variant<Submission, ContextCommand, ParameterCommand>;
+
+  // posting (workspace.cpp)
+  std::uint32_t type_index_of(ItemType type) const;  // UINT32_MAX when unknown
+  void check_submission(ItemType type, const Payload* payload, const PostOptions& options) const;
+  void submit(Submission s);  // rounds: to the inbox; free running: commit now
+  void receive_forward(const ContentItem& original, std::string_view producer);
+  // Options are taken by reference: a context index is 300 bytes, copied once, into the item.
+  void commit_locked(std::uint32_t type_index, std::shared_ptr<const Payload>&& payload,
+                     PostOptions& options, std::string_view producer, TimeMs now, Effects& fx);
+  void expire_locked(TimeMs now, Effects& fx);
+  void evict_to_capacity_locked(TimeMs now, Effects& fx);
+  double activation_locked(const StoredItem& s, TimeMs now) const;
+  void flush(Effects& fx);
+
+  // commands (workspace_commands.cpp)
+  void apply_locked(const ContextCommand& command, TimeMs now, Effects& fx);
+  void apply_locked(const ParameterCommand& command, TimeMs now, Effects& fx);
+  void rekey_locked(bool relevance_changed, bool growth_changed);
+  double growth_locked(TimeMs created);
+  void apply_inbox_locked(std::vector<InboxEntry>& inbox, TimeMs now, Effects& fx);
+
+  // scheduling (workspace_scheduling.cpp)
+  void offer_locked(std::uint32_t processor, ItemRef item, double activation, Effects& fx);
+  void schedule_locked(ProcessorSlot& p, double activation, Effects& fx);
+  void reschedule_all_locked(TimeMs now, Effects& fx);
+  double pending_activation_locked(ProcessorSlot& p, TimeMs now);
+  std::optional<double> take_inputs_locked(ProcessorSlot& p, TimeMs now);
+  int run_rounds(std::unique_lock<std::mutex>& lock, Effects& fx, std::exception_ptr& error);
+  void run_round_task(ProcessorSlot& p);
+  void record_error_locked(ProcessorSlot& p, std::exception_ptr error);
+  void make_runnable_locked(ProcessorSlot& p, double activation, Effects& fx);
+  void run_drain();
+  void finish_locked(ProcessorSlot& p, std::exception_ptr error, TimeMs now, Effects& fx);
+
+  // competition and links (workspace_competition.cpp)
+  std::vector<ItemView> compete_locked(TimeMs now, Effects& fx);
+  void forward_locked(std::uint32_t link, const StoredItem& s, Effects& fx);
+  std::string_view link_producer(const std::string& source);
+
+  // description
+  const std::string name_;
+  const std::uint16_t id_;
+  const Scheduling scheduling_;
+  const AgentClock& clock_;
+  Executor& executor_;
+  std::vector<TypeInfo> types_;  // links are added under the lock; the rest is fixed
+  std::unordered_map<ItemType, std::uint32_t> type_lookup_;
+  std::vector<std::unique_ptr<ProcessorSlot>> processors_;
+  std::unordered_map<std::string_view, std::uint32_t> processor_lookup_;
+
+  // state
+  mutable std::mutex mutex_;
+  std::condition_variable idle_;
+  WorkspaceParams params_;
+  std::optional<ContextCommand> context_;
+  ItemStore store_;
+  TraceWriter trace_;
+  WorkspaceStats stats_;
+  std::uint64_t next_sequence_ = 1;
+  std::vector<InboxEntry> inbox_;          // rounds
+  std::vector<std::uint32_t> ready_;       // rounds: processors to run in the next round
+  // free running: processors waiting to run, highest activation first, and the drain
+  // tasks (at most one per worker) that run them
+  struct Runnable {
+    double activation;
+    std::uint64_t order;  // first in, first out among equals
+    std::uint32_t slot;
+    std::uint32_t ticket;
+    bool operator<(const Runnable& o) const {  // runs first
+      return activation > o.activation || (activation == o.activation && order < o.order);
+    }
+  };
+  OrderedQueue<Runnable> runnable_;
+  std::uint64_t runnable_order_ = 0;
+  std::size_t drains_ = 0;                  // drain tasks submitted or running
+  const std::size_t max_drains_;
+  TimeMs epoch_ = 0;                       // see activation.hpp
+  bool growth_memo_valid_ = false;         // growth of items created at growth_memo_ms_
+  TimeMs growth_memo_ms_ = 0;
+  double growth_memo_ = 1.0;
+  bool closing_ = false;
+  bool in_cycle_ = false;
+  std::size_t committed_since_cycle_ = 0;
+  std::vector<Link> links_;
+  std::deque<std::string> link_producers_;  // "link:<source>" names; a deque keeps them put
+  std::vector<std::shared_ptr<const std::function<void(std::span<const ItemView>)>>> listeners_;
+  std::vector<ItemId> last_winners_;        // sorted, to trace only changes of the winner set
+};
+
+// Throws std::invalid_argument naming the workspace and the first parameter out of range.
+void check_params(const WorkspaceParams& params, const std::string& workspace);
+// The parameters after a parameter command: only the fields it sets change.
+WorkspaceParams with_command(WorkspaceParams params, const ParameterCommand& command);
+// What an exception says, for traces.
+std::string describe_exception(const std::exception_ptr& error);
+
+}  // namespace cranium::detail
+
+namespace cranium {
+// The pimpl of Workspace: everything lives in WorkspaceCore, which other files can name.
+struct Workspace::Impl final : detail::WorkspaceCore {
+  using WorkspaceCore::WorkspaceCore;
+};
+}  // namespace cranium

@@ -1,0 +1,150 @@
+// The item store's orders (src/cranium/src/item_store.cpp), checked through the public
+// interface against a brute-force model of the rules in workspace.hpp: after every cycle the
+// live items must be exactly the model's, with the model's activations.
+#include <cranium/cranium.hpp>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "test_support.hpp"
+
+namespace cranium {
+namespace {
+
+using namespace cranium::testing;
+
+// The rules, written the slow and obvious way.
+class Model {
+ public:
+  struct Item {
+    double x, y, salience, base;
+    TimeMs created, expires;
+  };
+  explicit Model(WorkspaceParams p) : p_(p) {}
+
+  void post(std::uint64_t sequence, double x, double y, double salience, TimeMs ttl, TimeMs now) {
+    expire(now);
+    items_[sequence] = Item{x, y, salience, base(x, y, salience, now), now, now + ttl};
+    while (items_.size() > p_.capacity) {
+      auto lowest = items_.begin();  // ties: the oldest, which comes first in the map
+      for (auto it = items_.begin(); it != items_.end(); ++it) {
+        if (activation(it->second, now) < activation(lowest->second, now)) lowest = it;
+      }
+      items_.erase(lowest);
+    }
+  }
+  void focus(const ContextCommand& c, TimeMs now) {
+    context_ = c;
+    for (auto& [seq, item] : items_) item.base = base(item.x, item.y, item.salience, now);
+  }
+  void expire(TimeMs now) {
+    std::erase_if(items_, [&](const auto& e) { return e.second.expires <= now; });
+  }
+  double activation(const Item& i, TimeMs now) const {
+    return i.base * std::exp(-p_.decay_rate_per_s * (now - i.created) / 1000.0);
+  }
+  const std::map<std::uint64_t, Item>& items() const { return items_; }
+
+ private:
+  double base(double x, double y, double salience, TimeMs now) const {
+    double r = p_.neutral_relevance;
+    if (context_) {
+      ContextIndex index = at(x, y);
+      index.set_time(now);
+      if (const auto d = context_distance(index, *context_)) r = context_->kernel(*d);
+    }
+    return p_.salience_weight * salience + (1 - p_.salience_weight) * r;
+  }
+  WorkspaceParams p_;
+  std::optional<ContextCommand> context_;
+  std::map<std::uint64_t, Item> items_;
+};
+
+void run_against_model(std::uint64_t seed, std::size_t capacity, double decay) {
+  AgentClock clock;
+  SequentialExecutor executor;
+  WorkspaceParams p;
+  p.capacity = capacity;
+  p.decay_rate_per_s = decay;
+  p.item_ttl_ms = 700;
+  auto ws = WorkspaceBuilder("physical", clock, executor).set_params(p).accept_external<Ping>().build();
+  Model model(p);
+  Random rng(seed);
+  std::uint64_t sequence = 0;
+  for (int step = 0; step < 300; ++step) {
+    clock.advance_by(static_cast<TimeMs>(rng.below(60)));
+    const TimeMs now = clock.now();
+    const int posts = static_cast<int>(rng.below(6));
+    for (int k = 0; k < posts; ++k) {
+      const double x = rng.uniform(-5, 5), y = rng.uniform(-5, 5), s = rng.uniform();
+      // mostly the default ttl (in order), sometimes a shorter or longer one (out of order)
+      const TimeMs ttl = rng.bernoulli(0.7) ? 700 : static_cast<TimeMs>(1 + rng.below(1500));
+      PostOptions o = located(x, y);
+      o.salience = s;
+      o.ttl_ms = ttl;
+      ws->post(Ping(static_cast<int>(sequence)), o);
+      model.post(++sequence, x, y, s, ttl, now);
+    }
+    if (step % 25 == 24) {
+      const ContextCommand c = focus_on(rng.uniform(-5, 5), rng.uniform(-5, 5),
+                                        Kernel{Kernel::Shape::gaussian, rng.uniform(0.5, 4)});
+      ws->command(c);
+      model.focus(c, now);
+    }
+    ws->run_cycle();
+    model.expire(now);
+
+    std::vector<std::uint64_t> live;
+    for (const ItemView& v : ws->items()) live.push_back(sequence_of(v->id));
+    std::sort(live.begin(), live.end());
+    std::vector<std::uint64_t> expected;
+    for (const auto& [seq, item] : model.items()) expected.push_back(seq);
+    ASSERT_EQ(live, expected) << "seed " << seed << ", step " << step;
+    for (const ItemView& v : ws->items()) {
+      const double want = model.activation(model.items().at(sequence_of(v->id)), now);
+      ASSERT_NEAR(v.activation, want, 1e-12) << "seed " << seed << ", step " << step;
+    }
+  }
+  EXPECT_GT(ws->stats().evicted, 0u);
+  EXPECT_GT(ws->stats().expired, 0u);
+}
+
+TEST(ItemStoreModel, EvictionAndExpiryMatchTheRulesUnderRandomTraffic) {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) run_against_model(seed, 40, 0.3);
+}
+
+TEST(ItemStoreModel, TightCapacityWithoutDecay) {
+  for (std::uint64_t seed = 7; seed <= 10; ++seed) run_against_model(seed, 5, 0.0);
+}
+
+TEST(ItemStoreModel, FastDecayOverALongRunMovesTheEpochSafely) {
+  // 50 per second over minutes of agent time: growth would overflow without epoch moves
+  AgentClock clock;
+  SequentialExecutor executor;
+  WorkspaceParams p;
+  p.capacity = 3;
+  p.decay_rate_per_s = 50.0;
+  p.item_ttl_ms = 1'000'000;
+  p.item_threshold = 0.0;
+  auto ws = WorkspaceBuilder("physical", clock, executor).set_params(p).accept_external<Ping>().build();
+  for (int n = 0; n < 200; ++n) {
+    ws->post(Ping(n), with_salience(n % 2 ? 1.0 : 0.0));
+    ws->run_cycle();
+    clock.advance_by(1000);  // 50 e-folds per step
+  }
+  // the three newest survive: older ones are e^-50 per second lower, whatever their salience
+  std::vector<int> left;
+  for (const ItemView& v : ws->items()) {
+    left.push_back(v->as<Ping>().n);
+    EXPECT_TRUE(std::isfinite(v.activation));
+  }
+  EXPECT_EQ(left, (std::vector<int>{199, 198, 197}));
+  ws->post(Ping(1000), with_salience(1.0));
+  ws->run_cycle();
+  EXPECT_DOUBLE_EQ(ws->items().at(0).activation, 0.75);
+}
+
+}  // namespace
+}  // namespace cranium

@@ -1,0 +1,108 @@
+#include <cranium/json_writer.hpp>
+#include <cranium/random.hpp>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <nlohmann/json.hpp>
+
+namespace cranium {
+namespace {
+
+TEST(JsonWriter, SeparatesNestedValuesWithCommas) {
+  JsonWriter w;
+  w.begin_object();
+  w.field("a", 1);
+  w.key("b").begin_array().value(1).value(2).begin_object().field("c", true).end_object().end_array();
+  w.key("d").null();
+  w.key("e").begin_object().end_object();
+  w.key("f").begin_array().end_array();
+  w.end_object();
+  EXPECT_EQ(w.str(), R"({"a":1,"b":[1,2,{"c":true}],"d":null,"e":{},"f":[]})");
+}
+
+TEST(JsonWriter, WritesShortestRoundTripNumbers) {
+  JsonWriter w;
+  w.begin_array().value(0.1).value(1.0).value(-2.5).value(1e21).value(5e-324).value(1.0 / 3.0).end_array();
+  EXPECT_EQ(w.str(), "[0.1,1,-2.5,1e+21,5e-324,0.3333333333333333]");
+}
+
+TEST(JsonWriter, RandomDoublesRoundTripExactly) {
+  Random rng(7);
+  JsonWriter w;
+  std::vector<double> written;
+  w.begin_array();
+  for (int i = 0; i < 2000; ++i) {
+    const double d = rng.normal(0.0, 1e3) * std::pow(10.0, rng.uniform(-30.0, 30.0));
+    written.push_back(d);
+    w.value(d);
+  }
+  w.end_array();
+  const nlohmann::json parsed = nlohmann::json::parse(w.str());
+  ASSERT_EQ(parsed.size(), written.size());
+  for (std::size_t i = 0; i < written.size(); ++i) EXPECT_EQ(parsed[i].get<double>(), written[i]);
+}
+
+TEST(JsonWriter, NaNAndInfinitiesAreNull) {
+  JsonWriter w;
+  w.begin_array()
+      .value(std::numeric_limits<double>::quiet_NaN())
+      .value(std::numeric_limits<double>::infinity())
+      .value(-std::numeric_limits<double>::infinity())
+      .end_array();
+  EXPECT_EQ(w.str(), "[null,null,null]");
+}
+
+TEST(JsonWriter, EscapesStrings) {
+  JsonWriter w;
+  w.begin_object().field("k\"ey", std::string_view("a\"b\\c\nd\te\x01\x1f\r\b\f \xc3\xa9/")).end_object();
+  EXPECT_EQ(w.str(), "{\"k\\\"ey\":\"a\\\"b\\\\c\\nd\\te\\u0001\\u001f\\r\\b\\f \xc3\xa9/\"}");
+  const nlohmann::json parsed = nlohmann::json::parse(w.str());
+  EXPECT_EQ(parsed["k\"ey"].get<std::string>(), "a\"b\\c\nd\te\x01\x1f\r\b\f \xc3\xa9/");
+}
+
+TEST(JsonWriter, WritesIntegersExactly) {
+  JsonWriter w;
+  w.begin_array()
+      .value(std::numeric_limits<std::int64_t>::min())
+      .value(std::numeric_limits<std::uint64_t>::max())
+      .value(-7)
+      .value(false)
+      .end_array();
+  EXPECT_EQ(w.str(), "[-9223372036854775808,18446744073709551615,-7,false]");
+}
+
+TEST(JsonWriter, FieldsTakeAnyIntegerOrFloatingType) {
+  JsonWriter w;
+  w.begin_object()
+      .field("u", 7u)
+      .field("u32", std::uint32_t{4000000000u})
+      .field("ll", -5LL)
+      .field("u16", std::uint16_t{65535})
+      .field("f", 0.5f)
+      .field("b", true)
+      .field("s", std::string("text"))
+      .end_object();
+  EXPECT_EQ(w.str(), R"({"u":7,"u32":4000000000,"ll":-5,"u16":65535,"f":0.5,"b":true,"s":"text"})");
+}
+
+TEST(JsonWriter, ValuesWritesAnArrayOfNumbers) {
+  JsonWriter w;
+  const double xyz[] = {1.5, -0.0, 2.0};
+  w.values(xyz);
+  EXPECT_EQ(w.str(), "[1.5,-0,2]");
+}
+
+TEST(JsonWriter, ClearAndTakeStartAfresh) {
+  JsonWriter w;
+  w.begin_object().field("a", 1).end_object();
+  EXPECT_EQ(w.take(), R"({"a":1})");
+  w.clear();
+  w.begin_object().field("b", 2).end_object();
+  EXPECT_EQ(w.str(), R"({"b":2})");  // no stray comma from the earlier object
+}
+
+}  // namespace
+}  // namespace cranium

@@ -1,0 +1,520 @@
+// Scheduling on thread pools: rounds determinism across worker counts, free running
+// (src/cranium/src/workspace_scheduling.cpp). Uses threads: LABELS threaded.
+#include <cranium/cranium.hpp>
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include "test_support.hpp"
+
+namespace cranium {
+namespace {
+
+using namespace cranium::testing;
+using namespace std::chrono_literals;
+
+struct Raw : Payload {
+  static constexpr std::string_view kTypeName = "raw";
+  double x = 0, y = 0;
+  int seq = 0;
+  Raw(double x_, double y_, int s) : x(x_), y(y_), seq(s) {}
+  void describe(JsonWriter& out) const override {
+    out.field("x", x);
+    out.field("y", y);
+    out.field("seq", seq);
+  }
+};
+
+// --- rounds: the same input gives the same trace on any executor ------------------------
+
+// Two linked workspaces with many processors per round, capacity pressure, expiry and
+// commands, driven for 40 cycles. Returns the whole trace.
+std::string run_rounds_scenario(Executor& executor, std::uint64_t seed = 2009) {
+  AgentClock clock;
+  MemoryTraceSink sink;
+  WorkspaceParams physical_params;
+  physical_params.capacity = 60;
+  physical_params.item_ttl_ms = 800;
+  physical_params.item_threshold = 0.2;
+  physical_params.processor_threshold = 0.3;
+
+  WorkspaceBuilder pb("physical", clock, executor);
+  pb.set_id(1).set_params(physical_params).set_trace(&sink).accept_external<Raw>("sonar");
+  for (int i = 0; i < 6; ++i) {
+    pb.add(processor("pre_" + std::to_string(i),
+                     {.inputs = {type_of<Raw>()}, .outputs = {type_of<Ping>()}},
+                     [i](ProcessorContext& ctx, std::span<const ItemView> in) {
+                       for (const ItemView& v : in) {
+                         const Raw& r = v->as<Raw>();
+                         PostOptions o = located(r.x + 0.1 * i, r.y);
+                         o.provenance = {v->id};
+                         if (r.seq % 5 == i % 5) o.salience = 0.9;
+                         ctx.post(Ping(1000 * i + r.seq), o);
+                       }
+                     }));
+  }
+  pb.add(processor("aggregator",
+                   {.inputs = {type_of<Ping>()},
+                    .queries = {type_of<Composite>()},
+                    .outputs = {type_of<Composite>()}},
+                   [](ProcessorContext& ctx, std::span<const ItemView> in) {
+                     PostOptions o;
+                     o.index = in[0]->index;
+                     int sum = static_cast<int>(ctx.items<Composite>().size());
+                     for (std::size_t k = 0; k < in.size() && k < 4; ++k) {
+                       o.provenance.push_back(in[k]->id);
+                       sum += in[k]->as<Ping>().n;
+                     }
+                     ctx.post(Composite(sum), o);
+                   }));
+  pb.add(processor("predictor", {.inputs = {type_of<Ping>()}, .outputs = {type_of<Mismatch>()}},
+                   [](ProcessorContext& ctx, std::span<const ItemView> in) {
+                     for (const ItemView& v : in) {
+                       if (v->as<Ping>().n % 7 == 0) ctx.post(Mismatch(), PostOptions{.index = v->index});
+                     }
+                   }));
+  pb.add(processor("reflex",
+                   {.inputs = {type_of<Composite>(), type_of<Mismatch>()}, .outputs = {type_of<Pong>()}},
+                   [](ProcessorContext& ctx, std::span<const ItemView> in) {
+                     ctx.post(Pong(static_cast<int>(in.size())), PostOptions{.index = in[0]->index});
+                   }));
+  auto physical = pb.build();
+
+  WorkspaceBuilder mb("mission", clock, executor);
+  mb.set_id(2).set_trace(&sink).accept_external<Composite>().accept_external<Ping>();
+  mb.add(processor("walls", {.inputs = {type_of<Composite>()}, .outputs = {type_of<Pong>()}},
+                   [](ProcessorContext& ctx, std::span<const ItemView> in) {
+                     for (const ItemView& v : in) ctx.post(Pong(v->as<Composite>().sum % 100));
+                   }));
+  mb.add(processor("nearest", {.inputs = {type_of<Ping>()}, .queries = {type_of<Pong>()}, .outputs = {type_of<Pong>()}},
+                   [](ProcessorContext& ctx, std::span<const ItemView>) {
+                     ctx.post(Pong(static_cast<int>(ctx.items<Pong>().size())));
+                   }));
+  auto mission = mb.build();
+  physical->link(*mission, {type_of<Composite>()}, LinkPolicy::every_item);
+  physical->link(*mission, {type_of<Ping>()}, LinkPolicy::winners);
+
+  Random rng(seed);
+  Random placement = rng.stream("placement");
+  int seq = 0;
+  for (int step = 0; step < 40; ++step) {
+    clock.advance_by(45);
+    const auto posts = placement.below(4);
+    for (std::uint64_t k = 0; k < posts; ++k) {
+      physical->post(Raw(placement.uniform(-3, 3), placement.uniform(-3, 3), seq++));
+    }
+    if (step % 6 == 0) physical->command(focus_on(placement.uniform(-3, 3), placement.uniform(-3, 3)));
+    if (step % 9 == 4) {
+      ParameterCommand c;
+      c.winners_per_cycle = 2 + step % 3;
+      c.decay_rate_per_s = 0.1 + 0.05 * (step % 4);
+      physical->command(c);
+    }
+    physical->run_cycle();
+    mission->run_cycle();
+  }
+  return sink.joined();
+}
+
+TEST(RoundsScheduling, IdenticalInputGivesAByteIdenticalTrace) {
+  SequentialExecutor a, b;
+  const std::string first = run_rounds_scenario(a);
+  const std::string second = run_rounds_scenario(b);
+  EXPECT_EQ(first, second);
+  EXPECT_NE(first, run_rounds_scenario(a, 2010));  // the trace does depend on the input
+  // the scenario exercises what it should
+  for (const char* ev : {"post", "dispatch", "evict", "expire", "win", "forward", "context",
+                         "activation", "params"}) {
+    EXPECT_NE(first.find(std::string(R"("ev":")") + ev + "\""), std::string::npos) << ev;
+  }
+}
+
+TEST(RoundsScheduling, TheTraceIsTheSameWithOneTwoAndEightPoolWorkers) {
+  SequentialExecutor sequential;
+  const std::string expected = run_rounds_scenario(sequential);
+  std::size_t dispatches = 0;
+  for (std::size_t at = expected.find("\"dispatch\""); at != std::string::npos;
+       at = expected.find("\"dispatch\"", at + 1)) {
+    ++dispatches;
+  }
+  EXPECT_GT(dispatches, 200u);
+  for (const std::size_t workers : {1u, 2u, 8u}) {
+    ThreadPoolExecutor pool(workers);
+    EXPECT_EQ(run_rounds_scenario(pool), expected) << workers << " workers";
+    EXPECT_EQ(run_rounds_scenario(pool), expected) << workers << " workers, again";
+  }
+}
+
+TEST(RoundsScheduling, AnErrorPropagatesAfterTheRoundsOtherTasksOnAPool) {
+  AgentClock clock;
+  ThreadPoolExecutor pool(2);
+  std::atomic<int> healthy{0};
+  WorkspaceBuilder b("physical", clock, pool);
+  b.accept_external<Ping>();
+  b.add(processor("faulty", {.inputs = {type_of<Ping>()}},
+                  [](ProcessorContext&, auto) { throw std::runtime_error("boom"); }));
+  for (int i = 0; i < 8; ++i) {
+    b.add(processor("healthy_" + std::to_string(i), {.inputs = {type_of<Ping>()}},
+                    [&](ProcessorContext&, auto) {
+                      std::this_thread::sleep_for(2ms);
+                      ++healthy;
+                    }));
+  }
+  auto ws = b.build();
+  ws->post(Ping());
+  EXPECT_THROW(ws->run_cycle(), std::runtime_error);
+  EXPECT_EQ(healthy.load(), 8);
+  EXPECT_EQ(ws->stats().processor_errors, 1u);
+}
+
+// --- free running -----------------------------------------------------------------------
+
+TEST(FreeRunning, ThousandProcessorsOnEightWorkersProcessEverythingExactlyOnce) {
+  constexpr std::size_t kChains = 10, kLength = 100, kTokens = 20;
+  const DynamicTypes types(kChains * kLength);
+  AgentClock clock;
+  ThreadPoolExecutor pool(8);
+  WorkspaceParams params;
+  params.capacity = 100000;
+  WorkspaceBuilder b("physical", clock, pool);
+  b.set_scheduling(Scheduling::free_running).set_params(params);
+
+  struct Tally {
+    std::vector<int> seen = std::vector<int>(kTokens, 0);  // per token
+    int invocations = 0;
+    std::atomic<bool> inside{false};
+  };
+  std::vector<Tally> tally(kChains * kLength);
+  std::atomic<int> overlaps{0};
+  for (std::size_t c = 0; c < kChains; ++c) {
+    b.accept_external(types[c * kLength], "seed");
+    for (std::size_t k = 0; k < kLength; ++k) {
+      const std::size_t i = c * kLength + k;
+      Ports ports{.inputs = {types[i]}};
+      if (k + 1 < kLength) ports.outputs = {types[i + 1]};
+      b.add(processor("p" + std::to_string(i), ports,
+                      [&, i, k](ProcessorContext& ctx, std::span<const ItemView> in) {
+                        Tally& t = tally[i];
+                        if (t.inside.exchange(true)) ++overlaps;
+                        ++t.invocations;
+                        for (const ItemView& v : in) {
+                          const int token = static_cast<const Ping&>(*v->payload).n;
+                          ++t.seen[static_cast<std::size_t>(token)];
+                          if (k + 1 < kLength) {
+                            ctx.post(types[i + 1], std::make_shared<const Ping>(token),
+                                     PostOptions{.provenance = {v->id}});
+                          }
+                        }
+                        t.inside = false;
+                      }));
+    }
+  }
+  auto ws = b.build();
+  for (std::size_t token = 0; token < kTokens; ++token) {
+    for (std::size_t c = 0; c < kChains; ++c) {
+      ws->post(types[c * kLength], std::make_shared<const Ping>(static_cast<int>(token)));
+    }
+  }
+  ws->wait_idle();
+
+  EXPECT_EQ(overlaps.load(), 0);
+  int invocations = 0;
+  for (std::size_t i = 0; i < tally.size(); ++i) {
+    for (std::size_t token = 0; token < kTokens; ++token) {
+      ASSERT_EQ(tally[i].seen[token], 1) << "processor p" << i << ", token " << token;
+    }
+    invocations += tally[i].invocations;
+  }
+  const WorkspaceStats s = ws->stats();
+  EXPECT_EQ(s.delivered, kChains * kLength * kTokens);
+  EXPECT_EQ(s.posted, kChains * kLength * kTokens);  // seeds plus one onward post per hop
+  EXPECT_EQ(s.invocations, static_cast<std::uint64_t>(invocations));
+  EXPECT_EQ(s.processor_errors, 0u);
+  EXPECT_EQ(s.below_threshold, 0u);
+  EXPECT_EQ(s.evicted, 0u);
+  const CycleReport report = ws->run_cycle();
+  EXPECT_EQ(report.rounds, 0);
+  EXPECT_EQ(report.committed, kChains * kLength * kTokens);
+  EXPECT_EQ(report.winners.size(), 3u);
+}
+
+TEST(FreeRunning, CommitsAtOnceAndRunsProcessorsWithoutACycle) {
+  AgentClock clock;
+  ThreadPoolExecutor pool(2);
+  auto ws = WorkspaceBuilder("physical", clock, pool)
+                .set_scheduling(Scheduling::free_running)
+                .accept_external<Ping>()
+                .add(processor("echo", {.inputs = {type_of<Ping>()}, .outputs = {type_of<Pong>()}},
+                               [](ProcessorContext& ctx, std::span<const ItemView> in) {
+                                 for (const ItemView& v : in) ctx.post(Pong(v->as<Ping>().n));
+                               }))
+                .build();
+  EXPECT_EQ(ws->scheduling(), Scheduling::free_running);
+  ws->post(Ping(5));
+  EXPECT_EQ(ws->items(type_of<Ping>()).size(), 1u);  // committed by post() itself
+  ws->wait_idle();
+  ASSERT_EQ(ws->items(type_of<Pong>()).size(), 1u);
+  EXPECT_EQ(ws->items(type_of<Pong>())[0]->as<Pong>().n, 5);
+  ws->command(focus_on(0, 0));  // applied at once
+  EXPECT_TRUE(ws->context());
+}
+
+TEST(FreeRunning, ProcessorErrorsAreCountedAndTracedAndTheRestCarriesOn) {
+  AgentClock clock;
+  ThreadPoolExecutor pool(2);
+  MemoryTraceSink sink;
+  std::atomic<int> ok{0};
+  auto ws = WorkspaceBuilder("physical", clock, pool)
+                .set_scheduling(Scheduling::free_running)
+                .set_trace(&sink, kTraceError)
+                .accept_external<Ping>()
+                .add(processor("picky", {.inputs = {type_of<Ping>()}},
+                               [&](ProcessorContext&, std::span<const ItemView> in) {
+                                 if (in[0]->as<Ping>().n % 2) throw std::runtime_error("odd ping");
+                                 ++ok;
+                               }))
+                .build();
+  for (int n = 0; n < 10; ++n) {
+    ws->post(Ping(n));
+    ws->wait_idle();  // one item per invocation
+  }
+  EXPECT_EQ(ws->stats().processor_errors, 5u);
+  EXPECT_EQ(ok.load(), 5);
+  const auto lines = sink.lines();
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_NE(lines[0].find(R"("ev":"error","proc":"picky","what":"odd ping")"), std::string::npos) << lines[0];
+  EXPECT_NO_THROW(ws->run_cycle());
+}
+
+TEST(FreeRunning, AnUndeclaredPostIsAProcessorErrorNamingProcessorAndType) {
+  AgentClock clock;
+  ThreadPoolExecutor pool(1);
+  MemoryTraceSink sink;
+  auto ws = WorkspaceBuilder("physical", clock, pool)
+                .set_scheduling(Scheduling::free_running)
+                .set_trace(&sink, kTraceError)
+                .accept_external<Ping>()
+                .add(processor("sneaky", {.inputs = {type_of<Ping>()}},
+                               [](ProcessorContext& ctx, auto) { ctx.post(Pong(1)); }))
+                .build();
+  ws->post(Ping());
+  ws->wait_idle();
+  EXPECT_EQ(ws->stats().processor_errors, 1u);
+  ASSERT_EQ(sink.lines().size(), 1u);
+  EXPECT_NE(sink.lines()[0].find("'sneaky'"), std::string::npos) << sink.lines()[0];
+  EXPECT_NE(sink.lines()[0].find("'pong'"), std::string::npos) << sink.lines()[0];
+}
+
+TEST(FreeRunning, ProcessorUnderThresholdRunsAsSoonAsAContextCommandRaisesItsInput) {
+  AgentClock clock;
+  ThreadPoolExecutor pool(2);
+  WorkspaceParams p;
+  p.processor_threshold = 0.6;
+  std::atomic<int> runs{0};
+  auto ws = WorkspaceBuilder("physical", clock, pool)
+                .set_scheduling(Scheduling::free_running)
+                .set_params(p)
+                .accept_external<Ping>()
+                .add(processor("reader", {.inputs = {type_of<Ping>()}},
+                               [&](ProcessorContext&, auto) { ++runs; }))
+                .build();
+  ws->post(Ping(), located(3, 0));
+  ws->wait_idle();
+  EXPECT_EQ(runs.load(), 0);
+  EXPECT_DOUBLE_EQ(ws->processor_activation("reader"), 0.5);
+  ws->command(focus_on(3, 0));
+  ws->wait_idle();
+  EXPECT_EQ(runs.load(), 1);
+}
+
+TEST(FreeRunning, InputArrivingWhileAProcessorRunsIsHandedOverAfterwards) {
+  AgentClock clock;
+  ThreadPoolExecutor pool(4);
+  Gate gate;
+  std::atomic<int> overlaps{0};
+  std::atomic<bool> inside{false};
+  std::vector<std::size_t> batch_sizes;  // only the processor touches it
+  auto ws = WorkspaceBuilder("physical", clock, pool)
+                .set_scheduling(Scheduling::free_running)
+                .accept_external<Ping>()
+                .add(processor("slow", {.inputs = {type_of<Ping>()}},
+                               [&](ProcessorContext&, std::span<const ItemView> in) {
+                                 if (inside.exchange(true)) ++overlaps;
+                                 batch_sizes.push_back(in.size());
+                                 if (in[0]->as<Ping>().n == 0) gate.wait();
+                                 inside = false;
+                               }))
+                .build();
+  ws->post(Ping(0));
+  gate.wait_until_entered();
+  for (int n = 1; n <= 5; ++n) ws->post(Ping(n));  // idle workers, but "slow" is busy
+  std::this_thread::sleep_for(20ms);
+  gate.open();
+  ws->wait_idle();
+  EXPECT_EQ(overlaps.load(), 0);
+  EXPECT_EQ(batch_sizes, (std::vector<std::size_t>{1, 5}));
+  EXPECT_EQ(ws->stats().invocations, 2u);
+  EXPECT_EQ(ws->stats().delivered, 6u);
+}
+
+TEST(FreeRunning, HigherActivationProcessorsRunFirst) {
+  AgentClock clock;
+  ThreadPoolExecutor pool(1);
+  Gate gate;
+  auto blocker = WorkspaceBuilder("blocker", clock, pool)
+                     .set_scheduling(Scheduling::free_running)
+                     .accept_external<Ping>()
+                     .add(processor("gate", {.inputs = {type_of<Ping>()}},
+                                    [&](ProcessorContext&, auto) { gate.wait(); }))
+                     .build();
+  const DynamicTypes types(3);
+  std::mutex mutex;
+  std::vector<std::string> order;
+  WorkspaceBuilder b("physical", clock, pool);
+  b.set_scheduling(Scheduling::free_running);
+  for (std::size_t i = 0; i < 3; ++i) {
+    b.accept_external(types[i]);
+    b.add(processor("p" + std::to_string(i), {.inputs = {types[i]}},
+                    [&, i](ProcessorContext&, auto) {
+                      std::lock_guard lock(mutex);
+                      order.push_back("p" + std::to_string(i));
+                    }));
+  }
+  auto ws = b.build();
+  blocker->post(Ping());
+  gate.wait_until_entered();  // the only worker is busy
+  ws->post(types[0], std::make_shared<const Ping>(), with_salience(0.1));
+  ws->post(types[1], std::make_shared<const Ping>(), with_salience(0.9));
+  ws->post(types[2], std::make_shared<const Ping>(), with_salience(0.5));
+  gate.open();
+  ws->wait_idle();
+  blocker->wait_idle();
+  EXPECT_EQ(order, (std::vector<std::string>{"p1", "p2", "p0"}));
+}
+
+TEST(FreeRunning, NewInputRaisesAQueuedProcessorsPriority) {
+  AgentClock clock;
+  ThreadPoolExecutor pool(1);
+  Gate gate;
+  auto blocker = WorkspaceBuilder("blocker", clock, pool)
+                     .set_scheduling(Scheduling::free_running)
+                     .accept_external<Ping>()
+                     .add(processor("gate", {.inputs = {type_of<Ping>()}},
+                                    [&](ProcessorContext&, auto) { gate.wait(); }))
+                     .build();
+  const DynamicTypes types(2);
+  std::mutex mutex;
+  std::vector<std::string> order;
+  WorkspaceBuilder b("physical", clock, pool);
+  b.set_scheduling(Scheduling::free_running);
+  for (std::size_t i = 0; i < 2; ++i) {
+    b.accept_external(types[i]);
+    b.add(processor("p" + std::to_string(i), {.inputs = {types[i]}},
+                    [&, i](ProcessorContext&, auto) {
+                      std::lock_guard lock(mutex);
+                      order.push_back("p" + std::to_string(i));
+                    }));
+  }
+  auto ws = b.build();
+  blocker->post(Ping());
+  gate.wait_until_entered();
+  ws->post(types[0], std::make_shared<const Ping>(), with_salience(0.2));  // p0 queued at 0.35
+  ws->post(types[1], std::make_shared<const Ping>(), with_salience(0.6));  // p1 queued at 0.55
+  ws->post(types[0], std::make_shared<const Ping>(), with_salience(1.0));  // p0 rises to 0.75
+  gate.open();
+  ws->wait_idle();
+  blocker->wait_idle();
+  EXPECT_EQ(order, (std::vector<std::string>{"p0", "p1"}));
+  EXPECT_EQ(ws->stats().invocations, 2u);
+  EXPECT_EQ(ws->stats().delivered, 3u);
+}
+
+TEST(FreeRunning, ABusyWorkspaceDoesNotStarveAnotherOnTheSamePool) {
+  AgentClock clock;
+  ThreadPoolExecutor pool(1);
+  constexpr int kHops = 20000;
+  std::atomic<int> hops{0};
+  std::atomic<int> hops_when_other_ran{-1};
+  auto busy = WorkspaceBuilder("busy", clock, pool)
+                  .set_scheduling(Scheduling::free_running)
+                  .accept_external<Ping>()
+                  .add(processor("loop", {.inputs = {type_of<Ping>()}, .outputs = {type_of<Ping>()}},
+                                 [&](ProcessorContext& ctx, std::span<const ItemView> in) {
+                                   ++hops;
+                                   const int n = in[0]->as<Ping>().n;
+                                   if (n < kHops) ctx.post(Ping(n + 1));
+                                 }))
+                  .build();
+  auto other = WorkspaceBuilder("other", clock, pool)
+                   .set_scheduling(Scheduling::free_running)
+                   .accept_external<Ping>()
+                   .add(processor("once", {.inputs = {type_of<Ping>()}},
+                                  [&](ProcessorContext&, auto) { hops_when_other_ran = hops.load(); }))
+                   .build();
+  busy->post(Ping(1));
+  while (hops.load() < 100) std::this_thread::yield();
+  other->post(Ping());
+  other->wait_idle();
+  busy->wait_idle();
+  EXPECT_EQ(hops.load(), kHops);
+  EXPECT_GE(hops_when_other_ran.load(), 100);
+  EXPECT_LT(hops_when_other_ran.load(), kHops / 2);  // it did not wait for the loop to end
+}
+
+TEST(FreeRunning, LinksForwardFromWorkerThreads) {
+  AgentClock clock;
+  ThreadPoolExecutor pool(2);
+  auto mission = WorkspaceBuilder("mission", clock, pool)
+                     .set_scheduling(Scheduling::free_running)
+                     .accept_external<Pong>()
+                     .build();
+  auto physical = WorkspaceBuilder("physical", clock, pool)
+                      .set_scheduling(Scheduling::free_running)
+                      .accept_external<Ping>()
+                      .add(processor("echo", {.inputs = {type_of<Ping>()}, .outputs = {type_of<Pong>()}},
+                                     [](ProcessorContext& ctx, std::span<const ItemView> in) {
+                                       for (const ItemView& v : in) ctx.post(Pong(v->as<Ping>().n));
+                                     }))
+                      .build();
+  physical->link(*mission, {type_of<Pong>()}, LinkPolicy::every_item);
+  std::atomic<int> observed{0};
+  mission->observe(type_of<Pong>(), [&](const ItemView& v) {
+    EXPECT_EQ(v->producer, "link:physical");
+    ++observed;
+  });
+  for (int n = 0; n < 200; ++n) physical->post(Ping(n));
+  physical->wait_idle();  // forwards land before the processor finishes
+  mission->wait_idle();
+  EXPECT_EQ(mission->items().size(), 200u);
+  EXPECT_EQ(physical->stats().forwarded, 200u);
+  EXPECT_EQ(observed.load(), 200);  // observers ran on the committing (worker) threads
+}
+
+TEST(FreeRunning, DestroyingTheWorkspaceWaitsForItsRunningTasks) {
+  AgentClock clock;
+  ThreadPoolExecutor pool(2);
+  std::atomic<int> finished{0};
+  Gate started;
+  {
+    auto ws = WorkspaceBuilder("physical", clock, pool)
+                  .set_scheduling(Scheduling::free_running)
+                  .accept_external<Ping>()
+                  .add(processor("slow", {.inputs = {type_of<Ping>()}},
+                                 [&](ProcessorContext&, auto) {
+                                   started.open();
+                                   std::this_thread::sleep_for(30ms);
+                                   ++finished;
+                                 }))
+                  .build();
+    ws->post(Ping());
+    started.wait();  // opened by the processor: it is running
+  }
+  EXPECT_EQ(finished.load(), 1);
+}
+
+}  // namespace
+}  // namespace cranium
