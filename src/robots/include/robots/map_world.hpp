@@ -1,0 +1,80 @@
+#pragma once
+// Floor plans in the ROS map_server format (a YAML file naming a PGM/PNG image) and their
+// conversion into MuJoCo walls. World::from_map_yaml puts these together; they are public so
+// that tests and tools can check a conversion pixel by pixel.
+//
+// YAML fields (ROS map_server): image, resolution (m per pixel), origin [x, y, yaw] (the pose
+// of the image's lower-left pixel corner), negate (0/1), occupied_thresh, free_thresh, and
+// optionally mode (trinary or scale; both give the same walls). One extension:
+// start_pose [x, y, theta] (metres, radians), the world's default start pose. The parser is
+// strict: unknown keys, duplicate keys, malformed values and missing required fields are
+// errors "<file>:<line>: <what was expected>".
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "robots/pose.hpp"
+
+namespace robots {
+
+enum class MapCell : std::uint8_t { free, occupied, unknown };
+
+struct OccupancyMap {
+  std::filesystem::path yaml_path;
+  std::filesystem::path image_path;
+  double resolution = 0.0;          // metres per pixel
+  Pose2D origin;                    // pose of the lower-left corner of the lower-left pixel
+  bool negate = false;
+  double occupied_thresh = 0.65;
+  double free_thresh = 0.196;
+  std::optional<Pose2D> start_pose;
+  int start_pose_line = 0;          // the YAML line of start_pose, for error messages
+  int width = 0;                    // pixels
+  int height = 0;
+  std::vector<MapCell> cells;       // row-major, row 0 = the image's top row
+
+  MapCell at(int row, int col) const { return cells[static_cast<std::size_t>(row) * width + col]; }
+  // Occupied and unknown pixels are walls.
+  bool blocked(int row, int col) const { return at(row, col) != MapCell::free; }
+  // The world position of a pixel's centre.
+  Pose2D pixel_center(int row, int col) const;
+};
+
+// Reads the YAML and its image and classifies every pixel as ROS map_server does
+// (p = (255 - value) / 255, or value / 255 with negate; occupied if p > occupied_thresh, free
+// if p < free_thresh, unknown otherwise). Throws std::runtime_error "<file>[:<line>]: ...".
+OccupancyMap read_occupancy_map(const std::filesystem::path& yaml_path);
+
+// A rectangle of wall pixels: rows [row, row + rows), columns [col, col + cols).
+struct PixelRect {
+  int row = 0;
+  int col = 0;
+  int rows = 0;
+  int cols = 0;
+};
+
+// Covers the blocked pixels with disjoint rectangles (each row run of blocked pixels grown
+// downwards while the rows below match), so a wall becomes a few boxes, not one per pixel.
+std::vector<PixelRect> merge_wall_pixels(const OccupancyMap& map);
+
+struct MapWorldOptions {
+  double wall_height = 0.5;           // metres
+  double outer_wall_thickness = 0.1;  // the wall added outside the image where its edge is free
+  // Many walls are grouped in static bodies map_tile_<i>_<j>, tile_size metres square, so that
+  // MuJoCo's broadphase can skip distant ones (measured on cave.yaml, 514 boxes: 0.96 ms a
+  // step without tiles, 0.24 ms with 1 m tiles); a few stay in the world body, which is faster.
+  double tile_size = 1.0;
+  int tile_above_walls = 64;
+  // models/mjcf of this repository: where pioneer3dx.xml and scene.xml are
+  std::filesystem::path models_dir;   // empty: World::models_dir()
+};
+
+// The MJCF of a world holding the map's walls (geoms map_wall_<i>, group 1), an outer wall
+// (map_outer_wall_<i>) just outside the image along every stretch of free edge pixels, the
+// shared scene and the robot; start_pose, if the YAML gives one, as <numeric name="start_pose">.
+// Wall geoms are at world positions (in the world body, or in tile bodies at the origin).
+std::string map_world_mjcf(const OccupancyMap& map, const MapWorldOptions& options = {});
+
+}  // namespace robots

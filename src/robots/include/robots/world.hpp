@@ -1,0 +1,74 @@
+#pragma once
+// A world: the compiled MuJoCo model of a scene holding the Pioneer 3DX. It is immutable once
+// built; each Simulation makes its own mjData from it, so one World can serve many episodes
+// (also on several threads at once). A World must outlive the Simulations made from it.
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <mujoco/mjmodel.h>
+
+#include "robots/ground_truth.hpp"
+#include "robots/map_world.hpp"
+#include "robots/pose.hpp"
+
+namespace robots {
+
+namespace detail {
+struct RobotModel;
+}
+
+class World {
+ public:
+  // An MJCF file that includes the robot (models/mjcf/worlds/*.xml). Throws
+  // std::runtime_error "<file>: <MuJoCo's message, with its line>" if it does not load, or
+  // if the robot's named parts (pioneer, sonar0..7, bumper_*, wheels, motors) are missing.
+  static World from_mjcf(const std::filesystem::path& path);
+  // MJCF text; relative include paths resolve against the working directory, so use absolute
+  // ones (e.g. World::models_dir() / "pioneer3dx.xml"). `name` is used in messages.
+  static World from_mjcf_string(std::string_view xml, std::string name);
+  // A floor plan in the ROS map_server format, converted to walls in memory (map_world.hpp).
+  static World from_map_yaml(const std::filesystem::path& yaml_path,
+                             const MapWorldOptions& options = {});
+
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
+  ~World();
+
+  const mjModel* model() const noexcept;
+  const std::string& name() const noexcept;
+  // The MJCF text of a world built in memory (maps, strings); empty for files.
+  const std::string& mjcf() const noexcept;
+  // Warnings MuJoCo gave while compiling the model (none for the worlds in models/mjcf).
+  const std::vector<std::string>& load_warnings() const noexcept;
+
+  // <custom><numeric name="start_pose" data="x y theta"/> if the world has one; otherwise the
+  // free point farthest from any wall in the largest free region of the ground-truth grid.
+  Pose2D default_start() const noexcept;
+
+  // Throws std::runtime_error "<world>: start pose (x, y) overlaps '<geom>'" if the robot's
+  // footprint (a circle around all its wall-colliding geoms) would overlap a group-1 geom.
+  void check_start_pose(Pose2D start) const;
+  double robot_footprint_radius() const noexcept;
+
+  // Ground truth with the spare obstacles parked (ground_truth.hpp).
+  GroundTruthGrid ground_truth(Pose2D start, double cell_size = 0.1) const;
+
+  // The robot's parts as found in the model (for the library's own use).
+  const detail::RobotModel& robot() const noexcept;
+
+  // models/mjcf of the source tree this library was built from.
+  static std::filesystem::path models_dir();
+
+ private:
+  struct Impl;
+  explicit World(std::unique_ptr<Impl> impl);
+  // start_pose_source: where a custom start_pose came from, for messages ("<file>[:<line>]")
+  static World from_loaded(mjModel* model, std::string name, std::string mjcf,
+                           const std::string& start_pose_source);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace robots

@@ -1,0 +1,161 @@
+#include "grey_image.hpp"
+
+#include <cctype>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+#include <mujoco/mujoco.h>
+
+#include "mujoco_handlers.hpp"
+#include "robots/errors.hpp"
+
+namespace robots::detail {
+namespace {
+
+std::string lower_extension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+// --- Netpbm: P2/P5 grey, P3/P6 colour -----------------------------------------------------
+class PnmReader {
+ public:
+  explicit PnmReader(std::string bytes) : bytes_(std::move(bytes)) {}
+
+  GreyImage read() {
+    if (bytes_.size() < 2 || bytes_[0] != 'P') throw std::runtime_error("not a PGM/PPM file");
+    const char kind = bytes_[1];
+    if (kind != '2' && kind != '3' && kind != '5' && kind != '6') {
+      throw std::runtime_error(std::string("unsupported Netpbm kind P") + kind + " (expected P2, P3, P5 or P6)");
+    }
+    pos_ = 2;
+    GreyImage image;
+    image.width = header_number();
+    image.height = header_number();
+    const int maxval = header_number();
+    if (image.width <= 0 || image.height <= 0 || maxval <= 0 || maxval > 65535) {
+      throw std::runtime_error("bad PGM/PPM header");
+    }
+    const int channels = kind == '3' || kind == '6' ? 3 : 1;
+    const bool ascii = kind == '2' || kind == '3';
+    if (!ascii) ++pos_;  // the single whitespace before the raster
+    const std::size_t count = static_cast<std::size_t>(image.width) * image.height;
+    image.levels.resize(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      double sum = 0.0;
+      for (int c = 0; c < channels; ++c) sum += ascii ? header_number() : binary_sample(maxval);
+      image.levels[i] = 255.0 * sum / channels / maxval;
+    }
+    return image;
+  }
+
+ private:
+  void skip_space_and_comments() {
+    while (pos_ < bytes_.size()) {
+      if (std::isspace(static_cast<unsigned char>(bytes_[pos_]))) {
+        ++pos_;
+      } else if (bytes_[pos_] == '#') {
+        while (pos_ < bytes_.size() && bytes_[pos_] != '\n') ++pos_;
+      } else {
+        break;
+      }
+    }
+  }
+
+  int header_number() {
+    skip_space_and_comments();
+    long value = 0;
+    const std::size_t start = pos_;
+    while (pos_ < bytes_.size() && std::isdigit(static_cast<unsigned char>(bytes_[pos_])) && value < (1L << 30)) {
+      value = value * 10 + (bytes_[pos_++] - '0');
+    }
+    if (pos_ == start) throw std::runtime_error("truncated or malformed PGM/PPM data");
+    return static_cast<int>(value);
+  }
+
+  int binary_sample(int maxval) {
+    const std::size_t width = maxval > 255 ? 2 : 1;
+    if (pos_ + width > bytes_.size()) throw std::runtime_error("truncated PGM/PPM raster");
+    const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(bytes_[pos_ + k]); };
+    const int value = width == 2 ? (byte(0) << 8) | byte(1) : byte(0);  // 16-bit samples are big-endian
+    pos_ += width;
+    return value;
+  }
+
+  std::string bytes_;
+  std::size_t pos_ = 0;
+};
+
+// --- PNG, decoded by MuJoCo as a texture -----------------------------------------------------
+std::string xml_attribute(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '&') out += "&amp;";
+    else if (c == '"') out += "&quot;";
+    else if (c == '<') out += "&lt;";
+    else out += c;
+  }
+  return out;
+}
+
+GreyImage read_png(const std::filesystem::path& path) {
+  const std::string xml = "<mujoco><asset><texture name=\"image\" type=\"2d\" file=\"" +
+                          xml_attribute(std::filesystem::absolute(path).string()) + "\"/></asset></mujoco>";
+  struct VfsDeleter {
+    void operator()(mjVFS* vfs) const {
+      mj_deleteVFS(vfs);
+      delete vfs;
+    }
+  };
+  std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
+  mj_defaultVFS(vfs.get());
+  if (mj_makeEmptyFileVFS(vfs.get(), "png_reader.xml", static_cast<int>(xml.size())) != 0) {
+    throw std::runtime_error("cannot make the in-memory texture model");
+  }
+  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), "png_reader.xml")], xml.data(), xml.size());
+
+  install_mujoco_handlers();
+  char message[1024] = "";
+  mjModel* model = nullptr;
+  {
+    std::lock_guard lock(mujoco_loader_mutex());
+    try {
+      model = mj_loadXML("png_reader.xml", vfs.get(), message, sizeof message);
+    } catch (const MujocoError& e) {
+      throw std::runtime_error(e.what());
+    }
+    take_thread_warnings();
+  }
+  if (!model) throw std::runtime_error("not a readable PNG (" + one_line(message) + ")");
+  GreyImage image;
+  image.width = model->tex_width[0];
+  image.height = model->tex_height[0];
+  image.levels.resize(static_cast<std::size_t>(image.width) * image.height);
+  const mjtByte* rgb = model->tex_rgb + model->tex_adr[0];
+  for (std::size_t i = 0; i < image.levels.size(); ++i) {
+    image.levels[i] = (rgb[3 * i] + rgb[3 * i + 1] + rgb[3 * i + 2]) / 3.0;
+  }
+  mj_deleteModel(model);
+  return image;
+}
+
+}  // namespace
+
+GreyImage read_grey_image(const std::filesystem::path& path) {
+  const std::string ext = lower_extension(path);
+  if (ext == ".png") return read_png(path);
+  if (ext == ".pgm" || ext == ".ppm" || ext == ".pnm") {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw std::runtime_error("cannot open the image");
+    return PnmReader(std::string(std::istreambuf_iterator<char>(in), {})).read();
+  }
+  throw std::runtime_error("unsupported image type '" + ext + "' (expected .pgm, .ppm or .png)");
+}
+
+}  // namespace robots::detail

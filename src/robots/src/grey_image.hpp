@@ -1,0 +1,20 @@
+#pragma once
+// The floor plan's image as grey levels in [0, 255], row 0 at the top. PGM/PPM (P2, P3, P5,
+// P6; 8 or 16 bits) are read here; PNG through MuJoCo's own texture loader (lodepng), so the
+// library needs no image library of its own. Colour pixels become the mean of their channels,
+// as in ROS map_server.
+#include <filesystem>
+#include <vector>
+
+namespace robots::detail {
+
+struct GreyImage {
+  int width = 0;
+  int height = 0;
+  std::vector<double> levels;  // row-major
+};
+
+// Throws std::runtime_error with what is wrong (without the file name; the caller adds it).
+GreyImage read_grey_image(const std::filesystem::path& path);
+
+}  // namespace robots::detail

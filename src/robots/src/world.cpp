@@ -1,0 +1,272 @@
+#include "robots/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <optional>
+#include <stdexcept>
+
+#include <mujoco/mujoco.h>
+
+#include "geom_footprint.hpp"
+#include "mujoco_handlers.hpp"
+#include "robot_model.hpp"
+#include "robots/errors.hpp"
+
+namespace robots {
+namespace {
+
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+struct VfsDeleter {
+  void operator()(mjVFS* vfs) const {
+    mj_deleteVFS(vfs);
+    delete vfs;
+  }
+};
+using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
+using DataPtr = std::unique_ptr<mjData, DataDeleter>;
+
+struct Loaded {
+  mjModel* model = nullptr;
+  std::vector<std::string> warnings;
+};
+
+// mj_loadXML under the loader lock, its message (and any MuJoCo error) as one line naming `name`.
+Loaded load_xml(const char* file, const mjVFS* vfs, const std::string& name) {
+  install_mujoco_handlers();
+  std::lock_guard lock(detail::mujoco_loader_mutex());
+  char message[2048] = "";
+  Loaded loaded;
+  try {
+    loaded.model = mj_loadXML(file, vfs, message, sizeof message);
+  } catch (const MujocoError& e) {
+    throw std::runtime_error(name + ": " + e.what());
+  }
+  loaded.warnings = detail::take_thread_warnings();
+  if (!loaded.model) throw std::runtime_error(name + ": " + detail::one_line(message));
+  // on success the buffer holds the compiler's warning, if any
+  if (message[0]) loaded.warnings.push_back(detail::one_line(message));
+  return loaded;
+}
+
+// Loads MJCF text from memory: a one-file virtual file system.
+Loaded load_xml_text(std::string_view xml, const std::string& file_name, const std::string& name) {
+  std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
+  mj_defaultVFS(vfs.get());
+  if (mj_makeEmptyFileVFS(vfs.get(), file_name.c_str(), static_cast<int>(xml.size())) != 0) {
+    throw std::runtime_error(name + ": cannot make the in-memory MJCF file");
+  }
+  const int index = mj_findFileVFS(vfs.get(), file_name.c_str());
+  std::memcpy(vfs->filedata[index], xml.data(), xml.size());
+  return load_xml(file_name.c_str(), vfs.get(), name);
+}
+
+// A file name for the virtual file system: letters, digits, '_', '-', '.', ending in .xml.
+std::string vfs_file_name(const std::string& name) {
+  std::string file;
+  for (char c : name) file += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.' ? c : '_';
+  if (file.empty()) file = "world";
+  if (file.size() > 200) file = file.substr(file.size() - 200);
+  return file + ".mjcf.xml";
+}
+
+// The free point farthest from any wall, in the largest free region (4-connected).
+Pose2D most_open_point(const GroundTruthGrid& grid) {
+  using Cell = GroundTruthGrid::Cell;
+  const int w = grid.width, h = grid.height;
+  auto index = [w](int x, int y) { return static_cast<std::size_t>(y) * w + x; };
+
+  // label free regions
+  std::vector<int> region(grid.cells.size(), -1);
+  int best_region = -1;
+  std::size_t best_size = 0;
+  for (int y = 0, label = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (grid.at(x, y) == Cell::occupied || region[index(x, y)] >= 0) continue;
+      std::size_t size = 0;
+      std::vector<std::pair<int, int>> stack{{x, y}};
+      region[index(x, y)] = label;
+      while (!stack.empty()) {
+        const auto [cx, cy] = stack.back();
+        stack.pop_back();
+        ++size;
+        const std::pair<int, int> next[4] = {{cx + 1, cy}, {cx - 1, cy}, {cx, cy + 1}, {cx, cy - 1}};
+        for (const auto& [nx, ny] : next) {
+          if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+          if (grid.at(nx, ny) == Cell::occupied || region[index(nx, ny)] >= 0) continue;
+          region[index(nx, ny)] = label;
+          stack.emplace_back(nx, ny);
+        }
+      }
+      if (size > best_size) {
+        best_size = size;
+        best_region = label;
+      }
+      ++label;
+    }
+  }
+
+  // chamfer distance (3-4) to the nearest occupied cell, two passes
+  const int far = 1 << 29;
+  std::vector<int> dist(grid.cells.size(), far);
+  for (std::size_t i = 0; i < dist.size(); ++i) {
+    if (grid.cells[i] == Cell::occupied) dist[i] = 0;
+  }
+  auto relax = [&](int x, int y, int nx, int ny, int cost) {
+    if (nx < 0 || ny < 0 || nx >= w || ny >= h) return;
+    dist[index(x, y)] = std::min(dist[index(x, y)], dist[index(nx, ny)] + cost);
+  };
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      relax(x, y, x - 1, y, 3);
+      relax(x, y, x, y - 1, 3);
+      relax(x, y, x - 1, y - 1, 4);
+      relax(x, y, x + 1, y - 1, 4);
+    }
+  }
+  for (int y = h - 1; y >= 0; --y) {
+    for (int x = w - 1; x >= 0; --x) {
+      relax(x, y, x + 1, y, 3);
+      relax(x, y, x, y + 1, 3);
+      relax(x, y, x + 1, y + 1, 4);
+      relax(x, y, x - 1, y + 1, 4);
+    }
+  }
+  int best = -1;
+  Pose2D pose;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (region[index(x, y)] != best_region || dist[index(x, y)] <= best) continue;
+      best = dist[index(x, y)];
+      pose = Pose2D{grid.origin_x + (x + 0.5) * grid.cell_size, grid.origin_y + (y + 0.5) * grid.cell_size, 0.0};
+    }
+  }
+  return pose;
+}
+
+// Data at the model's reference configuration, positions computed.
+DataPtr reference_data(const mjModel* m) {
+  DataPtr d(mj_makeData(m));
+  if (!d) throw std::runtime_error("cannot allocate mjData");
+  mj_kinematics(m, d.get());
+  return d;
+}
+
+// Why the robot cannot start at `start`, if it cannot: its footprint circle would overlap a
+// wall or obstacle.
+std::optional<std::string> start_pose_problem(const mjModel* m, const detail::RobotModel& robot,
+                                              Pose2D start) {
+  if (!std::isfinite(start.x) || !std::isfinite(start.y) || !std::isfinite(start.theta)) {
+    return "must be finite";
+  }
+  const DataPtr d = reference_data(m);
+  for (const auto& f : detail::wall_footprints(m, d.get(), detail::blocking_zlow, detail::blocking_zhigh)) {
+    if (detail::distance_to(f, start.x, start.y) < robot.footprint_radius) {
+      const char* geom = mj_id2name(m, mjOBJ_GEOM, f.geom);
+      char text[400];
+      std::snprintf(text, sizeof text,
+                    "(x %.3f, y %.3f) is inside a wall: within %.3f m (the robot's radius) of geom '%s'",
+                    start.x, start.y, robot.footprint_radius, geom ? geom : "unnamed");
+      return std::string(text);
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+struct World::Impl {
+  ModelPtr model;
+  std::string name;
+  std::string mjcf;
+  std::vector<std::string> load_warnings;
+  detail::RobotModel robot;
+  Pose2D start;
+};
+
+World::World(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
+World::~World() = default;
+
+World World::from_mjcf(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(name + ": no such MJCF file");
+  Loaded loaded = load_xml(name.c_str(), nullptr, name);
+  World world = from_loaded(loaded.model, name, "", name);
+  world.impl_->load_warnings = std::move(loaded.warnings);
+  return world;
+}
+
+World World::from_mjcf_string(std::string_view xml, std::string name) {
+  Loaded loaded = load_xml_text(xml, vfs_file_name(name), name);
+  World world = from_loaded(loaded.model, name, std::string(xml), name);
+  world.impl_->load_warnings = std::move(loaded.warnings);
+  return world;
+}
+
+World World::from_map_yaml(const std::filesystem::path& yaml_path, const MapWorldOptions& options) {
+  const OccupancyMap map = read_occupancy_map(yaml_path);
+  const std::string xml = map_world_mjcf(map, options);
+  const std::string name = yaml_path.string();
+  Loaded loaded = load_xml_text(xml, vfs_file_name(yaml_path.stem().string()), name);
+  World world = from_loaded(loaded.model, name, xml, name + ":" + std::to_string(map.start_pose_line));
+  world.impl_->load_warnings = std::move(loaded.warnings);
+  return world;
+}
+
+World World::from_loaded(mjModel* model, std::string name, std::string mjcf,
+                         const std::string& start_pose_source) {
+  auto impl = std::make_unique<Impl>();
+  impl->model.reset(model);
+  impl->name = std::move(name);
+  impl->mjcf = std::move(mjcf);
+  impl->robot = detail::find_robot(model, impl->name);
+  World world(std::move(impl));
+
+  const int numeric = mj_name2id(model, mjOBJ_NUMERIC, "start_pose");
+  if (numeric >= 0) {
+    if (model->numeric_size[numeric] != 3) {
+      throw std::runtime_error(start_pose_source + ": start_pose must have 3 values (x y theta), not " +
+                               std::to_string(model->numeric_size[numeric]));
+    }
+    const mjtNum* v = model->numeric_data + model->numeric_adr[numeric];
+    world.impl_->start = Pose2D{v[0], v[1], v[2]};
+    // name where the pose came from (for maps: the YAML line)
+    if (auto problem = start_pose_problem(model, world.impl_->robot, world.impl_->start)) {
+      throw std::runtime_error(start_pose_source + ": start_pose " + *problem);
+    }
+  } else {
+    world.impl_->start = most_open_point(world.ground_truth(Pose2D{}));
+  }
+  return world;
+}
+
+const mjModel* World::model() const noexcept { return impl_->model.get(); }
+const std::string& World::name() const noexcept { return impl_->name; }
+const std::string& World::mjcf() const noexcept { return impl_->mjcf; }
+const std::vector<std::string>& World::load_warnings() const noexcept { return impl_->load_warnings; }
+Pose2D World::default_start() const noexcept { return impl_->start; }
+double World::robot_footprint_radius() const noexcept { return impl_->robot.footprint_radius; }
+const detail::RobotModel& World::robot() const noexcept { return impl_->robot; }
+
+void World::check_start_pose(Pose2D start) const {
+  if (auto problem = start_pose_problem(model(), impl_->robot, start)) {
+    throw std::runtime_error(impl_->name + ": start pose " + *problem);
+  }
+}
+
+GroundTruthGrid World::ground_truth(Pose2D start, double cell_size) const {
+  const DataPtr d = reference_data(model());
+  return ground_truth_grid(model(), d.get(), start, cell_size);
+}
+
+std::filesystem::path World::models_dir() { return ROBOTS_MODELS_DIR; }
+
+}  // namespace robots
