@@ -1,0 +1,44 @@
+#include "video_file.hpp"
+
+#include <system_error>
+
+#include "render/recorder.hpp"
+
+namespace render {
+
+std::filesystem::path partial_video_path(const std::filesystem::path& video_path) {
+  std::filesystem::path partial = video_path;
+  partial += ".partial.mp4";  // the container is chosen by the extension, so it stays .mp4
+  return partial;
+}
+
+namespace detail {
+
+VideoFile::VideoFile(std::filesystem::path path, int width, int height, double fps)
+    : path_(std::move(path)), partial_(partial_video_path(path_)) {
+  const bool opened = writer_.open(partial_.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'),
+                                   fps, cv::Size(width, height), true);
+  if (!opened || !writer_.isOpened()) {
+    throw RenderError("render: cannot open an H.264 (avc1) MP4 writer for '" + partial_.string() + "'");
+  }
+}
+
+VideoFile::~VideoFile() { writer_.release(); }
+
+void VideoFile::write(const cv::Mat& bgr) { writer_.write(bgr); }
+
+void VideoFile::finish() {
+  writer_.release();
+  std::error_code error;
+  if (std::filesystem::file_size(partial_, error) == 0 || error) {
+    throw RenderError("render: the video writer left no data in '" + partial_.string() + "'");
+  }
+  std::filesystem::rename(partial_, path_, error);
+  if (error) {
+    throw RenderError("render: cannot rename '" + partial_.string() + "' to '" + path_.string() +
+                      "': " + error.message());
+  }
+}
+
+}  // namespace detail
+}  // namespace render
