@@ -4,4 +4,22 @@ add_library(cera_services INTERFACE)
 target_include_directories(cera_services INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cera_services INTERFACE cranium)
 
-# The CERA layers (filled in by the CERA issue).
+find_package(Eigen3 REQUIRED NO_MODULE)
+
+# cera_add_part(<target> <folder> <links...>): one static library per layer folder, so each
+# layer builds and tests on its own. `cera` is the whole architecture.
+function(cera_add_part target folder)
+  file(GLOB_RECURSE part_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT part_sources)
+    return()
+  endif()
+  add_library(${target} STATIC ${part_sources})
+  target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${target} PUBLIC ${ARGN})
+endfunction()
+
+cera_add_part(cera_content content cera_services cranium Eigen3::Eigen)  # payload types
+cera_add_part(cera_physical physical cera_content)                      # physical layer
+cera_add_part(cera_mission mission cera_content)                        # mission-specific layer
+cera_add_part(cera core cera_physical cera_mission)                     # core layer and agent

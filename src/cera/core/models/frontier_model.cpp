@@ -1,0 +1,140 @@
+// frontier: not a machine-consciousness model at all, but the classical baseline the models are
+// compared against (Yamauchi 1997): go to the nearest reachable frontier between known-free and
+// unknown space; blacklist frontiers that turn out unreachable. It reads the map mission percept
+// and points attention at the chosen frontier; the mission layer drives there.
+#include <cmath>
+#include <limits>
+
+#include "cera/cognitive_model.hpp"
+#include "cera/occupancy_grid.hpp"
+
+namespace cera {
+namespace {
+
+class FrontierModel final : public CognitiveModel {
+ public:
+  explicit FrontierModel(ModelContext& ctx)
+      : min_cells_(static_cast<std::size_t>(ctx.params.get("min_frontier_cells", 4))),
+        robot_radius_(ctx.params.get("robot_radius_m", 0.28)),
+        reached_m_(ctx.params.get("reached_m", 0.6)),
+        blacklist_radius_(ctx.params.get("blacklist_radius_m", 0.8)),
+        replan_ms_(cranium::AgentClock::from_seconds(ctx.params.get("replan_period_s", 1.0))) {
+    if (robot_radius_ < 0 || reached_m_ <= 0 || replan_ms_ <= 0)
+      throw std::invalid_argument("frontier model: need robot_radius_m >= 0, reached_m > 0, replan_period_s > 0");
+  }
+
+  CoreCommands step(const CoreInput& in) override {
+    learn_from_goal_reports(in);
+    CoreCommands out;
+    if (!in.map || !in.map->grid) return out;
+    const bool reached = target_ && (in.pose.position() - *target_).norm() < reached_m_;
+    if (target_ && !reached && in.now_ms < next_plan_ms_) return out;
+    next_plan_ms_ = in.now_ms + replan_ms_;
+
+    const std::optional<Vec2> next = nearest_frontier(*in.map->grid, in.pose.position());
+    if (!next) return out;
+    if (target_ && (*next - *target_).norm() < 0.3) return out;  // same frontier: nothing new to say
+    target_ = next;
+    Attention a;
+    a.target = *next;
+    a.kernel_scale_m = 1.0;
+    a.reason = "nearest_frontier";
+    out.attention = a;
+    return out;
+  }
+
+  std::vector<std::pair<std::string, double>> state() const override {
+    return {{"blacklisted", static_cast<double>(blacklist_.size())}};
+  }
+
+ private:
+  // A mission behavior towards our target failed: that frontier is unreachable.
+  void learn_from_goal_reports(const CoreInput& in) {
+    for (const cranium::ItemView& v : in.goal_reports) {
+      if (!v->is<MissionStatus>()) continue;
+      const MissionStatus& s = v->as<MissionStatus>();
+      if (s.outcome == BehaviorOutcome::failed) {
+        blacklist_.push_back(s.target);
+        if (target_ && (*target_ - s.target).norm() < blacklist_radius_) target_.reset();
+      }
+    }
+  }
+
+  bool blacklisted(const Vec2& p) const {
+    for (const Vec2& b : blacklist_) {
+      if ((p - b).norm() < blacklist_radius_) return true;
+    }
+    return false;
+  }
+
+  std::optional<Vec2> nearest_frontier(const OccupancyGrid& grid, const Vec2& robot) const {
+    const std::vector<std::uint8_t> traversable = traversable_cells(grid, robot_radius_, false);
+    const std::optional<GridCell> start = nearest_traversable(grid, traversable, robot);
+    if (!start) return std::nullopt;
+    const std::vector<double> distance = path_distances(grid, traversable, *start);
+
+    // A frontier cell is often too close to a wall for the robot's centre: it counts as reached
+    // from any reachable cell within two cells of it.
+    double best = std::numeric_limits<double>::infinity();
+    std::optional<Vec2> best_point;
+    for (const Frontier& f : find_frontiers(grid, min_cells_)) {
+      for (const GridCell& c : f.cells) {
+        for (int dy = -2; dy <= 2; ++dy) {
+          for (int dx = -2; dx <= 2; ++dx) {
+            const GridCell n{c.ix + dx, c.iy + dy};
+            if (!grid.contains(n)) continue;
+            const double d = distance[index(grid, n)] + grid.resolution() * std::hypot(dx, dy);
+            if (d >= best) continue;
+            const Vec2 p = grid.center_of(n);
+            if (blacklisted(p)) continue;
+            best = d;
+            best_point = p;
+          }
+        }
+      }
+    }
+    return best_point;
+  }
+
+  static std::size_t index(const OccupancyGrid& grid, GridCell c) {
+    return static_cast<std::size_t>(c.iy) * grid.width() + c.ix;
+  }
+
+  // The robot's own cell can be non-traversable right next to a wall; start from the nearest
+  // traversable cell within half a metre.
+  static std::optional<GridCell> nearest_traversable(const OccupancyGrid& grid,
+                                                     const std::vector<std::uint8_t>& traversable,
+                                                     const Vec2& p) {
+    const std::optional<GridCell> c = grid.cell_at(p);
+    if (!c) return std::nullopt;
+    const int reach = static_cast<int>(std::ceil(0.5 / grid.resolution()));
+    std::optional<GridCell> best;
+    int best_d2 = std::numeric_limits<int>::max();
+    for (int dy = -reach; dy <= reach; ++dy) {
+      for (int dx = -reach; dx <= reach; ++dx) {
+        const GridCell n{c->ix + dx, c->iy + dy};
+        const int d2 = dx * dx + dy * dy;
+        if (grid.contains(n) && traversable[index(grid, n)] && d2 < best_d2) {
+          best_d2 = d2;
+          best = n;
+        }
+      }
+    }
+    return best;
+  }
+
+  std::size_t min_cells_;
+  double robot_radius_;
+  double reached_m_;
+  double blacklist_radius_;
+  cranium::TimeMs replan_ms_;
+  cranium::TimeMs next_plan_ms_ = 0;
+  std::optional<Vec2> target_;
+  std::vector<Vec2> blacklist_;
+};
+
+}  // namespace
+
+std::unique_ptr<CognitiveModel> make_frontier_model(ModelContext& ctx) { return std::make_unique<FrontierModel>(ctx); }
+
+}  // namespace cera

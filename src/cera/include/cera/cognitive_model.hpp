@@ -1,0 +1,119 @@
+#pragma once
+// The CERA core layer's pluggable machine-consciousness cognitive model (paper 3.2, figure 14).
+//
+// A model sees only what reaches the core layer: the explicit content (the mission workspace's
+// winning mission and complex percepts, with their CJ-indexes), the match/mismatch/novelty
+// signals among them, the mission's goal accomplishment and the behaviors being executed. It
+// answers with context commands (a contextual J-index: where attention points) and workspace
+// parameter commands. Agent, mission and environment stay fixed; only the model changes.
+//
+// A new model is one class in one file plus one registration line in models/model_registry.cpp.
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "cera/behaviors.hpp"
+#include "cera/geometry.hpp"
+#include "cera/mission_percepts.hpp"
+#include "cranium/item.hpp"
+#include "cranium/random.hpp"
+#include "cranium/workspace.hpp"
+
+namespace cera {
+
+struct CoreInput {
+  cranium::TimeMs now_ms = 0;
+  Pose2 pose;                                   // the robot's own (odometry) estimate
+  std::vector<cranium::ItemView> explicit_content;  // this cycle's winners, highest first
+  std::vector<cranium::ItemView> signals;           // mismatch/novelty items among new winners
+  std::vector<cranium::ItemView> behaviors;         // mission and simple behaviors in progress
+  std::vector<cranium::ItemView> goal_reports;      // mission status items since the last cycle
+  std::shared_ptr<const MapPercept> map;            // the latest map mission percept
+};
+
+// Where attention points: a contextual J-index in the odometry frame. The core layer turns it
+// into a context command for each workspace (in that workspace's frame).
+struct Attention {
+  Vec2 target{0, 0};
+  double location_weight = 1.0;
+  double time_weight = 0.0;
+  double kernel_scale_m = 2.0;                  // relevance halves at this distance (inverse kernel)
+  std::string reason;                           // which rule produced it (traced)
+};
+
+struct CoreCommands {
+  std::optional<Attention> attention;                   // empty: keep the current context
+  std::optional<cranium::ParameterCommand> physical;    // workspace parameter commands
+  std::optional<cranium::ParameterCommand> mission;
+};
+
+class CognitiveModel {
+ public:
+  virtual ~CognitiveModel() = default;
+  virtual CoreCommands step(const CoreInput& input) = 0;
+  // The model's internal state for traces and video (e.g. emotions), as name/value pairs.
+  virtual std::vector<std::pair<std::string, double>> state() const { return {}; }
+};
+
+// Model parameters from a scenario file. A model reads each parameter it knows with get();
+// the factory then rejects whatever it did not read (unknown parameters are errors).
+class ModelParams {
+ public:
+  ModelParams() = default;
+  explicit ModelParams(std::map<std::string, double> values) : values_(std::move(values)) {}
+  double get(const std::string& name, double default_value);
+  // Names that were given but never read.
+  std::vector<std::string> unread() const;
+  const std::map<std::string, double>& values() const { return values_; }
+  // Every parameter read so far with the value get() returned (given or default): what the
+  // model runs with, for a resolved scenario file.
+  const std::map<std::string, double>& used() const { return used_; }
+
+ private:
+  std::map<std::string, double> values_;
+  std::map<std::string, bool> read_;
+  std::map<std::string, double> used_;
+};
+
+struct ModelContext {
+  ModelParams& params;
+  cranium::Random random;                       // the model's own stream of the episode's generator
+};
+
+using ModelFactory = std::function<std::unique_ptr<CognitiveModel>(ModelContext&)>;
+
+struct ModelInfo {
+  std::string name;
+  std::string description;
+  ModelFactory factory;
+};
+
+class ModelRegistry {
+ public:
+  // The registry with every built-in model (see models/model_registry.cpp).
+  static const ModelRegistry& builtin();
+
+  void add(std::string name, std::string description, ModelFactory factory);
+  template <class Model>
+  void add(std::string name, std::string description) {
+    add(std::move(name), std::move(description),
+        [](ModelContext& ctx) { return std::make_unique<Model>(ctx); });
+  }
+
+  const ModelInfo* find(std::string_view name) const;
+  std::vector<const ModelInfo*> list() const;  // sorted by name
+  // Builds a model; throws std::invalid_argument naming an unknown model (and the known ones)
+  // or a parameter the model does not read.
+  std::unique_ptr<CognitiveModel> create(std::string_view name, ModelParams& params,
+                                         cranium::Random random) const;
+
+ private:
+  std::vector<ModelInfo> models_;
+};
+
+}  // namespace cera

@@ -1,0 +1,81 @@
+#pragma once
+// The robot's own map: a log-odds occupancy grid in the odometry frame (Moravec-Elfes
+// style evidence from sonar cones), plus the grid searches that planners and models share.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "cera/geometry.hpp"
+
+namespace cera {
+
+struct GridCell {
+  int ix = 0;
+  int iy = 0;
+  friend bool operator==(const GridCell&, const GridCell&) = default;
+};
+
+class OccupancyGrid {
+ public:
+  // A square-celled grid covering [origin, origin + size*resolution).
+  OccupancyGrid(Vec2 origin, int width, int height, double resolution);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  double resolution() const { return resolution_; }
+  Vec2 origin() const { return origin_; }
+
+  bool contains(GridCell c) const { return c.ix >= 0 && c.iy >= 0 && c.ix < width_ && c.iy < height_; }
+  std::optional<GridCell> cell_at(const Vec2& p) const;
+  Vec2 center_of(GridCell c) const;
+
+  // Log-odds evidence, clamped to [-clamp, clamp]; 0 is unknown.
+  float log_odds(GridCell c) const { return cells_[index(c)]; }
+  void add_evidence(GridCell c, float delta);
+  double probability(GridCell c) const;
+
+  // Classification with the grid's thresholds (probability of occupancy).
+  bool is_free(GridCell c) const { return log_odds(c) < free_log_odds_; }
+  bool is_occupied(GridCell c) const { return log_odds(c) > occupied_log_odds_; }
+  bool is_unknown(GridCell c) const { return !is_free(c) && !is_occupied(c); }
+  void set_thresholds(double free_probability, double occupied_probability, float clamp);
+
+  std::size_t free_cell_count() const;
+  double known_free_area_m2() const { return free_cell_count() * resolution_ * resolution_; }
+
+  const std::vector<float>& raw() const { return cells_; }
+
+ private:
+  std::size_t index(GridCell c) const { return static_cast<std::size_t>(c.iy) * width_ + c.ix; }
+  Vec2 origin_;
+  int width_;
+  int height_;
+  double resolution_;
+  float free_log_odds_;
+  float occupied_log_odds_;
+  float clamp_;
+  std::vector<float> cells_;
+};
+
+// Which cells a robot of the given radius can stand on: known-free and farther than `radius`
+// from every occupied cell. Unknown cells are allowed when `unknown_is_traversable`.
+std::vector<std::uint8_t> traversable_cells(const OccupancyGrid& grid, double radius,
+                                            bool unknown_is_traversable);
+
+// Breadth-first path distances (metres, 8-connected) over traversable cells from `start`;
+// unreachable cells are +infinity.
+std::vector<double> path_distances(const OccupancyGrid& grid, const std::vector<std::uint8_t>& traversable,
+                                   GridCell start);
+
+// A* over traversable cells; the path runs from start to goal inclusive; empty if none.
+std::vector<GridCell> plan_path(const OccupancyGrid& grid, const std::vector<std::uint8_t>& traversable,
+                                GridCell start, GridCell goal);
+
+// Frontier cells: known-free cells with an unknown 4-neighbour, grouped 8-connected.
+struct Frontier {
+  std::vector<GridCell> cells;
+  Vec2 centroid{0, 0};
+};
+std::vector<Frontier> find_frontiers(const OccupancyGrid& grid, std::size_t min_cells);
+
+}  // namespace cera

@@ -1,0 +1,332 @@
+// The grid searches that planners and models share: inflation, path distances, A*, frontiers.
+// Every search breaks ties by cell index, so results never depend on container order.
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cera/occupancy_grid.hpp"
+
+namespace cera {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kSqrt2 = 1.41421356237309504880;
+
+struct Step {
+  int dx;
+  int dy;
+  bool diagonal;
+};
+// Orthogonal steps first: a diagonal step is checked against the two orthogonal ones it passes.
+constexpr std::array<Step, 8> kSteps{{{1, 0, false},
+                                      {-1, 0, false},
+                                      {0, 1, false},
+                                      {0, -1, false},
+                                      {1, 1, true},
+                                      {-1, 1, true},
+                                      {1, -1, true},
+                                      {-1, -1, true}}};
+
+std::size_t cell_count(const OccupancyGrid& grid) {
+  return static_cast<std::size_t>(grid.width()) * static_cast<std::size_t>(grid.height());
+}
+
+void check_mask(const OccupancyGrid& grid, const std::vector<std::uint8_t>& mask, const char* what) {
+  if (mask.size() != cell_count(grid)) {
+    throw std::invalid_argument(std::string(what) + ": the traversable mask has " + std::to_string(mask.size()) +
+                                " cells, the grid " + std::to_string(cell_count(grid)));
+  }
+}
+
+void check_cell(const OccupancyGrid& grid, GridCell c, const char* what, const char* role) {
+  if (!grid.contains(c)) {
+    throw std::out_of_range(std::string(what) + ": " + role + " cell (" + std::to_string(c.ix) + ", " +
+                            std::to_string(c.iy) + ") is outside the " + std::to_string(grid.width()) + " x " +
+                            std::to_string(grid.height()) + " grid");
+  }
+}
+
+// Calls f(neighbour index, step length in cells) for each 8-neighbour of (x, y) that is
+// traversable; a diagonal step needs both orthogonal cells beside it traversable (no corner
+// cutting past a blocked cell).
+template <class F>
+void each_step(int x, int y, int width, int height, const std::vector<std::uint8_t>& mask, F&& f) {
+  bool open[4] = {false, false, false, false};
+  for (int k = 0; k < 8; ++k) {
+    const Step& s = kSteps[k];
+    const int nx = x + s.dx, ny = y + s.dy;
+    if (nx < 0 || ny < 0 || nx >= width || ny >= height) continue;
+    const std::size_t n = static_cast<std::size_t>(ny) * width + nx;
+    if (!s.diagonal) {
+      open[k] = mask[n] != 0;
+      if (open[k]) f(n, 1.0);
+      continue;
+    }
+    const bool side_x = open[s.dx > 0 ? 0 : 1];
+    const bool side_y = open[s.dy > 0 ? 2 : 3];
+    if (side_x && side_y && mask[n]) f(n, kSqrt2);
+  }
+}
+
+// A monotone bucket queue (Dial): bucket i holds keys in [i * width, (i + 1) * width), and keys
+// never go below the bucket being emptied. Within a bucket the last in is the first out, which
+// makes A* run down one of several equally good paths instead of widening over all of them.
+// O(1) per operation; the order depends only on the order of pushes (deterministic).
+class BucketQueue {
+ public:
+  struct Entry {
+    std::uint32_t cell;
+    double cost;  // the cell's cost when pushed; stale if it has improved since
+  };
+  BucketQueue(double width, double max_key_step)
+      : inverse_width_(1.0 / width),
+        buckets_(std::bit_ceil(static_cast<std::size_t>(std::ceil(max_key_step / width)) + 2)),
+        mask_(buckets_.size() - 1) {}
+
+  void push(double key, Entry e) {
+    // Rounding may put a key a hair below the current bucket: it belongs to the current one.
+    const std::uint64_t b = std::max(current_, static_cast<std::uint64_t>(std::max(0.0, key * inverse_width_)));
+    buckets_[b & mask_].push_back(e);
+    ++size_;
+  }
+  bool empty() const { return size_ == 0; }
+  std::uint64_t current_bucket() const { return current_; }
+  // The next entry (the queue must not be empty); current_bucket() is then the one it came from.
+  Entry pop() {
+    while (buckets_[current_ & mask_].empty()) ++current_;
+    std::vector<Entry>& bucket = buckets_[current_ & mask_];
+    const Entry e = bucket.back();
+    bucket.pop_back();
+    --size_;
+    return e;
+  }
+
+ private:
+  double inverse_width_;
+  std::vector<std::vector<Entry>> buckets_;  // a ring; a power of two long
+  std::uint64_t mask_;
+  std::uint64_t current_ = 0;
+  std::size_t size_ = 0;
+};
+
+// One pass of the exact 1-D squared distance transform (Felzenszwalb and Huttenlocher 2012):
+// d[q] = min_p (q - p)^2 + f[p], over n samples.
+void distance_transform_1d(const double* f, int n, double* d, int* v, double* z) {
+  // f is finite everywhere, so s is finite and never at or below z[0] = -inf.
+  int k = 0;
+  v[0] = 0;
+  z[0] = -kInf;
+  z[1] = kInf;
+  const auto intersection = [&](int q, int p) {
+    return ((f[q] + double(q) * q) - (f[p] + double(p) * p)) / (2.0 * (q - p));
+  };
+  for (int q = 1; q < n; ++q) {
+    double s = intersection(q, v[k]);
+    while (s <= z[k]) {
+      --k;
+      s = intersection(q, v[k]);
+    }
+    ++k;
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = kInf;
+  }
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[k + 1] < q) ++k;
+    const double dq = q - v[k];
+    d[q] = dq * dq + f[v[k]];
+  }
+}
+
+// Squared distance, in cells, from every cell centre to the nearest occupied cell centre.
+std::vector<double> squared_distance_to_occupied(const OccupancyGrid& grid) {
+  const int w = grid.width(), h = grid.height();
+  // A large finite "far" keeps the parabola intersections free of inf - inf.
+  const double far = 4.0 * (double(w) * w + double(h) * h) + 1.0;
+  std::vector<double> dist(cell_count(grid));
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) dist[static_cast<std::size_t>(y) * w + x] = grid.is_occupied({x, y}) ? 0.0 : far;
+  }
+  const int n = std::max(w, h);
+  std::vector<double> f(n), d(n), z(n + 1);
+  std::vector<int> v(n);
+  for (int x = 0; x < w; ++x) {  // columns
+    for (int y = 0; y < h; ++y) f[y] = dist[static_cast<std::size_t>(y) * w + x];
+    distance_transform_1d(f.data(), h, d.data(), v.data(), z.data());
+    for (int y = 0; y < h; ++y) dist[static_cast<std::size_t>(y) * w + x] = d[y];
+  }
+  for (int y = 0; y < h; ++y) {  // rows
+    double* row = dist.data() + static_cast<std::size_t>(y) * w;
+    std::copy(row, row + w, f.begin());
+    distance_transform_1d(f.data(), w, row, v.data(), z.data());
+  }
+  return dist;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> traversable_cells(const OccupancyGrid& grid, double radius, bool unknown_is_traversable) {
+  if (!(std::isfinite(radius) && radius >= 0.0)) {
+    throw std::invalid_argument("traversable_cells: radius must be a non-negative number of metres, got " +
+                                std::to_string(radius));
+  }
+  const std::vector<double> d2 = squared_distance_to_occupied(grid);
+  // "Farther than radius": a cell exactly at the radius is blocked, whatever the rounding of
+  // radius / resolution.
+  const double r_cells = radius / grid.resolution();
+  const double r2 = r_cells * r_cells * (1.0 + 1e-9);
+  const int w = grid.width(), h = grid.height();
+  std::vector<std::uint8_t> mask(cell_count(grid), 0);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      const GridCell c{x, y};
+      const bool standable = grid.is_free(c) || (unknown_is_traversable && grid.is_unknown(c));
+      mask[i] = standable && d2[i] > r2 ? 1 : 0;
+    }
+  }
+  return mask;
+}
+
+std::vector<double> path_distances(const OccupancyGrid& grid, const std::vector<std::uint8_t>& traversable,
+                                   GridCell start) {
+  check_mask(grid, traversable, "path_distances");
+  check_cell(grid, start, "path_distances", "start");
+  const int w = grid.width(), h = grid.height();
+  std::vector<double> dist(cell_count(grid), kInf);
+  const std::size_t s = static_cast<std::size_t>(start.iy) * w + start.ix;
+  if (!traversable[s]) return dist;
+
+  // Dijkstra in cell units (steps of 1 and sqrt 2) on buckets one step wide: a cell's
+  // neighbours always land in a later bucket, so every cell is final when it is popped.
+  BucketQueue open(1.0, kSqrt2);
+  dist[s] = 0.0;
+  open.push(0.0, {static_cast<std::uint32_t>(s), 0.0});
+  while (!open.empty()) {
+    const BucketQueue::Entry e = open.pop();
+    if (e.cost > dist[e.cell]) continue;
+    const double d = e.cost;
+    each_step(static_cast<int>(e.cell % w), static_cast<int>(e.cell / w), w, h, traversable,
+              [&](std::size_t n, double len) {
+                const double nd = d + len;
+                if (nd < dist[n]) {
+                  dist[n] = nd;
+                  open.push(nd, {static_cast<std::uint32_t>(n), nd});
+                }
+              });
+  }
+  const double res = grid.resolution();
+  for (double& d : dist) d *= res;  // inf stays inf
+  return dist;
+}
+
+std::vector<GridCell> plan_path(const OccupancyGrid& grid, const std::vector<std::uint8_t>& traversable,
+                                GridCell start, GridCell goal) {
+  check_mask(grid, traversable, "plan_path");
+  check_cell(grid, start, "plan_path", "start");
+  check_cell(grid, goal, "plan_path", "goal");
+  const int w = grid.width(), h = grid.height();
+  const std::size_t s = static_cast<std::size_t>(start.iy) * w + start.ix;
+  const std::size_t g = static_cast<std::size_t>(goal.iy) * w + goal.ix;
+  if (!traversable[s] || !traversable[g]) return {};
+  if (s == g) return {start};
+
+  // Octile distance: exact on an empty 8-connected grid, so admissible and consistent.
+  const auto heuristic = [&](std::size_t i) {
+    const int dx = std::abs(static_cast<int>(i % w) - goal.ix), dy = std::abs(static_cast<int>(i / w) - goal.iy);
+    return std::max(dx, dy) + (kSqrt2 - 1.0) * std::min(dx, dy);
+  };
+  // A* on a bucket queue keyed by f = g + h, a tenth of a step wide. Cells in one bucket come
+  // out in no particular f order, so a cell may be expanded again when a better g reaches it
+  // (label correcting); the goal's cost is final once its bucket is empty (every cell on a
+  // better path would have f below it, hence in that bucket or an earlier one).
+  constexpr double kBucketWidth = 0.1;
+  std::vector<double> cost(cell_count(grid), kInf);
+  std::vector<std::int32_t> parent(cell_count(grid), -1);
+  BucketQueue open(kBucketWidth, 2.0 * 2.0 * kSqrt2);  // f grows by at most w + |dh| <= 2 sqrt 2 per step
+  cost[s] = 0.0;
+  open.push(heuristic(s), {static_cast<std::uint32_t>(s), 0.0});
+  std::optional<std::uint64_t> goal_bucket;
+  while (!open.empty()) {
+    const BucketQueue::Entry e = open.pop();
+    if (goal_bucket && open.current_bucket() > *goal_bucket) break;
+    if (e.cost > cost[e.cell]) continue;
+    if (e.cell == g) {
+      goal_bucket = open.current_bucket();
+      continue;
+    }
+    const std::size_t i = e.cell;
+    each_step(static_cast<int>(i % w), static_cast<int>(i / w), w, h, traversable, [&](std::size_t n, double len) {
+      const double nc = cost[i] + len;
+      if (nc < cost[n]) {
+        cost[n] = nc;
+        parent[n] = static_cast<std::int32_t>(i);
+        open.push(nc + heuristic(n), {static_cast<std::uint32_t>(n), nc});
+      }
+    });
+  }
+  if (!goal_bucket) return {};
+  std::vector<GridCell> path;
+  for (std::int64_t i = static_cast<std::int64_t>(g); i >= 0; i = parent[static_cast<std::size_t>(i)]) {
+    path.push_back({static_cast<int>(i % w), static_cast<int>(i / w)});
+  }
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+std::vector<Frontier> find_frontiers(const OccupancyGrid& grid, std::size_t min_cells) {
+  const int w = grid.width(), h = grid.height();
+  const auto unknown_at = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h && grid.is_unknown({x, y}); };
+  std::vector<std::uint8_t> frontier(cell_count(grid), 0);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (grid.is_free({x, y}) &&
+          (unknown_at(x + 1, y) || unknown_at(x - 1, y) || unknown_at(x, y + 1) || unknown_at(x, y - 1))) {
+        frontier[static_cast<std::size_t>(y) * w + x] = 1;
+      }
+    }
+  }
+  // Group 8-connected, seeds in row-major order; cells listed row-major within a group.
+  std::vector<Frontier> groups;
+  std::vector<std::size_t> stack;
+  for (std::size_t seed = 0; seed < frontier.size(); ++seed) {
+    if (frontier[seed] != 1) continue;
+    Frontier group;
+    frontier[seed] = 2;
+    stack.assign(1, seed);
+    while (!stack.empty()) {
+      const std::size_t i = stack.back();
+      stack.pop_back();
+      const int x = static_cast<int>(i % w), y = static_cast<int>(i / w);
+      group.cells.push_back({x, y});
+      for (const Step& s : kSteps) {
+        const int nx = x + s.dx, ny = y + s.dy;
+        if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+        const std::size_t n = static_cast<std::size_t>(ny) * w + nx;
+        if (frontier[n] == 1) {
+          frontier[n] = 2;
+          stack.push_back(n);
+        }
+      }
+    }
+    if (group.cells.size() < min_cells) continue;
+    std::sort(group.cells.begin(), group.cells.end(),
+              [](GridCell a, GridCell b) { return a.iy != b.iy ? a.iy < b.iy : a.ix < b.ix; });
+    Vec2 sum{0, 0};
+    for (GridCell c : group.cells) sum += grid.center_of(c);
+    group.centroid = sum / static_cast<double>(group.cells.size());
+    groups.push_back(std::move(group));
+  }
+  return groups;
+}
+
+}  // namespace cera

@@ -1,0 +1,250 @@
+// The novelty detector: scans each map mission percept for unexplored space (figure 10).
+// Two kinds of novelty: straight scans from the robot through known-free cells that run into
+// unknown space (a direction to look in, even where the map does not yet show a way), and
+// frontier regions that the robot can reach along traversable cells. Either must open onto at
+// least min_frontier_cells unknown cells: a lone unknown cell against a wall is no opening.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "cera/mission_layer.hpp"
+#include "mission/grid_walk.hpp"
+#include "mission/inputs.hpp"
+#include "mission/robot_on_map.hpp"
+
+namespace cera {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Salience encodes how worth visiting a novelty is, so that "the most active" means something
+// to the competition and to the null model: nearer (by path) and larger is better.
+constexpr double kProximityScaleM = 3.0;     // proximity halves at this path distance
+constexpr int kLargeRegionCells = 100;       // unknown cells behind a novelty that count as "large"
+// The unknown region behind a frontier is measured up to this many cells (bounded work).
+constexpr int kRegionBudgetCells = 200;
+constexpr double kMinSalience = 0.5;         // novelty always starts well above neutral
+// Novelty nearer the robot than this is no place to go: the decomposer counts a target within
+// its goal tolerance (0.4 m) as reached at once. (The front-only sonar ring leaves unknown
+// space just behind the robot, which would otherwise be "found" on every map.)
+constexpr double kMinTargetDistanceM = 0.5;
+
+void check_config(const NoveltyDetectorConfig& c) {
+  const auto fail = [](const std::string& what) { throw std::invalid_argument("NoveltyDetectorConfig: " + what); };
+  if (c.directions < 0) fail("directions must not be negative, got " + std::to_string(c.directions));
+  if (!(std::isfinite(c.scan_range_m) && c.scan_range_m > 0.0)) fail("scan_range_m must be positive");
+  if (!(std::isfinite(c.robot_radius_m) && c.robot_radius_m >= 0.0)) fail("robot_radius_m must not be negative");
+  if (c.max_percepts < 0) fail("max_percepts must not be negative, got " + std::to_string(c.max_percepts));
+}
+
+struct Candidate {
+  NoveltyPercept percept;
+  bool frontier = false;
+  double value = 0.0;
+};
+
+double value_of(double path_distance_m, int unknown_cells) {
+  const double proximity = 1.0 / (1.0 + path_distance_m / kProximityScaleM);
+  const double size = std::min(1.0, static_cast<double>(unknown_cells) / kLargeRegionCells);
+  return proximity * (0.5 + 0.5 * size);
+}
+
+// The path distance to `target`: its own, else through the reachable cell nearest it plus the
+// straight gap from there. A scan may end where the robot cannot stand (by a wall, or past a
+// doorway the map still shows too narrow); heading as near as it can is how it finds out.
+double reach_distance(const OccupancyGrid& grid, const mission::Reach& reach, GridCell target) {
+  const double own = reach.distance_to(target);
+  if (std::isfinite(own)) return own;
+  const std::optional<GridCell> near = mission::nearest_reachable(grid, reach.distances, grid.center_of(target));
+  if (!near) return kInf;
+  return reach.distance_to(*near) + (grid.center_of(*near) - grid.center_of(target)).norm();
+}
+
+// Unknown space worth exploring: an unknown cell with no occupied cell around it. Unknown
+// cells against a wall are slivers that oblique sonar views leave along it; driving to them
+// shows nothing new, so they do not count as space behind a novelty.
+bool open_unknown(const OccupancyGrid& grid, GridCell c) {
+  if (!grid.contains(c) || !grid.is_unknown(c)) return false;
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      const GridCell n{c.ix + dx, c.iy + dy};
+      if (grid.contains(n) && grid.is_occupied(n)) return false;
+    }
+  }
+  return true;
+}
+
+// The open unknown region behind a frontier: flooded (4-connected) from its cells' open
+// unknown neighbours, up to kRegionBudgetCells. `marks` is a grid-sized scratch of zeros, left
+// as it was found.
+int unknown_region(const OccupancyGrid& grid, const Frontier& f, std::vector<std::uint8_t>& marks) {
+  std::vector<std::size_t> seen;
+  std::vector<GridCell> stack;
+  const auto visit = [&](GridCell c) {
+    if (static_cast<int>(seen.size()) >= kRegionBudgetCells || !open_unknown(grid, c)) return;
+    const std::size_t i = static_cast<std::size_t>(c.iy) * grid.width() + c.ix;
+    if (marks[i]) return;
+    marks[i] = 1;
+    seen.push_back(i);
+    stack.push_back(c);
+  };
+  const auto visit_neighbours = [&](GridCell c) {
+    for (GridCell n : {GridCell{c.ix + 1, c.iy}, GridCell{c.ix - 1, c.iy}, GridCell{c.ix, c.iy + 1},
+                       GridCell{c.ix, c.iy - 1}}) {
+      visit(n);
+    }
+  };
+  for (GridCell c : f.cells) visit_neighbours(c);
+  while (!stack.empty()) {
+    const GridCell c = stack.back();
+    stack.pop_back();
+    visit_neighbours(c);
+  }
+  for (std::size_t i : seen) marks[i] = 0;
+  return static_cast<int>(seen.size());
+}
+
+bool far_enough(const OccupancyGrid& grid, GridCell c, const Vec2& robot) {
+  return (grid.center_of(c) - robot).norm() >= kMinTargetDistanceM;
+}
+
+// A straight scan from the robot: the last known-free cell before the first unknown one, if
+// the scan meets unknown space before an obstacle within range (and far enough to go to).
+std::optional<Candidate> scan_direction(const OccupancyGrid& grid, const mission::Reach& reach, const Vec2& robot,
+                                        double angle, const NoveltyDetectorConfig& config) {
+  std::optional<GridCell> last_free;
+  std::optional<GridCell> first_unknown;
+  int unknown = 0;
+  mission::walk_cells(grid, robot, robot + config.scan_range_m * unit(angle), [&](GridCell c) {
+    if (first_unknown) {  // counting the unexplored stretch behind the novelty
+      if (!grid.is_unknown(c)) return false;
+      ++unknown;
+      return true;
+    }
+    if (grid.is_occupied(c)) return false;
+    if (grid.is_free(c)) {
+      last_free = c;
+      return true;
+    }
+    if (!last_free) return false;  // unknown under the robot: nothing to scan from
+    first_unknown = c;
+    unknown = 1;
+    return true;
+  });
+  // A single unknown cell against a wall is no opening.
+  if (!first_unknown || unknown < static_cast<int>(std::max<std::size_t>(config.min_frontier_cells, 1)) ||
+      !far_enough(grid, *last_free, robot)) {
+    return std::nullopt;
+  }
+  const double path = reach_distance(grid, reach, *last_free);
+  if (!std::isfinite(path)) return std::nullopt;
+  Candidate c;
+  c.percept.target = grid.center_of(*last_free);
+  c.percept.path_distance_m = path;
+  c.percept.unknown_cells = unknown;
+  return c;
+}
+
+// A frontier region reached at its cell nearest the robot (by path), among those far enough,
+// if enough open unknown space lies behind it.
+std::optional<Candidate> reach_frontier(const OccupancyGrid& grid, const mission::Reach& reach, const Frontier& f,
+                                        const Vec2& robot, std::size_t min_cells, std::vector<std::uint8_t>& marks) {
+  std::optional<GridCell> nearest;
+  double nearest_d = kInf;
+  for (GridCell c : f.cells) {  // row-major: ties go to the first
+    const double d = reach.distance_to(c);
+    if (d < nearest_d && far_enough(grid, c, robot)) {
+      nearest_d = d;
+      nearest = c;
+    }
+  }
+  if (!nearest) return std::nullopt;
+  const int unknown = unknown_region(grid, f, marks);
+  if (unknown < static_cast<int>(std::max<std::size_t>(min_cells, 1))) return std::nullopt;
+  Candidate c;
+  c.frontier = true;
+  c.percept.target = grid.center_of(*nearest);
+  c.percept.path_distance_m = nearest_d;
+  c.percept.unknown_cells = unknown;
+  return c;
+}
+
+}  // namespace
+
+NoveltyDetector::NoveltyDetector(NoveltyDetectorConfig config)
+    : SpecializedProcessor("novelty_detector"), config_(config) {
+  check_config(config_);
+}
+
+cranium::Ports NoveltyDetector::ports() const {
+  return {{cranium::type_of<MapPercept>()}, {}, {cranium::type_of<NoveltyPercept>()}};
+}
+
+void NoveltyDetector::process(cranium::ProcessorContext& ctx, std::span<const cranium::ItemView> inputs) {
+  // Only the newest map matters; older snapshots are superseded.
+  const std::optional<cranium::ItemView> item = mission::newest_input<MapPercept>(inputs);
+  if (!item) return;
+  const MapPercept& map = (*item)->as<MapPercept>();
+  if (!map.grid) return;
+  const OccupancyGrid& grid = *map.grid;
+  const Vec2 robot = map.robot.position();
+  const mission::Reach reach = mission::reach_from(grid, robot, config_.robot_radius_m);
+  if (!reach.start) return;  // off the map or boxed in: nothing is reachable
+
+  std::vector<Candidate> candidates;
+  for (int k = 0; k < config_.directions; ++k) {
+    const double angle = wrap_angle(2.0 * kPi * k / config_.directions);
+    if (std::optional<Candidate> c = scan_direction(grid, reach, robot, angle, config_)) candidates.push_back(*c);
+  }
+  std::vector<std::uint8_t> marks(grid.raw().size(), 0);
+  for (const Frontier& f : find_frontiers(grid, config_.min_frontier_cells)) {
+    if (std::optional<Candidate> c = reach_frontier(grid, reach, f, robot, config_.min_frontier_cells, marks)) {
+      candidates.push_back(*c);
+    }
+  }
+  for (Candidate& c : candidates) {
+    c.percept.robot = robot;
+    c.percept.bearing = std::atan2(c.percept.target.y() - robot.y(), c.percept.target.x() - robot.x());
+    c.value = value_of(c.percept.path_distance_m, c.percept.unknown_cells);
+  }
+
+  // Keep the most valuable; post in a fixed order: counter-clockwise from the robot's heading.
+  const auto tie = [](const Candidate& c) {
+    return std::tuple{c.percept.path_distance_m, !c.frontier, c.percept.target.x(), c.percept.target.y()};
+  };
+  std::sort(candidates.begin(), candidates.end(), [&](const Candidate& a, const Candidate& b) {
+    return a.value != b.value ? a.value > b.value : tie(a) < tie(b);
+  });
+  // The same place found twice (a scan ending on a frontier) is posted once, at its best.
+  std::vector<Candidate> kept;
+  for (const Candidate& c : candidates) {
+    if (kept.size() == static_cast<std::size_t>(config_.max_percepts)) break;
+    const bool seen = std::any_of(kept.begin(), kept.end(), [&](const Candidate& k) {
+      return (k.percept.target - c.percept.target).norm() < 1.5 * grid.resolution();
+    });
+    if (!seen) kept.push_back(c);
+  }
+  candidates = std::move(kept);
+  const auto ccw_from_heading = [&](const Candidate& c) {
+    double a = wrap_angle(c.percept.bearing - map.robot.theta);
+    return a < 0.0 ? a + 2.0 * kPi : a;
+  };
+  std::sort(candidates.begin(), candidates.end(), [&](const Candidate& a, const Candidate& b) {
+    const double ka = ccw_from_heading(a), kb = ccw_from_heading(b);
+    return ka != kb ? ka < kb : tie(a) < tie(b);
+  });
+
+  for (const Candidate& c : candidates) {
+    cranium::PostOptions options;
+    options.index.add_referent(to_referent(c.percept.target)).set_time(ctx.now());
+    options.provenance = {(*item)->id};
+    options.salience = kMinSalience + (1.0 - kMinSalience) * c.value;
+    ctx.post(c.percept, std::move(options));
+  }
+}
+
+}  // namespace cera

@@ -1,0 +1,95 @@
+#include "cera/occupancy_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace cera {
+
+namespace {
+
+// Grids beyond this many cells are a configuration mistake (a 40 m map at 1 mm), not a map.
+constexpr std::size_t kMaxCells = std::size_t{1} << 26;
+
+float logit(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }
+
+std::string cell_text(GridCell c) { return "(" + std::to_string(c.ix) + ", " + std::to_string(c.iy) + ")"; }
+
+}  // namespace
+
+OccupancyGrid::OccupancyGrid(Vec2 origin, int width, int height, double resolution)
+    : origin_(origin), width_(width), height_(height), resolution_(resolution) {
+  if (width <= 0 || height <= 0) {
+    throw std::invalid_argument("OccupancyGrid: width and height must be positive, got " + std::to_string(width) +
+                                " x " + std::to_string(height));
+  }
+  if (static_cast<std::size_t>(width) * static_cast<std::size_t>(height) > kMaxCells) {
+    throw std::invalid_argument("OccupancyGrid: " + std::to_string(width) + " x " + std::to_string(height) +
+                                " cells is more than the " + std::to_string(kMaxCells) + " allowed");
+  }
+  if (!(std::isfinite(resolution) && resolution > 0.0)) {
+    throw std::invalid_argument("OccupancyGrid: resolution must be a positive number of metres, got " +
+                                std::to_string(resolution));
+  }
+  if (!std::isfinite(origin.x()) || !std::isfinite(origin.y())) {
+    throw std::invalid_argument("OccupancyGrid: origin must be finite");
+  }
+  cells_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0.0f);
+  set_thresholds(0.35, 0.65, 6.0f);
+}
+
+std::optional<GridCell> OccupancyGrid::cell_at(const Vec2& p) const {
+  const double gx = std::floor((p.x() - origin_.x()) / resolution_);
+  const double gy = std::floor((p.y() - origin_.y()) / resolution_);
+  // Comparing in double first keeps NaN and huge coordinates away from the int conversion.
+  if (!(gx >= 0.0 && gy >= 0.0 && gx < width_ && gy < height_)) return std::nullopt;
+  return GridCell{static_cast<int>(gx), static_cast<int>(gy)};
+}
+
+Vec2 OccupancyGrid::center_of(GridCell c) const {
+  return {origin_.x() + (c.ix + 0.5) * resolution_, origin_.y() + (c.iy + 0.5) * resolution_};
+}
+
+void OccupancyGrid::add_evidence(GridCell c, float delta) {
+  if (!contains(c)) {
+    throw std::out_of_range("OccupancyGrid::add_evidence: cell " + cell_text(c) + " is outside the " +
+                            std::to_string(width_) + " x " + std::to_string(height_) + " grid");
+  }
+  if (!std::isfinite(delta)) throw std::invalid_argument("OccupancyGrid::add_evidence: evidence must be finite");
+  float& cell = cells_[index(c)];
+  cell = std::clamp(cell + delta, -clamp_, clamp_);
+}
+
+double OccupancyGrid::probability(GridCell c) const {
+  return 1.0 - 1.0 / (1.0 + std::exp(static_cast<double>(log_odds(c))));
+}
+
+void OccupancyGrid::set_thresholds(double free_probability, double occupied_probability, float clamp) {
+  // Unknown (log-odds 0, probability 0.5) must lie strictly between the two classes.
+  if (!(free_probability > 0.0 && free_probability < 0.5 && occupied_probability > 0.5 &&
+        occupied_probability < 1.0)) {
+    throw std::invalid_argument("OccupancyGrid::set_thresholds: expected 0 < free < 0.5 < occupied < 1, got free " +
+                                std::to_string(free_probability) + ", occupied " +
+                                std::to_string(occupied_probability));
+  }
+  const float free_lo = logit(free_probability);
+  const float occupied_lo = logit(occupied_probability);
+  // A clamp inside the thresholds would make a class unreachable.
+  if (!(std::isfinite(clamp) && clamp > -free_lo && clamp > occupied_lo)) {
+    throw std::invalid_argument("OccupancyGrid::set_thresholds: clamp " + std::to_string(clamp) +
+                                " must exceed the thresholds' log-odds (" + std::to_string(-free_lo) + ", " +
+                                std::to_string(occupied_lo) + ")");
+  }
+  free_log_odds_ = free_lo;
+  occupied_log_odds_ = occupied_lo;
+  clamp_ = clamp;
+  for (float& cell : cells_) cell = std::clamp(cell, -clamp_, clamp_);
+}
+
+std::size_t OccupancyGrid::free_cell_count() const {
+  return static_cast<std::size_t>(
+      std::count_if(cells_.begin(), cells_.end(), [this](float l) { return l < free_log_odds_; }));
+}
+
+}  // namespace cera

@@ -1,0 +1,267 @@
+// The occupancy mapper: Moravec-Elfes sonar cones into a log-odds grid in the odometry frame,
+// bumper contacts as certain obstacles, and a map mission percept snapshot every period.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cera/mission_layer.hpp"
+#include "mission/footprint.hpp"
+#include "mission/inputs.hpp"
+
+namespace cera {
+
+namespace {
+
+// The echo came from somewhere on the range arc (Moravec-Elfes), likelier near the cone's axis:
+// evidence falls to this fraction at the cone's edge (quadratically in the angle off the axis),
+// and is spread over the arc: an arc wider than this many cells gives each cell its share.
+// (A far echo's wide arc would otherwise paint a doorway shut from one hit on its jamb.)
+constexpr double kArcEdgeWeight = 0.5;
+constexpr double kArcFullCells = 3.0;
+
+void check_config(const OccupancyMapperConfig& c) {
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  const auto fail = [](const std::string& what) { throw std::invalid_argument("OccupancyMapperConfig: " + what); };
+  if (!positive(c.size_m) || !positive(c.resolution_m)) fail("size_m and resolution_m must be positive");
+  if (!(c.size_m / c.resolution_m >= 1.0)) fail("size_m must be at least one cell (resolution_m)");
+  if (!(std::isfinite(c.free_log_odds) && c.free_log_odds < 0.0)) fail("free_log_odds must be negative");
+  if (!(std::isfinite(c.occupied_log_odds) && c.occupied_log_odds > 0.0)) fail("occupied_log_odds must be positive");
+  if (!positive(c.arc_thickness_m)) fail("arc_thickness_m must be positive");
+  if (!positive(c.max_mapping_range_m)) fail("max_mapping_range_m must be positive");
+  if (c.publish_period_ms < 0) fail("publish_period_ms must not be negative");
+}
+
+OccupancyGrid make_grid(const OccupancyMapperConfig& c) {
+  const int cells = static_cast<int>(std::lround(c.size_m / c.resolution_m));
+  const double half = 0.5 * cells * c.resolution_m;
+  OccupancyGrid grid(Vec2{-half, -half}, cells, cells, c.resolution_m);  // the start pose is at the centre
+  grid.set_thresholds(c.free_probability, c.occupied_probability, c.clamp);
+  return grid;
+}
+
+// The grid cells whose centres fall in the axis-aligned box [lo, hi], clipped to the grid.
+struct CellBox {
+  int x0, y0, x1, y1;
+  bool empty() const { return x0 > x1 || y0 > y1; }
+};
+CellBox cell_box(const OccupancyGrid& g, Vec2 lo, Vec2 hi) {
+  const auto index = [&](double v, double o, int n, bool upper) {
+    const double f = (v - o) / g.resolution() - 0.5;  // cell whose centre is at v
+    const double clipped = std::clamp(upper ? std::floor(f) : std::ceil(f), -1.0, static_cast<double>(n));
+    return static_cast<int>(clipped);
+  };
+  CellBox b{index(lo.x(), g.origin().x(), g.width(), false), index(lo.y(), g.origin().y(), g.height(), false),
+            index(hi.x(), g.origin().x(), g.width(), true), index(hi.y(), g.origin().y(), g.height(), true)};
+  b.x0 = std::max(b.x0, 0);
+  b.y0 = std::max(b.y0, 0);
+  b.x1 = std::min(b.x1, g.width() - 1);
+  b.y1 = std::min(b.y1, g.height() - 1);
+  return b;
+}
+
+}  // namespace
+
+namespace mission {
+
+// What the mapper remembers between invocations, and the evidence updates.
+struct MapperMemory {
+  explicit MapperMemory(const OccupancyMapperConfig& c) : config(c), grid(make_grid(c)), touched(grid.raw().size(), 0) {}
+  OccupancyMapperConfig config;
+  OccupancyGrid grid;
+  // Cells a bumper touched: sonar cannot clear them (touch beats sound); only the robot's own
+  // body standing there can.
+  std::vector<std::uint8_t> touched;
+  std::optional<cranium::TimeMs> last_publish;
+  Pose2 robot;
+
+  std::size_t at(GridCell c) const { return static_cast<std::size_t>(c.iy) * grid.width() + c.ix; }
+  void add_free(GridCell c, float delta) {
+    if (!touched[at(c)]) grid.add_evidence(c, delta);
+  }
+  // One sonar reading as a cone of evidence: free before the range, occupied on the range arc.
+  void integrate_reading(const Pose2& robot_pose, const SonarScanPercept::Reading& r);
+  // The range arc's cells with their angular weights (scratch, reused between readings).
+  std::vector<std::pair<GridCell, double>> arc;
+  void free_footprint(const Pose2& robot_pose);
+  void mark_contact(const cranium::ContentItem& item);
+};
+
+}  // namespace mission
+
+struct OccupancyMapper::State : mission::MapperMemory {
+  using MapperMemory::MapperMemory;
+};
+
+OccupancyMapper::OccupancyMapper(OccupancyMapperConfig config)
+    : SpecializedProcessor("occupancy_mapper"), config_(config) {
+  check_config(config_);
+  state_ = std::make_unique<State>(config_);  // also validates the thresholds
+}
+
+OccupancyMapper::~OccupancyMapper() = default;
+
+cranium::Ports OccupancyMapper::ports() const {
+  return {{cranium::type_of<SonarScanPercept>(), cranium::type_of<BumperComplexPercept>()},
+          {},
+          {cranium::type_of<MapPercept>()}};
+}
+
+void OccupancyMapper::process(cranium::ProcessorContext& ctx, std::span<const cranium::ItemView> inputs) {
+  State& s = *state_;
+  std::vector<cranium::ItemId> provenance;
+  cranium::TimeMs newest_time = std::numeric_limits<cranium::TimeMs>::min();
+  const auto saw_robot_at = [&](const cranium::ItemView& item, const Pose2& pose) {
+    provenance.push_back(item->id);
+    if (mission::item_time(*item) >= newest_time) {
+      newest_time = mission::item_time(*item);
+      s.robot = pose;
+    }
+  };
+
+  for (const cranium::ItemView& item : mission::inputs_of<SonarScanPercept>(inputs)) {
+    const SonarScanPercept& scan = item->as<SonarScanPercept>();
+    for (const SonarScanPercept::Reading& r : scan.readings) s.integrate_reading(scan.sensed_from, r);
+    s.free_footprint(scan.sensed_from);
+    saw_robot_at(item, scan.sensed_from);
+  }
+  for (const cranium::ItemView& item : mission::inputs_of<BumperComplexPercept>(inputs)) {
+    s.mark_contact(*item);
+    saw_robot_at(item, item->as<BumperComplexPercept>().sensed_from);
+  }
+
+  const cranium::TimeMs now = ctx.now();
+  if (s.last_publish && now - *s.last_publish < config_.publish_period_ms) return;
+  s.last_publish = now;
+  MapPercept map;
+  map.grid = std::make_shared<const OccupancyGrid>(s.grid);  // an immutable snapshot
+  map.robot = s.robot;
+  map.known_free_m2 = s.grid.known_free_area_m2();
+  cranium::PostOptions options;
+  options.index.add_referent(to_referent(s.robot.position())).set_time(now);
+  options.provenance = std::move(provenance);
+  ctx.post(std::move(map), std::move(options));
+}
+
+namespace mission {
+
+void MapperMemory::free_footprint(const Pose2& robot_pose) {
+  const RobotFootprint& f = config.footprint;
+  Vec2 lo = robot_pose.position(), hi = robot_pose.position();
+  for (const Vec2& corner : {Vec2{f.front_m, f.half_width_m}, Vec2{f.front_m, -f.half_width_m},
+                             Vec2{-f.rear_m, f.half_width_m}, Vec2{-f.rear_m, -f.half_width_m}}) {
+    const Vec2 p = robot_pose.to_parent(corner);
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const CellBox box = cell_box(grid, lo, hi);
+  for (int y = box.y0; y <= box.y1; ++y) {
+    for (int x = box.x0; x <= box.x1; ++x) {
+      const GridCell c{x, y};
+      if (!inside_footprint(f, robot_pose.from_parent(grid.center_of(c)))) continue;
+      touched[at(c)] = 0;  // the robot stands here: whatever was touched has moved
+      grid.add_evidence(c, static_cast<float>(config.free_log_odds));
+    }
+  }
+}
+
+void MapperMemory::mark_contact(const cranium::ContentItem& item) {
+  const BumperComplexPercept& bump = item.as<BumperComplexPercept>();
+  // The contact arc, robot frame: from the CJ-index's right to left j-referents (figure 13)
+  // at the bumper radius; without an index, the payload's angles at the outline.
+  double right = bump.right_angle, left = bump.left_angle;
+  double radius = bump.front ? config.footprint.front_m : config.footprint.rear_m;
+  const auto refs = item.index.referents();
+  if (refs.size() >= 3) {
+    radius = to_vec2(refs[0]).norm();
+    left = std::atan2(refs[1].y, refs[1].x);
+    right = std::atan2(refs[2].y, refs[2].x);
+  }
+  if (!std::isfinite(radius) || !std::isfinite(left) || !std::isfinite(right)) return;
+  // The obstacle is beyond the bumper's surface: one cell out, clear of the freed footprint.
+  radius += grid.resolution();
+  double span = left - right;
+  span -= 2.0 * kPi * std::floor(span / (2.0 * kPi));  // counter-clockwise from right to left, [0, 2pi)
+  const int steps = 1 + static_cast<int>(std::ceil(span * radius / (0.5 * grid.resolution())));
+  for (int i = 0; i <= steps; ++i) {
+    const double a = right + span * i / steps;
+    const std::optional<GridCell> c = grid.cell_at(bump.sensed_from.to_parent(radius * unit(a)));
+    if (!c) continue;
+    touched[at(*c)] = 1;
+    grid.add_evidence(*c, 2.0f * config.clamp);  // saturates: a contact is certain
+  }
+}
+
+void MapperMemory::integrate_reading(const Pose2& robot_pose, const SonarScanPercept::Reading& r) {
+  if (std::isnan(r.range_m) || r.range_m <= 0.0 || !std::isfinite(r.cone_half_angle) || r.cone_half_angle < 0.0) {
+    return;
+  }
+  // Free space reaches the range (less half the arc) for a mapped echo, else the mapping range.
+  const bool echo = r.echo && std::isfinite(r.range_m);
+  const bool occupied_arc = echo && r.range_m <= config.max_mapping_range_m;
+  const double half_arc = 0.5 * config.arc_thickness_m;
+  const double free_until =
+      occupied_arc ? r.range_m - half_arc
+                   : std::min(config.max_mapping_range_m, echo ? r.range_m : std::max(r.max_range, 0.0));
+  const double reach = occupied_arc ? r.range_m + half_arc : free_until;
+  if (!(reach > 0.0)) return;
+
+  const Pose2 sensor = robot_pose.compose({r.sensor_position.x(), r.sensor_position.y(), r.sensor_heading});
+  const double alpha = r.cone_half_angle;
+  const Vec2 o = sensor.position();
+  const Vec2 axis = unit(sensor.theta);
+  // Bounding box of the sector: apex, edge ends, and the circle's extremes inside the cone.
+  Vec2 lo = o, hi = o;
+  const auto include = [&](const Vec2& p) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  };
+  include(o + reach * unit(sensor.theta + alpha));
+  include(o + reach * unit(sensor.theta - alpha));
+  include(o + reach * axis);
+  for (int k = 0; k < 4; ++k) {
+    if (std::abs(wrap_angle(k * kPi / 2 - sensor.theta)) <= alpha) include(o + reach * unit(k * kPi / 2));
+  }
+  const double res = grid.resolution();
+  const Vec2 margin{0.5 * res, 0.5 * res};  // cells within half a cell of the axis count too
+  const CellBox box = cell_box(grid, lo - margin, hi + margin);
+  if (box.empty()) return;
+
+  const float free_delta = static_cast<float>(config.free_log_odds);
+  for (int y = box.y0; y <= box.y1; ++y) {
+    for (int x = box.x0; x <= box.x1; ++x) {
+      const GridCell cell{x, y};
+      const Vec2 v = grid.center_of(cell) - o;
+      const double d = v.norm();
+      if (d > reach) continue;
+      const double along = v.dot(axis);
+      const double across = axis.x() * v.y() - axis.y() * v.x();
+      const double off_axis = std::abs(std::atan2(across, along));
+      // Inside the cone, or on the axis' own cells (a narrow cone's apex, a zero-width beam).
+      const bool on_axis = along >= 0.0 && std::abs(across) <= 0.5 * res;
+      if (off_axis > alpha && !on_axis) continue;
+      if (d < free_until) {
+        add_free(cell, free_delta);
+      } else if (occupied_arc) {
+        const double rel = alpha > 0.0 ? std::min(off_axis / alpha, 1.0) : 0.0;
+        arc.push_back({cell, 1.0 - (1.0 - kArcEdgeWeight) * rel * rel});
+      }
+    }
+  }
+  if (arc.empty()) return;
+  // Known-free cells on the arc did not echo (other readings saw through them), unless the
+  // whole arc is known free: then the map is out of date and every cell takes its share.
+  const bool all_free = std::all_of(arc.begin(), arc.end(), [&](const auto& a) { return grid.is_free(a.first); });
+  const double arc_cells = 2.0 * alpha * r.range_m / res;
+  const double share = config.occupied_log_odds * std::min(1.0, kArcFullCells / std::max(arc_cells, 1.0));
+  for (const auto& [cell, weight] : arc) {
+    if (all_free || !grid.is_free(cell)) grid.add_evidence(cell, static_cast<float>(share * weight));
+  }
+  arc.clear();
+}
+
+}  // namespace mission
+
+}  // namespace cera

@@ -1,0 +1,115 @@
+#pragma once
+// Small pieces shared by the physical layer's processors: reading the proprioceptive state,
+// the time of an item, building J / I indexes, and one-line bad-input errors.
+#include <algorithm>
+#include <cstdlib>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cera/geometry.hpp"
+#include "cera/percepts.hpp"
+#include "cranium/processor.hpp"
+
+namespace cera::physical {
+
+// The "heading" dimension of I- and CI-indexes: the heading at the place, relative to the
+// robot frame the index is given in.
+inline constexpr cranium::Dimension kHeading{"heading"};
+// The "range" dimension of sonar J-indexes.
+inline constexpr cranium::Dimension kRange{"range"};
+
+// When an item's content happened: its index's timestamp (the workspace sets it at commit
+// when the poster did not).
+inline cranium::TimeMs time_of(const cranium::ContentItem& item) {
+  return item.index.time().value_or(item.created_ms);
+}
+
+// The inputs in the order of key(item) (then by id, i.e. commit order): processors get their
+// input highest activation first, but sensory data must be taken in the order it happened.
+template <class Key>
+std::vector<cranium::ItemView> in_order(std::span<const cranium::ItemView> inputs, Key key) {
+  std::vector<cranium::ItemView> sorted(inputs.begin(), inputs.end());
+  std::sort(sorted.begin(), sorted.end(),
+            [&](const cranium::ItemView& a, const cranium::ItemView& b) {
+              const auto ka = key(*a), kb = key(*b);
+              return ka < kb || (!(kb < ka) && a->id < b->id);
+            });
+  return sorted;
+}
+
+// The BodyState nearest in time to `t` among the live ones (ties: the later), or none. With
+// sensing times at or after the latest body state this is the latest one.
+inline std::optional<cranium::ItemView> body_state_near(const cranium::ProcessorContext& ctx,
+                                                        cranium::TimeMs t) {
+  std::optional<cranium::ItemView> best;
+  cranium::TimeMs best_gap = 0;
+  cranium::TimeMs best_time = 0;
+  for (const cranium::ItemView& v : ctx.items<BodyState>()) {
+    const cranium::TimeMs time = v->as<BodyState>().time_ms;
+    const cranium::TimeMs gap = std::llabs(time - t);
+    if (!best || gap < best_gap || (gap == best_gap && time > best_time)) {
+      best = v;
+      best_gap = gap;
+      best_time = time;
+    }
+  }
+  return best;
+}
+
+// The latest BodyState (by its time), or none.
+inline std::optional<cranium::ItemView> latest_body_state(const cranium::ProcessorContext& ctx) {
+  std::optional<cranium::ItemView> best;
+  for (const cranium::ItemView& v : ctx.items<BodyState>()) {
+    // newest committed first, so a later time must be strictly later to win
+    if (!best || v->as<BodyState>().time_ms > (*best)->as<BodyState>().time_ms) best = v;
+  }
+  return best;
+}
+
+// The odometry pose the robot sensed from at time `t` (the origin before any body state).
+inline Pose2 sensing_pose(const cranium::ProcessorContext& ctx, cranium::TimeMs t) {
+  const std::optional<cranium::ItemView> body = body_state_near(ctx, t);
+  return body ? (*body)->as<BodyState>().pose : Pose2{};
+}
+
+// Post options: the index and the ids of the items the new one was made from, and a salience
+// when it must differ from the workspace's default.
+inline cranium::PostOptions post_options(cranium::ContextIndex index,
+                                         std::vector<cranium::ItemId> provenance,
+                                         std::optional<double> salience = std::nullopt) {
+  cranium::PostOptions o;
+  o.index = index;
+  o.provenance = std::move(provenance);
+  o.salience = salience;
+  return o;
+}
+
+// A J-index with a primary referent j, left and right j-referents and a timestamp.
+inline cranium::ContextIndex extent_index(const Vec2& j, const Vec2& left, const Vec2& right,
+                                          cranium::TimeMs t) {
+  cranium::ContextIndex index;
+  index.add_referent(to_referent(j))
+      .add_referent(to_referent(left))
+      .add_referent(to_referent(right));
+  index.set_time(t);
+  return index;
+}
+
+// An I- or CI-index: the place (robot frame at planning) and the heading there.
+inline cranium::ContextIndex place_index(const Pose2& place) {
+  cranium::ContextIndex index;
+  index.add_referent(to_referent(place.position()));
+  index.set(kHeading, place.theta);
+  return index;
+}
+
+// Throws std::invalid_argument("<processor>: <what>") for bad input data.
+[[noreturn]] inline void bad_input(std::string_view processor, const std::string& what) {
+  throw std::invalid_argument(std::string(processor) + ": " + what);
+}
+
+}  // namespace cera::physical

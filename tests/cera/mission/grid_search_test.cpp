@@ -1,0 +1,263 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "cera/occupancy_grid.hpp"
+#include "cranium/random.hpp"
+#include "mission_test_support.hpp"
+
+namespace cera {
+namespace {
+
+using test::blank_rows;
+using test::draw_grid;
+using test::put;
+
+constexpr double kSqrt2 = 1.41421356237309504880;
+
+std::size_t at(const OccupancyGrid& g, GridCell c) { return static_cast<std::size_t>(c.iy) * g.width() + c.ix; }
+
+double path_length(const OccupancyGrid& g, const std::vector<GridCell>& path) {
+  double len = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) len += (g.center_of(path[i]) - g.center_of(path[i - 1])).norm();
+  return len;
+}
+
+// Each step goes to an 8-neighbour over traversable cells, never between two blocked ones.
+void expect_valid_path(const OccupancyGrid& g, const std::vector<std::uint8_t>& mask, const std::vector<GridCell>& path) {
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    ASSERT_TRUE(mask[at(g, path[i])]) << "path cell " << i << " is not traversable";
+    if (i == 0) continue;
+    const int dx = path[i].ix - path[i - 1].ix, dy = path[i].iy - path[i - 1].iy;
+    ASSERT_LE(std::abs(dx), 1);
+    ASSERT_LE(std::abs(dy), 1);
+    ASSERT_FALSE(dx == 0 && dy == 0);
+    if (dx != 0 && dy != 0) {
+      EXPECT_TRUE(mask[at(g, {path[i - 1].ix + dx, path[i - 1].iy})]) << "corner cut at step " << i;
+      EXPECT_TRUE(mask[at(g, {path[i - 1].ix, path[i - 1].iy + dy})]) << "corner cut at step " << i;
+    }
+  }
+}
+
+TEST(TraversableCells, MatchABruteForceDiskTestOnARandomMap) {
+  // The distance transform must agree exactly with the obvious (slow) definition.
+  cranium::Random rng = cranium::Random(7).stream("grid_search_test");
+  std::vector<std::string> rows = blank_rows(53, 41, '.');
+  for (int i = 0; i < 60; ++i) put(rows, static_cast<int>(rng.below(53)), static_cast<int>(rng.below(41)), '#');
+  for (int i = 0; i < 40; ++i) put(rows, static_cast<int>(rng.below(53)), static_cast<int>(rng.below(41)), '?');
+  const OccupancyGrid g = draw_grid(rows);
+  for (double radius : {0.0, 0.1, 0.25, 0.3, 0.45}) {
+    for (bool unknown_ok : {false, true}) {
+      const std::vector<std::uint8_t> mask = traversable_cells(g, radius, unknown_ok);
+      for (int y = 0; y < g.height(); ++y) {
+        for (int x = 0; x < g.width(); ++x) {
+          bool clear = g.is_free({x, y}) || (unknown_ok && g.is_unknown({x, y}));
+          for (int oy = 0; oy < g.height() && clear; ++oy) {
+            for (int ox = 0; ox < g.width() && clear; ++ox) {
+              if (g.is_occupied({ox, oy}) && (g.center_of({ox, oy}) - g.center_of({x, y})).norm() <= radius + 1e-9) {
+                clear = false;
+              }
+            }
+          }
+          ASSERT_EQ(mask[at(g, {x, y})] != 0, clear) << "cell " << x << "," << y << " radius " << radius;
+        }
+      }
+    }
+  }
+}
+
+TEST(TraversableCells, InflateAnObstacleByTheRadius) {
+  std::vector<std::string> rows = blank_rows(21, 21, '.');
+  put(rows, 10, 10, '#');
+  const OccupancyGrid g = draw_grid(rows);
+  const std::vector<std::uint8_t> mask = traversable_cells(g, 0.28, false);
+  EXPECT_FALSE(mask[at(g, {10, 10})]);
+  EXPECT_FALSE(mask[at(g, {12, 10})]);  // 0.2 m away
+  EXPECT_FALSE(mask[at(g, {12, 11})]);  // 0.224 m away
+  EXPECT_TRUE(mask[at(g, {12, 12})]);   // 0.283 m away
+  EXPECT_TRUE(mask[at(g, {13, 10})]);   // 0.3 m away
+  EXPECT_FALSE(traversable_cells(g, 0.3, false)[at(g, {13, 10})]);  // exactly at the radius: not farther
+  EXPECT_TRUE(mask[at(g, {0, 0})]);
+}
+
+TEST(TraversableCells, UnknownCellsCountOnlyWhenAllowed) {
+  std::vector<std::string> rows = blank_rows(5, 1, '?');
+  put(rows, 0, 0, '.');
+  const OccupancyGrid g = draw_grid(rows);
+  const std::vector<std::uint8_t> strict = traversable_cells(g, 0.0, false);
+  const std::vector<std::uint8_t> lenient = traversable_cells(g, 0.0, true);
+  EXPECT_EQ(std::count(strict.begin(), strict.end(), 1), 1);
+  EXPECT_EQ(std::count(lenient.begin(), lenient.end(), 1), 5);
+}
+
+TEST(TraversableCells, RejectBadRadius) {
+  const OccupancyGrid g(Vec2{0, 0}, 3, 3, 0.1);
+  EXPECT_THROW(traversable_cells(g, -0.1, false), std::invalid_argument);
+  EXPECT_THROW(traversable_cells(g, std::nan(""), false), std::invalid_argument);
+}
+
+TEST(PathDistances, AreOctileDistancesOnAnOpenGrid) {
+  const OccupancyGrid g = draw_grid(blank_rows(30, 20, '.'));
+  const std::vector<std::uint8_t> mask = traversable_cells(g, 0.0, false);
+  const GridCell start{4, 7};
+  const std::vector<double> d = path_distances(g, mask, start);
+  for (int y = 0; y < g.height(); ++y) {
+    for (int x = 0; x < g.width(); ++x) {
+      const int dx = std::abs(x - start.ix), dy = std::abs(y - start.iy);
+      const double octile = 0.1 * (std::max(dx, dy) + (kSqrt2 - 1.0) * std::min(dx, dy));
+      ASSERT_NEAR(d[at(g, {x, y})], octile, 1e-9) << x << "," << y;
+    }
+  }
+}
+
+TEST(PathDistances, GoAroundWallsAndLeaveUnreachableCellsInfinite) {
+  // A wall from the bottom up to y = 7, and a closed box at the right.
+  std::vector<std::string> rows = blank_rows(20, 10, '.');
+  for (int y = 0; y <= 7; ++y) put(rows, 5, y, '#');
+  for (int i = 14; i <= 18; ++i) {
+    put(rows, i, 2, '#');
+    put(rows, i, 6, '#');
+  }
+  for (int y = 2; y <= 6; ++y) {
+    put(rows, 14, y, '#');
+    put(rows, 18, y, '#');
+  }
+  const OccupancyGrid g = draw_grid(rows);
+  const std::vector<std::uint8_t> mask = traversable_cells(g, 0.0, false);
+  const std::vector<double> d = path_distances(g, mask, {2, 0});
+  // Over the wall's top: up 8 rows (diagonals where they help) and back down.
+  EXPECT_GT(d[at(g, {8, 0})], 1.5);
+  // Each side: 7 straight steps and 2 diagonal ones (no diagonal past the wall's top corner).
+  EXPECT_NEAR(d[at(g, {8, 0})], 0.1 * (14 + 4 * kSqrt2), 1e-9);
+  EXPECT_TRUE(std::isinf(d[at(g, {16, 4})]));  // inside the box
+  EXPECT_TRUE(std::isinf(d[at(g, {5, 3})]));   // the wall itself
+  EXPECT_DOUBLE_EQ(d[at(g, {2, 0})], 0.0);
+}
+
+TEST(PathDistances, DoNotCutCornersBetweenBlockedCells) {
+  std::vector<std::string> rows = blank_rows(3, 3, '.');
+  put(rows, 1, 0, '#');
+  put(rows, 0, 1, '#');
+  const OccupancyGrid g = draw_grid(rows);
+  const std::vector<std::uint8_t> mask = traversable_cells(g, 0.0, false);
+  const std::vector<double> d = path_distances(g, mask, {0, 0});
+  EXPECT_TRUE(std::isinf(d[at(g, {1, 1})]));  // the only way is between the two blocked cells
+}
+
+TEST(PathDistances, FromABlockedStartReachNothing) {
+  std::vector<std::string> rows = blank_rows(4, 4, '.');
+  put(rows, 1, 1, '#');
+  const OccupancyGrid g = draw_grid(rows);
+  const std::vector<double> d = path_distances(g, traversable_cells(g, 0.0, false), {1, 1});
+  EXPECT_TRUE(std::all_of(d.begin(), d.end(), [](double v) { return std::isinf(v); }));
+}
+
+TEST(PathDistances, RejectAMaskOfTheWrongSizeOrAStartOffTheGrid) {
+  const OccupancyGrid g = draw_grid(blank_rows(4, 4, '.'));
+  EXPECT_THROW(path_distances(g, std::vector<std::uint8_t>(15, 1), {0, 0}), std::invalid_argument);
+  EXPECT_THROW(path_distances(g, traversable_cells(g, 0.0, false), {4, 0}), std::out_of_range);
+}
+
+TEST(PlanPath, GoesAroundAWallWithAnOptimalPath) {
+  std::vector<std::string> rows = blank_rows(40, 30, '.');
+  for (int y = 0; y <= 22; ++y) put(rows, 20, y, '#');
+  const OccupancyGrid g = draw_grid(rows);
+  const std::vector<std::uint8_t> mask = traversable_cells(g, 0.28, false);
+  const GridCell start{8, 5}, goal{32, 5};
+  const std::vector<GridCell> path = plan_path(g, mask, start, goal);
+  ASSERT_FALSE(path.empty());
+  EXPECT_EQ(path.front(), start);
+  EXPECT_EQ(path.back(), goal);
+  expect_valid_path(g, mask, path);
+  // It passes above the wall's end, with the inflation margin.
+  int top = 0;
+  for (GridCell c : path) top = std::max(top, c.iy);
+  EXPECT_GE(top, 23 + 2);
+  // A* is optimal: its length equals the path distance.
+  const std::vector<double> d = path_distances(g, mask, start);
+  EXPECT_NEAR(path_length(g, path), d[at(g, goal)], 1e-9);
+}
+
+TEST(PlanPath, PassesThroughAOneMetreDoorway) {
+  // Two rooms split by a wall at x = 25 with a 1.0 m (10 cell) doorway.
+  std::vector<std::string> rows = blank_rows(50, 40, '.');
+  for (int y = 0; y < 40; ++y) {
+    if (y < 15 || y >= 25) put(rows, 25, y, '#');
+  }
+  const OccupancyGrid g = draw_grid(rows);
+  const std::vector<std::uint8_t> mask = traversable_cells(g, 0.28, false);
+  const std::vector<GridCell> path = plan_path(g, mask, {5, 35}, {45, 5});
+  ASSERT_FALSE(path.empty());
+  expect_valid_path(g, mask, path);
+  bool through_door = false;
+  for (GridCell c : path) through_door |= c.ix == 25 && c.iy >= 15 && c.iy < 25;
+  EXPECT_TRUE(through_door);
+}
+
+TEST(PlanPath, FindsNoPathThroughAGapNarrowerThanTheRobot) {
+  std::vector<std::string> rows = blank_rows(50, 40, '.');
+  for (int y = 0; y < 40; ++y) {
+    if (y < 18 || y >= 22) put(rows, 25, y, '#');  // a 0.4 m gap
+  }
+  const OccupancyGrid g = draw_grid(rows);
+  EXPECT_TRUE(plan_path(g, traversable_cells(g, 0.28, false), {5, 20}, {45, 20}).empty());
+  // A thin robot fits.
+  EXPECT_FALSE(plan_path(g, traversable_cells(g, 0.1, false), {5, 20}, {45, 20}).empty());
+}
+
+TEST(PlanPath, DoesNotSlipDiagonallyBetweenBlockedCells) {
+  std::vector<std::string> rows = blank_rows(6, 6, '#');
+  put(rows, 0, 0, '.');
+  put(rows, 1, 1, '.');  // diagonal neighbours only
+  const OccupancyGrid g = draw_grid(rows);
+  EXPECT_TRUE(plan_path(g, traversable_cells(g, 0.0, false), {0, 0}, {1, 1}).empty());
+}
+
+TEST(PlanPath, HandlesTrivialAndBadRequests) {
+  std::vector<std::string> rows = blank_rows(5, 5, '.');
+  put(rows, 4, 4, '#');
+  const OccupancyGrid g = draw_grid(rows);
+  const std::vector<std::uint8_t> mask = traversable_cells(g, 0.0, false);
+  EXPECT_EQ(plan_path(g, mask, {2, 2}, {2, 2}), (std::vector<GridCell>{{2, 2}}));
+  EXPECT_TRUE(plan_path(g, mask, {0, 0}, {4, 4}).empty());  // the goal is blocked
+  EXPECT_THROW(plan_path(g, mask, {0, 0}, {5, 0}), std::out_of_range);
+  EXPECT_THROW(plan_path(g, mask, {-1, 0}, {1, 1}), std::out_of_range);
+  EXPECT_THROW(plan_path(g, std::vector<std::uint8_t>(3, 1), {0, 0}, {1, 1}), std::invalid_argument);
+}
+
+TEST(FindFrontiers, AreFreeCellsBesideUnknownGroupedEightConnected) {
+  std::vector<std::string> rows = blank_rows(20, 12, '?');
+  for (int y = 2; y <= 5; ++y) {
+    for (int x = 2; x <= 6; ++x) put(rows, x, y, '.');  // a free box: its ring is a frontier
+  }
+  for (int x = 12; x <= 17; ++x) put(rows, x, 9, '.');    // a free strip
+  for (int x = 12; x <= 17; ++x) put(rows, x, 10, '#');
+  const OccupancyGrid g = draw_grid(rows);
+  const std::vector<Frontier> frontiers = find_frontiers(g, 1);
+  ASSERT_EQ(frontiers.size(), 2u);
+  // Row-major order of their first cells: the box (row 2) before the strip (row 9).
+  EXPECT_EQ(frontiers[0].cells.size(), 14u);  // the box's border: 5 * 4 - 3 * 2
+  EXPECT_EQ(frontiers[0].cells.front(), (GridCell{2, 2}));
+  EXPECT_NEAR(frontiers[0].centroid.x(), g.center_of({4, 0}).x(), 1e-9);
+  EXPECT_NEAR(frontiers[0].centroid.y(), 0.5 * (g.center_of({0, 2}).y() + g.center_of({0, 5}).y()), 1e-9);
+  EXPECT_EQ(frontiers[1].cells.size(), 6u);
+  for (const Frontier& f : frontiers) {
+    for (GridCell c : f.cells) EXPECT_TRUE(g.is_free(c));
+  }
+  // The minimum size drops the strip.
+  EXPECT_EQ(find_frontiers(g, 7).size(), 1u);
+}
+
+TEST(FindFrontiers, IgnoreTheGridEdgeAndEnclosedSpace) {
+  std::vector<std::string> rows = blank_rows(8, 8, '.');  // all known: no frontier
+  EXPECT_TRUE(find_frontiers(draw_grid(rows), 1).empty());
+  put(rows, 3, 3, '?');
+  const std::vector<Frontier> one = find_frontiers(draw_grid(rows), 1);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(one[0].cells.size(), 4u);  // the unknown cell's 4-neighbours
+}
+
+}  // namespace
+}  // namespace cera
