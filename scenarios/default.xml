@@ -1,0 +1,61 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  The default scenario of `cera run`: the office world, the curiosity model, 300 s, lockstep.
+
+  SCENARIO SCHEMA. Every setting is an attribute of an element, and its parameter path is
+  element.attribute (nested elements joined by dots): `cera run --set PATH=VALUE` and sweeps set
+  any of them by that path. Every attribute is optional unless marked REQUIRED; the value shown
+  is the default. Unknown elements or attributes, malformed values, a missing world file or an
+  unknown model are errors "FILE:LINE: what was expected" (exit code 2). Relative paths resolve
+  against this file's folder. An episode's scenario.xml is this file resolved: every default
+  written out, paths absolute.
+
+  <scenario name="FILE NAME">                     scenario.name: names the output folder
+                                                    results/<name>-<model>-seed<N>/; default:
+                                                    the file's name without .xml
+    <world mjcf="FILE"/>                          REQUIRED, one of: world.mjcf (an MJCF world
+    <world map="FILE"/>                             that includes the robot) or world.map (a ROS
+                                                    map_server YAML floor plan)
+    <start x="" y="" theta=""/>                   start.x, start.y (REQUIRED if <start> is given;
+                                                    metres, world frame), start.theta (radians, 0).
+                                                    Without <start>: the world's default start.
+    <robot>
+      <sonar enabled="true" rays_per_cone="5" cone_aperture_deg="30" min_range_m="0.1"
+             max_range_m="5" period_ms="40" specular_loss="false" max_incidence_deg="22.5"/>
+      <bumper press_threshold_n="1"/>
+      <motor max_speed_mps="1.2" max_turn_rate_radps="5.2"/>
+    </robot>
+    <noise>
+      <sonar range_sd_m="0" bias_m="0" dropout_probability="0"
+             spurious_max_range_probability="0" dead="" stuck=""/>
+                                                  dead, stuck: transducer indexes 0..7,
+                                                    separated by spaces
+      <bumper dead_panels=""/>                    panel indexes 0..9 (0..4 front, 5..9 rear)
+      <odometry left_scale_error="0" right_scale_error="0" slip_sd_per_sqrt_rad="0"/>
+    </noise>
+    <model name="curiosity" period_ms="100">      model.name: see `cera models`; model.period_ms:
+                                                    how often the core layer runs the model
+      <params NAME="NUMBER" .../>                 model.params.NAME: the model's own parameters
+                                                    (a parameter the model does not know is an error)
+    </model>
+    <cranium workers="1"/>                        CRANIUM worker threads (0: the runner's thread;
+                                                    fast and realtime need at least 1)
+    <run duration_s="300" mode="lockstep" seed="1" cycle_period_ms="10" realtime_factor="1"/>
+                                                  mode: lockstep (deterministic: CERA runs every
+                                                    cycle_period_ms of simulated time and the
+                                                    physics waits for it), fast (free running,
+                                                    unpaced) or realtime (paced to the wall clock
+                                                    times realtime_factor); cycle_period_ms: a
+                                                    multiple of the physics timestep (2 ms)
+    <video enabled="true" width="640" height="480" fps="30"/>
+                                                  width, height: even; fps: frames per simulated
+                                                    second
+    <trace level="standard"/>                     none, commands (wins, commands, errors),
+                                                    standard (all but activation dumps) or full
+  </scenario>
+-->
+<scenario name="default">
+  <world mjcf="../models/mjcf/worlds/office.xml"/>
+  <model name="curiosity"/>
+  <run duration_s="300" mode="lockstep" seed="1"/>
+</scenario>

@@ -1,0 +1,79 @@
+#pragma once
+// Running an episode: the world, the Pioneer 3DX and its physics loop, a CERA agent with the
+// scenario's cognitive model, metrics against ground truth, and the episode folder:
+//
+//   scenario.xml   the resolved scenario (every default filled in; reruns the episode alone)
+//   trace.jsonl    the workspaces' trace (and the core layer's lines)
+//   coverage.csv   time_s,coverage: one row per simulated second, and one at the end
+//   map.png        the robot's own map with its path (render module)
+//   coverage.png   coverage against time (render module)
+//   video.mp4      unless the scenario disables video (render module)
+//   metrics.json   written last: its presence means the folder is complete (metrics.hpp)
+//
+// Each file is written under a temporary name and renamed when complete (output_files.hpp).
+//
+// Threads: the physics loop steps MuJoCo on its own thread and calls the step observer there
+// (contact episodes, path length, video frames); CERA runs on the caller's thread, one cycle per
+// frame (coverage samples, the robot's path and the video's overlay come from the agent's
+// snapshot there); CRANIUM's worker pool runs the processors; the recorder renders on its own
+// thread. In lockstep the episode is a pure function of the scenario: video on or off changes
+// no metric and no trace line.
+#include <atomic>
+#include <filesystem>
+#include <functional>
+
+#include "cera/cognitive_model.hpp"
+#include "experiments/metrics.hpp"
+#include "experiments/scenario.hpp"
+#include "robots/physics_loop.hpp"
+
+namespace experiments {
+
+enum class EpisodeStatus {
+  completed,      // ran for its duration
+  diverged,       // the physics went bad (NaN, MuJoCo instability warnings)
+  physics_error,  // MuJoCo raised an error (or a scheduled event threw)
+  model_error,    // the cognitive model or a specialized processor threw (message recorded)
+  interrupted,    // a stop was requested (SIGINT/SIGTERM in `cera run`); the data so far is kept
+};
+
+const char* to_string(EpisodeStatus status);
+// The process exit code of `cera run` for an episode that ended so: 0 completed, 3 otherwise
+// (2 is bad input: a ScenarioError before the episode starts).
+int exit_code(EpisodeStatus status);
+
+struct EpisodeOptions {
+  std::filesystem::path out_dir;                    // created if missing
+  const cera::ModelRegistry* models = &cera::ModelRegistry::builtin();
+  // When it becomes true the episode stops at its next cycle (status interrupted). Read from
+  // the CERA thread; a signal handler may set it.
+  const std::atomic<bool>* stop = nullptr;
+  // Called once the physics loop exists, before it runs: schedule events on it (fault
+  // injection, scripted disturbances, tests).
+  std::function<void(robots::PhysicsLoop&)> before_run;
+};
+
+struct EpisodeResult {
+  EpisodeStatus status = EpisodeStatus::completed;
+  EpisodeMetrics metrics;                           // as written to metrics.json
+  std::filesystem::path out_dir;
+};
+
+// What the scenario file alone cannot tell: loads the world, checks the start pose against
+// its walls (or takes the world's default start), the cycle period against its timestep, the
+// robot and noise settings, the workers against the mode, and builds the model once with its
+// parameters (unknown ones are errors). Returns the scenario resolved (start pose filled in).
+// Throws ScenarioError naming the file and line of the setting at fault.
+Scenario resolve_scenario(const Scenario& scenario,
+                          const cera::ModelRegistry& models = cera::ModelRegistry::builtin());
+
+// Runs one episode and writes its folder. Throws ScenarioError for bad input (before anything is
+// written) and std::runtime_error if an output cannot be written; every other way an episode
+// can end is a status in the result and in metrics.json.
+EpisodeResult run_episode(const Scenario& scenario, const EpisodeOptions& options);
+
+// results/<scenario name>-<model>-seed<N> under `base`.
+std::filesystem::path default_out_dir(const Scenario& scenario,
+                                      const std::filesystem::path& base = std::filesystem::current_path());
+
+}  // namespace experiments

@@ -1,0 +1,119 @@
+#pragma once
+// A scenario: everything an episode depends on (world, start pose, robot and noise settings,
+// cognitive model and its parameters, duration, mode, seed, CRANIUM workers, cycle periods,
+// video and trace settings). An episode is a function of its scenario, and in lockstep mode a
+// pure one.
+//
+// Scenario files are XML with one uniform shape: elements hold attributes, and every setting
+// has a parameter path "element.attribute" ("run.duration_s", "noise.sonar.range_sd_m",
+// "model.params.curiosity_gain"). The same paths serve command-line overrides and sweeps
+// (set_parameter). The schema, with every default, is the comment block at the top of
+// scenarios/default.xml.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cera/cognitive_model.hpp"
+#include "cranium/clock.hpp"
+#include "robots/noise.hpp"
+#include "robots/physics_loop.hpp"
+#include "robots/pose.hpp"
+#include "robots/robot_config.hpp"
+
+namespace experiments {
+
+// Bad input, as one line: "<where>: <what was expected>", where <where> is "FILE:LINE",
+// "FILE", or the command-line flag that gave the value.
+class ScenarioError : public std::runtime_error {
+ public:
+  explicit ScenarioError(const std::string& what);  // line breaks in `what` become spaces
+};
+
+enum class WorldFormat { mjcf, map_yaml };
+
+// Which workspace events trace.jsonl gets.
+enum class TraceLevel {
+  none,      // no trace (an empty trace.jsonl)
+  commands,  // wins, context and parameter commands, processor errors, the core layer's lines
+  standard,  // everything but the per-command activation dumps
+  full,      // everything
+};
+
+struct VideoSettings {
+  bool enabled = true;
+  int width = 640;
+  int height = 480;
+  double fps = 30.0;  // frames per simulated second
+};
+
+struct Scenario {
+  std::string name = "default";                  // a file without one: the file's name, less .xml
+
+  WorldFormat world_format = WorldFormat::mjcf;
+  std::filesystem::path world_file;              // absolute
+  std::optional<robots::Pose2D> start;           // world frame; empty: the world's default start
+
+  robots::RobotConfig robot;
+  robots::NoiseConfig noise;
+
+  std::string model = "curiosity";
+  std::map<std::string, double> model_params;
+  cranium::TimeMs model_period_ms = 100;         // how often the core layer runs the model
+
+  int workers = 1;                               // CRANIUM worker threads (0: the runner's thread)
+
+  robots::LoopMode mode = robots::LoopMode::lockstep;
+  double duration_s = 300.0;                     // simulated
+  std::uint64_t seed = 1;
+  cranium::TimeMs cycle_period_ms = 10;          // one CERA cycle every this much simulated time
+  double realtime_factor = 1.0;                  // realtime mode: simulated seconds per wall second
+
+  VideoSettings video;
+  TraceLevel trace = TraceLevel::standard;
+
+  // Where each setting came from, by parameter path (also element paths such as "start"):
+  // "FILE:LINE" or a command-line flag. Settings left at their defaults have no entry.
+  std::map<std::string, std::string> origins;
+  std::string source;                            // the scenario file, for messages
+
+  // "<origin of path>" (or the scenario file when the setting has no origin of its own).
+  std::string where(std::string_view path) const;
+};
+
+const char* to_string(WorldFormat format);
+const char* to_string(TraceLevel level);
+const char* to_string(robots::LoopMode mode);
+
+// Reads a scenario file; relative paths in it resolve against the file's folder. Checks syntax,
+// value ranges, that the world file exists and that `models` knows the model's name. Throws
+// ScenarioError ("FILE:LINE: ...").
+Scenario load_scenario(const std::filesystem::path& file,
+                       const cera::ModelRegistry& models = cera::ModelRegistry::builtin());
+// The same from text; `source` names it in messages, `base_dir` resolves relative paths.
+Scenario parse_scenario(std::string_view xml, const std::string& source, const std::filesystem::path& base_dir,
+                        const cera::ModelRegistry& models = cera::ModelRegistry::builtin());
+
+// Sets one parameter by its path from text, as if the file had said it; `origin` names the
+// source in messages and in Scenario::origins (e.g. "--seed"); relative paths resolve against
+// `base_dir`. Throws ScenarioError "<origin>: <path>: <what was expected>".
+void set_parameter(Scenario& scenario, std::string_view path, std::string_view value, const std::string& origin,
+                   const std::filesystem::path& base_dir = std::filesystem::current_path(),
+                   const cera::ModelRegistry& models = cera::ModelRegistry::builtin());
+
+// Every parameter path of the schema ("model.params.<name>" stands for the model's own).
+std::vector<std::string> parameter_paths();
+
+// The scenario as a file: every setting written out, defaults included, paths absolute, so the
+// episode can be rerun from it alone (the resolved scenario.xml of an episode folder).
+std::string to_xml(const Scenario& scenario);
+
+// The built-in scenarios (the repository's scenarios/ folder) and the default one.
+std::filesystem::path builtin_scenarios_dir();
+std::filesystem::path default_scenario_path();
+
+}  // namespace experiments

@@ -1,0 +1,26 @@
+#pragma once
+// The agent's snapshot as the render module draws it: the robot's own map (odometry frame)
+// with its path, attention, novelty and behavior target, and the video's text lines. Shared by
+// the video's map inset and map.png.
+#include <span>
+#include <string>
+#include <vector>
+
+#include "cera/agent.hpp"
+#include "cera/occupancy_grid.hpp"
+#include "render/frame_state.hpp"
+
+namespace experiments::detail {
+
+inline render::Vec2 to_render(const cera::Vec2& v) { return {v.x(), v.y()}; }
+
+// The map cropped to what the robot knows (and `keep` points), with a margin: occupancy
+// 0..100 where the grid classifies a cell free or occupied, -1 where unknown.
+render::MapGrid map_grid(const cera::OccupancyGrid& grid, std::span<const render::Vec2> keep);
+
+render::MapOverlay map_overlay(const cera::AgentSnapshot& snapshot, render::MapGrid grid,
+                               std::vector<render::Vec2> path);
+
+render::OverlayText overlay_text(const cera::AgentSnapshot& snapshot, const std::string& model);
+
+}  // namespace experiments::detail

@@ -1,0 +1,330 @@
+// One episode, start to finish (episode.hpp). The physics thread runs observe_step(), the
+// caller's thread runs cera_cycle(); they share nothing but what PhysicsLoop exchanges and the
+// video's overlay slot (guarded in EpisodeVideo).
+#include <chrono>
+#include <cmath>
+#include <system_error>
+
+#include "agent_views.hpp"
+#include "cera/agent.hpp"
+#include "episode_setup.hpp"
+#include "episode_trace.hpp"
+#include "episode_video.hpp"
+#include "experiments/episode.hpp"
+#include "experiments/output_files.hpp"
+#include "render/coverage_png.hpp"
+#include "render/map_png.hpp"
+#include "robots/simulation.hpp"
+#include "scenario_values.hpp"
+
+namespace experiments {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr TimeMs kCoveragePeriodMs = 1000;  // coverage.csv: one row per simulated second
+constexpr TimeMs kPathPeriodMs = 100;       // the robot's believed path, for map.png and the video
+constexpr double kCoverageMilestones[] = {0.5, 0.8};
+constexpr double kGroundTruthCellM = 0.1;
+
+const char* const kOutputs[] = {"metrics.json", "scenario.xml", "trace.jsonl", "coverage.csv",
+                                "map.png",      "coverage.png", "video.mp4"};
+
+// Clears what an earlier episode left in the folder, metrics.json first, so that no reader
+// takes the old files for this episode's.
+void prepare_folder(const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
+  for (const char* name : kOutputs) {
+    std::filesystem::remove(dir / name);
+    std::filesystem::remove(temporary_path(dir / name));
+  }
+  std::filesystem::remove(render::partial_video_path(dir / "video.mp4"));
+}
+
+cera::CeraConfig agent_config(const Scenario& s) {
+  cera::CeraConfig c;
+  c.core.period_ms = s.model_period_ms;
+  c.scheduling = s.mode == robots::LoopMode::lockstep ? cranium::Scheduling::rounds : cranium::Scheduling::free_running;
+  c.workers = s.workers;
+  c.trace_events = detail::trace_events(s.trace);
+  return c;
+}
+
+robots::LoopConfig loop_config(const Scenario& s, int steps_per_cycle) {
+  return robots::LoopConfig{s.mode, steps_per_cycle, s.duration_s, s.realtime_factor};
+}
+
+// A map of unknown cells for map.png when the robot never published one.
+render::MapGrid unknown_map() {
+  render::MapGrid g;
+  g.width = g.height = 40;
+  g.resolution = 0.1;
+  g.origin = {-2.0, -2.0};
+  g.cells.assign(40 * 40, -1);
+  return g;
+}
+
+class Episode {
+ public:
+  Episode(detail::EpisodeSetup& setup, const EpisodeOptions& options, Clock::time_point started)
+      : setup_(setup),
+        s_(setup.scenario),
+        options_(options),
+        dir_(options.out_dir),
+        started_(started),
+        sim_(setup.world, *s_.start, s_.robot, s_.noise, s_.seed),
+        loop_(sim_, loop_config(s_, setup.steps_per_cycle)),
+        trace_(temporary_path(dir_ / "trace.jsonl"), s_.trace != TraceLevel::none),
+        coverage_(setup.world.ground_truth(*s_.start, kGroundTruthCellM), *s_.start),
+        video_(setup.world, s_, dir_ / "video.mp4"),
+        last_pose_(*s_.start) {}
+
+  EpisodeResult run() {
+    robots::LoopResult result;
+    try {
+      agent_ = std::make_unique<cera::CeraAgent>(loop_.services(), agent_config(s_), std::move(setup_.model), &trace_);
+    } catch (const std::exception& e) {
+      model_error_ = std::string("the agent could not be built: ") + e.what();
+    }
+    if (agent_) {
+      loop_.set_step_observer([this](const robots::StepView& v) { observe_step(v); });
+      if (options_.before_run) options_.before_run(loop_);
+      result = loop_.run([this](TimeMs now) { cera_cycle(now); });
+      try {
+        look_at_agent(result.end_ms, true);
+      } catch (const std::exception& e) {  // an agent that failed may not show itself any more
+        if (!model_error_) model_error_ = std::string("the agent's final snapshot failed: ") + e.what();
+      }
+    } else {
+      samples_.push_back({0.0, 0.0});
+    }
+    contacts_.finish(result.end_ms);
+    return finish(result);
+  }
+
+ private:
+  // --- physics thread ------------------------------------------------------------------
+  void observe_step(const robots::StepView& v) {
+    contacts_.observe(step_start_ms_, v.bumper_pressed);  // the panels as sensed when the step began
+    step_start_ms_ = v.time_ms;
+    path_length_m_ += std::hypot(v.pose.x - last_pose_.x, v.pose.y - last_pose_.y);
+    last_pose_ = v.pose;
+    video_.on_step(v);
+  }
+
+  // --- CERA thread ---------------------------------------------------------------------
+  void cera_cycle(TimeMs now) {
+    if (ended_) return;
+    if (options_.stop && options_.stop->load()) {
+      interrupted_at_ms_ = now;
+      return end();
+    }
+    try {
+      agent_->cycle(now);
+    } catch (const std::exception& e) {
+      model_error_ = e.what();
+      return end();
+    } catch (...) {
+      model_error_ = "an exception that is not a std::exception";
+      return end();
+    }
+    if (const std::optional<std::string> error = trace_.first_processor_error()) {
+      model_error_ = *error;
+      return end();
+    }
+    look_at_agent(now, false);
+  }
+
+  void end() {
+    ended_ = true;
+    loop_.request_stop();
+  }
+
+  // Coverage samples, the believed path and the video's overlay, from one snapshot.
+  void look_at_agent(TimeMs now, bool last) {
+    const bool coverage_due = now >= next_coverage_ms_ || last;
+    const bool path_due = now >= next_path_ms_ || last;
+    const bool overlay_due = video_.overlay_due(now);
+    if (!coverage_due && !path_due && !overlay_due) return;
+    const cera::AgentSnapshot snapshot = agent_->snapshot();
+    if (path_due) {
+      path_.push_back({snapshot.pose.x, snapshot.pose.y});
+      next_path_ms_ = (now / kPathPeriodMs + 1) * kPathPeriodMs;
+    }
+    if (coverage_due) {
+      latest_coverage_ = snapshot.map ? coverage_.measure(*snapshot.map) : 0.0;
+      const double t = static_cast<double>(now) / 1000.0;
+      if (samples_.empty() || samples_.back().time_s < t) samples_.push_back({t, latest_coverage_});
+      next_coverage_ms_ = (now / kCoveragePeriodMs + 1) * kCoveragePeriodMs;
+    }
+    if (overlay_due) {
+      video_.set_overlay(detail::map_overlay(snapshot, view_grid(snapshot), path_),
+                         detail::overlay_text(snapshot, s_.model), latest_coverage_);
+    }
+    if (last) final_snapshot_ = snapshot;
+  }
+
+  // The video's map, converted again only when the agent publishes a new one.
+  render::MapGrid view_grid(const cera::AgentSnapshot& snapshot) {
+    if (!snapshot.map) return {};
+    if (snapshot.map != grid_source_) {
+      const render::Vec2 robot{snapshot.pose.x, snapshot.pose.y};
+      grid_ = detail::map_grid(*snapshot.map, std::span(&robot, 1));
+      grid_source_ = snapshot.map;
+    }
+    return grid_;
+  }
+
+  // --- after the loop ------------------------------------------------------------------
+  EpisodeStatus status_of(const robots::LoopResult& r) const {
+    if (model_error_) return EpisodeStatus::model_error;
+    if (interrupted_at_ms_) return EpisodeStatus::interrupted;
+    switch (r.status) {
+      case robots::LoopStatus::completed: return EpisodeStatus::completed;
+      case robots::LoopStatus::diverged: return EpisodeStatus::diverged;
+      case robots::LoopStatus::error: return EpisodeStatus::physics_error;
+      case robots::LoopStatus::stopped: return EpisodeStatus::interrupted;
+    }
+    return EpisodeStatus::physics_error;
+  }
+
+  EpisodeResult finish(const robots::LoopResult& r) {
+    EpisodeResult out;
+    out.status = status_of(r);
+    out.out_dir = dir_;
+    EpisodeMetrics& m = out.metrics;
+    m.status = to_string(out.status);
+    m.message = model_error_ ? *model_error_
+                : interrupted_at_ms_ ? "stop requested at t = " + detail::format_number(*interrupted_at_ms_ / 1000.0) + " s"
+                               : r.message;
+    m.scenario = s_.name;
+    m.seed = s_.seed;
+    m.model = s_.model;
+    m.world = s_.world_file.stem().string();
+    m.mode = to_string(s_.mode);
+    m.workers = s_.workers;
+    m.sim_time_s = static_cast<double>(r.end_ms) / 1000.0;
+    m.steps = r.steps;
+    m.cycles = r.cycles;
+    m.reachable_area_m2 = coverage_.reachable_area_m2();
+    m.coverage_final = samples_.back().coverage;
+    for (double fraction : kCoverageMilestones) m.time_to_coverage_s.emplace_back(fraction, time_to_coverage(samples_, fraction));
+    m.path_length_m = path_length_m_;
+    m.bumper_events = contacts_.count();
+    m.bump_max_duration_s = static_cast<double>(contacts_.max_duration_ms()) / 1000.0;
+    const ReflexLatencies latencies = reflex_latencies(r.reflexes, contacts_.press_times());
+    m.reflex_latency = summarize_latencies(latencies.bump_ms);
+    m.other_reflexes = latencies.other_stimuli;
+    m.warnings = setup_.world.load_warnings();
+    m.warnings.insert(m.warnings.end(), r.warnings.begin(), r.warnings.end());
+
+    if (agent_) {
+      if (s_.mode != robots::LoopMode::lockstep) {  // let in-flight processors finish first
+        agent_->physical_workspace().wait_idle();
+        agent_->mission_workspace().wait_idle();
+      }
+      m.counts = agent_->counts();
+      agent_.reset();
+    }
+    trace_.close();
+    commit_file(dir_ / "trace.jsonl");
+    write_coverage_csv();
+    write_images(m.coverage_final);
+    m.video = video_.finish();
+    m.wall_time_s = std::chrono::duration<double>(Clock::now() - started_).count();
+    write_file_atomically(dir_ / "metrics.json", to_json(m));  // last: the folder is complete
+    return out;
+  }
+
+  void write_coverage_csv() const {
+    std::string csv = "time_s,coverage\n";
+    for (const CoverageSample& s : samples_) {
+      csv += detail::format_number(s.time_s) + "," + detail::format_number(s.coverage) + "\n";
+    }
+    write_file_atomically(dir_ / "coverage.csv", csv);
+  }
+
+  void write_images(double coverage_final) const {
+    render::MapOverlay map;
+    if (final_snapshot_ && final_snapshot_->map) {
+      map = detail::map_overlay(*final_snapshot_, detail::map_grid(*final_snapshot_->map, path_), path_);
+    } else {
+      map.grid = unknown_map();
+      map.path = path_;
+    }
+    render::write_map_png(temporary_path(dir_ / "map.png"), map, coverage_final);
+    commit_file(dir_ / "map.png");
+
+    std::vector<render::CoverageSample> samples;
+    for (const CoverageSample& s : samples_) samples.push_back({s.time_s, s.coverage});
+    render::write_coverage_png(temporary_path(dir_ / "coverage.png"), samples);
+    commit_file(dir_ / "coverage.png");
+  }
+
+  detail::EpisodeSetup& setup_;
+  const Scenario& s_;
+  const EpisodeOptions& options_;
+  std::filesystem::path dir_;
+  Clock::time_point started_;
+
+  robots::Simulation sim_;
+  robots::PhysicsLoop loop_;
+  detail::EpisodeTrace trace_;          // outlives the agent, which writes to it
+  CoverageMeter coverage_;
+  detail::EpisodeVideo video_;
+  std::unique_ptr<cera::CeraAgent> agent_;
+
+  // physics thread
+  ContactEpisodes contacts_;
+  TimeMs step_start_ms_ = 0;
+  robots::Pose2D last_pose_;
+  double path_length_m_ = 0.0;
+
+  // CERA thread
+  bool ended_ = false;
+  std::optional<TimeMs> interrupted_at_ms_;
+  std::optional<std::string> model_error_;
+  TimeMs next_coverage_ms_ = 0;
+  TimeMs next_path_ms_ = 0;
+  double latest_coverage_ = 0.0;
+  std::vector<CoverageSample> samples_;
+  std::vector<render::Vec2> path_;
+  std::shared_ptr<const cera::OccupancyGrid> grid_source_;
+  render::MapGrid grid_;
+  std::optional<cera::AgentSnapshot> final_snapshot_;
+};
+
+}  // namespace
+
+const char* to_string(EpisodeStatus status) {
+  switch (status) {
+    case EpisodeStatus::completed: return "completed";
+    case EpisodeStatus::diverged: return "diverged";
+    case EpisodeStatus::physics_error: return "physics_error";
+    case EpisodeStatus::model_error: return "model_error";
+    case EpisodeStatus::interrupted: return "interrupted";
+  }
+  return "unknown";
+}
+
+int exit_code(EpisodeStatus status) { return status == EpisodeStatus::completed ? 0 : 3; }
+
+Scenario resolve_scenario(const Scenario& scenario, const cera::ModelRegistry& models) {
+  return detail::prepare_episode(scenario, models).scenario;
+}
+
+EpisodeResult run_episode(const Scenario& scenario, const EpisodeOptions& options) {
+  const Clock::time_point started = Clock::now();
+  detail::EpisodeSetup setup = detail::prepare_episode(scenario, *options.models);
+  prepare_folder(options.out_dir);
+  write_file_atomically(options.out_dir / "scenario.xml", to_xml(setup.scenario));
+  Episode episode(setup, options, started);
+  return episode.run();
+}
+
+std::filesystem::path default_out_dir(const Scenario& scenario, const std::filesystem::path& base) {
+  return base / "results" / (scenario.name + "-" + scenario.model + "-seed" + std::to_string(scenario.seed));
+}
+
+}  // namespace experiments

@@ -1,0 +1,24 @@
+#pragma once
+// An episode ready to start: the scenario resolved, its world loaded, its model built.
+#include <memory>
+
+#include "cera/cognitive_model.hpp"
+#include "experiments/scenario.hpp"
+#include "robots/world.hpp"
+
+namespace experiments::detail {
+
+struct EpisodeSetup {
+  Scenario scenario;                              // resolved: start pose filled in
+  robots::World world;
+  int steps_per_cycle = 5;
+  std::unique_ptr<cera::CognitiveModel> model;    // built from the episode's seed
+};
+
+// Throws ScenarioError for everything the file alone could not check (episode.hpp).
+EpisodeSetup prepare_episode(const Scenario& scenario, const cera::ModelRegistry& models);
+
+// The episode's generator; the model draws from its own stream of it.
+inline constexpr const char* kModelStream = "cognitive_model";
+
+}  // namespace experiments::detail

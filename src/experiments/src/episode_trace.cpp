@@ -1,0 +1,58 @@
+#include "episode_trace.hpp"
+
+#include <fstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+namespace experiments::detail {
+
+std::uint32_t trace_events(TraceLevel level) {
+  switch (level) {
+    case TraceLevel::none: return cranium::kTraceError;
+    case TraceLevel::commands: return cranium::kTraceWin | cranium::kTraceCommand | cranium::kTraceError;
+    case TraceLevel::standard: return cranium::kTraceAll & ~cranium::kTraceActivation;
+    case TraceLevel::full: return cranium::kTraceAll;
+  }
+  return cranium::kTraceAll;
+}
+
+EpisodeTrace::EpisodeTrace(const std::filesystem::path& file, bool record) {
+  std::ofstream empty(file, std::ios::trunc);  // the file sink appends
+  if (!empty) throw std::runtime_error(file.string() + ": cannot write the trace");
+  empty.close();
+  if (record) file_ = std::make_unique<cranium::JsonLinesFileSink>(file.string());
+}
+
+void EpisodeTrace::write_line(std::string_view line) {
+  // every line starts {"t":..,"ws":"..","ev":"..": look no further than the first few fields
+  if (line.substr(0, 96).find("\"ev\":\"error\"") != std::string_view::npos) {
+    std::lock_guard lock(mutex_);
+    if (!error_) {
+      const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+      if (j.is_object()) {
+        error_ = j.value("proc", std::string("a processor")) + " in " + j.value("ws", std::string("?")) + ": " +
+                 j.value("what", std::string("?"));
+      } else {
+        error_ = std::string(line);
+      }
+    }
+  }
+  if (file_) file_->write_line(line);
+}
+
+void EpisodeTrace::flush() {
+  if (file_) file_->flush();
+}
+
+void EpisodeTrace::close() {
+  if (file_) file_->flush();
+  file_.reset();
+}
+
+std::optional<std::string> EpisodeTrace::first_processor_error() const {
+  std::lock_guard lock(mutex_);
+  return error_;
+}
+
+}  // namespace experiments::detail

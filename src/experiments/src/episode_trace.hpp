@@ -1,0 +1,38 @@
+#pragma once
+// The sink the agent writes its trace to: trace.jsonl (under its temporary name) unless the
+// scenario's trace level is none, and a watch for processor errors. In free-running scheduling
+// a processor's exception stays on its worker thread (CRANIUM counts it and traces an "error"
+// line); this is where the runner learns of it and ends the episode as a model error.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "cranium/trace.hpp"
+#include "experiments/scenario.hpp"
+
+namespace experiments::detail {
+
+// The workspace events each trace level asks for (errors always, for the watch).
+std::uint32_t trace_events(TraceLevel level);
+
+class EpisodeTrace final : public cranium::TraceSink {
+ public:
+  // Creates `file` (empty); the lines go into it when `record`.
+  EpisodeTrace(const std::filesystem::path& file, bool record);
+  void write_line(std::string_view json_object) override;
+  void flush() override;
+  void close();                                  // flushes and closes the file
+
+  // "<processor> in <workspace>: <what>" of the first error line, if any. Thread-safe.
+  std::optional<std::string> first_processor_error() const;
+
+ private:
+  std::unique_ptr<cranium::JsonLinesFileSink> file_;
+  mutable std::mutex mutex_;
+  std::optional<std::string> error_;
+};
+
+}  // namespace experiments::detail

@@ -1,0 +1,81 @@
+#include <nlohmann/json.hpp>
+
+#include "experiments/metrics.hpp"
+#include "scenario_values.hpp"
+
+namespace experiments {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json optional_number(const std::optional<double>& v) { return v ? Json(*v) : Json(nullptr); }
+
+Json workspace_json(const cranium::WorkspaceStats& s) {
+  return Json{{"posted", s.posted},
+              {"invocations", s.invocations},
+              {"delivered", s.delivered},
+              {"below_threshold", s.below_threshold},
+              {"evicted", s.evicted},
+              {"expired", s.expired},
+              {"wins", s.wins},
+              {"forwarded", s.forwarded},
+              {"context_commands", s.context_commands},
+              {"parameter_commands", s.parameter_commands},
+              {"processor_errors", s.processor_errors},
+              {"live_items", s.live_items}};
+}
+
+Json counts_json(const cera::AgentCounts& c) {
+  return Json{{"physical", workspace_json(c.physical)},
+              {"mission", workspace_json(c.mission)},
+              {"core_cycles", c.core_cycles},
+              {"context_commands", c.context_commands},
+              {"parameter_commands", c.parameter_commands},
+              {"motor_commands", c.motor_commands},
+              {"evasive_behaviors", c.evasive_behaviors},
+              {"mismatch_percepts", c.mismatch_percepts},
+              {"novelty_percepts", c.novelty_percepts},
+              {"stale_actions", c.stale_actions}};
+}
+
+}  // namespace
+
+std::string to_json(const EpisodeMetrics& m) {
+  Json j;
+  j["status"] = m.status;
+  j["message"] = m.message;
+  j["scenario"] = m.scenario;
+  j["seed"] = m.seed;
+  j["model"] = m.model;
+  j["world"] = m.world;
+  j["mode"] = m.mode;
+  j["workers"] = m.workers;
+  j["sim_time_s"] = m.sim_time_s;
+  j["wall_time_s"] = m.wall_time_s;
+  j["steps"] = m.steps;
+  j["cycles"] = m.cycles;
+  j["reachable_area_m2"] = m.reachable_area_m2;
+  j["coverage_final"] = m.coverage_final;
+  Json ttc = Json::object();
+  for (const auto& [fraction, time] : m.time_to_coverage_s) ttc[detail::format_number(fraction)] = optional_number(time);
+  j["time_to_coverage_s"] = ttc;
+  j["path_length_m"] = m.path_length_m;
+  j["bumper_events"] = m.bumper_events;
+  j["bump_max_duration_s"] = m.bump_max_duration_s;
+  j["reflex_latency_ms"] = Json{{"p50", optional_number(m.reflex_latency.p50_ms)},
+                                {"p99", optional_number(m.reflex_latency.p99_ms)},
+                                {"max", optional_number(m.reflex_latency.max_ms)},
+                                {"count", m.reflex_latency.count}};
+  j["other_reflexes"] = m.other_reflexes;
+  j["counts"] = m.counts ? counts_json(*m.counts) : Json(nullptr);
+  j["video"] = Json{{"enabled", m.video.enabled},
+                    {"written", m.video.written},
+                    {"frames", m.video.frames},
+                    {"dropped", m.video.dropped}};
+  j["video_error"] = m.video.error ? Json(*m.video.error) : Json(nullptr);
+  j["warnings"] = m.warnings;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace experiments

@@ -1,0 +1,277 @@
+#include "scenario_parameters.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <stdexcept>
+#include <type_traits>
+
+#include "robots/robot_config.hpp"
+#include "scenario_values.hpp"
+
+namespace experiments::detail {
+
+namespace {
+
+// A reference to the field a parameter sets. The writer reads through the same accessor; it
+// never modifies the scenario it is given.
+template <class T>
+using Field = T& (*)(Scenario&);
+
+template <class T>
+T& field(const Scenario& s, Field<T> f) {
+  return f(const_cast<Scenario&>(s));
+}
+
+Parameter number(std::string element, std::string attribute, NumberRange range, Field<double> f) {
+  return {std::move(element), std::move(attribute),
+          [f, range](Scenario& s, std::string_view text, const SetContext&) { f(s) = parse_number(text, range); },
+          [f](const Scenario& s) -> std::optional<std::string> { return format_number(field(s, f)); }};
+}
+
+template <class T>
+Parameter integer(std::string element, std::string attribute, std::int64_t lo, std::int64_t hi, Field<T> f) {
+  return {std::move(element), std::move(attribute),
+          [f, lo, hi](Scenario& s, std::string_view text, const SetContext&) {
+            f(s) = static_cast<T>(parse_integer(text, lo, hi));
+          },
+          [f](const Scenario& s) -> std::optional<std::string> { return std::to_string(field(s, f)); }};
+}
+
+// Video frames are encoded as H.264, which wants even sizes.
+Parameter even_size(std::string element, std::string attribute, Field<int> f) {
+  return {std::move(element), std::move(attribute),
+          [f](Scenario& s, std::string_view text, const SetContext&) {
+            const std::int64_t v = parse_integer(text, 16, 4096);
+            if (v % 2 != 0) throw std::invalid_argument("expected an even integer in [16, 4096], got '" + std::string(text) + "'");
+            f(s) = static_cast<int>(v);
+          },
+          [f](const Scenario& s) -> std::optional<std::string> { return std::to_string(field(s, f)); }};
+}
+
+Parameter boolean(std::string element, std::string attribute, Field<bool> f) {
+  return {std::move(element), std::move(attribute),
+          [f](Scenario& s, std::string_view text, const SetContext&) { f(s) = parse_bool(text); },
+          [f](const Scenario& s) -> std::optional<std::string> { return format_bool(field(s, f)); }};
+}
+
+Parameter index_list(std::string element, std::string attribute, int count, std::string what,
+                     Field<std::vector<int>> f) {
+  return {std::move(element), std::move(attribute),
+          [f, count, what](Scenario& s, std::string_view text, const SetContext&) {
+            f(s) = parse_index_list(text, count, what);
+          },
+          [f](const Scenario& s) -> std::optional<std::string> { return format_index_list(field(s, f)); }};
+}
+
+template <class Enum>
+Parameter choice(std::string element, std::string attribute, std::vector<std::string_view> names,
+                 std::vector<Enum> values, Field<Enum> f) {
+  return {std::move(element), std::move(attribute),
+          [f, names, values](Scenario& s, std::string_view text, const SetContext&) {
+            f(s) = values[parse_choice(text, names)];
+          },
+          [f, names, values](const Scenario& s) -> std::optional<std::string> {
+            const auto it = std::find(values.begin(), values.end(), field(s, f));
+            return std::string(names[static_cast<std::size_t>(it - values.begin())]);
+          }};
+}
+
+// A world file: resolved against the scenario's folder, and it must exist.
+Parameter world_file(std::string attribute, WorldFormat format) {
+  return {"world", std::move(attribute),
+          [format](Scenario& s, std::string_view text, const SetContext& ctx) {
+            if (text.empty()) throw std::invalid_argument("expected a file path, got ''");
+            const std::filesystem::path p = std::filesystem::weakly_canonical(ctx.base_dir / std::filesystem::path(text));
+            if (!std::filesystem::is_regular_file(p)) throw std::invalid_argument("no such file '" + p.string() + "'");
+            s.world_format = format;
+            s.world_file = p;
+          },
+          [format](const Scenario& s) -> std::optional<std::string> {
+            if (s.world_format != format || s.world_file.empty()) return std::nullopt;
+            return s.world_file.string();
+          }};
+}
+
+// The start pose: setting any coordinate gives the scenario a start (the others 0 until set).
+Parameter start_coordinate(std::string attribute, double robots::Pose2D::*coordinate) {
+  return {"start", std::move(attribute),
+          [coordinate](Scenario& s, std::string_view text, const SetContext&) {
+            if (!s.start) s.start = robots::Pose2D{};
+            (*s.start).*coordinate = parse_number(text, NumberRange::any());
+          },
+          [coordinate](const Scenario& s) -> std::optional<std::string> {
+            if (!s.start) return std::nullopt;
+            return format_number((*s.start).*coordinate);
+          }};
+}
+
+bool is_name(std::string_view text, bool allow_dots) {
+  if (text.empty()) return false;
+  return std::all_of(text.begin(), text.end(), [&](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || (allow_dots && c == '.');
+  });
+}
+
+std::vector<Parameter> make_parameters() {
+  using robots::LoopMode;
+  std::vector<Parameter> p;
+  p.push_back({"scenario", "name",
+               [](Scenario& s, std::string_view text, const SetContext&) {
+                 if (!is_name(text, true)) {
+                   throw std::invalid_argument("expected a name of letters, digits, '.', '_' or '-', got '" +
+                                               std::string(text) + "'");
+                 }
+                 s.name = text;
+               },
+               [](const Scenario& s) -> std::optional<std::string> { return s.name; }});
+
+  p.push_back(world_file("mjcf", WorldFormat::mjcf));
+  p.push_back(world_file("map", WorldFormat::map_yaml));
+
+  p.push_back(start_coordinate("x", &robots::Pose2D::x));
+  p.push_back(start_coordinate("y", &robots::Pose2D::y));
+  p.push_back(start_coordinate("theta", &robots::Pose2D::theta));
+
+  p.push_back(boolean("robot.sonar", "enabled", [](Scenario& s) -> bool& { return s.robot.sonar.enabled; }));
+  p.push_back(integer<int>("robot.sonar", "rays_per_cone", 1, 64,
+                           [](Scenario& s) -> int& { return s.robot.sonar.rays_per_cone; }));
+  p.push_back(number("robot.sonar", "cone_aperture_deg", NumberRange::open(0, 180),
+                     [](Scenario& s) -> double& { return s.robot.sonar.cone_aperture_deg; }));
+  p.push_back(number("robot.sonar", "min_range_m", NumberRange::at_least(0),
+                     [](Scenario& s) -> double& { return s.robot.sonar.min_range; }));
+  p.push_back(number("robot.sonar", "max_range_m", NumberRange::above(0),
+                     [](Scenario& s) -> double& { return s.robot.sonar.max_range; }));
+  p.push_back(integer<cranium::TimeMs>("robot.sonar", "period_ms", 1, 60000,
+                                       [](Scenario& s) -> cranium::TimeMs& { return s.robot.sonar.period_ms; }));
+  p.push_back(boolean("robot.sonar", "specular_loss", [](Scenario& s) -> bool& { return s.robot.sonar.specular_loss; }));
+  p.push_back(number("robot.sonar", "max_incidence_deg", NumberRange::closed(0, 90),
+                     [](Scenario& s) -> double& { return s.robot.sonar.max_incidence_deg; }));
+  p.push_back(number("robot.bumper", "press_threshold_n", NumberRange::above(0),
+                     [](Scenario& s) -> double& { return s.robot.bumper.press_threshold_n; }));
+  p.push_back(number("robot.motor", "max_speed_mps", NumberRange::above(0),
+                     [](Scenario& s) -> double& { return s.robot.motor.max_speed; }));
+  p.push_back(number("robot.motor", "max_turn_rate_radps", NumberRange::above(0),
+                     [](Scenario& s) -> double& { return s.robot.motor.max_turn_rate; }));
+
+  p.push_back(number("noise.sonar", "range_sd_m", NumberRange::at_least(0),
+                     [](Scenario& s) -> double& { return s.noise.sonar.range_sd_m; }));
+  p.push_back(number("noise.sonar", "bias_m", NumberRange::any(),
+                     [](Scenario& s) -> double& { return s.noise.sonar.bias_m; }));
+  p.push_back(number("noise.sonar", "dropout_probability", NumberRange::closed(0, 1),
+                     [](Scenario& s) -> double& { return s.noise.sonar.dropout_probability; }));
+  p.push_back(number("noise.sonar", "spurious_max_range_probability", NumberRange::closed(0, 1),
+                     [](Scenario& s) -> double& { return s.noise.sonar.spurious_max_range_probability; }));
+  p.push_back(index_list("noise.sonar", "dead", robots::sonar_count, "transducer",
+                         [](Scenario& s) -> std::vector<int>& { return s.noise.sonar.dead; }));
+  p.push_back(index_list("noise.sonar", "stuck", robots::sonar_count, "transducer",
+                         [](Scenario& s) -> std::vector<int>& { return s.noise.sonar.stuck; }));
+  p.push_back(index_list("noise.bumper", "dead_panels", robots::bumper_panel_count, "bumper panel",
+                         [](Scenario& s) -> std::vector<int>& { return s.noise.bumper.dead_panels; }));
+  p.push_back(number("noise.odometry", "left_scale_error", NumberRange::above(-1),
+                     [](Scenario& s) -> double& { return s.noise.odometry.left_scale_error; }));
+  p.push_back(number("noise.odometry", "right_scale_error", NumberRange::above(-1),
+                     [](Scenario& s) -> double& { return s.noise.odometry.right_scale_error; }));
+  p.push_back(number("noise.odometry", "slip_sd_per_sqrt_rad", NumberRange::at_least(0),
+                     [](Scenario& s) -> double& { return s.noise.odometry.slip_sd_per_sqrt_rad; }));
+
+  p.push_back({"model", "name",
+               [](Scenario& s, std::string_view text, const SetContext& ctx) {
+                 if (!ctx.models.find(text)) {
+                   std::string known;
+                   for (const cera::ModelInfo* m : ctx.models.list()) known += (known.empty() ? "" : ", ") + m->name;
+                   throw std::invalid_argument("unknown cognitive model '" + std::string(text) + "' (known: " + known + ")");
+                 }
+                 s.model = text;
+               },
+               [](const Scenario& s) -> std::optional<std::string> { return s.model; }});
+  p.push_back(integer<cranium::TimeMs>("model", "period_ms", 1, 3600000,
+                                       [](Scenario& s) -> cranium::TimeMs& { return s.model_period_ms; }));
+
+  p.push_back(integer<int>("cranium", "workers", 0, 64, [](Scenario& s) -> int& { return s.workers; }));
+
+  p.push_back(number("run", "duration_s", NumberRange::left_open(0, 1e7),
+                     [](Scenario& s) -> double& { return s.duration_s; }));
+  p.push_back(choice<LoopMode>("run", "mode", {"lockstep", "fast", "realtime"},
+                               {LoopMode::lockstep, LoopMode::fast, LoopMode::realtime},
+                               [](Scenario& s) -> LoopMode& { return s.mode; }));
+  p.push_back({"run", "seed",
+               [](Scenario& s, std::string_view text, const SetContext&) { s.seed = parse_unsigned(text); },
+               [](const Scenario& s) -> std::optional<std::string> { return std::to_string(s.seed); }});
+  p.push_back(integer<cranium::TimeMs>("run", "cycle_period_ms", 1, 10000,
+                                       [](Scenario& s) -> cranium::TimeMs& { return s.cycle_period_ms; }));
+  p.push_back(number("run", "realtime_factor", NumberRange::left_open(0, 1000),
+                     [](Scenario& s) -> double& { return s.realtime_factor; }));
+
+  p.push_back(boolean("video", "enabled", [](Scenario& s) -> bool& { return s.video.enabled; }));
+  p.push_back(even_size("video", "width", [](Scenario& s) -> int& { return s.video.width; }));
+  p.push_back(even_size("video", "height", [](Scenario& s) -> int& { return s.video.height; }));
+  p.push_back(number("video", "fps", NumberRange::left_open(0, 240), [](Scenario& s) -> double& { return s.video.fps; }));
+
+  p.push_back(choice<TraceLevel>("trace", "level", {"none", "commands", "standard", "full"},
+                                 {TraceLevel::none, TraceLevel::commands, TraceLevel::standard, TraceLevel::full},
+                                 [](Scenario& s) -> TraceLevel& { return s.trace; }));
+  return p;
+}
+
+}  // namespace
+
+const std::vector<Parameter>& parameters() {
+  static const std::vector<Parameter> table = make_parameters();
+  return table;
+}
+
+const Parameter* find_parameter(std::string_view path) {
+  for (const Parameter& p : parameters()) {
+    if (p.path() == path) return &p;
+  }
+  return nullptr;
+}
+
+const std::vector<std::string>& element_paths() {
+  static const std::vector<std::string> paths = [] {
+    std::vector<std::string> out;
+    const auto add = [&](const std::string& path) {
+      if (path == kRootElement || std::find(out.begin(), out.end(), path) != out.end()) return;
+      // parents first: "robot" before "robot.sonar"
+      for (std::size_t dot = path.find('.'); dot != std::string::npos; dot = path.find('.', dot + 1)) {
+        const std::string parent = path.substr(0, dot);
+        if (std::find(out.begin(), out.end(), parent) == out.end()) out.push_back(parent);
+      }
+      out.push_back(path);
+    };
+    for (const Parameter& p : parameters()) {
+      add(p.element);
+      if (p.element == "model") add(std::string(kModelParamsElement));
+    }
+    return out;
+  }();
+  return paths;
+}
+
+std::vector<std::string> child_elements(std::string_view element) {
+  std::vector<std::string> out;
+  for (const std::string& path : element_paths()) {
+    const std::size_t dot = path.rfind('.');
+    const std::string_view parent = dot == std::string::npos ? std::string_view() : std::string_view(path).substr(0, dot);
+    if (parent == element) out.push_back(dot == std::string::npos ? path : path.substr(dot + 1));
+  }
+  return out;
+}
+
+std::vector<std::string> attributes_of(std::string_view element) {
+  std::vector<std::string> out;
+  for (const Parameter& p : parameters()) {
+    if (p.element == element) out.push_back(p.attribute);
+  }
+  return out;
+}
+
+void set_model_param(Scenario& s, std::string_view name, std::string_view text) {
+  if (!is_name(name, false)) {
+    throw std::invalid_argument("expected a parameter name of letters, digits, '_' or '-', got '" +
+                                std::string(name) + "'");
+  }
+  s.model_params[std::string(name)] = parse_number(text, NumberRange::any());
+}
+
+}  // namespace experiments::detail

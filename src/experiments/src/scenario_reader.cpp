@@ -1,0 +1,138 @@
+// Scenario files: XML -> Scenario, through the parameter table. Every error names the file,
+// the line of the element or attribute at fault and what was expected.
+#include <fstream>
+#include <sstream>
+
+#include <tinyxml2.h>
+
+#include "experiments/scenario.hpp"
+#include "scenario_parameters.hpp"
+
+namespace experiments {
+
+namespace {
+
+using detail::Parameter;
+using detail::SetContext;
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+class Reader {
+ public:
+  Reader(const std::string& source, const SetContext& ctx, Scenario& scenario)
+      : source_(source), ctx_(ctx), s_(scenario) {}
+
+  void read(const tinyxml2::XMLDocument& doc) {
+    const tinyxml2::XMLElement* root = doc.RootElement();
+    if (!root) fail(1, "expected a <scenario> element, found none");
+    if (std::string_view(root->Name()) != detail::kRootElement) {
+      fail(root->GetLineNum(), "expected the root element <scenario>, got <" + std::string(root->Name()) + ">");
+    }
+    s_.origins[std::string(detail::kRootElement)] = at(root->GetLineNum());
+    read_element(*root, std::string(detail::kRootElement));
+    if (!s_.origins.contains("world")) fail(root->GetLineNum(), "<scenario> needs a <world> element");
+  }
+
+ private:
+  [[noreturn]] void fail(int line, const std::string& what) const { throw ScenarioError(at(line) + ": " + what); }
+  std::string at(int line) const { return source_ + ":" + std::to_string(line); }
+
+  // `path` is the element's path ("scenario" for the root, "noise.sonar").
+  void read_element(const tinyxml2::XMLElement& e, const std::string& path) {
+    const bool root = path == detail::kRootElement;
+    for (const tinyxml2::XMLNode* n = e.FirstChild(); n; n = n->NextSibling()) {
+      if (n->ToText()) fail(n->GetLineNum(), "unexpected text in <" + std::string(e.Name()) + "> (settings are attributes)");
+    }
+    for (const tinyxml2::XMLAttribute* a = e.FirstAttribute(); a; a = a->Next()) read_attribute(*a, e, path);
+    check_required(e, path);
+
+    for (const tinyxml2::XMLElement* c = e.FirstChildElement(); c; c = c->NextSiblingElement()) {
+      const std::string name = c->Name();
+      const std::string child_path = root ? name : path + "." + name;
+      const std::vector<std::string> allowed = detail::child_elements(root ? "" : path);
+      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+        fail(c->GetLineNum(), "unknown element <" + name + "> in <" + std::string(e.Name()) + ">" +
+                                  (allowed.empty() ? " (it has no child elements)"
+                                                   : " (expected one of: " + joined(allowed) + ")"));
+      }
+      if (const auto it = s_.origins.find(child_path); it != s_.origins.end()) {
+        fail(c->GetLineNum(), "duplicate element <" + name + "> (first given at " + it->second + ")");
+      }
+      s_.origins[child_path] = at(c->GetLineNum());
+      read_element(*c, child_path);
+    }
+  }
+
+  void read_attribute(const tinyxml2::XMLAttribute& a, const tinyxml2::XMLElement& e, const std::string& path) {
+    const std::string name = a.Name();
+    const std::string full = path + "." + name;
+    try {
+      if (path == detail::kModelParamsElement) {
+        detail::set_model_param(s_, name, a.Value());
+      } else if (const Parameter* p = detail::find_parameter(full)) {
+        p->set(s_, a.Value(), ctx_);
+      } else {
+        const std::vector<std::string> allowed = detail::attributes_of(path);
+        fail(a.GetLineNum(), "unknown attribute '" + name + "' of <" + std::string(e.Name()) + ">" +
+                                 (allowed.empty() ? " (it has none)" : " (expected one of: " + joined(allowed) + ")"));
+      }
+    } catch (const std::invalid_argument& error) {
+      fail(a.GetLineNum(), full + ": " + error.what());
+    }
+    s_.origins[full] = at(a.GetLineNum());
+  }
+
+  // The few attributes that must be given when their element is.
+  void check_required(const tinyxml2::XMLElement& e, const std::string& path) const {
+    if (path == "world") {
+      const bool mjcf = e.Attribute("mjcf") != nullptr, map = e.Attribute("map") != nullptr;
+      if (!mjcf && !map) fail(e.GetLineNum(), "<world> needs attribute 'mjcf' (an MJCF file) or 'map' (a map_server YAML)");
+      if (mjcf && map) fail(e.GetLineNum(), "<world> takes 'mjcf' or 'map', not both");
+    }
+    if (path == "start") {
+      for (const char* required : {"x", "y"}) {
+        if (!e.Attribute(required)) fail(e.GetLineNum(), "<start> needs attribute '" + std::string(required) + "'");
+      }
+    }
+  }
+
+  const std::string& source_;
+  const SetContext& ctx_;
+  Scenario& s_;
+};
+
+}  // namespace
+
+Scenario parse_scenario(std::string_view xml, const std::string& source, const std::filesystem::path& base_dir,
+                        const cera::ModelRegistry& models) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) {
+    const int line = doc.ErrorLineNum() > 0 ? doc.ErrorLineNum() : 1;
+    throw ScenarioError(source + ":" + std::to_string(line) + ": malformed XML (" + doc.ErrorName() + ")");
+  }
+  Scenario scenario;
+  scenario.source = source;
+  const SetContext ctx{std::filesystem::absolute(base_dir), models};
+  // without a name attribute, the scenario is named after its file
+  try {
+    detail::find_parameter("scenario.name")->set(scenario, std::filesystem::path(source).stem().string(), ctx);
+  } catch (const std::invalid_argument&) {
+    scenario.name = "scenario";
+  }
+  Reader(source, ctx, scenario).read(doc);
+  return scenario;
+}
+
+Scenario load_scenario(const std::filesystem::path& file, const cera::ModelRegistry& models) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in || std::filesystem::is_directory(file)) throw ScenarioError(file.string() + ": cannot read the scenario file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scenario(text.str(), file.string(), std::filesystem::absolute(file).parent_path(), models);
+}
+
+}  // namespace experiments

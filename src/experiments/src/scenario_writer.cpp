@@ -1,0 +1,57 @@
+// Scenario -> XML: every parameter of the table written out, so that the file alone reruns the
+// episode.
+#include "experiments/scenario.hpp"
+#include "scenario_parameters.hpp"
+#include "scenario_values.hpp"
+
+namespace experiments {
+
+namespace {
+
+std::string escaped(std::string_view text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// The element at `path` (with its children), or "" when it would be empty.
+std::string element_xml(const Scenario& s, const std::string& path, int depth) {
+  std::string attributes;
+  for (const detail::Parameter& p : detail::parameters()) {
+    if (p.element != path) continue;
+    if (const std::optional<std::string> value = p.get(s)) attributes += " " + p.attribute + "=\"" + escaped(*value) + "\"";
+  }
+  if (path == detail::kModelParamsElement) {
+    for (const auto& [name, value] : s.model_params) attributes += " " + name + "=\"" + detail::format_number(value) + "\"";
+  }
+
+  std::string children;
+  const bool root = path == detail::kRootElement;
+  for (const std::string& child : detail::child_elements(root ? "" : path)) {
+    children += element_xml(s, root ? child : path + "." + child, depth + 1);
+  }
+  if (attributes.empty() && children.empty()) return "";
+
+  const std::string indent(static_cast<std::size_t>(depth) * 2, ' ');
+  const std::string name = path.substr(path.rfind('.') + 1);
+  if (children.empty()) return indent + "<" + name + attributes + "/>\n";
+  return indent + "<" + name + attributes + ">\n" + children + indent + "</" + name + ">\n";
+}
+
+}  // namespace
+
+std::string to_xml(const Scenario& scenario) {
+  return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+         "<!-- Resolved scenario: every setting, defaults included (schema: scenarios/default.xml). -->\n" +
+         element_xml(scenario, std::string(detail::kRootElement), 0);
+}
+
+}  // namespace experiments

@@ -1,0 +1,345 @@
+// Whole episodes through the public API (label "episode"): the folder's files, lockstep
+// determinism (repeated runs, 1 and 2 CRANIUM workers, video on and off), and the ways an
+// episode can end (model error, interruption, divergence).
+#include <algorithm>
+#include <atomic>
+#include <functional>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include "experiments/episode.hpp"
+#include "experiments/output_files.hpp"
+#include "experiments_test_support.hpp"
+
+namespace experiments {
+namespace {
+
+constexpr double kEpisodeSeconds = 20.0;
+
+// A short lockstep episode in the office, no video unless asked.
+Scenario short_office(double seconds = kEpisodeSeconds) {
+  return testing::parse("<scenario name=\"short\">\n"
+                        "  <world mjcf=\"../models/mjcf/worlds/office.xml\"/>\n"
+                        "  <run duration_s=\"" + std::to_string(seconds) + "\" mode=\"lockstep\" seed=\"5\"/>\n"
+                        "  <video enabled=\"false\" width=\"160\" height=\"120\" fps=\"5\"/>\n"
+                        "</scenario>");
+}
+
+nlohmann::json metrics_of(const std::filesystem::path& dir) {
+  return nlohmann::json::parse(testing::read_file(dir / "metrics.json"));
+}
+
+// metrics.json without what depends on the wall clock or on rendering.
+std::string comparable_metrics(const std::filesystem::path& dir) {
+  nlohmann::json j = metrics_of(dir);
+  j.erase("wall_time_s");
+  j.erase("video");
+  return j.dump(1);
+}
+
+std::vector<std::string> files_in(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+bool is_png(const std::filesystem::path& p) { return testing::read_file(p).rfind("\x89PNG\r\n\x1a\n", 0) == 0; }
+
+// One lockstep episode of the short office scenario into `dir`, changed by `change`.
+EpisodeResult run_short(const std::filesystem::path& dir, const std::function<void(Scenario&)>& change = {}) {
+  Scenario s = short_office();
+  if (change) change(s);
+  EpisodeOptions o;
+  o.out_dir = dir;
+  return run_episode(s, o);
+}
+
+TEST(LockstepEpisode, WritesEveryOutputAndNoTemporaryFile) {
+  testing::TempDir dir;
+  const EpisodeResult r = run_short(dir.path());
+  EXPECT_EQ(r.status, EpisodeStatus::completed);
+  EXPECT_EQ(r.out_dir, dir.path());
+  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"coverage.csv", "coverage.png", "map.png", "metrics.json",
+                                                            "scenario.xml", "trace.jsonl"}));
+  EXPECT_TRUE(is_png(dir / "map.png"));
+  EXPECT_TRUE(is_png(dir / "coverage.png"));
+
+  // metrics: present and sane
+  const nlohmann::json m = metrics_of(dir.path());
+  EXPECT_EQ(m["status"], "completed");
+  EXPECT_EQ(m["seed"], 5);
+  EXPECT_EQ(m["model"], "curiosity");
+  EXPECT_EQ(m["world"], "office");
+  EXPECT_EQ(m["mode"], "lockstep");
+  EXPECT_EQ(m["sim_time_s"], kEpisodeSeconds);
+  EXPECT_GT(m["wall_time_s"].get<double>(), 0.0);
+  EXPECT_EQ(m["steps"], 10000);
+  EXPECT_EQ(m["cycles"], 2000);
+  EXPECT_GT(m["reachable_area_m2"].get<double>(), 50.0);   // the office's free floor, 12 m x 9 m less walls
+  EXPECT_LT(m["reachable_area_m2"].get<double>(), 108.0);
+  const double coverage = m["coverage_final"];
+  EXPECT_GT(coverage, 0.0);
+  EXPECT_LE(coverage, 1.0);
+  EXPECT_TRUE(m["time_to_coverage_s"].contains("0.5"));
+  EXPECT_TRUE(m["time_to_coverage_s"].contains("0.8"));
+  EXPECT_GT(m["path_length_m"].get<double>(), 0.5);
+  EXPECT_LT(m["path_length_m"].get<double>(), 1.2 * kEpisodeSeconds);  // never faster than the motors allow
+  EXPECT_GE(m["bumper_events"].get<int>(), 0);
+  EXPECT_GE(m["bump_max_duration_s"].get<double>(), 0.0);
+  for (const char* k : {"p50", "p99", "max", "count"}) EXPECT_TRUE(m["reflex_latency_ms"].contains(k)) << k;
+  EXPECT_EQ(m["reflex_latency_ms"]["count"].get<int>() > 0, m["bumper_events"].get<int>() > 0);
+  if (!m["reflex_latency_ms"]["max"].is_null()) {
+    EXPECT_LT(m["reflex_latency_ms"]["max"].get<double>(), 10.0);  // within a cycle
+  }
+  EXPECT_GT(m["counts"]["core_cycles"].get<int>(), 150);
+  EXPECT_GT(m["counts"]["physical"]["posted"].get<int>(), 1000);
+  EXPECT_GT(m["counts"]["mission"]["posted"].get<int>(), 10);
+  EXPECT_GT(m["counts"]["motor_commands"].get<int>(), 0);
+  EXPECT_EQ(m["video"]["enabled"], false);
+  EXPECT_TRUE(m["video_error"].is_null());
+  EXPECT_EQ(r.metrics.coverage_final, coverage);
+
+  // coverage.csv: a row per simulated second and one at the end
+  std::istringstream csv(testing::read_file(dir / "coverage.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "time_s,coverage");
+  std::vector<std::pair<double, double>> rows;
+  while (std::getline(csv, line)) {
+    const std::size_t comma = line.find(',');
+    ASSERT_NE(comma, std::string::npos) << line;
+    rows.emplace_back(std::stod(line.substr(0, comma)), std::stod(line.substr(comma + 1)));
+  }
+  ASSERT_EQ(rows.size(), static_cast<std::size_t>(kEpisodeSeconds) + 1);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(rows[i].first, static_cast<double>(i));
+    EXPECT_GE(rows[i].second, 0.0);
+    EXPECT_LE(rows[i].second, 1.0);
+  }
+  EXPECT_EQ(rows.back().second, coverage);
+  EXPECT_GT(rows.back().second, rows.front().second);
+
+  // trace.jsonl: one JSON object per line, from all three layers, within the episode
+  std::istringstream trace(testing::read_file(dir / "trace.jsonl"));
+  std::size_t lines = 0;
+  std::int64_t last_t = 0;
+  std::set<std::string> workspaces;
+  while (std::getline(trace, line)) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    ASSERT_TRUE(j.is_object());
+    last_t = std::max<std::int64_t>(last_t, j["t"]);
+    workspaces.insert(j["ws"].get<std::string>());
+    ++lines;
+  }
+  EXPECT_GT(lines, 1000u);
+  EXPECT_EQ(workspaces, (std::set<std::string>{"core", "mission", "physical"}));
+  EXPECT_LE(last_t, static_cast<std::int64_t>(kEpisodeSeconds * 1000));
+
+  // scenario.xml: resolved, and it reads back to itself
+  const Scenario written = load_scenario(dir / "scenario.xml");
+  ASSERT_TRUE(written.start.has_value());
+  EXPECT_EQ(to_xml(written), testing::read_file(dir / "scenario.xml"));
+  EXPECT_EQ(written.seed, 5u);
+  EXPECT_EQ(written.duration_s, kEpisodeSeconds);
+  EXPECT_EQ(written.world_file, std::filesystem::weakly_canonical(testing::world_file("office")));
+}
+
+TEST(LockstepEpisode, IsAPureFunctionOfTheScenarioWhateverTheWorkerCount) {
+  testing::TempDir dir;
+  run_short(dir / "first");
+  run_short(dir / "again");
+  run_short(dir / "two_workers", [](Scenario& s) { set_parameter(s, "cranium.workers", "2", "test"); });
+  const std::string trace = testing::read_file(dir / "first/trace.jsonl");
+  EXPECT_EQ(trace, testing::read_file(dir / "again/trace.jsonl"));
+  EXPECT_EQ(trace, testing::read_file(dir / "two_workers/trace.jsonl"));
+  EXPECT_EQ(comparable_metrics(dir / "first"), comparable_metrics(dir / "again"));
+  EXPECT_EQ(testing::read_file(dir / "first/coverage.csv"), testing::read_file(dir / "again/coverage.csv"));
+  EXPECT_EQ(testing::read_file(dir / "first/coverage.csv"), testing::read_file(dir / "two_workers/coverage.csv"));
+  nlohmann::json two = metrics_of(dir / "two_workers");
+  EXPECT_EQ(two["workers"], 2);
+  two["workers"] = 1;
+  two.erase("wall_time_s");
+  two.erase("video");
+  EXPECT_EQ(two.dump(1), comparable_metrics(dir / "first"));
+}
+
+TEST(LockstepEpisode, VideoOnOrOffChangesNoMetricAndNoTraceLine) {
+  testing::TempDir dir;
+  run_short(dir / "without");
+  run_short(dir / "with", [](Scenario& s) { set_parameter(s, "video.enabled", "true", "test"); });
+  EXPECT_EQ(comparable_metrics(dir / "without"), comparable_metrics(dir / "with"));
+  EXPECT_EQ(testing::read_file(dir / "without/trace.jsonl"), testing::read_file(dir / "with/trace.jsonl"));
+  EXPECT_EQ(files_in(dir / "with"), (std::vector<std::string>{"coverage.csv", "coverage.png", "map.png", "metrics.json",
+                                                             "scenario.xml", "trace.jsonl", "video.mp4"}));
+  EXPECT_GT(std::filesystem::file_size(dir / "with/video.mp4"), 1000u);
+  const nlohmann::json v = metrics_of(dir / "with");
+  EXPECT_EQ(v["video"]["enabled"], true);
+  EXPECT_EQ(v["video"]["written"], true);
+  // frames at t = 0, 1/fps, ..., the end: 5 fps of simulated time
+  EXPECT_EQ(v["video"]["frames"], static_cast<int>(kEpisodeSeconds * 5) + 1);
+  EXPECT_EQ(v["video"]["dropped"], 0);
+}
+
+// --- free-running modes ----------------------------------------------------------------
+
+TEST(FreeRunningEpisode, FastModeRunsCeraBesideThePhysicsOnAThreadPool) {
+  Scenario s = short_office(3);
+  set_parameter(s, "run.mode", "fast", "test");
+  set_parameter(s, "cranium.workers", "2", "test");
+  testing::TempDir dir;
+  EpisodeOptions o;
+  o.out_dir = dir.path();
+  const EpisodeResult r = run_episode(s, o);
+  ASSERT_EQ(r.status, EpisodeStatus::completed) << r.metrics.message;
+  EXPECT_EQ(r.metrics.mode, "fast");
+  EXPECT_EQ(r.metrics.sim_time_s, 3.0);
+  EXPECT_EQ(r.metrics.steps, 1500u);
+  EXPECT_GT(r.metrics.cycles, 0u);
+  EXPECT_LE(r.metrics.cycles, 300u);  // at most one per frame; CERA skips frames it is too slow for
+  EXPECT_GT(r.metrics.counts->physical.posted, 0u);
+  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"coverage.csv", "coverage.png", "map.png", "metrics.json",
+                                                            "scenario.xml", "trace.jsonl"}));
+}
+
+TEST(FreeRunningEpisode, RealtimeModeIsPacedByTheWallClock) {
+  Scenario s = short_office(1);
+  set_parameter(s, "run.mode", "realtime", "test");
+  set_parameter(s, "run.realtime_factor", "2", "test");
+  testing::TempDir dir;
+  EpisodeOptions o;
+  o.out_dir = dir.path();
+  const EpisodeResult r = run_episode(s, o);
+  ASSERT_EQ(r.status, EpisodeStatus::completed) << r.metrics.message;
+  EXPECT_EQ(r.metrics.sim_time_s, 1.0);
+  EXPECT_GE(r.metrics.wall_time_s, 0.5);  // 1 s of simulated time at twice real time
+}
+
+// --- how episodes end ---------------------------------------------------------------------
+
+// Throws from its `throw_at`-th step.
+class ThrowingModel final : public cera::CognitiveModel {
+ public:
+  explicit ThrowingModel(cera::ModelContext& ctx) : throw_at_(static_cast<int>(ctx.params.get("throw_at", 10))) {}
+  cera::CoreCommands step(const cera::CoreInput&) override {
+    if (++steps_ >= throw_at_) throw std::runtime_error("the model gave up");
+    return {};
+  }
+
+ private:
+  int throw_at_;
+  int steps_ = 0;
+};
+
+TEST(EpisodeRunner, AThrowingModelEndsTheEpisodeAsAModelErrorWithItsMessage) {
+  cera::ModelRegistry models;
+  models.add<ThrowingModel>("thrower", "throws");
+  const Scenario s = parse_scenario("<scenario name=\"t\">\n  <world mjcf=\"../models/mjcf/worlds/office.xml\"/>\n"
+                                    "  <model name=\"thrower\" period_ms=\"100\"><params throw_at=\"5\"/></model>\n"
+                                    "  <run duration_s=\"10\"/>\n  <video enabled=\"false\"/>\n</scenario>",
+                                    "t.xml", testing::source_dir() / "scenarios", models);
+  testing::TempDir dir;
+  EpisodeOptions o;
+  o.out_dir = dir.path();
+  o.models = &models;
+  const EpisodeResult r = run_episode(s, o);
+  EXPECT_EQ(r.status, EpisodeStatus::model_error);
+  EXPECT_EQ(exit_code(r.status), 3);
+  const nlohmann::json m = metrics_of(dir.path());
+  EXPECT_EQ(m["status"], "model_error");
+  EXPECT_EQ(m["message"], "the model gave up");
+  EXPECT_LT(m["sim_time_s"].get<double>(), 1.0);  // the 5th core step is at 0.4 s
+  EXPECT_TRUE(std::filesystem::exists(dir / "map.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "trace.jsonl"));
+}
+
+TEST(EpisodeRunner, AStopRequestInterruptsTheEpisodeAndKeepsTheDataSoFar) {
+  std::atomic<bool> stop{false};
+  testing::TempDir dir;
+  EpisodeOptions o;
+  o.out_dir = dir.path();
+  o.stop = &stop;
+  o.before_run = [&](robots::PhysicsLoop& loop) { loop.schedule(3000, [&](robots::Simulation&) { stop = true; }); };
+  const EpisodeResult r = run_episode(short_office(60), o);
+  EXPECT_EQ(r.status, EpisodeStatus::interrupted);
+  const nlohmann::json m = metrics_of(dir.path());
+  EXPECT_EQ(m["status"], "interrupted");
+  EXPECT_NEAR(m["sim_time_s"].get<double>(), 3.0, 0.02);
+  EXPECT_EQ(m["message"], "stop requested at t = 3 s");
+  const std::string csv = testing::read_file(dir / "coverage.csv");
+  // header, t = 0..2, the end (the cycle at t = 3 s saw the request and stopped)
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 3 + 1) << csv;
+  EXPECT_FALSE(m["counts"].is_null());
+}
+
+TEST(EpisodeRunner, DivergingPhysicsEndsTheEpisodeAsDiverged) {
+  testing::TempDir dir;
+  EpisodeOptions o;
+  o.out_dir = dir.path();
+  o.before_run = [](robots::PhysicsLoop& loop) {
+    loop.schedule(500, [](robots::Simulation& sim) { sim.mutable_data()->qvel[0] = std::numeric_limits<double>::infinity(); });
+  };
+  const EpisodeResult r = run_episode(short_office(5), o);
+  EXPECT_EQ(r.status, EpisodeStatus::diverged);
+  const nlohmann::json m = metrics_of(dir.path());
+  EXPECT_EQ(m["status"], "diverged");
+  EXPECT_NE(m["message"].get<std::string>().find("mjWARN_BADQVEL"), std::string::npos) << m["message"];
+  EXPECT_EQ(m["sim_time_s"], 0.5);
+}
+
+TEST(EpisodeRunner, BumpsAreCountedAndTheirReflexLatencyMeasured) {
+  // the robot starts in the corridor facing its north wall and is pushed into it
+  Scenario s = short_office(4);
+  set_parameter(s, "start.x", "1.5", "test");
+  set_parameter(s, "start.y", "0.3", "test");
+  set_parameter(s, "start.theta", "1.5707963267948966", "test");
+  testing::TempDir dir;
+  EpisodeOptions o;
+  o.out_dir = dir.path();
+  o.before_run = [](robots::PhysicsLoop& loop) {
+    loop.schedule(1000, [](robots::Simulation& sim) { sim.push(0.0, 400.0, 400); });
+  };
+  const EpisodeResult r = run_episode(s, o);
+  ASSERT_EQ(r.status, EpisodeStatus::completed) << r.metrics.message;
+  const EpisodeMetrics& m = r.metrics;
+  EXPECT_GE(m.bumper_events, 1);
+  EXPECT_GT(m.bump_max_duration_s, 0.0);
+  ASSERT_GE(m.reflex_latency.count, 1u);
+  EXPECT_GE(*m.reflex_latency.max_ms, 0.0);
+  EXPECT_LT(*m.reflex_latency.max_ms, 10.0);  // the reflex closes inside the physical layer, within a cycle
+  EXPECT_LE(*m.reflex_latency.p50_ms, *m.reflex_latency.p99_ms);
+  EXPECT_GE(m.counts->evasive_behaviors, 1u);
+}
+
+TEST(EpisodeRunner, AnEarlierEpisodesFilesAreNotLeftBehind) {
+  testing::TempDir dir;
+  testing::write_file(dir / "metrics.json", "{\"status\":\"completed\",\"old\":true}");
+  testing::write_file(dir / "video.mp4", "old video");
+  testing::write_file(dir / "metrics.tmp.json", "half");
+  testing::write_file(dir / "notes.txt", "the user's");
+  EpisodeOptions o;
+  o.out_dir = dir.path();
+  run_episode(short_office(1), o);
+  EXPECT_FALSE(metrics_of(dir.path()).contains("old"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "video.mp4"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "metrics.tmp.json"));
+  EXPECT_EQ(testing::read_file(dir / "notes.txt"), "the user's");
+}
+
+TEST(EpisodeRunner, BadInputThrowsBeforeAnythingIsWritten) {
+  testing::TempDir dir;
+  Scenario s = short_office(1);
+  set_parameter(s, "start.x", "6.05", "--set start.x");  // inside the east wall
+  EpisodeOptions o;
+  o.out_dir = dir / "out";
+  EXPECT_THROW(run_episode(s, o), ScenarioError);
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+}
+
+}  // namespace
+}  // namespace experiments

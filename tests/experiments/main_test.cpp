@@ -1,0 +1,148 @@
+// The `cera` program as users run it (label "episode"): exit codes, the summary line, SIGINT,
+// and a renderer that fails without stopping the episode. Each case is its own process.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include "experiments_test_support.hpp"
+
+extern char** environ;
+
+namespace experiments {
+namespace {
+
+struct Process {
+  pid_t pid = -1;
+  std::filesystem::path out;  // stdout
+  std::filesystem::path err;  // stderr
+
+  // Waits for the exit and returns the exit code (-signal if killed).
+  int wait() const {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+  }
+};
+
+// Starts the cera binary with `args`, stdout and stderr to files in `dir`, plus `env` entries.
+Process start(const std::vector<std::string>& args, const std::filesystem::path& dir,
+              const std::vector<std::string>& env = {}) {
+  Process p{-1, dir / "stdout.txt", dir / "stderr.txt"};
+  std::vector<std::string> argv_strings{CERA_BINARY};
+  argv_strings.insert(argv_strings.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_strings) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<std::string> env_strings = env;
+  for (char** e = environ; *e; ++e) env_strings.emplace_back(*e);
+  std::vector<char*> envp;
+  for (std::string& e : env_strings) envp.push_back(e.data());
+  envp.push_back(nullptr);
+
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, p.out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 2, p.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const int rc = posix_spawn(&p.pid, CERA_BINARY, &actions, nullptr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&actions);
+  EXPECT_EQ(rc, 0) << "cannot start " << CERA_BINARY;
+  return p;
+}
+
+// A short office scenario file in `dir`.
+std::filesystem::path scenario_in(const std::filesystem::path& dir, const std::string& extra = "") {
+  const std::filesystem::path file = dir / "short.xml";
+  testing::write_file(file, "<scenario name=\"short\">\n  <world mjcf=\"" + testing::world_file("office").string() +
+                                "\"/>\n  <run duration_s=\"2\"/>\n  <video width=\"160\" height=\"120\" fps=\"5\"/>\n" +
+                                extra + "</scenario>\n");
+  return file;
+}
+
+nlohmann::json metrics_of(const std::filesystem::path& dir) {
+  return nlohmann::json::parse(testing::read_file(dir / "metrics.json"));
+}
+
+TEST(CeraProgram, ACompletedEpisodeExitsZeroAndSaysWhereItsFolderIs) {
+  testing::TempDir dir;
+  const Process p = start({"run", scenario_in(dir.path()).string(), "--no-video", "--out", (dir / "ep").string()}, dir.path());
+  EXPECT_EQ(p.wait(), 0) << testing::read_file(p.err);
+  const std::string out = testing::read_file(p.out);
+  EXPECT_EQ(out.rfind("completed: short (office, curiosity, seed 1, lockstep): coverage ", 0), 0u) << out;
+  EXPECT_NE(out.find("-> " + (dir / "ep").string() + "\n"), std::string::npos) << out;
+  EXPECT_EQ(metrics_of(dir / "ep")["status"], "completed");
+}
+
+TEST(CeraProgram, WithoutOutItWritesUnderResultsInTheCurrentFolder) {
+  testing::TempDir dir;
+  const std::filesystem::path scenario = scenario_in(dir.path());
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  std::filesystem::current_path(dir.path());  // the child inherits it
+  const Process p = start({"run", scenario.string(), "--no-video", "--seed", "4", "--duration", "0.5"}, dir.path());
+  std::filesystem::current_path(cwd);
+  EXPECT_EQ(p.wait(), 0) << testing::read_file(p.err);
+  EXPECT_EQ(metrics_of(dir / "results/short-curiosity-seed4")["seed"], 4);
+}
+
+TEST(CeraProgram, SigintInterruptsTheEpisodeAndItsDataIsWritten) {
+  testing::TempDir dir;
+  const Process p = start({"run", scenario_in(dir.path()).string(), "--no-video", "--duration", "600", "--out",
+                           (dir / "ep").string()},
+                          dir.path());
+  // wait until the episode runs (its coverage has been sampled at least once), then interrupt
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!std::filesystem::exists(dir / "ep/scenario.xml") && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  kill(p.pid, SIGINT);
+  EXPECT_EQ(p.wait(), 3) << testing::read_file(p.err);
+  const nlohmann::json m = metrics_of(dir / "ep");
+  EXPECT_EQ(m["status"], "interrupted");
+  EXPECT_LT(m["sim_time_s"].get<double>(), 600.0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "ep/map.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "ep/coverage.csv"));
+  EXPECT_NE(testing::read_file(p.err).find("cera: interrupted: stop requested at t = "), std::string::npos);
+}
+
+TEST(CeraProgram, AFailingRendererDropsTheVideoButNotTheEpisode) {
+  testing::TempDir dir;
+  const Process p = start({"run", scenario_in(dir.path()).string(), "--out", (dir / "ep").string()}, dir.path(),
+                          {"CERA_RENDER_FAIL=1"});
+  EXPECT_EQ(p.wait(), 0) << testing::read_file(p.err);
+  const nlohmann::json m = metrics_of(dir / "ep");
+  EXPECT_EQ(m["status"], "completed");
+  ASSERT_TRUE(m["video_error"].is_string()) << m.dump();
+  EXPECT_EQ(m["video_error"].get<std::string>().rfind("render_error: ", 0), 0u);
+  EXPECT_EQ(m["video"]["written"], false);
+  for (const auto& e : std::filesystem::directory_iterator(dir / "ep")) {
+    EXPECT_EQ(e.path().filename().string().find("video"), std::string::npos) << e.path();
+  }
+  EXPECT_NE(testing::read_file(p.err).find("cera: video dropped: render_error: "), std::string::npos);
+}
+
+TEST(CeraProgram, BadInputExitsTwoWithTheFileAndLine) {
+  testing::TempDir dir;
+  const std::filesystem::path bad = scenario_in(dir.path(), "  <run seed=\"x\"/>\n");
+  const Process p = start({"run", bad.string()}, dir.path());
+  EXPECT_EQ(p.wait(), 2);
+  EXPECT_EQ(testing::read_file(p.err), bad.string() + ":5: duplicate element <run> (first given at " + bad.string() + ":3)\n");
+}
+
+TEST(CeraProgram, ModelsListsTheModels) {
+  testing::TempDir dir;
+  const Process p = start({"models"}, dir.path());
+  EXPECT_EQ(p.wait(), 0);
+  EXPECT_NE(testing::read_file(p.out).find("curiosity"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace experiments

@@ -1,0 +1,39 @@
+// Temporary names and atomic writes.
+#include <gtest/gtest.h>
+
+#include "experiments/output_files.hpp"
+#include "experiments_test_support.hpp"
+
+namespace experiments {
+namespace {
+
+TEST(OutputFiles, TemporaryNamesKeepTheExtensionLast) {
+  EXPECT_EQ(temporary_path("/a/metrics.json"), "/a/metrics.tmp.json");
+  EXPECT_EQ(temporary_path("/a/map.png"), "/a/map.tmp.png");
+  EXPECT_EQ(temporary_path("/a/trace.jsonl"), "/a/trace.tmp.jsonl");
+  EXPECT_EQ(temporary_path("b/noext"), "b/noext.tmp");
+}
+
+TEST(OutputFiles, WriteAtomicallyLeavesOnlyTheFinalFile) {
+  testing::TempDir dir;
+  write_file_atomically(dir / "m.json", "{\"a\":1}\n");
+  write_file_atomically(dir / "m.json", "{\"a\":2}\n");  // replaces
+  EXPECT_EQ(testing::read_file(dir / "m.json"), "{\"a\":2}\n");
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) names.push_back(e.path().filename().string());
+  EXPECT_EQ(names, (std::vector<std::string>{"m.json"}));
+}
+
+TEST(OutputFiles, FailuresNameTheFile) {
+  testing::TempDir dir;
+  try {
+    write_file_atomically(dir / "missing/m.json", "x");
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "missing/m.tmp.json").string() + ": cannot write the file");
+  }
+  EXPECT_THROW(commit_file(dir / "never_written.csv"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace experiments

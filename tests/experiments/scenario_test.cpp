@@ -1,0 +1,97 @@
+// Parameters by path: set_parameter (the mechanism behind command-line flags and sweeps), the
+// list of paths, and where settings came from.
+#include <gtest/gtest.h>
+
+#include "experiments_test_support.hpp"
+
+namespace experiments {
+namespace {
+
+using testing::scenario_error;
+
+Scenario office_scenario() {
+  return testing::parse("<scenario>\n  <world mjcf=\"../models/mjcf/worlds/office.xml\"/>\n</scenario>");
+}
+
+TEST(Scenario, SetParameterReachesNestedSettingsByPath) {
+  Scenario s = office_scenario();
+  set_parameter(s, "noise.sonar.range_sd_m", "0.05", "--set noise.sonar.range_sd_m");
+  set_parameter(s, "model.name", "null", "--model");
+  set_parameter(s, "run.duration_s", "20", "--duration");
+  set_parameter(s, "robot.sonar.specular_loss", "true", "--set robot.sonar.specular_loss");
+  set_parameter(s, "noise.bumper.dead_panels", "4 5", "--set noise.bumper.dead_panels");
+  set_parameter(s, "model.params.fear_gain", "2.5", "--set model.params.fear_gain");
+  EXPECT_EQ(s.noise.sonar.range_sd_m, 0.05);
+  EXPECT_EQ(s.model, "null");
+  EXPECT_EQ(s.duration_s, 20.0);
+  EXPECT_TRUE(s.robot.sonar.specular_loss);
+  EXPECT_EQ(s.noise.bumper.dead_panels, (std::vector<int>{4, 5}));
+  EXPECT_EQ(s.model_params.at("fear_gain"), 2.5);
+  EXPECT_EQ(s.where("run.duration_s"), "--duration");
+  EXPECT_EQ(s.where("model.params.fear_gain"), "--set model.params.fear_gain");
+}
+
+TEST(Scenario, SettingOneStartCoordinateGivesAStartAtZeroElsewhere) {
+  Scenario s = office_scenario();
+  ASSERT_FALSE(s.start.has_value());
+  set_parameter(s, "start.y", "1.25", "--set start.y");
+  ASSERT_TRUE(s.start.has_value());
+  EXPECT_EQ(s.start->x, 0.0);
+  EXPECT_EQ(s.start->y, 1.25);
+  EXPECT_EQ(s.start->theta, 0.0);
+}
+
+TEST(Scenario, SettingTheWorldResolvesAgainstTheGivenFolderAndSwitchesFormat) {
+  Scenario s = office_scenario();
+  set_parameter(s, "world.map", "mjcf/maps/cave.yaml", "--set world.map", testing::source_dir() / "models");
+  EXPECT_EQ(s.world_format, WorldFormat::map_yaml);
+  EXPECT_EQ(s.world_file, std::filesystem::weakly_canonical(testing::source_dir() / "models/mjcf/maps/cave.yaml"));
+  EXPECT_NE(to_xml(s).find("<world map=\""), std::string::npos);
+  EXPECT_EQ(to_xml(s).find("mjcf=\""), std::string::npos);
+}
+
+TEST(Scenario, BadValuesAndUnknownPathsNameTheOrigin) {
+  Scenario s = office_scenario();
+  EXPECT_EQ(scenario_error([&] { set_parameter(s, "run.seed", "x", "--seed"); }),
+            "--seed: run.seed: expected a non-negative integer below 2^64, got 'x'");
+  EXPECT_EQ(scenario_error([&] { set_parameter(s, "run.speed", "1", "--set run.speed"); }),
+            "--set run.speed: unknown parameter 'run.speed' (cera run --help lists the parameter paths)");
+  EXPECT_EQ(scenario_error([&] { set_parameter(s, "model.name", "hal", "--model"); }),
+            "--model: model.name: unknown cognitive model 'hal' (known: curiosity, frontier, null, random)");
+  EXPECT_EQ(scenario_error([&] { set_parameter(s, "model.params.a.b", "1", "--set model.params.a.b"); }),
+            "--set model.params.a.b: model.params.a.b: expected a parameter name of letters, digits, '_' or '-', got 'a.b'");
+  // a failed setting leaves the scenario as it was
+  EXPECT_EQ(s.seed, 1u);
+  EXPECT_EQ(s.model, "curiosity");
+}
+
+TEST(Scenario, ParameterPathsListEverySettingOnce) {
+  const std::vector<std::string> paths = parameter_paths();
+  for (const char* p : {"scenario.name", "world.mjcf", "world.map", "start.x", "robot.sonar.rays_per_cone",
+                        "noise.sonar.range_sd_m", "noise.odometry.slip_sd_per_sqrt_rad", "model.name",
+                        "model.params.<name>", "cranium.workers", "run.duration_s", "run.mode", "video.fps",
+                        "trace.level"}) {
+    EXPECT_EQ(std::count(paths.begin(), paths.end(), p), 1) << p;
+  }
+  // each one (but the model's own) can be set by its path, with the value the writer gives it
+  const Scenario s = testing::parse("<scenario>\n  <world mjcf=\"../models/mjcf/worlds/office.xml\"/>\n"
+                                    "  <start x=\"0\" y=\"0\"/>\n</scenario>");
+  const std::string xml = to_xml(s);
+  for (const std::string& path : paths) {
+    if (path == "model.params.<name>" || path == "world.map") continue;
+    const std::string attribute = path.substr(path.rfind('.') + 1);
+    const std::size_t at = xml.find(" " + attribute + "=\"");
+    ASSERT_NE(at, std::string::npos) << path;
+  }
+}
+
+TEST(Scenario, NamesOfEnumsAreTheFilesWords) {
+  EXPECT_STREQ(to_string(robots::LoopMode::lockstep), "lockstep");
+  EXPECT_STREQ(to_string(robots::LoopMode::fast), "fast");
+  EXPECT_STREQ(to_string(robots::LoopMode::realtime), "realtime");
+  EXPECT_STREQ(to_string(TraceLevel::commands), "commands");
+  EXPECT_STREQ(to_string(WorldFormat::map_yaml), "map");
+}
+
+}  // namespace
+}  // namespace experiments
