@@ -24,6 +24,14 @@ endif()
 
 add_compile_options(-Wall -Wextra)
 
+# ccache, where installed, shares objects between build trees (sanitizer and plain builds,
+# several helpers' trees); CCACHE_BASEDIR makes its keys independent of the tree's path.
+find_program(CERA_CCACHE ccache)
+if(CERA_CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_CURRENT_SOURCE_DIR} ${CERA_CCACHE})
+  set(CMAKE_C_COMPILER_LAUNCHER ${CMAKE_CXX_COMPILER_LAUNCHER})
+endif()
+
 # The project's root, so that programs and tests find models/ and scenarios/ from a build tree.
 set(CERA_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 

@@ -3,24 +3,10 @@
 find_package(tinyxml2 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-add_library(experiments
-  src/agent_views.cpp
-  src/cli.cpp
-  src/contact_episodes.cpp
-  src/coverage.cpp
-  src/episode_runner.cpp
-  src/episode_setup.cpp
-  src/episode_trace.cpp
-  src/episode_video.cpp
-  src/metrics_json.cpp
-  src/output_files.cpp
-  src/reflex_latency.cpp
-  src/scenario.cpp
-  src/scenario_parameters.cpp
-  src/scenario_reader.cpp
-  src/scenario_values.cpp
-  src/scenario_writer.cpp
-)
+# every source but the program's main (new files join without editing this list)
+file(GLOB experiments_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(REMOVE_ITEM experiments_sources ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
+add_library(experiments ${experiments_sources})
 target_include_directories(experiments
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

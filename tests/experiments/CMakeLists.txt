@@ -29,3 +29,8 @@ cera_add_gtest(NAME experiments_program_test
   LABELS episode experiments)
 target_compile_definitions(experiments_program_test PRIVATE CERA_BINARY="$<TARGET_FILE:cera_cli>")
 add_dependencies(experiments_program_test cera_cli)
+
+# sweeps and model comparison (cera sweep, cera compare)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sweep/CMakeLists.txt)
+  add_subdirectory(sweep)
+endif()
