@@ -52,3 +52,10 @@ endif()
 if(CERA_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# libFuzzer targets for the parsers (clang only; configure a tree of its own with
+# -DCMAKE_CXX_COMPILER=clang++ -DCERA_SANITIZER=address -DCERA_BUILD_FUZZ=ON: scripts/fuzz.sh).
+option(CERA_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang)" OFF)
+if(CERA_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()

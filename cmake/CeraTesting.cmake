@@ -1,5 +1,6 @@
 # cera_add_gtest(NAME <target> SOURCES <files...> LIBS <targets...> [LABELS <labels...>] [TIMEOUT <s>])
-# Builds one GoogleTest executable and registers each of its tests with CTest.
+# Builds one GoogleTest executable and registers each of its tests with CTest; the target
+# cera_tests_<label> depends on every such executable with that label.
 include(GoogleTest)
 function(cera_add_gtest)
   cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
@@ -11,6 +12,14 @@ function(cera_add_gtest)
   target_compile_definitions(${T_NAME} PRIVATE CERA_SOURCE_DIR="${CERA_SOURCE_DIR}")
   # gtest_discover_tests splits list values: pass several labels as one escaped list
   string(REPLACE ";" "\\;" labels "${T_LABELS}")
+  # cera_tests_<label> builds every test program with that label (the sanitizer stages of
+  # scripts/run_tests.sh build only what they run: cmake --build ... --target cera_tests_threaded)
+  foreach(label ${T_LABELS})
+    if(NOT TARGET cera_tests_${label})
+      add_custom_target(cera_tests_${label})
+    endif()
+    add_dependencies(cera_tests_${label} ${T_NAME})
+  endforeach()
   gtest_discover_tests(${T_NAME}
     WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
     DISCOVERY_TIMEOUT 120

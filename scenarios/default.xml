@@ -40,18 +40,70 @@
     </model>
     <cranium workers="1"/>                        CRANIUM worker threads (0: the runner's thread;
                                                     fast and realtime need at least 1)
-    <run duration_s="300" mode="lockstep" seed="1" cycle_period_ms="10" realtime_factor="1"/>
+    <run duration_s="300" mode="lockstep" seed="1" cycle_period_ms="10" realtime_factor="1"
+         watchdog_ms="10000"/>
                                                   mode: lockstep (deterministic: CERA runs every
                                                     cycle_period_ms of simulated time and the
                                                     physics waits for it), fast (free running,
                                                     unpaced) or realtime (paced to the wall clock
                                                     times realtime_factor); cycle_period_ms: a
-                                                    multiple of the physics timestep (2 ms)
+                                                    multiple of the physics timestep (2 ms);
+                                                    watchdog_ms: a CERA cycle running longer than
+                                                    this (wall clock) ends the episode as
+                                                    model_hung (0: no watchdog)
     <video enabled="true" width="640" height="480" fps="30"/>
                                                   width, height: even; fps: frames per simulated
                                                     second
     <trace level="standard"/>                     none, commands (wins, commands, errors),
                                                     standard (all but activation dumps) or full
+    <events>                                      SCRIPTED EVENTS, any number, each at at_s
+                                                    (REQUIRED; simulated seconds, whole ms), run
+                                                    before the physics step at that time senses;
+                                                    events at one time run in file order. Each
+                                                    writes a trace line {"ws":"episode",
+                                                    "ev":"scripted","do":ELEMENT,...}.
+      <set at_s="" path="" value=""/>             path REQUIRED: a noise.* parameter (as above)
+                                                    or model.params.NAME; value REQUIRED, as that
+                                                    parameter takes it. A model parameter reaches
+                                                    the model at its next core step: the model is
+                                                    built again with it (its state starts afresh)
+      <kill_sonar at_s="" index=""/>              transducer 0..7 never echoes (noise.sonar.dead)
+      <stick_sonar at_s="" index=""/>             transducer repeats its last reading (stuck)
+      <revive_sonar at_s="" index=""/>            transducer neither dead nor stuck any more
+      <kill_bumper at_s="" index=""/>             panel 0..9 never pressed (dead_panels)
+      <revive_bumper at_s="" index=""/>
+      <drop_obstacle at_s="" index="" x="" y="" theta="0"/>
+                                                  spare obstacle INDEX (the worlds carry
+                                                    obstacle0..3, parked under the floor) stands
+                                                    at (x, y, theta), world frame
+      <park_obstacle at_s="" index=""/>           and goes back under the floor
+      <push at_s="" fx="" fy="" duration_ms=""/>  a horizontal world-frame force (N) on the
+                                                    chassis for duration_ms
+    </events>
+    <expectations>                                CHECKED AT THE END, any number. A completed
+                                                    episode with one failing ends with status
+                                                    failed_expectations (exit code 4);
+                                                    metrics.json "expectations" lists each with
+                                                    what was measured, the bound, passed, and the
+                                                    margin (negative: failed by that much)
+      <metric path="" min="" max=""/>             path REQUIRED: a number of metrics.json by its
+                                                    dotted path (bumper_events, coverage_final,
+                                                    reflex_latency_ms.max, counts.mismatch_percepts,
+                                                    counts.physical.evicted, ...); min and/or max
+      <coverage at_least="" by_s=""/>             at_least REQUIRED, in [0, 1]; by_s: the
+                                                    coverage sampled at that time (default: the end)
+      <bump_reflex within_ms="20" after_s="0" before_s=""/>
+                                                  every bumper press in [after_s, before_s) (at
+                                                    least one) answered by a reflex command within
+                                                    within_ms of simulated time (presses in the
+                                                    last within_ms of the episode are not counted)
+      <post type="" signal="" ws="" after_s="0" within_s=""/>
+                                                  a workspace post of item type TYPE and/or
+                                                    signal match|mismatch|novelty (in ws physical
+                                                    or mission; any if not given) at most within_s
+                                                    after after_s (default: before the end); needs
+                                                    trace level standard or full
+    </expectations>
   </scenario>
 -->
 <scenario name="default">

@@ -10,11 +10,15 @@
 // is trivial: it reposts the token it gets. One token per ring, because tokens sharing a ring
 // catch each other up and travel as one batch, and invocations would count batches.
 //
-// Usage: cranium_bench [--quick]
+// Usage: cranium_bench [--quick] [--only a|b|c] [--processors N] [--workers N]
+//                      [--side engine|baseline]
+//   --only runs one part ((a) includes (d)); --processors and --workers restrict (a) to one
+//   configuration (for profiling: perf stat -e instructions cranium_bench --only a ...).
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <memory>
@@ -192,31 +196,47 @@ double run_baseline_ring(const RingSpec& spec, std::size_t workers) {
   return static_cast<double>(total) / seconds_since(start);
 }
 
+struct Options {
+  bool quick = false;
+  char only = 0;               // 'a', 'b' or 'c'; 0: all
+  std::size_t processors = 0;  // 0: 10, 1,000 and 10,000
+  std::size_t workers = 0;     // 0: 1 and 2 (and the rounds executors)
+  bool engine = true;          // --side engine|baseline: run only one side of (a)/(d)
+  bool baseline = true;
+};
+
 // (a) and (d)
-void throughput(int repeats, int hops) {
+void throughput(int repeats, int hops, const Options& options) {
   std::printf("\n(a) invocations per second: trivial relays in 16 rings (10 with 10 relays), a token per ring, %d hops each\n", hops);
   std::printf("    (d) baseline: mutex + condition-variable queue of std::function, same workload\n");
   std::printf("%10s %8s %13s | %14s %14s %14s | %14s %7s\n", "processors", "workers", "mode",
               "invocations/s", "deliveries/s", "items/invoc.", "baseline/s", "ratio");
   for (const std::size_t processors : {10u, 1000u, 10000u}) {
+    if (options.processors != 0 && processors != options.processors) continue;
     for (const std::size_t workers : {1u, 2u}) {
+      if (options.workers != 0 && workers != options.workers) continue;
       RingSpec spec;
       spec.processors = processors;
       spec.hops = hops;
       std::vector<double> inv, del, base;
       for (int r = 0; r < repeats; ++r) {
-        ThreadPoolExecutor pool(workers);
-        const RingResult res = run_ring(spec, Scheduling::free_running, pool);
-        inv.push_back(static_cast<double>(res.invocations) / res.seconds);
-        del.push_back(static_cast<double>(res.delivered) / res.seconds);
-        base.push_back(run_baseline_ring(spec, workers));
+        if (options.engine) {
+          ThreadPoolExecutor pool(workers);
+          const RingResult res = run_ring(spec, Scheduling::free_running, pool);
+          inv.push_back(static_cast<double>(res.invocations) / res.seconds);
+          del.push_back(static_cast<double>(res.delivered) / res.seconds);
+        }
+        if (options.baseline) base.push_back(run_baseline_ring(spec, workers));
       }
+      if (inv.empty()) inv = del = {0.0};
+      if (base.empty()) base = {0.0};
       const double baseline = median(base);
       std::printf("%10zu %8zu %13s | %14.0f %14.0f %14.2f | %14.0f %7.2f\n", processors, workers,
                   "free_running", median(inv), median(del), median(del) / median(inv), baseline,
                   median(del) / baseline);
     }
     for (const std::size_t workers : {0u, 1u, 2u}) {  // 0: SequentialExecutor
+      if (options.workers != 0) continue;  // one free-running configuration only
       RingSpec spec;
       spec.processors = processors;
       spec.hops = hops / 4;
@@ -313,12 +333,37 @@ void recompute(int repeats) {
 }  // namespace cranium::bench
 
 int main(int argc, char** argv) {
-  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
-  const int repeats = quick ? 3 : 5;
+  cranium::bench::Options options;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (arg == "--quick") {
+      options.quick = true;
+    } else if (arg == "--only" && has_value && std::strlen(argv[i + 1]) == 1 &&
+               std::strchr("abc", argv[i + 1][0]) != nullptr) {
+      options.only = argv[++i][0];
+    } else if (arg == "--side" && has_value &&
+               (std::strcmp(argv[i + 1], "engine") == 0 || std::strcmp(argv[i + 1], "baseline") == 0)) {
+      options.engine = std::strcmp(argv[++i], "engine") == 0;
+      options.baseline = !options.engine;
+    } else if ((arg == "--processors" || arg == "--workers") && has_value &&
+               std::strtoul(argv[i + 1], nullptr, 10) > 0) {
+      (arg == "--processors" ? options.processors : options.workers) = std::strtoul(argv[++i], nullptr, 10);
+    } else {
+      std::fprintf(stderr,
+                   "cranium_bench: unexpected argument '%s'; expected --quick, --only a|b|c, "
+                   "--processors N, --workers N or --side engine|baseline\n",
+                   arg.c_str());
+      return 2;
+    }
+  }
+  const int repeats = options.quick ? 3 : 5;
   std::printf("cranium_bench: %u hardware threads; medians of %d runs%s\n",
-              std::thread::hardware_concurrency(), repeats, quick ? " (--quick)" : "");
-  cranium::bench::throughput(repeats, quick ? 5000 : 20000);
-  cranium::bench::latency(quick ? 2000 : 10000);
-  cranium::bench::recompute(quick ? 5 : 15);
+              std::thread::hardware_concurrency(), repeats, options.quick ? " (--quick)" : "");
+  if (options.only == 0 || options.only == 'a') {
+    cranium::bench::throughput(repeats, options.quick ? 5000 : 20000, options);
+  }
+  if (options.only == 0 || options.only == 'b') cranium::bench::latency(options.quick ? 2000 : 10000);
+  if (options.only == 0 || options.only == 'c') cranium::bench::recompute(options.quick ? 5 : 15);
   return 0;
 }

@@ -1,6 +1,6 @@
 # One test executable per layer folder; each *_test.cpp mirrors a source file.
 function(cera_layer_tests folder lib)
-  file(GLOB layer_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
+  file(GLOB_RECURSE layer_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
   if(layer_tests AND TARGET ${lib})
     cera_add_gtest(NAME cera_${folder}_tests SOURCES ${layer_tests} LIBS ${lib} LABELS cera)
     target_include_directories(cera_${folder}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -98,7 +98,13 @@ void run_against_model(std::uint64_t seed, std::size_t capacity, double decay) {
 
     std::vector<std::uint64_t> live;
     for (const ItemView& v : ws->items()) live.push_back(sequence_of(v->id));
+    ASSERT_TRUE(std::is_sorted(live.rbegin(), live.rend())) << "items() is newest first";
     std::sort(live.begin(), live.end());
+    // lookups by id find exactly the live items (the commit order drops and compacts)
+    for (std::uint64_t seq = 1; seq <= sequence; ++seq) {
+      ASSERT_EQ(ws->find(seq).has_value(), std::binary_search(live.begin(), live.end(), seq))
+          << "seed " << seed << ", step " << step << ", item " << seq;
+    }
     std::vector<std::uint64_t> expected;
     for (const auto& [seq, item] : model.items()) expected.push_back(seq);
     ASSERT_EQ(live, expected) << "seed " << seed << ", step " << step;

@@ -45,6 +45,36 @@ TEST(JsonLinesFileSink, AppendsOneLinePerObject) {
   std::filesystem::remove(path);
 }
 
+TEST(JsonLinesFileSink, KeepsEveryLineInOrderAcrossItsWriteBlocks) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("cranium_trace_blocks_" + std::to_string(::getpid()) + ".jsonl");
+  std::filesystem::remove(path);
+  std::string expected;
+  {
+    JsonLinesFileSink sink(path.string());
+    for (int i = 0; i < 40000; ++i) {  // about 1.2 MB: several blocks, the last one partial
+      const std::string line = R"({"i":)" + std::to_string(i) + R"(,"pad":"abcdefghij"})";
+      sink.write_line(line);
+      expected += line + '\n';
+    }
+    EXPECT_LT(std::filesystem::file_size(path), expected.size());  // the rest is still collected
+  }  // the destructor writes it
+  EXPECT_EQ(read_file(path), expected);
+  std::filesystem::remove(path);
+}
+
+TEST(JsonLinesFileSink, NamesThePathWhenItCannotWrite) {
+  ASSERT_TRUE(std::filesystem::exists("/dev/full")) << "the test needs /dev/full (Linux)";
+  JsonLinesFileSink sink("/dev/full");  // opens, but every write fails: no space left
+  sink.write_line(R"({"a":1})");
+  try {
+    sink.flush();
+    FAIL() << "flushing to /dev/full did not throw";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/full"), std::string::npos) << e.what();
+  }
+}
+
 TEST(JsonLinesFileSink, NamesThePathWhenItCannotOpen) {
   const std::string path = "/nonexistent-dir-for-cranium/trace.jsonl";
   try {

@@ -61,7 +61,22 @@ TEST_F(TraceFormatTest, PostLineDescribesTheItem) {
   EXPECT_EQ(lines[0],
             R"({"t":1500,"ws":"physical","ev":"post","id":281474976710657,"type":"ping",)"
             R"("by":"sonar","activation":0.5,"salience":0.5,"from":[7,9],"j":[[1,2,0]],)"
-            R"("time":1500,"dims":{"range":3.5},"data":{"n":7}})");
+            R"("dims":{"range":3.5},"data":{"n":7}})");  // indexed at "t": no "time"
+}
+
+TEST_F(TraceFormatTest, PostLineGivesTheIndexTimeWhenItDiffersFromTheLineTime) {
+  auto ws = builder().set_trace(&sink).accept_external<Ping>().build();
+  clock.advance_to(1500);
+  PostOptions o;
+  o.index.set_time(1200);  // e.g. a reading taken before it was posted
+  ws->post(Ping(1), o);
+  ws->run_cycle();
+  const auto posts = events(sink, "post");
+  ASSERT_EQ(posts.size(), 1u);
+  EXPECT_EQ(posts[0]["t"], 1500);
+  EXPECT_EQ(posts[0]["time"], 1200);
+  ASSERT_TRUE(ws->find(posts[0]["id"].get<ItemId>()));
+  EXPECT_EQ(ws->find(posts[0]["id"].get<ItemId>())->item->index.time(), 1200);
 }
 
 TEST_F(TraceFormatTest, SignalIsWrittenOnlyWhenThereIsOne) {

@@ -12,6 +12,7 @@ cera_add_gtest(NAME experiments_test
     metrics_json_test.cpp
     output_files_test.cpp
     reflex_latency_test.cpp
+    scenario_lists_test.cpp
     scenario_reader_test.cpp
     scenario_test.cpp
     scenario_writer_test.cpp
@@ -19,7 +20,12 @@ cera_add_gtest(NAME experiments_test
   LABELS experiments)
 
 cera_add_gtest(NAME experiments_episode_test
-  SOURCES episode_runner_test.cpp
+  SOURCES
+    episode_events_test.cpp
+    episode_expectations_test.cpp
+    episode_runner_test.cpp
+    episode_watchdog_test.cpp
+    regression_scenarios_test.cpp
   LIBS experiments nlohmann_json::nlohmann_json
   LABELS episode experiments threaded)
 
@@ -29,6 +35,16 @@ cera_add_gtest(NAME experiments_program_test
   LABELS episode experiments)
 target_compile_definitions(experiments_program_test PRIVATE CERA_BINARY="$<TARGET_FILE:cera_cli>")
 add_dependencies(experiments_program_test cera_cli)
+
+# The regression suite (ctest -L regression): every scenario of scenarios/regression/ run by the
+# cera program as a user would; a test fails on any exit but 0 (4: failed expectations).
+file(GLOB regression_scenarios CONFIGURE_DEPENDS ${CERA_SOURCE_DIR}/scenarios/regression/*.xml)
+foreach(scenario ${regression_scenarios})
+  get_filename_component(name ${scenario} NAME_WE)
+  add_test(NAME regression.${name}
+    COMMAND cera_cli run ${scenario} --out ${CMAKE_CURRENT_BINARY_DIR}/regression/${name} --no-video)
+  set_tests_properties(regression.${name} PROPERTIES LABELS "regression" TIMEOUT 300)
+endforeach()
 
 # sweeps and model comparison (cera sweep, cera compare)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sweep/CMakeLists.txt)

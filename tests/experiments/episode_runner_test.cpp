@@ -290,6 +290,11 @@ TEST(EpisodeRunner, DivergingPhysicsEndsTheEpisodeAsDiverged) {
   EXPECT_EQ(m["status"], "diverged");
   EXPECT_NE(m["message"].get<std::string>().find("mjWARN_BADQVEL"), std::string::npos) << m["message"];
   EXPECT_EQ(m["sim_time_s"], 0.5);
+  // the trace up to that point is kept: the last cycle before the bad step is in it
+  const std::string trace = testing::read_file(dir / "trace.jsonl");
+  EXPECT_NE(trace.find("{\"t\":490,"), std::string::npos);
+  EXPECT_EQ(trace.find("{\"t\":510,"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir / "coverage.csv"));
 }
 
 TEST(EpisodeRunner, BumpsAreCountedAndTheirReflexLatencyMeasured) {

@@ -92,7 +92,8 @@ TEST(CeraProgram, WithoutOutItWritesUnderResultsInTheCurrentFolder) {
   EXPECT_EQ(metrics_of(dir / "results/short-curiosity-seed4")["seed"], 4);
 }
 
-TEST(CeraProgram, SigintInterruptsTheEpisodeAndItsDataIsWritten) {
+// Starts a long episode, sends `signal` once it runs, and checks what it left.
+void expect_interrupted_by(int signal) {
   testing::TempDir dir;
   const Process p = start({"run", scenario_in(dir.path()).string(), "--no-video", "--duration", "600", "--out",
                            (dir / "ep").string()},
@@ -103,7 +104,7 @@ TEST(CeraProgram, SigintInterruptsTheEpisodeAndItsDataIsWritten) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  kill(p.pid, SIGINT);
+  kill(p.pid, signal);
   EXPECT_EQ(p.wait(), 3) << testing::read_file(p.err);
   const nlohmann::json m = metrics_of(dir / "ep");
   EXPECT_EQ(m["status"], "interrupted");
@@ -111,6 +112,23 @@ TEST(CeraProgram, SigintInterruptsTheEpisodeAndItsDataIsWritten) {
   EXPECT_TRUE(std::filesystem::exists(dir / "ep/map.png"));
   EXPECT_TRUE(std::filesystem::exists(dir / "ep/coverage.csv"));
   EXPECT_NE(testing::read_file(p.err).find("cera: interrupted: stop requested at t = "), std::string::npos);
+}
+
+TEST(CeraProgram, SigintInterruptsTheEpisodeAndItsDataIsWritten) { expect_interrupted_by(SIGINT); }
+
+TEST(CeraProgram, SigtermInterruptsTheEpisodeAndItsDataIsWritten) { expect_interrupted_by(SIGTERM); }
+
+TEST(CeraProgram, FailedExpectationsExitFourAndSayWhich) {
+  testing::TempDir dir;
+  const std::filesystem::path file =
+      scenario_in(dir.path(), "  <expectations>\n    <metric path=\"bumper_events\" min=\"1\"/>\n  </expectations>\n");
+  const Process p = start({"run", file.string(), "--no-video", "--out", (dir / "ep").string()}, dir.path());
+  EXPECT_EQ(p.wait(), 4);
+  EXPECT_EQ(metrics_of(dir / "ep")["status"], "failed_expectations");
+  EXPECT_NE(testing::read_file(p.err).find("cera: failed_expectations: 1 of 1 expectations failed: bumper_events >= 1 "
+                                           "(bumper_events = 0, off by 1; " + file.string() + ":6)"),
+            std::string::npos)
+      << testing::read_file(p.err);
 }
 
 TEST(CeraProgram, AFailingRendererDropsTheVideoButNotTheEpisode) {

@@ -1,4 +1,6 @@
 // metrics.json: every field the brief asks for, in a fixed order, nulls where there is no data.
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
@@ -51,7 +53,7 @@ TEST(MetricsJson, HoldsEveryFieldInOrder) {
                                             "reachable_area_m2", "coverage_final", "time_to_coverage_s",
                                             "path_length_m", "bumper_events", "bump_max_duration_s",
                                             "reflex_latency_ms", "other_reflexes", "counts", "video", "video_error",
-                                            "warnings"}));
+                                            "warnings", "expectations"}));
   EXPECT_EQ(j["status"], "completed");
   EXPECT_EQ(j["seed"], 7);
   EXPECT_EQ(j["coverage_final"], 0.125);
@@ -67,6 +69,34 @@ TEST(MetricsJson, HoldsEveryFieldInOrder) {
   EXPECT_EQ(j["video"]["frames"], 600);
   EXPECT_TRUE(j["video_error"].is_null());
   EXPECT_EQ(j["warnings"][0], "a warning");
+}
+
+TEST(MetricsJson, ExpectationsAreListedWithTheirMeasuredValueBoundAndMargin) {
+  EpisodeMetrics m = sample_metrics();
+  m.expectations.push_back({"bumper_events <= 3", "s.xml:9", 5.0, 3.0, false, -2.0, "bumper_events = 5"});
+  m.expectations.push_back({"every bumper press answered", "s.xml:10", std::nullopt, 20.0, false, std::nullopt, "none"});
+  const nlohmann::json x = nlohmann::json::parse(to_json(m))["expectations"];
+  ASSERT_EQ(x.size(), 2u);
+  EXPECT_EQ(x[0].dump(), "{\"at\":\"s.xml:9\",\"bound\":3.0,\"expectation\":\"bumper_events <= 3\",\"margin\":-2.0,"
+                         "\"measured\":5.0,\"note\":\"bumper_events = 5\",\"passed\":false}");
+  EXPECT_TRUE(x[1]["measured"].is_null());
+  EXPECT_TRUE(x[1]["margin"].is_null());
+}
+
+TEST(MetricsJson, MetricValuesAreFoundByTheirDottedPath) {
+  const std::string json = to_json(sample_metrics());
+  const nlohmann::json j = nlohmann::json::parse(json);
+  EXPECT_EQ(metric_value(json, "bumper_events"), j["bumper_events"].get<double>());
+  EXPECT_EQ(metric_value(json, "reflex_latency_ms.max"), j["reflex_latency_ms"]["max"].get<double>());
+  EXPECT_EQ(metric_value(json, "counts.physical.evicted"), j["counts"]["physical"]["evicted"].get<double>());
+  EXPECT_EQ(metric_value(json, "time_to_coverage_s.0.5"), j["time_to_coverage_s"]["0.5"].get<double>());
+  EXPECT_FALSE(metric_value(json, "time_to_coverage_s.0.8").has_value());  // never reached: null
+  for (const char* bad : {"", "counts", "status", "counts.physical", "bumper_events.x", "no_such_metric"}) {
+    EXPECT_THROW(metric_value(json, bad), std::invalid_argument) << bad;
+  }
+  const std::vector<std::string> paths = metric_paths();
+  EXPECT_NE(std::find(paths.begin(), paths.end(), "counts.mismatch_percepts"), paths.end());
+  EXPECT_EQ(std::find(paths.begin(), paths.end(), "wall_time_s"), paths.end());
 }
 
 TEST(MetricsJson, MissingDataIsNull) {

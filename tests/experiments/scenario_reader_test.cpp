@@ -149,7 +149,7 @@ TEST(ScenarioReader, UnknownElementNamesItsLineAndTheElementsExpected) {
                      "  <laser range=\"3\"/>\n"
                      "</scenario>"),
             "test.xml:3: unknown element <laser> in <scenario> (expected one of: world, start, robot, noise, model, "
-            "cranium, run, video, trace)");
+            "cranium, run, video, trace, events, expectations)");
 }
 
 TEST(ScenarioReader, UnknownNestedElementNamesItsParent) {
@@ -173,7 +173,7 @@ TEST(ScenarioReader, UnknownAttributeNamesTheLineOfTheAttribute) {
                      "       speed=\"2\"/>\n"
                      "</scenario>"),
             "test.xml:5: unknown attribute 'speed' of <run> (expected one of: duration_s, mode, seed, "
-            "cycle_period_ms, realtime_factor)");
+            "cycle_period_ms, realtime_factor, watchdog_ms)");
   EXPECT_EQ(error_of("<scenario>\n  <world mjcf=\"../models/mjcf/worlds/office.xml\"/>\n  <noise level=\"1\"/>\n</scenario>"),
             "test.xml:3: unknown attribute 'level' of <noise> (it has none)");
 }

@@ -17,7 +17,8 @@ TEST(ScenarioWriter, WritesEveryDefault) {
         "<odometry left_scale_error=\"0\" right_scale_error=\"0\" slip_sd_per_sqrt_rad=\"0\"/>",
         "<sonar range_sd_m=\"0\" bias_m=\"0\" dropout_probability=\"0\" spurious_max_range_probability=\"0\" dead=\"\" stuck=\"\"/>",
         "<model name=\"curiosity\" period_ms=\"100\"/>", "<cranium workers=\"1\"/>",
-        "<run duration_s=\"300\" mode=\"lockstep\" seed=\"1\" cycle_period_ms=\"10\" realtime_factor=\"1\"/>",
+        "<run duration_s=\"300\" mode=\"lockstep\" seed=\"1\" cycle_period_ms=\"10\" realtime_factor=\"1\" "
+        "watchdog_ms=\"10000\"/>",
         "<video enabled=\"true\" width=\"640\" height=\"480\" fps=\"30\"/>", "<trace level=\"standard\"/>"}) {
     EXPECT_NE(xml.find(expected), std::string::npos) << expected << "\n" << xml;
   }

@@ -89,8 +89,16 @@ void ExplorationBehaviorGenerator::process(cranium::ProcessorContext& ctx, std::
   std::erase_if(s.visited, [&](const State::Finished& f) { return now - f.at_ms >= kVisitedTargetMemoryMs; });
 
   // The candidate target: the focus of attention, else the most active fresh novelty.
+  // A focus where a behavior has just ended (reached, or failed to reach) says nothing new
+  // until the model moves it: meanwhile the mission goes on with its own novelty.
+  const auto recently_ended = [&](const Vec2& target) {
+    return std::any_of(s.visited.begin(), s.visited.end(), [&](const State::Finished& f) {
+      return (f.target - target).norm() <= config_.retarget_distance_m;
+    });
+  };
   std::optional<Candidate> candidate;
-  if (const std::optional<cranium::ContextCommand> command = ctx.context(); command && command->target.primary()) {
+  const std::optional<cranium::ContextCommand> command = ctx.context();
+  if (command && command->target.primary() && !recently_ended(to_vec2(*command->target.primary()))) {
     candidate = Candidate{to_vec2(*command->target.primary()), true, std::nullopt};
   } else {
     double best = -1.0;
@@ -98,10 +106,7 @@ void ExplorationBehaviorGenerator::process(cranium::ProcessorContext& ctx, std::
       const NoveltyPercept& n = v->as<NoveltyPercept>();
       // Found before the last behavior ended, it may point where that one just went.
       if (s.finished && v->created_ms <= s.finished->at_ms) continue;
-      const bool blacklisted = std::any_of(s.visited.begin(), s.visited.end(), [&](const State::Finished& f) {
-        return (f.target - n.target).norm() <= config_.retarget_distance_m;
-      });
-      if (blacklisted || v.activation <= best) continue;
+      if (recently_ended(n.target) || v.activation <= best) continue;
       best = v.activation;
       candidate = Candidate{n.target, false, v->id};
     }
@@ -113,10 +118,6 @@ void ExplorationBehaviorGenerator::process(cranium::ProcessorContext& ctx, std::
     // of attention takes over when it has moved far enough, and not too often.
     const bool moved = (candidate->target - s.current->target).norm() > config_.retarget_distance_m;
     if (!candidate->from_attention || !moved || now - s.current->posted_ms < config_.min_behavior_ms) return;
-  } else if (candidate->from_attention && s.finished &&
-             (candidate->target - s.finished->target).norm() <= config_.retarget_distance_m &&
-             now - s.finished->at_ms < config_.min_behavior_ms) {
-    return;  // the focus is still where the last behavior ended: give the model time to move it
   }
 
   MissionBehavior behavior;

@@ -87,6 +87,25 @@ void OccupancyGrid::set_thresholds(double free_probability, double occupied_prob
   for (float& cell : cells_) cell = std::clamp(cell, -clamp_, clamp_);
 }
 
+OccupancyGrid OccupancyGrid::crop(GridCell lo, GridCell hi) const {
+  const int x0 = std::max(lo.ix, 0), y0 = std::max(lo.iy, 0);
+  const int x1 = std::min(hi.ix, width_ - 1), y1 = std::min(hi.iy, height_ - 1);
+  if (x0 > x1 || y0 > y1) {
+    throw std::invalid_argument("OccupancyGrid::crop: cells " + cell_text(lo) + " to " + cell_text(hi) +
+                                " leave nothing of the " + std::to_string(width_) + " x " + std::to_string(height_) +
+                                " grid");
+  }
+  OccupancyGrid out(origin_ + Vec2{x0 * resolution_, y0 * resolution_}, x1 - x0 + 1, y1 - y0 + 1, resolution_);
+  out.free_log_odds_ = free_log_odds_;
+  out.occupied_log_odds_ = occupied_log_odds_;
+  out.clamp_ = clamp_;
+  for (int y = y0; y <= y1; ++y) {
+    const auto row = cells_.begin() + static_cast<std::ptrdiff_t>(index({x0, y}));
+    std::copy(row, row + (x1 - x0 + 1), out.cells_.begin() + static_cast<std::ptrdiff_t>(out.index({0, y - y0})));
+  }
+  return out;
+}
+
 std::size_t OccupancyGrid::free_cell_count() const {
   return static_cast<std::size_t>(
       std::count_if(cells_.begin(), cells_.end(), [this](float l) { return l < free_log_odds_; }));

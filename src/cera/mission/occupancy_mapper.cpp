@@ -32,6 +32,7 @@ void check_config(const OccupancyMapperConfig& c) {
   if (!positive(c.arc_thickness_m)) fail("arc_thickness_m must be positive");
   if (!positive(c.max_mapping_range_m)) fail("max_mapping_range_m must be positive");
   if (c.publish_period_ms < 0) fail("publish_period_ms must not be negative");
+  if (!(std::isfinite(c.snapshot_margin_m) && c.snapshot_margin_m >= 0.0)) fail("snapshot_margin_m must not be negative");
 }
 
 OccupancyGrid make_grid(const OccupancyMapperConfig& c) {
@@ -87,6 +88,8 @@ struct MapperMemory {
   std::vector<std::pair<GridCell, double>> arc;
   void free_footprint(const Pose2& robot_pose);
   void mark_contact(const cranium::ContentItem& item);
+  // The cells with evidence and the configured margin around them (the start cell if none).
+  OccupancyGrid snapshot() const;
 };
 
 }  // namespace mission
@@ -136,9 +139,9 @@ void OccupancyMapper::process(cranium::ProcessorContext& ctx, std::span<const cr
   if (s.last_publish && now - *s.last_publish < config_.publish_period_ms) return;
   s.last_publish = now;
   MapPercept map;
-  map.grid = std::make_shared<const OccupancyGrid>(s.grid);  // an immutable snapshot
+  map.grid = std::make_shared<const OccupancyGrid>(s.snapshot());  // immutable
   map.robot = s.robot;
-  map.known_free_m2 = s.grid.known_free_area_m2();
+  map.known_free_m2 = map.grid->known_free_area_m2();  // the same as the whole map's
   cranium::PostOptions options;
   options.index.add_referent(to_referent(s.robot.position())).set_time(now);
   options.provenance = std::move(provenance);
@@ -146,6 +149,25 @@ void OccupancyMapper::process(cranium::ProcessorContext& ctx, std::span<const cr
 }
 
 namespace mission {
+
+OccupancyGrid MapperMemory::snapshot() const {
+  const int w = grid.width(), h = grid.height();
+  GridCell lo{w, h}, hi{-1, -1};
+  const std::vector<float>& cells = grid.raw();
+  for (int y = 0; y < h; ++y) {
+    const float* row = cells.data() + static_cast<std::size_t>(y) * w;
+    int x = 0;
+    while (x < w && row[x] == 0.0f) ++x;
+    if (x == w) continue;
+    int last = w - 1;
+    while (row[last] == 0.0f) --last;
+    lo = {std::min(lo.ix, x), std::min(lo.iy, y)};
+    hi = {std::max(hi.ix, last), std::max(hi.iy, y)};
+  }
+  if (hi.ix < 0) lo = hi = GridCell{w / 2, h / 2};  // nothing sensed yet: around the start pose
+  const int margin = static_cast<int>(std::ceil(config.snapshot_margin_m / grid.resolution()));
+  return grid.crop({lo.ix - margin, lo.iy - margin}, {hi.ix + margin, hi.iy + margin});
+}
 
 void MapperMemory::free_footprint(const Pose2& robot_pose) {
   const RobotFootprint& f = config.footprint;

@@ -272,10 +272,10 @@ void ActionDispatcher::process(cranium::ProcessorContext& ctx,
   // 2. the control law, from where the robot is now and what is ahead of it
   const Pose2 pose = s.pose();
   std::optional<double>
-      obstacle_ahead;  // distance of a recent nearest obstacle in the front sector
+      obstacle_ahead;  // distance of a recent nearest obstacle in the robot's lane
   if (const std::optional<cranium::ItemView> n = physical::recent<NearestObstacle>(ctx)) {
     const NearestObstacle& o = (*n)->as<NearestObstacle>();
-    if (physical::in_front_sector(o.bearing)) obstacle_ahead = o.distance_m;
+    if (physical::in_the_way(o.point)) obstacle_ahead = o.distance_m;
   }
   const auto done = [&](const Running& r) { return r.tracker.done(pose, config_); };
   const auto command_for = [&](const Running& r) {

@@ -53,9 +53,11 @@ void AvoidanceReflex::process(cranium::ProcessorContext& ctx, std::span<const cr
       bearing = std::atan2(i.point.y(), i.point.x());
     }
   }
-  if (!trigger && nearest && body) {
+  // The nearest obstacle stands in only when there is no impact estimate: an estimate that
+  // says "not approaching" (a wall alongside) is the better judge.
+  if (!trigger && !impact && nearest && body) {
     const NearestObstacle& n = (*nearest)->as<NearestObstacle>();
-    if (n.distance_m <= config_.trigger_distance_m && physical::in_front_sector(n.bearing) &&
+    if (n.distance_m <= config_.trigger_distance_m && physical::in_the_way(n.point) &&
         (*body)->as<BodyState>().v > kMovingSpeed) {
       trigger = nearest;
       bearing = n.bearing;

@@ -1,6 +1,6 @@
 #pragma once
 // What the reactive processors and the action dispatcher share about nearby obstacles: the
-// front sector, which NearestObstacle percepts still count, and which way "away" is.
+// lane ahead, which NearestObstacle percepts still count, and which way "away" is.
 #include <cmath>
 #include <optional>
 
@@ -10,14 +10,15 @@
 
 namespace cera::physical {
 
-// An obstacle is "ahead" when its bearing is within this of the robot's heading. Wider than
-// the body so that a wall met at a shallow angle already counts.
-inline constexpr double kFrontSectorRad = deg_to_rad(60.0);
 // Obstacle percepts older than this describe a place the robot has left.
 inline constexpr cranium::TimeMs kRecentObstacleMs = 500;
 
-inline bool in_front_sector(double bearing) {
-  return std::abs(wrap_angle(bearing)) <= kFrontSectorRad;
+// The lane the body sweeps driving straight on: the Pioneer's half width (0.2 m) and a margin.
+// An obstacle point (robot frame) in it is in the way; a wall alongside, however close, is not
+// (slowing for it would make the robot crawl down every corridor).
+inline constexpr double kLaneHalfWidthM = 0.3;
+inline bool in_the_way(const Vec2& point) {
+  return point.x() > 0.0 && std::abs(point.y()) <= kLaneHalfWidthM;
 }
 
 // The newest item of type T committed within kRecentObstacleMs of now, if any.

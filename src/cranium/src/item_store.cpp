@@ -25,6 +25,8 @@ ItemRef ItemStore::insert(ItemPtr item, std::uint32_t type_index, double base, d
   StoredItem& s = slots_[slot];
   s.sequence = sequence_of(item->id);
   s.salience = item->salience;
+  s.created_ms = item->created_ms;
+  s.expires_ms = item->expires_ms;
   s.base = base;
   s.growth = growth;
   s.key = base * growth;
@@ -74,6 +76,10 @@ void ItemStore::sweep_if_needed() {
   // stale entries are dropped as they reach the front; this bounds those that never do
   const std::size_t bound = 2 * size_ + 64;
   const auto is_stale = [&](const auto& e) { return stale(e); };
+  // Evicted items (oldest first) leave stale entries at the front of the expiry order, which
+  // is only read when something is due to expire: dropping them here, one or two per insert,
+  // saves a sweep of the whole queue (a cache miss per entry) every capacity inserts.
+  if (by_expiry_.size() > size_) by_expiry_.first(is_stale);
   if (by_activation_.size() > bound) by_activation_.sweep(is_stale);
   if (by_expiry_.size() > bound) by_expiry_.sweep(is_stale);
 }

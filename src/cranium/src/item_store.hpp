@@ -32,6 +32,8 @@ struct StoredItem {
   double base = 0.0;             // activation at age 0 under the context in force
   double growth = 1.0;           // see activation.hpp
   double key = 0.0;              // base * growth: the order of activations at any instant
+  TimeMs created_ms = 0;         // the item's, kept here so that reads need not follow item
+  TimeMs expires_ms = 0;
   std::uint64_t sequence = 0;
   std::uint32_t type_index = 0;
   std::uint32_t generation = 0;  // changes when the slot is freed, so stale references miss

@@ -14,30 +14,41 @@ void append_number(std::string& out, Number n) {
   out.append(buf, result.ptr);
 }
 
-void append_string(std::string& out, std::string_view s) {
+bool needs_escape(char c) {
+  const auto u = static_cast<unsigned char>(c);
+  return u < 0x20 || c == '"' || c == '\\';
+}
+
+void append_escaped(std::string& out, char c) {
   static constexpr char kHex[] = "0123456789abcdef";
-  out += '"';
-  for (const char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\b': out += "\\b"; break;
-      case '\f': out += "\\f"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      default: {
-        const auto u = static_cast<unsigned char>(c);
-        if (u < 0x20) {
-          out += "\\u00";
-          out += kHex[u >> 4];
-          out += kHex[u & 0xf];
-        } else {
-          out += c;  // UTF-8 passes through unchanged
-        }
-      }
+  switch (c) {
+    case '"': out += "\\\""; break;
+    case '\\': out += "\\\\"; break;
+    case '\b': out += "\\b"; break;
+    case '\f': out += "\\f"; break;
+    case '\n': out += "\\n"; break;
+    case '\r': out += "\\r"; break;
+    case '\t': out += "\\t"; break;
+    default: {
+      const auto u = static_cast<unsigned char>(c);
+      const char code[6] = {'\\', 'u', '0', '0', kHex[u >> 4], kHex[u & 0xf]};
+      out.append(code, sizeof code);
     }
   }
+}
+
+// Trace strings (names, types) almost never need escaping: copy runs of plain characters
+// in one append each. UTF-8 passes through unchanged.
+void append_string(std::string& out, std::string_view s) {
+  out += '"';
+  std::size_t plain = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (!needs_escape(s[i])) continue;
+    out.append(s.data() + plain, i - plain);
+    append_escaped(out, s[i]);
+    plain = i + 1;
+  }
+  out.append(s.data() + plain, s.size() - plain);
   out += '"';
 }
 

@@ -36,7 +36,8 @@ void id_activation_pairs(JsonWriter& out, const Pairs& pairs) {
 JsonWriter& TraceWriter::begin(std::string_view event) {
   out_.clear();
   out_.begin_object();
-  out_.field("t", static_cast<std::int64_t>(clock_.now()));
+  line_time_ = clock_.now();
+  out_.field("t", static_cast<std::int64_t>(line_time_));
   out_.field("ws", std::string_view(workspace_));
   out_.field("ev", event);
   return out_;
@@ -47,14 +48,16 @@ void TraceWriter::end() {
   sink_->write_line(out_.str());
 }
 
-void TraceWriter::index(const ContextIndex& index) {
+void TraceWriter::index(const ContextIndex& index, bool time_unless_line_time) {
   out_.key("j").begin_array();
   for (const Referent& r : index.referents()) {
     const double xyz[3] = {r.x, r.y, r.z};
     out_.values(xyz);
   }
   out_.end_array();
-  if (const auto t = index.time()) out_.field("time", static_cast<std::int64_t>(*t));
+  if (const auto t = index.time(); t && !(time_unless_line_time && *t == line_time_)) {
+    out_.field("time", static_cast<std::int64_t>(*t));
+  }
   if (index.dimension_count() > 0) {
     out_.key("dims").begin_object();
     for (std::size_t i = 0; i < index.dimension_count(); ++i) {
@@ -76,7 +79,7 @@ void TraceWriter::post(const ContentItem& item, double activation) {
   out_.key("from").begin_array();
   for (const ItemId id : item.provenance) out_.value(static_cast<std::uint64_t>(id));
   out_.end_array();
-  index(item.index);
+  index(item.index, true);  // most items are indexed at the time they are posted
   out_.key("data").begin_object();
   if (item.payload) item.payload->describe(out_);
   out_.end_object();
@@ -103,7 +106,7 @@ void TraceWriter::win(std::span<const ItemView> winners) {
 void TraceWriter::context(const ContextCommand& command) {
   begin("context");
   out_.key("target").begin_object();
-  index(command.target);
+  index(command.target, false);
   out_.end_object();
   out_.key("weights").begin_object();
   out_.field("location", command.weights.location);

@@ -38,12 +38,14 @@ class TraceWriter {
  private:
   JsonWriter& begin(std::string_view event);
   void end();
-  void index(const ContextIndex& index);  // "j", "time" and "dims" fields
+  // "j", "time" and "dims" fields; "time" is left out when asked and equal to the line's "t"
+  void index(const ContextIndex& index, bool time_unless_line_time);
 
   TraceSink* sink_;
   std::uint32_t events_;
   const std::string& workspace_;
   const AgentClock& clock_;
+  TimeMs line_time_ = 0;  // the current line's "t"
   JsonWriter out_;  // reused, so a line costs no allocation once the buffer has grown
 };
 

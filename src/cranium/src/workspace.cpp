@@ -202,11 +202,11 @@ void WorkspaceCore::commit_locked(std::uint32_t type_index,
   const Signal signal = options.signal.value_or(info.type->signal);
   const double salience = options.salience.value_or(
       starts_high(signal) ? params_.signal_salience : params_.default_salience);
-  // built in place (parenthesised aggregate initialisation, in ContentItem's field order)
-  auto item = std::make_shared<ContentItem>(
+  // braced aggregate moved into place (clang 14 lacks parenthesised aggregate initialisation)
+  auto item = std::make_shared<ContentItem>(ContentItem{
       (static_cast<ItemId>(id_) << 48) | next_sequence_++, info.type, options.index, signal,
       salience, now, saturating_add(now, options.ttl_ms.value_or(params_.item_ttl_ms)), producer,
-      std::move(options.provenance), std::move(payload));
+      std::move(options.provenance), std::move(payload)});
   if (!item->index.time()) item->index.set_time(now);
 
   const ContextIndex& index = item->index;
@@ -262,7 +262,7 @@ void WorkspaceCore::evict_to_capacity_locked(TimeMs now, Effects& fx) {
 }
 
 double WorkspaceCore::activation_locked(const StoredItem& s, TimeMs now) const {
-  return activation_at(s.base, s.item->created_ms, now, params_.decay_rate_per_s);
+  return activation_at(s.base, s.created_ms, now, params_.decay_rate_per_s);
 }
 
 void WorkspaceCore::flush(Effects& fx) {
@@ -324,7 +324,7 @@ std::vector<ItemView> WorkspaceCore::items(ItemType type, bool above_threshold_o
   const TimeMs now = clock_.now();
   const auto visit = [&](std::uint32_t slot) {
     const StoredItem& s = store_.at(slot);
-    if (s.item->expires_ms <= now) return true;
+    if (s.expires_ms <= now) return true;
     const double a = activation_locked(s, now);
     if (!above_threshold_only || a >= params_.item_threshold) out.push_back(ItemView{s.item, a});
     return true;
@@ -344,7 +344,7 @@ std::optional<ItemView> WorkspaceCore::find(ItemId id) const {
   if (!slot) return std::nullopt;
   const StoredItem& s = store_.at(*slot);
   const TimeMs now = clock_.now();
-  if (s.item->expires_ms <= now) return std::nullopt;
+  if (s.expires_ms <= now) return std::nullopt;
   return ItemView{s.item, activation_locked(s, now)};
 }
 

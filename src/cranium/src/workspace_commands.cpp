@@ -132,7 +132,7 @@ void WorkspaceCore::rekey_locked(bool relevance_changed, bool growth_changed) {
                                  [&](Dimension d) { return s.item->index.get(d); }, context_, neutral);
       s.base = base_activation(s.salience, r, weight);
     }
-    if (growth_changed) s.growth = growth_since(epoch_, s.item->created_ms, decay);
+    if (growth_changed) s.growth = growth_since(epoch_, s.created_ms, decay);
   });
 }
 

@@ -11,32 +11,31 @@
 namespace cranium::detail {
 
 std::vector<ItemView> WorkspaceCore::compete_locked(TimeMs now, Effects& fx) {
-  struct Candidate {
-    double key;
-    std::uint64_t sequence;
-    std::uint32_t slot;
-  };
   std::vector<ItemView> winners;
   std::vector<std::uint32_t> winner_slots;
   const std::size_t k = params_.winners_per_cycle;
   if (k > 0 && store_.size() > 0) {
-    // the order of keys is the order of activations, so no activation is computed here
-    std::vector<Candidate> candidates;
+    // the order of keys is the order of activations, so no activation is computed here; k is
+    // small, so the best k so far are kept sorted in a short vector that is rarely touched
+    const auto before = [](const Candidate& a, const Candidate& b) {
+      return a.key > b.key || (a.key == b.key && a.sequence < b.sequence);
+    };
+    std::vector<Candidate>& best = best_candidates_;
+    best.clear();
     store_.each([&](std::uint32_t slot) {
       const StoredItem& s = store_.at(slot);
-      if (types_[s.type_index].competes) candidates.push_back({s.key, s.sequence, slot});
+      if (!types_[s.type_index].competes) return;
+      const Candidate c{s.key, s.sequence, slot};
+      if (best.size() == k && !before(c, best.back())) return;
+      if (best.size() == k) best.pop_back();
+      best.insert(std::upper_bound(best.begin(), best.end(), c, before), c);
     });
-    const std::size_t n = std::min(k, candidates.size());
-    std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(n),
-                      candidates.end(), [](const Candidate& a, const Candidate& b) {
-                        return a.key > b.key || (a.key == b.key && a.sequence < b.sequence);
-                      });
-    for (std::size_t i = 0; i < n; ++i) {
-      const StoredItem& s = store_.at(candidates[i].slot);
+    for (const Candidate& c : best) {
+      const StoredItem& s = store_.at(c.slot);
       const double a = activation_locked(s, now);
       if (a < params_.item_threshold) break;  // the rest are lower still
       winners.push_back(ItemView{s.item, a});
-      winner_slots.push_back(candidates[i].slot);
+      winner_slots.push_back(c.slot);
     }
   }
 

@@ -256,6 +256,12 @@ class WorkspaceCore : public TaskOwner {
   std::deque<std::string> link_producers_;  // "link:<source>" names; a deque keeps them put
   std::vector<std::shared_ptr<const std::function<void(std::span<const ItemView>)>>> listeners_;
   std::vector<ItemId> last_winners_;        // sorted, to trace only changes of the winner set
+  struct Candidate {
+    double key;
+    std::uint64_t sequence;
+    std::uint32_t slot;
+  };
+  std::vector<Candidate> best_candidates_;  // compete_locked's, kept to reuse its storage
 };
 
 // Throws std::invalid_argument naming the workspace and the first parameter out of range.

@@ -84,7 +84,7 @@ double WorkspaceCore::pending_activation_locked(ProcessorSlot& p, TimeMs now) {
   double best = 0.0;
   std::erase_if(p.pending, [&](ItemRef r) {
     const StoredItem* s = store_.get(r);
-    if (s == nullptr || s->item->expires_ms <= now) return true;
+    if (s == nullptr || s->expires_ms <= now) return true;
     best = std::max(best, activation_locked(*s, now));
     return false;
   });
@@ -96,7 +96,7 @@ std::optional<double> WorkspaceCore::take_inputs_locked(ProcessorSlot& p, TimeMs
   double best = 0.0;
   std::erase_if(p.pending, [&](ItemRef r) {
     const StoredItem* s = store_.get(r);
-    if (s == nullptr || s->item->expires_ms <= now) return true;
+    if (s == nullptr || s->expires_ms <= now) return true;
     const double a = activation_locked(*s, now);
     best = std::max(best, a);
     p.inputs.push_back(ItemView{s->item, a});

@@ -1,10 +1,14 @@
 #include "experiments/cli.hpp"
 
 #include <algorithm>
+#include <csignal>
+#include <cstdlib>
 #include <cmath>
 #include <iomanip>
 
 #include "experiments/episode.hpp"
+#include "experiments/sweep.hpp"
+#include "sweep_command.hpp"
 #include "scenario_values.hpp"
 
 namespace experiments {
@@ -18,6 +22,11 @@ const char* const kUsage =
     "usage: cera run [SCENARIO] [--out DIR] [--seed N] [--duration S] [--model NAME]\n"
     "                [--mode lockstep|fast|realtime] [--workers N] [--trace LEVEL] [--no-video]\n"
     "                [--set PATH=VALUE]...\n"
+    "       cera sweep SWEEP.xml [--out DIR] [-j N] [--shard K/N] [--resume]\n"
+    "       cera sweep --merge DIR\n"
+    "       cera compare [SCENARIO] [--models A,B,...] [--seeds LIST] [--out DIR] [-j N]\n"
+    "                [--duration S] [--mode M] [--workers N] [--trace LEVEL] [--no-video]\n"
+    "                [--set PATH=VALUE]...\n"
     "       cera models\n"
     "       cera help\n";
 
@@ -25,10 +34,11 @@ const char* const kUsage =
 struct ParameterFlag {
   const char* flag;
   const char* path;
+  bool compare;  // also a flag of `cera compare` (which sets the seeds and models itself)
 };
 constexpr ParameterFlag kParameterFlags[] = {
-    {"--seed", "run.seed"},         {"--duration", "run.duration_s"}, {"--model", "model.name"},
-    {"--mode", "run.mode"},         {"--workers", "cranium.workers"}, {"--trace", "trace.level"},
+    {"--seed", "run.seed", false},       {"--duration", "run.duration_s", true}, {"--model", "model.name", false},
+    {"--mode", "run.mode", true},        {"--workers", "cranium.workers", true}, {"--trace", "trace.level", true},
 };
 
 std::string help_text() {
@@ -41,15 +51,41 @@ std::string help_text() {
       "Flags override the scenario; --set PATH=VALUE sets any parameter by its path:\n";
   for (const std::string& path : parameter_paths()) text += "  " + path + "\n";
   text += "Exit codes: 0 completed, 2 bad input, 3 any other end (diverged, model_error, interrupted, ...).\n"
+          "cera sweep: runs a sweep file's grid (schema: scenarios/sweeps/sonar_noise.xml), each episode in\n"
+          "its own process, N at a time, into DIR (default results/sweep-<name>/): one folder per episode,\n"
+          "summary.csv, aggregate.csv (mean, sd, 95% CI per condition) and plots. --resume reruns only the\n"
+          "episodes without a complete result; --shard K/N runs the K-th of N parts (episode i when\n"
+          "i % N == K - 1), and --merge DIR then builds the summary from every part's folders.\n"
+          "cera compare: each model on the same scenario and seeds (a sweep over model.name; default\n"
+          "--models null,curiosity,frontier --seeds 1-10, DIR results/compare-<scenario name>/); prints\n"
+          "the Markdown table (also compare.md in DIR).\n"
+          "Exit codes of sweep and compare: 0 every episode complete, 2 bad input, 3 otherwise.\n"
           "cera models: lists the cognitive models.\n";
   return text;
+}
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> items;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', begin), text.size());
+    items.push_back(text.substr(begin, comma - begin));
+    begin = comma + 1;
+  }
+  return items;
+}
+
+// The sweep tests' crashing episode (cli.hpp): a segfault before the episode starts.
+void crash_if_asked(const Scenario& scenario) {
+  const char* seed = std::getenv("CERA_TEST_CRASH_SEED");
+  if (seed && std::string_view(seed) == std::to_string(scenario.seed)) std::raise(SIGSEGV);
 }
 
 }  // namespace
 
 CommandLine parse_command_line(const std::vector<std::string>& args) {
   CommandLine c;
-  if (args.empty()) throw UsageError("no command given (expected run, models or help)");
+  if (args.empty()) throw UsageError("no command given (expected run, sweep, compare, models or help)");
   const std::string& command = args[0];
   if (command == "help" || command == "--help" || command == "-h") return c;
   if (command == "models") {
@@ -57,21 +93,36 @@ CommandLine parse_command_line(const std::vector<std::string>& args) {
     c.command = CommandLine::Command::models;
     return c;
   }
-  if (command != "run") throw UsageError("unknown command '" + command + "' (expected run, models or help)");
-  c.command = CommandLine::Command::run;
+  if (command == "run") {
+    c.command = CommandLine::Command::run;
+  } else if (command == "sweep") {
+    c.command = CommandLine::Command::sweep;
+  } else if (command == "compare") {
+    c.command = CommandLine::Command::compare;
+  } else {
+    throw UsageError("unknown command '" + command + "' (expected run, sweep, compare, models or help)");
+  }
+  const bool run = c.command == CommandLine::Command::run;
+  const bool sweep = c.command == CommandLine::Command::sweep;
+  const bool compare = c.command == CommandLine::Command::compare;
+  bool sweep_flags = false;  // flags that a --merge does not take
 
   for (std::size_t i = 1; i < args.size(); ++i) {
     std::string flag = args[i];
-    std::optional<std::string> inline_value;  // --flag=value
+    std::optional<std::string> inline_value;  // --flag=value, -jN
     if (flag.starts_with("--") && flag.find('=') != std::string::npos) {
       inline_value = flag.substr(flag.find('=') + 1);
       flag = flag.substr(0, flag.find('='));
+    } else if (flag.starts_with("-j") && flag.size() > 2) {
+      inline_value = flag.substr(2);
+      flag = "-j";
     }
     const auto value = [&]() -> std::string {
       if (inline_value) return *inline_value;
       if (i + 1 >= args.size()) throw UsageError(flag + ": expected a value");
       return args[++i];
     };
+    const auto unknown = [&] { return UsageError(command + ": unknown option '" + flag + "'"); };
     if (flag == "--help" || flag == "-h") {
       c.command = CommandLine::Command::help;
       return c;
@@ -79,33 +130,100 @@ CommandLine parse_command_line(const std::vector<std::string>& args) {
     if (flag == "--out") {
       c.out_dir = value();
       if (c.out_dir->empty()) throw UsageError("--out: expected a folder");
+      sweep_flags = true;
+      continue;
+    }
+    if (flag == "-j" || flag == "--jobs") {
+      if (run) throw unknown();
+      const std::string text = value();
+      try {
+        c.jobs = static_cast<int>(detail::parse_integer(text, 1, 1024));
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(flag + ": " + e.what());
+      }
+      sweep_flags = true;
+      continue;
+    }
+    if (flag == "--shard" || flag == "--resume" || flag == "--merge") {
+      if (!sweep) throw unknown();
+      if (flag == "--resume") {
+        if (inline_value) throw UsageError("--resume takes no value");
+        c.resume = true;
+        sweep_flags = true;
+      } else if (flag == "--merge") {
+        c.merge_dir = value();
+        if (c.merge_dir->empty()) throw UsageError("--merge: expected a sweep folder");
+      } else {
+        try {
+          const Shard shard = parse_shard(value());
+          c.shard_index = shard.index;
+          c.shard_count = shard.count;
+        } catch (const std::invalid_argument& e) {
+          throw UsageError(std::string("--shard: ") + e.what());
+        }
+        sweep_flags = true;
+      }
+      continue;
+    }
+    if (flag == "--models" || flag == "--seeds") {
+      if (!compare) throw unknown();
+      const std::string text = value();
+      if (flag == "--models") {
+        c.models = split_list(text);
+        for (const std::string& m : c.models) {
+          if (m.empty()) throw UsageError("--models: expected model names separated by commas, got '" + text + "'");
+        }
+      } else {
+        try {
+          c.seeds = parse_seed_list(text);
+        } catch (const std::invalid_argument& e) {
+          throw UsageError(std::string("--seeds: ") + e.what());
+        }
+      }
       continue;
     }
     if (flag == "--no-video") {
+      if (sweep) throw unknown();
       if (inline_value) throw UsageError("--no-video takes no value");
       c.overrides.push_back({"video.enabled", "false", "--no-video"});
       continue;
     }
     if (flag == "--set") {
+      if (sweep) throw unknown();
       const std::string assignment = value();
       const std::size_t eq = assignment.find('=');
       if (eq == std::string::npos || eq == 0) throw UsageError("--set: expected PATH=VALUE, got '" + assignment + "'");
       const std::string path = assignment.substr(0, eq);
+      if (compare && (path == "run.seed" || path == "model.name")) {
+        throw UsageError("compare: --set " + path + " is not allowed (use --seeds and --models)");
+      }
       c.overrides.push_back({path, assignment.substr(eq + 1), "--set " + path});
       continue;
     }
     bool known = false;
     for (const ParameterFlag& f : kParameterFlags) {
-      if (flag == f.flag) {
+      if (flag == f.flag && (run || (compare && f.compare))) {
         c.overrides.push_back({f.path, value(), f.flag});
         known = true;
         break;
       }
     }
     if (known) continue;
-    if (flag.starts_with("-")) throw UsageError("run: unknown option '" + flag + "'");
-    if (c.scenario) throw UsageError("run: more than one scenario given ('" + *c.scenario + "', '" + flag + "')");
-    c.scenario = flag;
+    if (flag.starts_with("-")) throw unknown();
+    std::optional<std::string>& positional = c.scenario;
+    if (sweep) {
+      if (c.sweep_file) throw UsageError("sweep: more than one sweep file given ('" + c.sweep_file->string() + "', '" + flag + "')");
+      c.sweep_file = flag;
+      continue;
+    }
+    if (positional) throw UsageError(command + ": more than one scenario given ('" + *positional + "', '" + flag + "')");
+    positional = flag;
+  }
+  if (sweep) {
+    if (c.merge_dir && (c.sweep_file || sweep_flags)) {
+      throw UsageError("sweep --merge DIR takes no sweep file and no other option");
+    }
+    if (!c.merge_dir && !c.sweep_file) throw UsageError("sweep: expected a sweep file (or --merge DIR)");
   }
   return c;
 }
@@ -146,8 +264,12 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     return 0;
   }
 
+  if (command.command == CommandLine::Command::sweep) return detail::run_sweep_command(command, out, err, stop);
+  if (command.command == CommandLine::Command::compare) return detail::run_compare_command(command, out, err, stop);
+
   try {
     const Scenario scenario = scenario_for(command);
+    crash_if_asked(scenario);
     EpisodeOptions options;
     options.out_dir = command.out_dir ? *command.out_dir : default_out_dir(scenario);
     options.stop = stop;

@@ -1,15 +1,21 @@
 // One episode, start to finish (episode.hpp). The physics thread runs observe_step(), the
 // caller's thread runs cera_cycle(); they share nothing but what PhysicsLoop exchanges and the
 // video's overlay slot (guarded in EpisodeVideo).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <mutex>
 #include <system_error>
 
 #include "agent_views.hpp"
 #include "cera/agent.hpp"
+#include "episode_events.hpp"
+#include "episode_expectations.hpp"
 #include "episode_setup.hpp"
 #include "episode_trace.hpp"
 #include "episode_video.hpp"
+#include "episode_watchdog.hpp"
 #include "experiments/episode.hpp"
 #include "experiments/output_files.hpp"
 #include "render/coverage_png.hpp"
@@ -25,7 +31,6 @@ using Clock = std::chrono::steady_clock;
 
 constexpr TimeMs kCoveragePeriodMs = 1000;  // coverage.csv: one row per simulated second
 constexpr TimeMs kPathPeriodMs = 100;       // the robot's believed path, for map.png and the video
-constexpr double kCoverageMilestones[] = {0.5, 0.8};
 constexpr double kGroundTruthCellM = 0.1;
 
 const char* const kOutputs[] = {"metrics.json", "scenario.xml", "trace.jsonl", "coverage.csv",
@@ -75,10 +80,11 @@ class Episode {
         started_(started),
         sim_(setup.world, *s_.start, s_.robot, s_.noise, s_.seed),
         loop_(sim_, loop_config(s_, setup.steps_per_cycle)),
-        trace_(temporary_path(dir_ / "trace.jsonl"), s_.trace != TraceLevel::none),
+        trace_(temporary_path(dir_ / "trace.jsonl"), s_.trace != TraceLevel::none, s_.expectations),
         coverage_(setup.world.ground_truth(*s_.start, kGroundTruthCellM), *s_.start),
         video_(setup.world, s_, dir_ / "video.mp4"),
-        last_pose_(*s_.start) {}
+        last_pose_(*s_.start),
+        watchdog_(std::chrono::milliseconds(s_.watchdog_ms), [this](TimeMs at) { on_hang(at); }) {}
 
   EpisodeResult run() {
     robots::LoopResult result;
@@ -89,6 +95,8 @@ class Episode {
     }
     if (agent_) {
       loop_.set_step_observer([this](const robots::StepView& v) { observe_step(v); });
+      if (setup_.scripted_model) setup_.scripted_model->set_trace(&trace_);
+      detail::schedule_events(s_.events, loop_, trace_);
       if (options_.before_run) options_.before_run(loop_);
       result = loop_.run([this](TimeMs now) { cera_cycle(now); });
       try {
@@ -99,13 +107,17 @@ class Episode {
     } else {
       samples_.push_back({0.0, 0.0});
     }
+    const std::lock_guard lock(physics_state_);  // the physics thread has ended
     contacts_.finish(result.end_ms);
-    return finish(result);
+    return finish(result, true);
   }
 
  private:
   // --- physics thread ------------------------------------------------------------------
   void observe_step(const robots::StepView& v) {
+    const std::lock_guard lock(physics_state_);
+    steps_ = v.step;
+    if (v.reflex) reflexes_.push_back(*v.reflex);
     contacts_.observe(step_start_ms_, v.bumper_pressed);  // the panels as sensed when the step began
     step_start_ms_ = v.time_ms;
     path_length_m_ += std::hypot(v.pose.x - last_pose_.x, v.pose.y - last_pose_.y);
@@ -120,19 +132,20 @@ class Episode {
       interrupted_at_ms_ = now;
       return end();
     }
+    watchdog_.cycle_started(now);
     try {
       agent_->cycle(now);
     } catch (const std::exception& e) {
       model_error_ = e.what();
-      return end();
     } catch (...) {
       model_error_ = "an exception that is not a std::exception";
-      return end();
     }
-    if (const std::optional<std::string> error = trace_.first_processor_error()) {
-      model_error_ = *error;
-      return end();
-    }
+    const std::lock_guard lock(cera_state_);  // the watchdog may be saving the episode
+    watchdog_.cycle_ended();
+    if (!model_error_) model_error_ = trace_.first_processor_error();
+    if (model_error_) return end();
+    ++cycles_done_;
+    last_cycle_ms_ = now;
     look_at_agent(now, false);
   }
 
@@ -162,7 +175,8 @@ class Episode {
       video_.set_overlay(detail::map_overlay(snapshot, view_grid(snapshot), path_),
                          detail::overlay_text(snapshot, s_.model), latest_coverage_);
     }
-    if (last) final_snapshot_ = snapshot;
+    if (coverage_due) latest_counts_ = agent_->counts();  // for a hung episode's metrics
+    latest_snapshot_ = snapshot;
   }
 
   // The video's map, converted again only when the agent publishes a new one.
@@ -177,7 +191,28 @@ class Episode {
   }
 
   // --- after the loop ------------------------------------------------------------------
+  // --- the watchdog's thread --------------------------------------------------------------
+  // A cycle hung: save the episode as it was at the last finished cycle and end the process
+  // (the hung thread holds the agent; nothing can take it back). The physics and the CERA
+  // thread stay locked out meanwhile.
+  void on_hang(TimeMs at) {
+    loop_.request_stop();
+    const std::lock_guard cera(cera_state_);
+    const std::lock_guard physics(physics_state_);
+    hung_ = "a CERA cycle at t = " + detail::format_number(static_cast<double>(at) / 1000.0) +
+            " s ran for more than " + std::to_string(s_.watchdog_ms) + " ms (the watchdog's run.watchdog_ms)";
+    robots::LoopResult r;
+    r.status = robots::LoopStatus::stopped;
+    r.end_ms = last_cycle_ms_;
+    r.steps = steps_;
+    r.cycles = cycles_done_;
+    contacts_.finish(std::max(last_cycle_ms_, step_start_ms_));
+    const EpisodeResult result = finish(r, false);
+    std::_Exit(exit_code(result.status));
+  }
+
   EpisodeStatus status_of(const robots::LoopResult& r) const {
+    if (hung_) return EpisodeStatus::model_hung;
     if (model_error_) return EpisodeStatus::model_error;
     if (interrupted_at_ms_) return EpisodeStatus::interrupted;
     switch (r.status) {
@@ -189,13 +224,15 @@ class Episode {
     return EpisodeStatus::physics_error;
   }
 
-  EpisodeResult finish(const robots::LoopResult& r) {
+  // `agent_alive`: the agent can still be asked for its counts and destroyed (not so when a
+  // cycle hung inside it).
+  EpisodeResult finish(const robots::LoopResult& r, bool agent_alive) {
     EpisodeResult out;
     out.status = status_of(r);
     out.out_dir = dir_;
     EpisodeMetrics& m = out.metrics;
-    m.status = to_string(out.status);
-    m.message = model_error_ ? *model_error_
+    m.message = hung_ ? *hung_
+                : model_error_ ? *model_error_
                 : interrupted_at_ms_ ? "stop requested at t = " + detail::format_number(*interrupted_at_ms_ / 1000.0) + " s"
                                : r.message;
     m.scenario = s_.name;
@@ -213,25 +250,44 @@ class Episode {
     m.path_length_m = path_length_m_;
     m.bumper_events = contacts_.count();
     m.bump_max_duration_s = static_cast<double>(contacts_.max_duration_ms()) / 1000.0;
-    const ReflexLatencies latencies = reflex_latencies(r.reflexes, contacts_.press_times());
+    const ReflexLatencies latencies = reflex_latencies(reflexes_, contacts_.press_times());
     m.reflex_latency = summarize_latencies(latencies.bump_ms);
     m.other_reflexes = latencies.other_stimuli;
     m.warnings = setup_.world.load_warnings();
     m.warnings.insert(m.warnings.end(), r.warnings.begin(), r.warnings.end());
 
-    if (agent_) {
+    if (agent_ && agent_alive) {
       if (s_.mode != robots::LoopMode::lockstep) {  // let in-flight processors finish first
         agent_->physical_workspace().wait_idle();
         agent_->mission_workspace().wait_idle();
       }
       m.counts = agent_->counts();
       agent_.reset();
+    } else if (agent_) {
+      m.counts = latest_counts_;
     }
-    trace_.close();
+    if (agent_alive) {
+      trace_.close();
+    } else {
+      trace_.flush();  // the hung thread may still write: the file stays open
+    }
     commit_file(dir_ / "trace.jsonl");
     write_coverage_csv();
     write_images(m.coverage_final);
     m.video = video_.finish();
+
+    m.status = to_string(out.status);
+    m.expectations = detail::check_expectations(
+        s_.expectations, {to_json(m), samples_, contacts_.press_times(), &latencies, trace_.first_posts(), r.end_ms});
+    if (const std::string failed = detail::failure_summary(m.expectations); !failed.empty()) {
+      if (out.status == EpisodeStatus::completed) {
+        out.status = EpisodeStatus::failed_expectations;
+        m.status = to_string(out.status);
+        m.message = failed;
+      } else {
+        m.message += " (" + failed + ")";
+      }
+    }
     m.wall_time_s = std::chrono::duration<double>(Clock::now() - started_).count();
     write_file_atomically(dir_ / "metrics.json", to_json(m));  // last: the folder is complete
     return out;
@@ -247,8 +303,8 @@ class Episode {
 
   void write_images(double coverage_final) const {
     render::MapOverlay map;
-    if (final_snapshot_ && final_snapshot_->map) {
-      map = detail::map_overlay(*final_snapshot_, detail::map_grid(*final_snapshot_->map, path_), path_);
+    if (latest_snapshot_ && latest_snapshot_->map) {
+      map = detail::map_overlay(*latest_snapshot_, detail::map_grid(*latest_snapshot_->map, path_), path_);
     } else {
       map.grid = unknown_map();
       map.path = path_;
@@ -275,14 +331,22 @@ class Episode {
   detail::EpisodeVideo video_;
   std::unique_ptr<cera::CeraAgent> agent_;
 
-  // physics thread
+  // physics thread (and the watchdog's, once it has stopped the physics)
+  std::mutex physics_state_;
   ContactEpisodes contacts_;
   TimeMs step_start_ms_ = 0;
   robots::Pose2D last_pose_;
   double path_length_m_ = 0.0;
+  std::uint64_t steps_ = 0;
+  std::vector<robots::ReflexLatency> reflexes_;
 
-  // CERA thread
+  // CERA thread (and the watchdog's, once a cycle hung)
+  std::mutex cera_state_;
   bool ended_ = false;
+  std::uint64_t cycles_done_ = 0;
+  TimeMs last_cycle_ms_ = 0;
+  std::optional<std::string> hung_;
+  std::optional<cera::AgentCounts> latest_counts_;
   std::optional<TimeMs> interrupted_at_ms_;
   std::optional<std::string> model_error_;
   TimeMs next_coverage_ms_ = 0;
@@ -292,7 +356,9 @@ class Episode {
   std::vector<render::Vec2> path_;
   std::shared_ptr<const cera::OccupancyGrid> grid_source_;
   render::MapGrid grid_;
-  std::optional<cera::AgentSnapshot> final_snapshot_;
+  std::optional<cera::AgentSnapshot> latest_snapshot_;
+
+  detail::CycleWatchdog watchdog_;      // last: its thread stops before the rest goes
 };
 
 }  // namespace
@@ -303,12 +369,20 @@ const char* to_string(EpisodeStatus status) {
     case EpisodeStatus::diverged: return "diverged";
     case EpisodeStatus::physics_error: return "physics_error";
     case EpisodeStatus::model_error: return "model_error";
+    case EpisodeStatus::model_hung: return "model_hung";
     case EpisodeStatus::interrupted: return "interrupted";
+    case EpisodeStatus::failed_expectations: return "failed_expectations";
   }
   return "unknown";
 }
 
-int exit_code(EpisodeStatus status) { return status == EpisodeStatus::completed ? 0 : 3; }
+int exit_code(EpisodeStatus status) {
+  switch (status) {
+    case EpisodeStatus::completed: return 0;
+    case EpisodeStatus::failed_expectations: return 4;
+    default: return 3;
+  }
+}
 
 Scenario resolve_scenario(const Scenario& scenario, const cera::ModelRegistry& models) {
   return detail::prepare_episode(scenario, models).scenario;

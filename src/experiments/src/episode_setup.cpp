@@ -6,6 +6,7 @@
 #include "robots/errors.hpp"
 #include "robots/noise.hpp"
 #include "robots/robot_config.hpp"
+#include "robots/simulation.hpp"
 #include "scenario_values.hpp"
 
 namespace experiments::detail {
@@ -39,28 +40,77 @@ int steps_per_cycle(const Scenario& s, const robots::World& world) {
   return static_cast<int>(std::round(steps));
 }
 
-std::unique_ptr<cera::CognitiveModel> build_model(Scenario& s, const cera::ModelRegistry& models) {
+void check_read(const Scenario& s, const std::vector<std::string>& unread, const std::string& path_of_first) {
+  if (unread.empty()) return;
+  const std::string& name = unread.front();
+  bad(s, path_of_first.empty() ? "model.params." + name : path_of_first,
+      "model.params." + name + ": cognitive model '" + s.model + "' has no parameter '" + name + "'");
+}
+
+const cera::ModelInfo& find_model(const Scenario& s, const cera::ModelRegistry& models) {
   const cera::ModelInfo* info = models.find(s.model);
   if (!info) {
     std::string known;
     for (const cera::ModelInfo* m : models.list()) known += (known.empty() ? "" : ", ") + m->name;
     bad(s, "model.name", "model.name: unknown cognitive model '" + s.model + "' (known: " + known + ")");
   }
-  cera::ModelParams params(s.model_params);
-  cera::ModelContext ctx{params, cranium::Random(s.seed).stream(kModelStream)};
-  std::unique_ptr<cera::CognitiveModel> model;
+  return *info;
+}
+
+BuiltModel build_checked(const Scenario& s, const cera::ModelInfo& info, const std::map<std::string, double>& params,
+                         std::string_view where, const std::string& path_of_unread) {
+  BuiltModel built;
   try {
-    model = info->factory(ctx);
+    built = detail::build_model(info, params, model_random(s.seed));
   } catch (const std::invalid_argument& e) {
-    bad(s, "model.params", "model.params: " + std::string(e.what()));
+    bad(s, where, "model.params: " + std::string(e.what()));
   }
-  if (!model) bad(s, "model.name", "model.name: the factory of '" + s.model + "' built no model");
-  for (const std::string& unread : params.unread()) {
-    bad(s, "model.params." + unread,
-        "model.params." + unread + ": cognitive model '" + s.model + "' has no parameter '" + unread + "'");
+  if (!built.model) bad(s, "model.name", "model.name: the factory of '" + s.model + "' built no model");
+  check_read(s, built.unread, path_of_unread);
+  return built;
+}
+
+// The model, and every parameter its scripted changes name, checked by building it.
+std::unique_ptr<cera::CognitiveModel> build_model(Scenario& s, const cera::ModelRegistry& models,
+                                                  ScriptedModel*& scripted) {
+  const cera::ModelInfo& info = find_model(s, models);
+  BuiltModel built = build_checked(s, info, s.model_params, "model.params", "");
+  std::vector<ScriptedEvent> changes;
+  std::map<std::string, double> changed = s.model_params;
+  for (const ScriptedEvent& e : s.events) {
+    if (!changes_model(e)) continue;
+    changed[model_param_name(e)] = parse_number(e.value, NumberRange::any());
+    Scenario at_event = s;
+    at_event.origins["event"] = e.origin;
+    build_checked(at_event, info, changed, "event", "event");
+    changes.push_back(e);
   }
-  s.model_params = params.used();  // the defaults it read too, for the resolved scenario
+  s.model_params = built.used;  // the defaults it read too, for the resolved scenario
+  if (changes.empty()) return std::move(built.model);
+  auto model = std::make_unique<ScriptedModel>(info, s.model_params, s.seed, std::move(changes), std::move(built.model));
+  scripted = model.get();
   return model;
+}
+
+// What the file alone could not check of its events and expectations.
+void check_lists(const Scenario& s, const robots::World& world) {
+  int obstacles = -1;  // counted when an event needs it
+  for (const ScriptedEvent& e : s.events) {
+    if (e.action != EventAction::drop_obstacle && e.action != EventAction::park_obstacle) continue;
+    if (obstacles < 0) obstacles = robots::Simulation(world, *s.start).obstacle_count();
+    if (e.index >= obstacles) {
+      throw ScenarioError(e.origin + ": events." + to_string(e.action) + ".index: the world has " +
+                          std::to_string(obstacles) + " spare obstacles (obstacle0.." + std::to_string(obstacles - 1) +
+                          "), got " + std::to_string(e.index));
+    }
+  }
+  const bool posts_traced = s.trace == TraceLevel::standard || s.trace == TraceLevel::full;
+  for (const Expectation& x : s.expectations) {
+    if (x.kind == ExpectationKind::post && !posts_traced) {
+      throw ScenarioError(x.origin + ": expectations.post: expected trace.level standard or full (posts are not traced at " +
+                          to_string(s.trace) + ")");
+    }
+  }
 }
 
 }  // namespace
@@ -83,7 +133,8 @@ EpisodeSetup prepare_episode(const Scenario& scenario, const cera::ModelRegistry
         std::string("cranium.workers: ") + to_string(s.mode) +
             " mode needs at least 1 worker (free-running CRANIUM scheduling runs on a thread pool)");
   }
-  std::unique_ptr<cera::CognitiveModel> model = build_model(s, models);
+  ScriptedModel* scripted = nullptr;
+  std::unique_ptr<cera::CognitiveModel> model = build_model(s, models, scripted);
 
   robots::World world = load_world(s);
   if (s.start) {
@@ -96,7 +147,8 @@ EpisodeSetup prepare_episode(const Scenario& scenario, const cera::ModelRegistry
     s.start = world.default_start();
   }
   const int steps = steps_per_cycle(s, world);
-  return EpisodeSetup{std::move(s), std::move(world), steps, std::move(model)};
+  check_lists(s, world);
+  return EpisodeSetup{std::move(s), std::move(world), steps, std::move(model), scripted};
 }
 
 }  // namespace experiments::detail

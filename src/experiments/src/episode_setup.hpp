@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "cera/cognitive_model.hpp"
+#include "episode_events.hpp"
 #include "experiments/scenario.hpp"
 #include "robots/world.hpp"
 
@@ -13,12 +14,12 @@ struct EpisodeSetup {
   robots::World world;
   int steps_per_cycle = 5;
   std::unique_ptr<cera::CognitiveModel> model;    // built from the episode's seed
+  // The model, when scripted events change its parameters (it is `model`): it traces them.
+  ScriptedModel* scripted_model = nullptr;
 };
 
 // Throws ScenarioError for everything the file alone could not check (episode.hpp).
 EpisodeSetup prepare_episode(const Scenario& scenario, const cera::ModelRegistry& models);
 
-// The episode's generator; the model draws from its own stream of it.
-inline constexpr const char* kModelStream = "cognitive_model";
 
 }  // namespace experiments::detail

@@ -17,7 +17,8 @@ std::uint32_t trace_events(TraceLevel level) {
   return cranium::kTraceAll;
 }
 
-EpisodeTrace::EpisodeTrace(const std::filesystem::path& file, bool record) {
+EpisodeTrace::EpisodeTrace(const std::filesystem::path& file, bool record, const std::vector<Expectation>& expectations)
+    : posts_(expectations) {
   std::ofstream empty(file, std::ios::trunc);  // the file sink appends
   if (!empty) throw std::runtime_error(file.string() + ": cannot write the trace");
   empty.close();
@@ -38,6 +39,7 @@ void EpisodeTrace::write_line(std::string_view line) {
       }
     }
   }
+  posts_.observe(line);
   if (file_) file_->write_line(line);
 }
 

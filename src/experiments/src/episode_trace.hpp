@@ -9,8 +9,10 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "cranium/trace.hpp"
+#include "episode_expectations.hpp"
 #include "experiments/scenario.hpp"
 
 namespace experiments::detail {
@@ -20,17 +22,21 @@ std::uint32_t trace_events(TraceLevel level);
 
 class EpisodeTrace final : public cranium::TraceSink {
  public:
-  // Creates `file` (empty); the lines go into it when `record`.
-  EpisodeTrace(const std::filesystem::path& file, bool record);
+  // Creates `file` (empty); the lines go into it when `record`. The post expectations among
+  // `expectations` watch the lines as they pass.
+  EpisodeTrace(const std::filesystem::path& file, bool record, const std::vector<Expectation>& expectations = {});
   void write_line(std::string_view json_object) override;
   void flush() override;
   void close();                                  // flushes and closes the file
 
   // "<processor> in <workspace>: <what>" of the first error line, if any. Thread-safe.
   std::optional<std::string> first_processor_error() const;
+  // PostWatch::first_matches(). Thread-safe.
+  std::vector<std::optional<TimeMs>> first_posts() const { return posts_.first_matches(); }
 
  private:
   std::unique_ptr<cranium::JsonLinesFileSink> file_;
+  PostWatch posts_;
   mutable std::mutex mutex_;
   std::optional<std::string> error_;
 };

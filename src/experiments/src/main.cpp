@@ -1,5 +1,7 @@
 // The `cera` program (experiments/cli.hpp). SIGINT and SIGTERM ask the running episode to stop
-// at its next cycle; it then writes what it has (status interrupted). A second signal kills.
+// at its next cycle; it then writes what it has (status interrupted). In `cera sweep` and
+// `cera compare` they ask the sweep to stop: it forwards one SIGTERM to each running episode's
+// process and waits for them. A second signal kills.
 #include <atomic>
 #include <csignal>
 #include <iostream>

@@ -1,3 +1,6 @@
+#include <algorithm>
+#include <stdexcept>
+
 #include <nlohmann/json.hpp>
 
 #include "experiments/metrics.hpp"
@@ -39,7 +42,71 @@ Json counts_json(const cera::AgentCounts& c) {
               {"stale_actions", c.stale_actions}};
 }
 
+Json expectations_json(const std::vector<ExpectationOutcome>& outcomes) {
+  Json list = Json::array();
+  for (const ExpectationOutcome& x : outcomes) {
+    list.push_back(Json{{"expectation", x.expectation},
+                        {"at", x.origin},
+                        {"passed", x.passed},
+                        {"measured", optional_number(x.measured)},
+                        {"bound", x.bound},
+                        {"margin", optional_number(x.margin)},
+                        {"note", x.note}});
+  }
+  return list;
+}
+
+// The key of `object` that `path` starts with (keys may hold dots: "0.5"), longest first.
+const Json* step_into(const Json& object, std::string_view& path) {
+  const Json* best = nullptr;
+  std::size_t best_length = 0;
+  for (const auto& [key, value] : object.items()) {
+    const bool whole = path == key;
+    const bool prefix = path.size() > key.size() && path.starts_with(key) && path[key.size()] == '.';
+    if ((whole || prefix) && key.size() >= best_length) {
+      best = &value;
+      best_length = key.size();
+    }
+  }
+  if (best) path.remove_prefix(std::min(path.size(), best_length + 1));
+  return best;
+}
+
+void collect_paths(const Json& j, const std::string& prefix, std::vector<std::string>& out) {
+  for (const auto& [key, value] : j.items()) {
+    const std::string path = prefix.empty() ? key : prefix + "." + key;
+    if (value.is_object()) {
+      collect_paths(value, path, out);
+    } else if (value.is_number() && path != "wall_time_s") {
+      out.push_back(path);
+    }
+  }
+}
+
 }  // namespace
+
+std::optional<double> metric_value(std::string_view metrics_json, std::string_view path) {
+  const Json j = Json::parse(metrics_json);
+  const Json* at = &j;
+  std::string_view rest = path;
+  while (at && !rest.empty()) at = at->is_object() ? step_into(*at, rest) : nullptr;
+  if (!at || !(at->is_number() || at->is_null()) || path.empty()) {
+    throw std::invalid_argument("metrics.json has no number at '" + std::string(path) + "'");
+  }
+  if (at->is_null()) return std::nullopt;
+  return at->get<double>();
+}
+
+std::vector<std::string> metric_paths() {
+  // every optional field filled, so that each number shows
+  EpisodeMetrics sample;
+  for (double fraction : kCoverageMilestones) sample.time_to_coverage_s.emplace_back(fraction, 0.0);
+  sample.reflex_latency = {1, 0.0, 0.0, 0.0};
+  sample.counts = cera::AgentCounts{};
+  std::vector<std::string> out;
+  collect_paths(Json::parse(to_json(sample)), "", out);
+  return out;
+}
 
 std::string to_json(const EpisodeMetrics& m) {
   Json j;
@@ -75,6 +142,7 @@ std::string to_json(const EpisodeMetrics& m) {
                     {"dropped", m.video.dropped}};
   j["video_error"] = m.video.error ? Json(*m.video.error) : Json(nullptr);
   j["warnings"] = m.warnings;
+  j["expectations"] = expectations_json(m.expectations);
   return j.dump(2) + "\n";
 }
 

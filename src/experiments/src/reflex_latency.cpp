@@ -34,6 +34,7 @@ ReflexLatencies reflex_latencies(std::span<const robots::ReflexLatency> reflexes
   for (const auto& [stimulus, applied] : first_applied) {
     if (std::binary_search(press_times.begin(), press_times.end(), stimulus)) {
       out.bump_ms.push_back(static_cast<double>(applied - stimulus));
+      out.answered_press_ms.push_back(stimulus);
     } else {
       ++out.other_stimuli;
     }

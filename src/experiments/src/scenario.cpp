@@ -45,6 +45,31 @@ const char* to_string(robots::LoopMode mode) {
   return "unknown";
 }
 
+const char* to_string(EventAction action) {
+  switch (action) {
+    case EventAction::set: return "set";
+    case EventAction::kill_sonar: return "kill_sonar";
+    case EventAction::stick_sonar: return "stick_sonar";
+    case EventAction::revive_sonar: return "revive_sonar";
+    case EventAction::kill_bumper: return "kill_bumper";
+    case EventAction::revive_bumper: return "revive_bumper";
+    case EventAction::drop_obstacle: return "drop_obstacle";
+    case EventAction::park_obstacle: return "park_obstacle";
+    case EventAction::push: return "push";
+  }
+  return "unknown";
+}
+
+const char* to_string(ExpectationKind kind) {
+  switch (kind) {
+    case ExpectationKind::metric: return "metric";
+    case ExpectationKind::coverage: return "coverage";
+    case ExpectationKind::bump_reflex: return "bump_reflex";
+    case ExpectationKind::post: return "post";
+  }
+  return "unknown";
+}
+
 void set_parameter(Scenario& scenario, std::string_view path, std::string_view value, const std::string& origin,
                    const std::filesystem::path& base_dir, const cera::ModelRegistry& models) {
   const detail::SetContext ctx{base_dir, models};

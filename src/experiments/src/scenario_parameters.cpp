@@ -202,6 +202,9 @@ std::vector<Parameter> make_parameters() {
   p.push_back(number("run", "realtime_factor", NumberRange::left_open(0, 1000),
                      [](Scenario& s) -> double& { return s.realtime_factor; }));
 
+  p.push_back(integer<cranium::TimeMs>("run", "watchdog_ms", 0, 3600000,
+                                       [](Scenario& s) -> cranium::TimeMs& { return s.watchdog_ms; }));
+
   p.push_back(boolean("video", "enabled", [](Scenario& s) -> bool& { return s.video.enabled; }));
   p.push_back(even_size("video", "width", [](Scenario& s) -> int& { return s.video.width; }));
   p.push_back(even_size("video", "height", [](Scenario& s) -> int& { return s.video.height; }));

@@ -1,11 +1,13 @@
 // Scenario files: XML -> Scenario, through the parameter table. Every error names the file,
 // the line of the element or attribute at fault and what was expected.
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
 #include <tinyxml2.h>
 
 #include "experiments/scenario.hpp"
+#include "scenario_lists.hpp"
 #include "scenario_parameters.hpp"
 
 namespace experiments {
@@ -53,7 +55,11 @@ class Reader {
     for (const tinyxml2::XMLElement* c = e.FirstChildElement(); c; c = c->NextSiblingElement()) {
       const std::string name = c->Name();
       const std::string child_path = root ? name : path + "." + name;
-      const std::vector<std::string> allowed = detail::child_elements(root ? "" : path);
+      std::vector<std::string> allowed = detail::child_elements(root ? "" : path);
+      if (root) {
+        allowed.push_back(detail::event_schema().container);
+        allowed.push_back(detail::expectation_schema().container);
+      }
       if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
         fail(c->GetLineNum(), "unknown element <" + name + "> in <" + std::string(e.Name()) + ">" +
                                   (allowed.empty() ? " (it has no child elements)"
@@ -63,7 +69,66 @@ class Reader {
         fail(c->GetLineNum(), "duplicate element <" + name + "> (first given at " + it->second + ")");
       }
       s_.origins[child_path] = at(c->GetLineNum());
-      read_element(*c, child_path);
+      if (root && name == detail::event_schema().container) {
+        read_list(*c, detail::event_schema(), s_.events);
+      } else if (root && name == detail::expectation_schema().container) {
+        read_list(*c, detail::expectation_schema(), s_.expectations);
+      } else {
+        read_element(*c, child_path);
+      }
+    }
+  }
+
+  // <events> or <expectations>: items whose element names their kind, in file order.
+  template <class Item>
+  void read_list(const tinyxml2::XMLElement& list, const detail::ListSchema<Item>& schema, std::vector<Item>& out) {
+    if (const tinyxml2::XMLAttribute* a = list.FirstAttribute()) {
+      fail(a->GetLineNum(), "unknown attribute '" + std::string(a->Name()) + "' of <" + schema.container + "> (it has none)");
+    }
+    for (const tinyxml2::XMLNode* n = list.FirstChild(); n; n = n->NextSibling()) {
+      if (n->ToText()) fail(n->GetLineNum(), "unexpected text in <" + schema.container + "> (settings are attributes)");
+      const tinyxml2::XMLElement* c = n->ToElement();
+      if (!c) continue;
+      const std::string name = c->Name();
+      const detail::ListElement<Item>* element = schema.find(name);
+      if (!element) {
+        fail(c->GetLineNum(),
+             "unknown element <" + name + "> in <" + schema.container + "> (expected one of: " + schema.names() + ")");
+      }
+      if (c->FirstChild()) fail(c->GetLineNum(), "<" + name + "> takes attributes only, no content");
+      Item item;
+      element->start(item);
+      item.origin = at(c->GetLineNum());
+      std::vector<std::string> given;
+      for (const tinyxml2::XMLAttribute* a = c->FirstAttribute(); a; a = a->Next()) {
+        const std::string attribute = a->Name();
+        const auto it = std::find_if(element->attributes.begin(), element->attributes.end(),
+                                     [&](const auto& x) { return x.name == attribute; });
+        if (it == element->attributes.end()) {
+          std::vector<std::string> names;
+          for (const auto& x : element->attributes) names.push_back(x.name);
+          fail(a->GetLineNum(), "unknown attribute '" + attribute + "' of <" + name + "> (expected one of: " + joined(names) + ")");
+        }
+        try {
+          it->set(item, a->Value());
+        } catch (const std::invalid_argument& error) {
+          fail(a->GetLineNum(), schema.container + "." + name + "." + attribute + ": " + error.what());
+        }
+        given.push_back(attribute);
+      }
+      for (const auto& x : element->attributes) {
+        if (x.required && std::find(given.begin(), given.end(), x.name) == given.end()) {
+          fail(c->GetLineNum(), "<" + name + "> needs attribute '" + x.name + "'");
+        }
+      }
+      if (element->check) {
+        try {
+          element->check(item, ctx_);
+        } catch (const std::invalid_argument& error) {
+          fail(c->GetLineNum(), schema.container + "." + name + ": " + error.what());
+        }
+      }
+      out.push_back(std::move(item));
     }
   }
 

@@ -1,6 +1,7 @@
 // Scenario -> XML: every parameter of the table written out, so that the file alone reruns the
 // episode.
 #include "experiments/scenario.hpp"
+#include "scenario_lists.hpp"
 #include "scenario_parameters.hpp"
 #include "scenario_values.hpp"
 
@@ -22,6 +23,19 @@ std::string escaped(std::string_view text) {
   return out;
 }
 
+// <events> or <expectations> with its items, or "" when there are none.
+std::string list_xml(const std::string& container, const std::vector<detail::ListItemXml>& items, int depth) {
+  if (items.empty()) return "";
+  const std::string indent(static_cast<std::size_t>(depth) * 2, ' ');
+  std::string out = indent + "<" + container + ">\n";
+  for (const detail::ListItemXml& item : items) {
+    out += indent + "  <" + item.element;
+    for (const auto& [name, value] : item.attributes) out += " " + name + "=\"" + escaped(value) + "\"";
+    out += "/>\n";
+  }
+  return out + indent + "</" + container + ">\n";
+}
+
 // The element at `path` (with its children), or "" when it would be empty.
 std::string element_xml(const Scenario& s, const std::string& path, int depth) {
   std::string attributes;
@@ -37,6 +51,10 @@ std::string element_xml(const Scenario& s, const std::string& path, int depth) {
   const bool root = path == detail::kRootElement;
   for (const std::string& child : detail::child_elements(root ? "" : path)) {
     children += element_xml(s, root ? child : path + "." + child, depth + 1);
+  }
+  if (root) {
+    children += list_xml(detail::event_schema().container, detail::event_items(s), depth + 1);
+    children += list_xml(detail::expectation_schema().container, detail::expectation_items(s), depth + 1);
   }
   if (attributes.empty() && children.empty()) return "";
 

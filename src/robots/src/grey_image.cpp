@@ -23,10 +23,17 @@ std::string lower_extension(const std::filesystem::path& path) {
   return ext;
 }
 
+void check_size(std::int64_t width, std::int64_t height, std::int64_t max_pixels) {
+  if (width * height > max_pixels) {
+    throw std::runtime_error("image too large: " + std::to_string(width) + " x " + std::to_string(height) +
+                             " pixels (at most " + std::to_string(max_pixels) + ")");
+  }
+}
+
 // --- Netpbm: P2/P5 grey, P3/P6 colour -----------------------------------------------------
 class PnmReader {
  public:
-  explicit PnmReader(std::string bytes) : bytes_(std::move(bytes)) {}
+  PnmReader(std::string bytes, std::int64_t max_pixels) : bytes_(std::move(bytes)), max_pixels_(max_pixels) {}
 
   GreyImage read() {
     if (bytes_.size() < 2 || bytes_[0] != 'P') throw std::runtime_error("not a PGM/PPM file");
@@ -46,6 +53,17 @@ class PnmReader {
     const bool ascii = kind == '2' || kind == '3';
     if (!ascii) ++pos_;  // the single whitespace before the raster
     const std::size_t count = static_cast<std::size_t>(image.width) * image.height;
+    check_size(image.width, image.height, max_pixels_);
+    // the raster must be there before it is allocated for: a binary sample takes 1 or 2 bytes,
+    // an ASCII one at least a digit and a separator (the last one may end the file)
+    const std::size_t samples = count * channels;
+    const std::size_t left = pos_ <= bytes_.size() ? bytes_.size() - pos_ : 0;
+    const std::size_t needed = ascii ? 2 * samples - 1 : samples * (maxval > 255 ? 2 : 1);
+    if (needed > left) {
+      throw std::runtime_error("truncated PGM/PPM raster: the header claims " + std::to_string(image.width) + " x " +
+                               std::to_string(image.height) + " pixels, the file holds at most " +
+                               (ascii ? std::to_string((left + 1) / 2 / channels) : std::to_string(left / channels / (maxval > 255 ? 2 : 1))));
+    }
     image.levels.resize(count);
     for (std::size_t i = 0; i < count; ++i) {
       double sum = 0.0;
@@ -72,8 +90,9 @@ class PnmReader {
     skip_space_and_comments();
     long value = 0;
     const std::size_t start = pos_;
-    while (pos_ < bytes_.size() && std::isdigit(static_cast<unsigned char>(bytes_[pos_])) && value < (1L << 30)) {
+    while (pos_ < bytes_.size() && std::isdigit(static_cast<unsigned char>(bytes_[pos_]))) {
       value = value * 10 + (bytes_[pos_++] - '0');
+      if (value > (1L << 30)) throw std::runtime_error("PGM/PPM number too large: " + bytes_.substr(start, 12) + "...");
     }
     if (pos_ == start) throw std::runtime_error("truncated or malformed PGM/PPM data");
     return static_cast<int>(value);
@@ -90,6 +109,7 @@ class PnmReader {
 
   std::string bytes_;
   std::size_t pos_ = 0;
+  std::int64_t max_pixels_;
 };
 
 // --- PNG, decoded by MuJoCo as a texture -----------------------------------------------------
@@ -104,7 +124,20 @@ std::string xml_attribute(const std::string& text) {
   return out;
 }
 
-GreyImage read_png(const std::filesystem::path& path) {
+// The size a PNG's header (its IHDR chunk) claims, checked before lodepng allocates for it.
+void check_png_size(const std::filesystem::path& path, std::int64_t max_pixels) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char header[24] = {};
+  if (!in.read(reinterpret_cast<char*>(header), sizeof header)) return;  // lodepng names what is wrong
+  if (std::memcmp(header + 12, "IHDR", 4) != 0) return;
+  const auto big_endian = [&](int at) {
+    return (std::int64_t{header[at]} << 24) | (header[at + 1] << 16) | (header[at + 2] << 8) | header[at + 3];
+  };
+  check_size(big_endian(16), big_endian(20), max_pixels);
+}
+
+GreyImage read_png(const std::filesystem::path& path, std::int64_t max_pixels) {
+  check_png_size(path, max_pixels);
   const std::string xml = "<mujoco><asset><texture name=\"image\" type=\"2d\" file=\"" +
                           xml_attribute(std::filesystem::absolute(path).string()) + "\"/></asset></mujoco>";
   struct VfsDeleter {
@@ -147,13 +180,19 @@ GreyImage read_png(const std::filesystem::path& path) {
 
 }  // namespace
 
-GreyImage read_grey_image(const std::filesystem::path& path) {
+GreyImage read_grey_image(const std::filesystem::path& path, std::int64_t max_pixels, std::uintmax_t max_bytes) {
   const std::string ext = lower_extension(path);
-  if (ext == ".png") return read_png(path);
+  std::error_code size_error;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, size_error);
+  if (!size_error && bytes > max_bytes) {
+    throw std::runtime_error("image file too large: " + std::to_string(bytes) + " bytes (at most " +
+                             std::to_string(max_bytes) + ")");
+  }
+  if (ext == ".png") return read_png(path, max_pixels);
   if (ext == ".pgm" || ext == ".ppm" || ext == ".pnm") {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw std::runtime_error("cannot open the image");
-    return PnmReader(std::string(std::istreambuf_iterator<char>(in), {})).read();
+    return PnmReader(std::string(std::istreambuf_iterator<char>(in), {}), max_pixels).read();
   }
   throw std::runtime_error("unsupported image type '" + ext + "' (expected .pgm, .ppm or .png)");
 }

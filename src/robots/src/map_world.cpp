@@ -5,6 +5,7 @@
 #include <map>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
 
 #include "robots/map_world.hpp"
 #include "robots/world.hpp"
@@ -166,8 +167,14 @@ std::string map_world_mjcf(const OccupancyMap& map, const MapWorldOptions& optio
   }
   xml << "  <worldbody>\n";
   const double res = map.resolution;
+  const std::vector<PixelRect> rects = merge_wall_pixels(map);
+  if (rects.size() > kMaxMapWallBoxes) {
+    throw std::runtime_error(map.yaml_path.string() + ": the image's walls make " + std::to_string(rects.size()) +
+                             " boxes (at most " + std::to_string(kMaxMapWallBoxes) +
+                             "): expected a floor plan, not noise; simplify it or lower its resolution");
+  }
   std::vector<WallBox> walls;
-  for (const PixelRect& r : merge_wall_pixels(map)) {
+  for (const PixelRect& r : rects) {
     walls.push_back({"map_wall_" + std::to_string(walls.size()),
                      LocalBox{r.col * res, (map.height - r.row - r.rows) * res, (r.col + r.cols) * res,
                               (map.height - r.row) * res}});

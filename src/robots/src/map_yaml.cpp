@@ -4,11 +4,13 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "grey_image.hpp"
@@ -26,8 +28,20 @@ class YamlReader {
  public:
   explicit YamlReader(std::filesystem::path path) : path_(std::move(path)) {}
 
+  // The message quotes the file's text: its control bytes (a lone CR, NULs) are written as
+  // \xNN so that the error stays one printable line.
   [[noreturn]] void fail(int line, const std::string& what) const {
-    throw std::runtime_error(path_.string() + (line > 0 ? ":" + std::to_string(line) : "") + ": " + what);
+    std::string printable;
+    for (const char c : what) {
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+        char escaped[5];
+        std::snprintf(escaped, sizeof escaped, "\\x%02x", static_cast<unsigned char>(c));
+        printable += escaped;
+      } else {
+        printable += c;
+      }
+    }
+    throw std::runtime_error(path_.string() + (line > 0 ? ":" + std::to_string(line) : "") + ": " + printable);
   }
 
   std::map<std::string, Entry> read() const {
@@ -129,6 +143,33 @@ class YamlReader {
   std::filesystem::path path_;
 };
 
+// The ground the map covers is bounded (kMaxMapAreaM2), and so is the box holding it and the
+// world's origin: the world's ground-truth grid spans both.
+void check_extent(const YamlReader& yaml, const OccupancyMap& map, int width, int height, int resolution_line,
+                  int origin_line) {
+  const double width_m = width * map.resolution, height_m = height * map.resolution;
+  auto span = [](double w, double h) { return std::to_string(w) + " m x " + std::to_string(h) + " m"; };
+  const std::string limit = std::to_string(static_cast<long>(kMaxMapAreaM2)) + " m2";
+  if (!(width_m * height_m <= kMaxMapAreaM2)) {
+    yaml.fail(resolution_line, "resolution: the map would span " + span(width_m, height_m) + ", more than " +
+                                   limit + " (expected metres per pixel, e.g. 0.05)");
+  }
+  const double c = std::cos(map.origin.theta), s = std::sin(map.origin.theta);
+  double xmin = 0.0, xmax = 0.0, ymin = 0.0, ymax = 0.0;
+  for (const auto& [lx, ly] : {std::pair{0.0, 0.0}, {width_m, 0.0}, {0.0, height_m}, {width_m, height_m}}) {
+    const double x = map.origin.x + c * lx - s * ly, y = map.origin.y + s * lx + c * ly;
+    xmin = std::min(xmin, x);
+    xmax = std::max(xmax, x);
+    ymin = std::min(ymin, y);
+    ymax = std::max(ymax, y);
+  }
+  if (!((xmax - xmin) * (ymax - ymin) <= kMaxMapAreaM2)) {
+    yaml.fail(origin_line, "origin: the map and the world's origin (0, 0) span " +
+                               span(xmax - xmin, ymax - ymin) + ", more than " + limit +
+                               " (expected the map's lower-left corner within a few hundred metres of 0, 0)");
+  }
+}
+
 }  // namespace
 
 Pose2D OccupancyMap::pixel_center(int row, int col) const {
@@ -208,10 +249,11 @@ OccupancyMap read_occupancy_map(const std::filesystem::path& yaml_path) {
   }
   detail::GreyImage pixels;
   try {
-    pixels = detail::read_grey_image(image_path);
+    pixels = detail::read_grey_image(image_path, kMaxMapPixels, kMaxMapImageBytes);
   } catch (const std::runtime_error& e) {
     yaml.fail(image.line, "cannot read image '" + image_path.string() + "': " + e.what());
   }
+  check_extent(yaml, map, pixels.width, pixels.height, resolution.line, origin.line);
 
   map.width = pixels.width;
   map.height = pixels.height;

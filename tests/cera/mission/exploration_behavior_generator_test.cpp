@@ -162,17 +162,38 @@ TEST_F(GeneratorTest, AnOlderBehaviorsNewsIsIgnored) {
   EXPECT_EQ(last().target, (Vec2{1.0, -4.0}));
 }
 
-TEST_F(GeneratorTest, AnAttentionBehaviorIsRenewedAfterItEndsOnceTheMinimumTimePasses) {
+TEST_F(GeneratorTest, AFocusWhereABehaviorJustFailedGivesWayToNoveltyUntilTheModelMovesIt) {
   attend({5.0, 5.0});
   heartbeat(0);
   bench_.run_at(0);
   status(500, behaviors()[0]->id, BehaviorOutcome::failed);
   bench_.run_at(500);
-  heartbeat(1000);
+  // the focus has not moved: the mission goes on with its own novelty meanwhile
+  novelty(1000, {-2.0, 1.0}, 0.8);
   bench_.run_at(1000);
-  EXPECT_EQ(behaviors().size(), 1u);
-  heartbeat(2100);
-  bench_.run_at(2100);
+  ASSERT_EQ(behaviors().size(), 2u);
+  EXPECT_EQ(last().target, (Vec2{-2.0, 1.0}));
+  EXPECT_FALSE(last().from_attention);
+  // the model points elsewhere: attention takes over again
+  attend({1.0, -4.0});
+  heartbeat(2600);
+  bench_.run_at(2600);
+  ASSERT_EQ(behaviors().size(), 3u);
+  EXPECT_EQ(last().target, (Vec2{1.0, -4.0}));
+  EXPECT_TRUE(last().from_attention);
+}
+
+TEST_F(GeneratorTest, AFailedFocusIsTriedAgainOnceItIsForgotten) {
+  attend({5.0, 5.0});
+  heartbeat(0);
+  bench_.run_at(0);
+  status(500, behaviors()[0]->id, BehaviorOutcome::failed);
+  bench_.run_at(500);
+  heartbeat(29000);
+  bench_.run_at(29000);
+  EXPECT_EQ(behaviors().size(), 1u);  // remembered for 30 s
+  heartbeat(30600);
+  bench_.run_at(30600);
   ASSERT_EQ(behaviors().size(), 2u);
   EXPECT_EQ(last().target, (Vec2{5.0, 5.0}));
 }

@@ -32,6 +32,27 @@ TEST(OccupancyGrid, PointsOffTheGridHaveNoCell) {
   EXPECT_FALSE(grid.contains({0, -1}));
 }
 
+TEST(OccupancyGrid, ACropKeepsTheCellsWhereTheyWereWithTheirEvidenceAndThresholds) {
+  OccupancyGrid g(Vec2{-2.0, -1.0}, 40, 20, 0.1);
+  g.set_thresholds(0.3, 0.7, 5.0f);
+  g.add_evidence({12, 7}, -2.0f);
+  g.add_evidence({30, 15}, 4.0f);
+  const OccupancyGrid c = g.crop({10, 5}, {50, 15});  // clipped at the right edge
+  EXPECT_EQ(c.width(), 30);
+  EXPECT_EQ(c.height(), 11);
+  EXPECT_EQ(c.resolution(), 0.1);
+  for (const GridCell cell : {GridCell{12, 7}, GridCell{30, 15}, GridCell{20, 10}}) {
+    const std::optional<GridCell> in_crop = c.cell_at(g.center_of(cell));
+    ASSERT_TRUE(in_crop);
+    EXPECT_EQ(c.log_odds(*in_crop), g.log_odds(cell));
+    EXPECT_EQ(c.is_free(*in_crop), g.is_free(cell));
+    EXPECT_EQ(c.is_occupied(*in_crop), g.is_occupied(cell));
+  }
+  EXPECT_FALSE(c.cell_at(g.center_of({5, 5})));
+  EXPECT_EQ(c.free_cell_count(), 1u);
+  EXPECT_THROW(g.crop({45, 0}, {60, 5}), std::invalid_argument);  // nothing of the grid left
+}
+
 TEST(OccupancyGrid, RejectsBadDimensions) {
   EXPECT_THROW(OccupancyGrid(Vec2{0, 0}, 0, 10, 0.1), std::invalid_argument);
   EXPECT_THROW(OccupancyGrid(Vec2{0, 0}, 10, -1, 0.1), std::invalid_argument);

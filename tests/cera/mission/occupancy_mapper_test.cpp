@@ -216,8 +216,16 @@ TEST_F(MapperTest, TheMapPerceptIsIndexedAtTheRobotAndCountsKnownFreeArea) {
   EXPECT_DOUBLE_EQ(m.robot.x, 0.5);
   EXPECT_GT(m.known_free_m2, 0.1);
   EXPECT_DOUBLE_EQ(m.known_free_m2, m.grid->known_free_area_m2());
-  EXPECT_EQ(m.grid->width(), 400);  // 40 m at 0.1 m, centred on the start pose
-  EXPECT_EQ(m.grid->cell_at({0.0, 0.0}), (GridCell{200, 200}));
+  // the snapshot is the sensed part of the 40 m map (centred on the start pose) with a 3 m
+  // margin: a few metres across, not 400 cells; points map to the same places
+  EXPECT_LT(m.grid->width(), 120);
+  EXPECT_LT(m.grid->height(), 120);
+  const std::optional<GridCell> start = m.grid->cell_at({0.05, 0.05});
+  ASSERT_TRUE(start);
+  EXPECT_NEAR(m.grid->center_of(*start).x(), 0.05, 1e-9);
+  EXPECT_NEAR(m.grid->center_of(*start).y(), 0.05, 1e-9);
+  EXPECT_TRUE(m.grid->cell_at({-2.5, -2.5}));   // the margin around the robot's body
+  EXPECT_FALSE(m.grid->cell_at({-15.0, 0.0}));  // beyond it: not in the snapshot
 }
 
 TEST_F(MapperTest, SnapshotsAreImmutable) {

@@ -270,6 +270,14 @@ TEST_F(ActionDispatcherTest, ForwardSpeedFadesLinearlyNearAnObstacleAhead) {
   EXPECT_DOUBLE_EQ(motor.last().v, 0.4);
 }
 
+TEST_F(ActionDispatcherTest, AWallAlongsideDoesNotSlowTheRobot) {
+  behave(go_to({5.0, 0.0}, 0.4));
+  tick();
+  obstacle(0.15, 50);  // close, but beside the lane the body sweeps (a corridor wall)
+  tick();
+  EXPECT_DOUBLE_EQ(motor.last().v, 0.4);
+}
+
 TEST_F(ActionDispatcherTest, ReflexIsNotSlowedNearObstacles) {
   obstacle(0.15, 0);
   behave(evade(-0.25, 0.5));  // a rear contact: forward, towards the obstacle ahead

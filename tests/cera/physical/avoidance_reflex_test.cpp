@@ -92,6 +92,17 @@ TEST_F(AvoidanceReflexTest, CloseObstacleAheadWhileDrivingForwardMakesAnAvoidanc
   EXPECT_DOUBLE_EQ(behaviors()[0].turn_rad, deg_to_rad(50));
 }
 
+TEST_F(AvoidanceReflexTest, AnImpactEstimateOfNoApproachOverridesTheNearestObstacle) {
+  bench.post(body_at({}, 1000, 0.3));
+  bench.post(nearest(0.2, 10));              // close and nearly ahead ...
+  bench.post(impact(0.2, 10, false, kInf));  // ... but the roll-out says the robot misses it
+  bench.cycle_at(1000);
+  bench.post(body_at({}, 1100, 0.3));
+  bench.post(nearest(0.15, 50));  // a wall alongside, no impact estimate: not in the way
+  bench.cycle_at(1100);
+  EXPECT_TRUE(behaviors().empty());
+}
+
 TEST_F(AvoidanceReflexTest, AtMostOneAvoidancePerRefractoryPeriod) {
   bench.post(body_at({}, 1000, 0.3));
   for (cranium::TimeMs t = 1000; t <= 2000; t += 100) {

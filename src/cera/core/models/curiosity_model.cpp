@@ -4,8 +4,9 @@
 // what caused fear, escape boredom).
 //  - curiosity: a novelty percept's CJ-index pulls attention towards it, the more the larger the
 //    unexplored region behind it and the nearer it is;
-//  - fear: bumps and mismatches raise fear; while afraid, places near recent impacts repel
-//    attention and the physical workspace is made more vigilant (a lower item threshold);
+//  - fear: bumps (and, a little, mismatches) raise fear; while afraid, places near recent impacts repel
+//    attention and the physical workspace is made more vigilant (a lower item threshold); a
+//    place where a goal failed is dreaded: no novelty near it is attended for dread_s;
 //  - boredom: time spent around the same places; the more bored, the more already-visited
 //    targets are discounted and the less the current focus is held on to.
 #include <algorithm>
@@ -37,9 +38,14 @@ class CuriosityModel final : public CognitiveModel {
         reached_m_(ctx.params.get("reached_m", 0.7)),
         vigilant_threshold_(ctx.params.get("vigilant_item_threshold", 0.02)),
         calm_threshold_(ctx.params.get("calm_item_threshold", 0.05)),
-        memory_ms_(cranium::AgentClock::from_seconds(ctx.params.get("novelty_memory_s", 3.0))) {
-    if (distance_scale_ <= 0 || fear_decay_s_ <= 0 || reached_m_ <= 0 || memory_ms_ <= 0)
-      throw std::invalid_argument("curiosity model: distance_scale_m, fear_decay_s, reached_m and novelty_memory_s must be > 0");
+        memory_ms_(cranium::AgentClock::from_seconds(ctx.params.get("novelty_memory_s", 3.0))),
+        dread_ms_(cranium::AgentClock::from_seconds(ctx.params.get("dread_s", 40.0))),
+        dread_radius_(ctx.params.get("dread_radius_m", 1.0)) {
+    if (distance_scale_ <= 0 || fear_decay_s_ <= 0 || reached_m_ <= 0 || memory_ms_ <= 0 || dread_ms_ < 0 ||
+        dread_radius_ < 0)
+      throw std::invalid_argument(
+          "curiosity model: distance_scale_m, fear_decay_s, reached_m and novelty_memory_s must be > 0, dread_s "
+          "and dread_radius_m >= 0");
   }
 
   CoreCommands step(const CoreInput& in) override {
@@ -48,9 +54,9 @@ class CuriosityModel final : public CognitiveModel {
     CoreCommands out;
 
     feel(in, dt);
+    learn_from_goal_reports(in);
     remember_novelty(in);
     if (focus_ && (in.pose.position() - *focus_).norm() < reached_m_) focus_.reset();  // curiosity satisfied
-    learn_from_goal_reports(in);
 
     // The rules vote on every remembered novelty; the best one becomes the focus of attention.
     const Candidate* best = nullptr;
@@ -101,7 +107,9 @@ class CuriosityModel final : public CognitiveModel {
         const BumperComplexPercept& b = v->as<BumperComplexPercept>();
         if (const cranium::Referent* j = v->index.primary()) impacts_.push_back(b.sensed_from.to_parent(to_vec2(*j)));
       } else if (v->is<MismatchPercept>()) {
-        fear_ = std::min(1.0, fear_ + 0.15);
+        // a surprise startles a little; sonar mismatches are common, so it must take many
+        // to frighten (else fear is always saturated and means nothing)
+        fear_ = std::min(1.0, fear_ + 0.01);
       }
     }
     newest_seen_ = newest;
@@ -120,8 +128,13 @@ class CuriosityModel final : public CognitiveModel {
       const NoveltyPercept& n = v->as<NoveltyPercept>();
       candidates_.push_back({n.target, n.path_distance_m, n.unknown_cells, in.now_ms});
     }
+    std::erase_if(failures_, [&](const Failure& f) { return in.now_ms - f.at_ms > dread_ms_; });
+    // dread: a place where a goal failed is not tried again for a while (Yamauchi's blacklist,
+    // felt as an emotion: the model keeps it, not the map)
     std::erase_if(candidates_, [&](const Candidate& c) {
-      return in.now_ms - c.seen_ms > memory_ms_ || (in.pose.position() - c.target).norm() < reached_m_;
+      const bool dreaded = std::any_of(failures_.begin(), failures_.end(),
+                                       [&](const Failure& f) { return (f.target - c.target).norm() < dread_radius_; });
+      return dreaded || in.now_ms - c.seen_ms > memory_ms_ || (in.pose.position() - c.target).norm() < reached_m_;
     });
   }
 
@@ -132,6 +145,7 @@ class CuriosityModel final : public CognitiveModel {
       const MissionStatus& s = v->as<MissionStatus>();
       if (s.outcome != BehaviorOutcome::failed) continue;
       impacts_.push_back(s.target);  // treated like a place that hurt: fear repels attention from it
+      failures_.push_back({s.target, in.now_ms});
       fear_ = std::min(1.0, fear_ + 0.3);
       if (focus_ && (*focus_ - s.target).norm() < 1.0) focus_.reset();
     }
@@ -166,6 +180,13 @@ class CuriosityModel final : public CognitiveModel {
   double curiosity_gain_, fear_gain_, boredom_gain_, distance_scale_, persistence_;
   double fear_decay_s_, reached_m_, vigilant_threshold_, calm_threshold_;
   cranium::TimeMs memory_ms_;
+  cranium::TimeMs dread_ms_;
+  double dread_radius_;
+  struct Failure {
+    Vec2 target;
+    cranium::TimeMs at_ms;
+  };
+  std::vector<Failure> failures_;
 
   double curiosity_ = 0.0, fear_ = 0.0, boredom_ = 0.0;
   bool vigilant_ = false;

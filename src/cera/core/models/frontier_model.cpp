@@ -4,6 +4,7 @@
 // and points attention at the chosen frontier; the mission layer drives there.
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "cera/cognitive_model.hpp"
 #include "cera/occupancy_grid.hpp"
@@ -18,9 +19,11 @@ class FrontierModel final : public CognitiveModel {
         robot_radius_(ctx.params.get("robot_radius_m", 0.28)),
         reached_m_(ctx.params.get("reached_m", 0.6)),
         blacklist_radius_(ctx.params.get("blacklist_radius_m", 0.8)),
-        replan_ms_(cranium::AgentClock::from_seconds(ctx.params.get("replan_period_s", 1.0))) {
-    if (robot_radius_ < 0 || reached_m_ <= 0 || replan_ms_ <= 0)
-      throw std::invalid_argument("frontier model: need robot_radius_m >= 0, reached_m > 0, replan_period_s > 0");
+        replan_ms_(cranium::AgentClock::from_seconds(ctx.params.get("replan_period_s", 1.0))),
+        min_distance_(ctx.params.get("min_distance_m", 1.0)) {
+    if (robot_radius_ < 0 || reached_m_ <= 0 || replan_ms_ <= 0 || min_distance_ < 0)
+      throw std::invalid_argument(
+          "frontier model: need robot_radius_m >= 0, reached_m > 0, replan_period_s > 0, min_distance_m >= 0");
   }
 
   CoreCommands step(const CoreInput& in) override {
@@ -31,7 +34,12 @@ class FrontierModel final : public CognitiveModel {
     if (target_ && !reached && in.now_ms < next_plan_ms_) return out;
     next_plan_ms_ = in.now_ms + replan_ms_;
 
-    const std::optional<Vec2> next = nearest_frontier(*in.map->grid, in.pose.position());
+    const OccupancyGrid& grid = *in.map->grid;
+    const std::vector<Frontier> frontiers = find_frontiers(grid, min_cells_);
+    // Go to the frontier, then pick the next (Yamauchi): switching to whichever is nearest
+    // as the robot moves makes it zigzag between frontiers and reach none.
+    if (target_ && !reached && still_a_frontier(grid, frontiers, *target_)) return out;
+    const std::optional<Vec2> next = nearest_frontier(grid, frontiers, in.pose.position());
     if (!next) return out;
     if (target_ && (*next - *target_).norm() < 0.3) return out;  // same frontier: nothing new to say
     target_ = next;
@@ -67,7 +75,20 @@ class FrontierModel final : public CognitiveModel {
     return false;
   }
 
-  std::optional<Vec2> nearest_frontier(const OccupancyGrid& grid, const Vec2& robot) const {
+  // The target was a cell within two cells of a frontier cell: it still is, unless the map
+  // around it has become known.
+  static bool still_a_frontier(const OccupancyGrid& grid, const std::vector<Frontier>& frontiers, const Vec2& target) {
+    const double reach = 2.5 * std::sqrt(2.0) * grid.resolution();
+    for (const Frontier& f : frontiers) {
+      for (const GridCell& c : f.cells) {
+        if ((grid.center_of(c) - target).norm() <= reach) return true;
+      }
+    }
+    return false;
+  }
+
+  std::optional<Vec2> nearest_frontier(const OccupancyGrid& grid, const std::vector<Frontier>& frontiers,
+                                       const Vec2& robot) const {
     const std::vector<std::uint8_t> traversable = traversable_cells(grid, robot_radius_, false);
     const std::optional<GridCell> start = nearest_traversable(grid, traversable, robot);
     if (!start) return std::nullopt;
@@ -77,7 +98,7 @@ class FrontierModel final : public CognitiveModel {
     // from any reachable cell within two cells of it.
     double best = std::numeric_limits<double>::infinity();
     std::optional<Vec2> best_point;
-    for (const Frontier& f : find_frontiers(grid, min_cells_)) {
+    for (const Frontier& f : frontiers) {
       for (const GridCell& c : f.cells) {
         for (int dy = -2; dy <= 2; ++dy) {
           for (int dx = -2; dx <= 2; ++dx) {
@@ -86,7 +107,9 @@ class FrontierModel final : public CognitiveModel {
             const double d = distance[index(grid, n)] + grid.resolution() * std::hypot(dx, dy);
             if (d >= best) continue;
             const Vec2 p = grid.center_of(n);
-            if (blacklisted(p)) continue;
+            // the front-only sonar ring leaves unknown space just behind the robot: a frontier
+            // there is where the robot already is, and would count as reached at once
+            if (blacklisted(p) || (p - robot).norm() < min_distance_) continue;
             best = d;
             best_point = p;
           }
@@ -128,6 +151,7 @@ class FrontierModel final : public CognitiveModel {
   double reached_m_;
   double blacklist_radius_;
   cranium::TimeMs replan_ms_;
+  double min_distance_;
   cranium::TimeMs next_plan_ms_ = 0;
   std::optional<Vec2> target_;
   std::vector<Vec2> blacklist_;

@@ -63,10 +63,14 @@ struct OccupancyMapperConfig {
   float clamp = 6.0f;
   double max_mapping_range_m = 4.0; // readings farther than this add free space only up to it
   cranium::TimeMs publish_period_ms = 500;
+  // The snapshot covers the cells with evidence and this much unknown space around them (not
+  // the whole map): the searches over it cost what the explored area costs.
+  double snapshot_margin_m = 30.0;  // 3 m breaks MissionLayer.ExploresAnOfficeOnItsOwn: see issue 4 note
 };
 
 // Moravec-Elfes sonar occupancy grid in the odometry frame; bumper contacts mark occupied
-// cells too. Publishes a MapPercept snapshot every publish_period_ms.
+// cells too. Publishes a MapPercept snapshot every publish_period_ms: the part of the map
+// with evidence, plus snapshot_margin_m of unknown space around it.
 class OccupancyMapper final : public cranium::SpecializedProcessor {
  public:
   explicit OccupancyMapper(OccupancyMapperConfig config = {});

@@ -45,6 +45,11 @@ class OccupancyGrid {
 
   const std::vector<float>& raw() const { return cells_; }
 
+  // The cells [lo, hi] (inclusive, clipped to the grid) as a grid of their own, with the same
+  // resolution and thresholds: a point maps to the same place in both. Throws if the clipped
+  // box is empty.
+  OccupancyGrid crop(GridCell lo, GridCell hi) const;
+
  private:
   std::size_t index(GridCell c) const { return static_cast<std::size_t>(c.iy) * width_ + c.ix; }
   Vec2 origin_;

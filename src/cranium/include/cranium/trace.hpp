@@ -12,8 +12,9 @@
 //               "id" item id, "type" type name, "by" producer (processor, outside source or
 //               "link:<workspace>"), "activation" at commit, "salience", "signal" (only
 //               when not none: "match", "mismatch", "novelty"), "from" provenance ids (array,
-//               may be empty), "j" referents as [[x,y,z],...], "time" the index's time (ms),
-//               "dims" {name: value} (only when the index has named dimensions), "data" the
+//               may be empty), "j" referents as [[x,y,z],...], "time" the index's time (ms;
+//               only when it differs from the line's "t": by default an item is indexed
+//               at the time it is posted), "dims" {name: value} (only when the index has named dimensions), "data" the
 //               payload's describe() fields (object, may be empty)
 //   activation  after a context command: "items" [[id, activation], ...], every live item,
 //               oldest first                                              (kTraceActivation)
@@ -41,6 +42,7 @@
 // JSON requires. In rounds scheduling, the same input (posts, commands, clock values) gives
 // byte-identical lines whatever the executor and its worker count.
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <memory>
 #include <mutex>
@@ -70,16 +72,23 @@ class TraceSink {
   virtual void flush() {}
 };
 
-// Appends lines to a file. Throws std::runtime_error naming the path if it cannot be opened.
+// Appends lines to a file. Throws std::runtime_error naming the path if it cannot be opened
+// or written. Lines are collected in memory and written in large blocks (a trace line costs a
+// copy, not a system call); flush() and the destructor write what is collected.
 class JsonLinesFileSink final : public TraceSink {
  public:
   explicit JsonLinesFileSink(const std::string& path);
+  ~JsonLinesFileSink() override;  // writes what is collected; errors are lost here
+  JsonLinesFileSink(const JsonLinesFileSink&) = delete;
+  JsonLinesFileSink& operator=(const JsonLinesFileSink&) = delete;
   void write_line(std::string_view json_object) override;
   void flush() override;
 
  private:
+  void write_out_locked();  // the collected lines to the file
   std::mutex mutex_;
-  std::ofstream out_;
+  std::FILE* file_ = nullptr;
+  std::string pending_;
   std::string path_;
 };
 

@@ -4,6 +4,11 @@
 //   cera run [SCENARIO] [--out DIR] [--seed N] [--duration S] [--model NAME]
 //            [--mode lockstep|fast|realtime] [--workers N] [--trace LEVEL] [--no-video]
 //            [--set PATH=VALUE]...
+//   cera sweep SWEEP.xml [--out DIR] [-j N] [--shard K/N] [--resume]
+//   cera sweep --merge DIR
+//   cera compare [SCENARIO] [--models A,B,...] [--seeds LIST] [--out DIR] [-j N]
+//                [--duration S] [--mode M] [--workers N] [--trace LEVEL] [--no-video]
+//                [--set PATH=VALUE]...
 //   cera models
 //   cera help
 //
@@ -11,7 +16,18 @@
 // it, scenarios/default.xml. Flags override the scenario, in the order given; --set reaches
 // any parameter by its path. Default --out: results/<scenario name>-<model>-seed<N>/ under the
 // current directory. Exit codes: 0 completed, 2 bad input, 3 any other end of the episode.
+//
+// sweep runs a sweep file's episodes, each in its own `cera run` process, N at a time, into DIR
+// (default results/sweep-<name>/) and writes summary.csv, aggregate.csv and plots there; with
+// --shard only the K-th of N fixed parts (no summary: --merge DIR builds it from every shard's
+// folders). compare is a sweep over model.name (default models null,curiosity,frontier, seeds
+// 1-10, DIR results/compare-<scenario name>/) that also prints its Markdown table. Exit codes:
+// 0 every episode complete, 2 bad input, 3 otherwise (a failed or interrupted episode).
+//
+// Test hook: with CERA_TEST_CRASH_SEED=N in the environment, `cera run` of seed N kills itself
+// with SIGSEGV before its episode starts (the sweep tests' crashing model).
 #include <atomic>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <ostream>
@@ -35,11 +51,20 @@ struct ParameterOverride {
 };
 
 struct CommandLine {
-  enum class Command { run, models, help };
+  enum class Command { run, models, help, sweep, compare };
   Command command = Command::help;
-  std::optional<std::string> scenario;             // run: a file or a built-in name
-  std::optional<std::filesystem::path> out_dir;    // run: --out
-  std::vector<ParameterOverride> overrides;        // run: in the order given
+  std::optional<std::string> scenario;             // run, compare: a file or a built-in name
+  std::optional<std::filesystem::path> out_dir;    // run, sweep, compare: --out
+  std::vector<ParameterOverride> overrides;        // run, compare: in the order given
+
+  std::optional<std::filesystem::path> sweep_file; // sweep
+  std::optional<std::filesystem::path> merge_dir;  // sweep --merge
+  int jobs = 1;                                    // sweep, compare: -j
+  std::size_t shard_index = 1;                     // sweep: --shard K/N
+  std::size_t shard_count = 1;
+  bool resume = false;                             // sweep: --resume
+  std::vector<std::string> models;                 // compare: --models (empty: the default)
+  std::vector<std::uint64_t> seeds;                // compare: --seeds (empty: the default)
 };
 
 // `args` without the program name. Throws UsageError with a one-line message.

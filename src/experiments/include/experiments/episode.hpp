@@ -34,12 +34,15 @@ enum class EpisodeStatus {
   diverged,       // the physics went bad (NaN, MuJoCo instability warnings)
   physics_error,  // MuJoCo raised an error (or a scheduled event threw)
   model_error,    // the cognitive model or a specialized processor threw (message recorded)
+  model_hung,     // a CERA cycle outran the watchdog (run.watchdog_ms); the process ends (below)
   interrupted,    // a stop was requested (SIGINT/SIGTERM in `cera run`); the data so far is kept
+  failed_expectations,  // ran for its duration, but some of the scenario's expectations failed
 };
 
 const char* to_string(EpisodeStatus status);
-// The process exit code of `cera run` for an episode that ended so: 0 completed, 3 otherwise
-// (2 is bad input: a ScenarioError before the episode starts).
+// The process exit code of `cera run` for an episode that ended so: 0 completed,
+// 4 failed_expectations, 3 otherwise (2 is bad input: a ScenarioError before the episode
+// starts).
 int exit_code(EpisodeStatus status);
 
 struct EpisodeOptions {
@@ -69,7 +72,13 @@ Scenario resolve_scenario(const Scenario& scenario,
 
 // Runs one episode and writes its folder. Throws ScenarioError for bad input (before anything is
 // written) and std::runtime_error if an output cannot be written; every other way an episode
-// can end is a status in the result and in metrics.json.
+// can end is a status in the result and in metrics.json. The scenario's expectations are
+// checked at the end (metrics.json lists each); a completed episode with one failing ends as
+// failed_expectations.
+//
+// A hung cycle (the watchdog, Scenario::watchdog_ms) cannot be taken back from its thread: the
+// watchdog writes the folder with what the episode had at the last finished cycle (status
+// model_hung) and ends the process with exit_code(model_hung), from inside run_episode.
 EpisodeResult run_episode(const Scenario& scenario, const EpisodeOptions& options);
 
 // results/<scenario name>-<model>-seed<N> under `base`.

@@ -5,6 +5,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -33,6 +34,9 @@ class CoverageMeter {
   std::vector<cera::Vec2> cells_;  // reachable cells' centres, odometry frame
   double area_m2_ = 0.0;
 };
+
+// The coverage fractions whose first time metrics.json gives (time_to_coverage_s).
+inline constexpr double kCoverageMilestones[] = {0.5, 0.8};
 
 struct CoverageSample {
   double time_s = 0.0;
@@ -82,6 +86,7 @@ LatencySummary summarize_latencies(std::vector<double> latencies_ms);
 // For each press answered, the latency is from the press to the first such command applied.
 struct ReflexLatencies {
   std::vector<double> bump_ms;                // one per answered press, in press order
+  std::vector<TimeMs> answered_press_ms;      // the press each of bump_ms answers
   std::size_t other_stimuli = 0;              // stimuli that were no bumper press (avoidance)
 };
 ReflexLatencies reflex_latencies(std::span<const robots::ReflexLatency> reflexes,
@@ -93,6 +98,19 @@ struct VideoOutcome {
   std::int64_t frames = 0;                    // rendered
   std::int64_t dropped = 0;                   // refused by a full queue (realtime)
   std::optional<std::string> error;           // why the video was dropped (render_error)
+};
+
+// One expectation of the scenario, checked at the end of the episode.
+struct ExpectationOutcome {
+  std::string expectation;                    // what was expected, e.g. "bumper_events <= 3"
+  std::string origin;                         // "FILE:LINE" of the expectation
+  std::optional<double> measured;             // nothing when there was nothing to measure
+  double bound = 0.0;
+  bool passed = false;
+  // How far the measured value is on the right side of the bound (negative: failed by that
+  // much), in the measured value's unit; nothing when nothing was measured.
+  std::optional<double> margin;
+  std::string note;                           // what was measured, in words
 };
 
 struct EpisodeMetrics {
@@ -119,10 +137,18 @@ struct EpisodeMetrics {
   std::optional<cera::AgentCounts> counts;    // nothing if the agent was never built
   VideoOutcome video;
   std::vector<std::string> warnings;          // MuJoCo's
+  std::vector<ExpectationOutcome> expectations;  // the scenario's, in file order
 };
 
 // metrics.json: the fields in a fixed order, two-space indentation, a final newline. Only
 // "wall_time_s" and the "video" object depend on the wall clock or on rendering.
 std::string to_json(const EpisodeMetrics& metrics);
+
+// The number at a dotted path of metrics.json ("bumper_events", "reflex_latency_ms.max",
+// "counts.physical.evicted", "time_to_coverage_s.0.5"); nothing when it is null. Throws
+// std::invalid_argument when the path names no number of the file.
+std::optional<double> metric_value(std::string_view metrics_json, std::string_view path);
+// Every path metric_value() takes (the numbers of metrics.json but the wall clock's).
+std::vector<std::string> metric_paths();
 
 }  // namespace experiments

@@ -51,6 +51,55 @@ struct VideoSettings {
   double fps = 30.0;  // frames per simulated second
 };
 
+// A scripted event (<events> in a scenario file): something done to the world, the robot's
+// sensors or the cognitive model at a simulated time. Its element name is its action.
+enum class EventAction {
+  set,            // path, value: a noise.* or model.params.* parameter takes a new value
+  kill_sonar,     // index: the transducer never echoes again (noise.sonar.dead)
+  stick_sonar,    // index: the transducer repeats its last reading (noise.sonar.stuck)
+  revive_sonar,   // index: the transducer works again (neither dead nor stuck)
+  kill_bumper,    // index: the panel is never pressed again (noise.bumper.dead_panels)
+  revive_bumper,  // index: the panel works again
+  drop_obstacle,  // index, x, y, theta: a spare obstacle (obstacle0..3) stands at the pose
+  park_obstacle,  // index: the spare obstacle goes back under the floor
+  push,           // fx, fy, duration_ms: a horizontal world-frame force on the chassis
+};
+
+struct ScriptedEvent {
+  EventAction action = EventAction::set;
+  cranium::TimeMs at_ms = 0;      // simulated; given in seconds (at_s)
+  std::string path;               // set
+  std::string value;              // set
+  int index = 0;                  // sensors and obstacles
+  robots::Pose2D pose;            // drop_obstacle
+  double fx = 0.0, fy = 0.0;      // push, newtons
+  cranium::TimeMs duration_ms = 0;  // push
+  std::string origin;             // "FILE:LINE"
+};
+
+// An expectation (<expectations>) on the episode's metrics or on its trace. An episode that
+// runs to its end with some expectation failing ends as failed_expectations.
+enum class ExpectationKind {
+  metric,      // path (a number in metrics.json, e.g. "bumper_events"), min and/or max
+  coverage,    // at_least by by_s (default: the end)
+  bump_reflex, // every bumper press in [after_s, before_s) answered by a reflex within within_ms
+  post,        // a post of type and/or signal (in ws) within within_s after after_s
+};
+
+struct Expectation {
+  ExpectationKind kind = ExpectationKind::metric;
+  std::string path;                      // metric
+  std::optional<double> min, max;        // metric
+  double at_least = 0.0;                 // coverage
+  std::optional<double> by_s;            // coverage
+  double within_ms = 20.0;               // bump_reflex
+  double after_s = 0.0;                  // bump_reflex, post
+  std::optional<double> before_s;        // bump_reflex
+  std::string type, signal, workspace;   // post ("" matches any)
+  std::optional<double> within_s;        // post (default: until the end)
+  std::string origin;                    // "FILE:LINE"
+};
+
 struct Scenario {
   std::string name = "default";                  // a file without one: the file's name, less .xml
 
@@ -73,8 +122,15 @@ struct Scenario {
   cranium::TimeMs cycle_period_ms = 10;          // one CERA cycle every this much simulated time
   double realtime_factor = 1.0;                  // realtime mode: simulated seconds per wall second
 
+  // The watchdog on CERA cycles: a cycle running longer than this (wall clock) ends the
+  // episode as model_hung. 0: no watchdog.
+  cranium::TimeMs watchdog_ms = 10000;
+
   VideoSettings video;
   TraceLevel trace = TraceLevel::standard;
+
+  std::vector<ScriptedEvent> events;             // in file order (events at one time run so)
+  std::vector<Expectation> expectations;
 
   // Where each setting came from, by parameter path (also element paths such as "start"):
   // "FILE:LINE" or a command-line flag. Settings left at their defaults have no entry.
@@ -88,6 +144,8 @@ struct Scenario {
 const char* to_string(WorldFormat format);
 const char* to_string(TraceLevel level);
 const char* to_string(robots::LoopMode mode);
+const char* to_string(EventAction action);
+const char* to_string(ExpectationKind kind);
 
 // Reads a scenario file; relative paths in it resolve against the file's folder. Checks syntax,
 // value ranges, that the world file exists and that `models` knows the model's name. Throws

@@ -19,6 +19,18 @@
 
 namespace robots {
 
+// Floor plans larger than these are refused with an error naming the file, before anything
+// large is allocated (a PGM header may claim 100000 x 100000 pixels; a tiny image at 1 km per
+// pixel spans more ground than the ground-truth grid can hold):
+// - pixels: 4096 x 4096 (a 200 m building at 5 cm per pixel; the image costs 9 bytes a pixel);
+inline constexpr std::int64_t kMaxMapPixels = std::int64_t{4096} * 4096;
+// - the image file: 512 MiB (an ASCII PPM of kMaxMapPixels is about 300 MiB);
+inline constexpr std::uintmax_t kMaxMapImageBytes = std::uintmax_t{512} << 20;
+// - ground covered: 200000 m2 (the ground-truth grid's 0.1 m cells are capped at 25 million);
+inline constexpr double kMaxMapAreaM2 = 200000.0;
+// - wall boxes after merging: MuJoCo compiles and collides each one.
+inline constexpr std::size_t kMaxMapWallBoxes = 20000;
+
 enum class MapCell : std::uint8_t { free, occupied, unknown };
 
 struct OccupancyMap {
@@ -44,7 +56,8 @@ struct OccupancyMap {
 
 // Reads the YAML and its image and classifies every pixel as ROS map_server does
 // (p = (255 - value) / 255, or value / 255 with negate; occupied if p > occupied_thresh, free
-// if p < free_thresh, unknown otherwise). Throws std::runtime_error "<file>[:<line>]: ...".
+// if p < free_thresh, unknown otherwise). Throws std::runtime_error "<file>[:<line>]: ...", also
+// for an image or an extent past the limits above.
 OccupancyMap read_occupancy_map(const std::filesystem::path& yaml_path);
 
 // A rectangle of wall pixels: rows [row, row + rows), columns [col, col + cols).
@@ -75,6 +88,7 @@ struct MapWorldOptions {
 // (map_outer_wall_<i>) just outside the image along every stretch of free edge pixels, the
 // shared scene and the robot; start_pose, if the YAML gives one, as <numeric name="start_pose">.
 // Wall geoms are at world positions (in the world body, or in tile bodies at the origin).
+// Throws std::runtime_error "<yaml file>: ..." for more than kMaxMapWallBoxes wall boxes.
 std::string map_world_mjcf(const OccupancyMap& map, const MapWorldOptions& options = {});
 
 }  // namespace robots

@@ -1,0 +1,18 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Regression: a sensor fault. At t = 10 s front sonar 3 sticks (repeats its last reading) while
+     the robot moves: its sensory predictor must raise a mismatch percept within 1 s. At 20 s it
+     works again. Schema: ../default.xml. -->
+<scenario name="fault_stuck_sonar">
+  <world mjcf="../../models/mjcf/worlds/office.xml"/>
+  <model name="curiosity"/>
+  <run duration_s="30" mode="lockstep" seed="51"/>
+  <video enabled="false"/>
+  <events>
+    <stick_sonar at_s="10" index="3"/>
+    <revive_sonar at_s="20" index="3"/>
+  </events>
+  <expectations>
+    <post signal="mismatch" ws="physical" after_s="10" within_s="1"/>
+    <metric path="bumper_events" max="4"/>
+  </expectations>
+</scenario>

@@ -1,0 +1,13 @@
+#pragma once
+// `cera sweep` and `cera compare` (experiments/cli.hpp): the commands around run_sweep.
+#include <atomic>
+#include <ostream>
+
+#include "experiments/cli.hpp"
+
+namespace experiments::detail {
+
+int run_sweep_command(const CommandLine& command, std::ostream& out, std::ostream& err, const std::atomic<bool>* stop);
+int run_compare_command(const CommandLine& command, std::ostream& out, std::ostream& err, const std::atomic<bool>* stop);
+
+}  // namespace experiments::detail

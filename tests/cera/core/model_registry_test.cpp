@@ -1,0 +1,97 @@
+// The cognitive-model registry (src/cera/core/model_registry.cpp) and the model parameters
+// (model_params.cpp): models found by name, unknown names and parameters rejected with
+// messages that say what is known.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "cera/cognitive_model.hpp"
+
+namespace cera::test {
+namespace {
+
+std::string error_of(const ModelRegistry& registry, const std::string& name, ModelParams params = {}) {
+  try {
+    registry.create(name, params, cranium::Random(1));
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ModelRegistry, BuiltinListsTheFourModelsByName) {
+  const std::vector<const ModelInfo*> models = ModelRegistry::builtin().list();
+  std::vector<std::string> names;
+  for (const ModelInfo* m : models) {
+    names.push_back(m->name);
+    EXPECT_FALSE(m->description.empty()) << m->name;
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"curiosity", "frontier", "null", "random"}));
+}
+
+TEST(ModelRegistry, EveryBuiltinModelIsCreatedWithItsDefaults) {
+  for (const ModelInfo* m : ModelRegistry::builtin().list()) {
+    ModelParams params;
+    EXPECT_NE(ModelRegistry::builtin().create(m->name, params, cranium::Random(1)), nullptr) << m->name;
+  }
+}
+
+TEST(ModelRegistry, UnknownModelIsNamedWithTheKnownOnes) {
+  const std::string message = error_of(ModelRegistry::builtin(), "curiousity");
+  EXPECT_EQ(message, "unknown cognitive model 'curiousity' (known: curiosity, frontier, null, random)");
+}
+
+TEST(ModelRegistry, UnknownParameterIsRejectedByName) {
+  const std::string message =
+      error_of(ModelRegistry::builtin(), "curiosity", ModelParams({{"fear_gain", 2.0}, {"fearr_gain", 1.0}}));
+  EXPECT_EQ(message, "cognitive model 'curiosity' has no parameter fearr_gain");
+  // the null model reads no parameter at all
+  EXPECT_EQ(error_of(ModelRegistry::builtin(), "null", ModelParams({{"gain", 1.0}})),
+            "cognitive model 'null' has no parameter gain");
+}
+
+TEST(ModelRegistry, BadParameterValueIsRejectedByTheModel) {
+  EXPECT_NE(error_of(ModelRegistry::builtin(), "random", ModelParams({{"period_s", 0.0}})), "");
+  EXPECT_NE(error_of(ModelRegistry::builtin(), "frontier", ModelParams({{"reached_m", -1.0}})), "");
+  EXPECT_NE(error_of(ModelRegistry::builtin(), "curiosity", ModelParams({{"fear_decay_s", 0.0}})), "");
+}
+
+class Fixed final : public CognitiveModel {
+ public:
+  explicit Fixed(ModelContext& ctx) : gain_(ctx.params.get("gain", 0.5)) {}
+  CoreCommands step(const CoreInput&) override { return {}; }
+  std::vector<std::pair<std::string, double>> state() const override { return {{"gain", gain_}}; }
+
+ private:
+  double gain_;
+};
+
+TEST(ModelRegistry, ANewModelIsOneClassAndOneRegistration) {
+  ModelRegistry registry;
+  registry.add<Fixed>("fixed", "a test model");
+  ASSERT_NE(registry.find("fixed"), nullptr);
+  EXPECT_EQ(registry.find("other"), nullptr);
+  ModelParams params({{"gain", 2.0}});
+  const std::unique_ptr<CognitiveModel> model = registry.create("fixed", params, cranium::Random(1));
+  EXPECT_EQ(model->state(), (std::vector<std::pair<std::string, double>>{{"gain", 2.0}}));
+  EXPECT_EQ(error_of(registry, "missing"), "unknown cognitive model 'missing' (known: fixed)");
+}
+
+TEST(ModelRegistry, RegisteringANameTwiceIsAnError) {
+  ModelRegistry registry;
+  registry.add<Fixed>("fixed", "first");
+  EXPECT_THROW(registry.add<Fixed>("fixed", "second"), std::invalid_argument);
+}
+
+TEST(ModelParams, RecordsWhatTheModelRunsWith) {
+  ModelParams params({{"a", 1.0}, {"b", 2.0}});
+  EXPECT_DOUBLE_EQ(params.get("a", 9.0), 1.0);
+  EXPECT_DOUBLE_EQ(params.get("c", 3.0), 3.0);  // a default
+  EXPECT_EQ(params.unread(), (std::vector<std::string>{"b"}));
+  EXPECT_EQ(params.used(), (std::map<std::string, double>{{"a", 1.0}, {"c", 3.0}}));
+}
+
+}  // namespace
+}  // namespace cera::test

@@ -1,0 +1,225 @@
+// `cera sweep` and `cera compare` as users run them (src/experiments/src/sweep_command.cpp,
+// sweep_runner.cpp, process.cpp), with episodes of a few simulated seconds: the acceptance
+// (killed, resumed: the same summary as an uninterrupted run; sharded and merged: the same), a
+// crashing episode failing alone, bad input, the comparison table.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <sstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "sweep_test_support.hpp"
+
+namespace experiments {
+namespace {
+
+struct Program {
+  pid_t pid = -1;
+  std::filesystem::path out;
+  std::filesystem::path err;
+  int wait() const {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+  }
+};
+
+// Starts the cera binary with `args`, its stdout and stderr into files named after `name`.
+Program start(const std::vector<std::string>& args, const std::filesystem::path& dir, const std::string& name,
+              const std::string& env = "") {
+  Program p{-1, dir / (name + ".out"), dir / (name + ".err")};
+  std::vector<std::string> strings{CERA_BINARY};
+  strings.insert(strings.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& s : strings) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  p.pid = fork();
+  if (p.pid == 0) {
+    const int out = open(p.out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = open(p.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(out, 1);
+    dup2(err, 2);
+    if (!env.empty()) putenv(const_cast<char*>(env.c_str()));
+    execv(CERA_BINARY, argv.data());
+    _exit(127);
+  }
+  return p;
+}
+
+int run(const std::vector<std::string>& args, const std::filesystem::path& dir, const std::string& name,
+        const std::string& env = "") {
+  return start(args, dir, name, env).wait();
+}
+
+// summary.csv without its wall-clock column.
+std::string summary_without_wall_time(const std::filesystem::path& sweep_dir) {
+  std::istringstream in(testing::read_file(sweep_dir / "summary.csv"));
+  std::string line, out;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  for (std::stringstream s(line); std::getline(s, line, ',');) header.push_back(line);
+  const auto wall = std::find(header.begin(), header.end(), "wall_time_s");
+  EXPECT_EQ(wall, header.end() - 1) << "wall_time_s is expected last";
+  in.seekg(0);
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// The acceptance's sweep: 3 noise levels x 2 models x 3 seeds, 2 s episodes.
+std::filesystem::path acceptance_sweep(const std::filesystem::path& dir) {
+  testing::short_scenario(dir, 2.0);
+  return testing::sweep_file(dir, "  <scenario file=\"short.xml\"/>\n  <seeds values=\"1-3\"/>\n"
+                                  "  <vary path=\"noise.sonar.range_sd_m\" values=\"0, 0.02, 0.05\"/>\n"
+                                  "  <vary path=\"model.name\" values=\"null, curiosity\"/>\n");
+}
+
+std::size_t complete_episodes(const std::filesystem::path& sweep_dir) {
+  std::size_t n = 0;
+  if (!std::filesystem::exists(sweep_dir)) return 0;
+  for (const auto& e : std::filesystem::directory_iterator(sweep_dir)) n += has_complete_result(e.path());
+  return n;
+}
+
+TEST(SweepCommand, AKilledAndResumedSweepEndsWithTheSummaryOfAnUninterruptedOne) {
+  testing::TempDir dir;
+  const std::filesystem::path file = acceptance_sweep(dir.path());
+  ASSERT_EQ(run({"sweep", file.string(), "-j", "2", "--out", (dir / "whole").string()}, dir.path(), "whole"), 0)
+      << testing::read_file(dir / "whole.err");
+  const std::string whole = summary_without_wall_time(dir / "whole");
+  EXPECT_EQ(count_of(whole, ",completed,"), 18u) << whole;
+
+  // SIGTERM to the sweep once a third of its episodes are complete
+  const Program killed = start({"sweep", file.string(), "-j", "2", "--out", (dir / "resumed").string()}, dir.path(), "killed");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (complete_episodes(dir / "resumed") < 6 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  kill(killed.pid, SIGTERM);
+  EXPECT_EQ(killed.wait(), 3) << testing::read_file(killed.err);
+  EXPECT_NE(testing::read_file(killed.err).find("cera: sweep stopped; rerun it with --resume to finish it"), std::string::npos);
+  const std::string partial = testing::read_file(dir / "resumed/summary.csv");
+  const std::size_t done = count_of(partial, ",completed,");
+  EXPECT_GE(done, 6u);
+  EXPECT_LT(done, 18u);
+  EXPECT_GE(count_of(partial, ",interrupted,"), 1u) << partial;  // the running ones were stopped, not lost
+
+  ASSERT_EQ(run({"sweep", file.string(), "-j", "2", "--resume", "--out", (dir / "resumed").string()}, dir.path(), "resume"), 0)
+      << testing::read_file(dir / "resume.err");
+  EXPECT_NE(testing::read_file(dir / "resume.out").find(std::to_string(done) + " complete already"), std::string::npos)
+      << testing::read_file(dir / "resume.out");
+  EXPECT_EQ(summary_without_wall_time(dir / "resumed"), whole);
+}
+
+TEST(SweepCommand, ShardsMergedGiveTheSummaryOfAnUnshardedRun) {
+  testing::TempDir dir;
+  const std::filesystem::path file = acceptance_sweep(dir.path());
+  ASSERT_EQ(run({"sweep", file.string(), "-j", "2", "--out", (dir / "whole").string()}, dir.path(), "whole"), 0);
+  // two machines' job array, each with its own shard, into one folder
+  const Program first = start({"sweep", file.string(), "--shard", "1/2", "--out", (dir / "sharded").string()}, dir.path(), "s1");
+  const Program second = start({"sweep", file.string(), "--shard", "2/2", "--out", (dir / "sharded").string()}, dir.path(), "s2");
+  ASSERT_EQ(first.wait(), 0) << testing::read_file(first.err);
+  ASSERT_EQ(second.wait(), 0) << testing::read_file(second.err);
+  EXPECT_FALSE(std::filesystem::exists(dir / "sharded/summary.csv"));
+  EXPECT_NE(testing::read_file(first.out).find("shard 1/2: 9 episodes: 9 completed"), std::string::npos)
+      << testing::read_file(first.out);
+  ASSERT_EQ(run({"sweep", "--merge", (dir / "sharded").string()}, dir.path(), "merge"), 0) << testing::read_file(dir / "merge.err");
+  EXPECT_NE(testing::read_file(dir / "merge.out").find("merged 18 episodes: 18 complete"), std::string::npos);
+  EXPECT_EQ(summary_without_wall_time(dir / "sharded"), summary_without_wall_time(dir / "whole"));
+  for (const char* plot : {"coverage_vs_time.png", "final_coverage_vs_noise.sonar.range_sd_m.png", "final_coverage_vs_model.name.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / "sharded" / plot)) << plot;
+  }
+}
+
+TEST(SweepCommand, ACrashingEpisodeFailsAloneAndResumeRerunsIt) {
+  testing::TempDir dir;
+  testing::short_scenario(dir.path(), 1.0);
+  const std::filesystem::path file =
+      testing::sweep_file(dir.path(), "<scenario file=\"short.xml\"/><seeds values=\"1-3\"/>"
+                                      "<vary path=\"cranium.workers\" values=\"1, 0\"/><set path=\"run.mode\" value=\"fast\"/>\n");
+  // seed 2 segfaults (the test hook); workers 0 is refused in fast mode by the episode (exit 2)
+  EXPECT_EQ(run({"sweep", file.string(), "-j", "2", "--out", (dir / "out").string()}, dir.path(), "crash",
+                "CERA_TEST_CRASH_SEED=2"),
+            3);
+  const std::string summary = testing::read_file(dir / "out/summary.csv");
+  EXPECT_NE(summary.find("1_cranium.workers=1_seed2,1,2,crashed,killed by signal 11 (SIGSEGV),"), std::string::npos) << summary;
+  EXPECT_EQ(count_of(summary, ",completed,"), 2u) << summary;
+  EXPECT_EQ(count_of(summary, "cranium.workers=0_seed"), 3u);
+  EXPECT_EQ(count_of(summary, ",failed,"), 2u) << summary;  // seeds 1 and 3 of workers 0: exit code 2
+  EXPECT_NE(testing::read_file(dir / "crash.err").find("crashed: killed by signal 11 (SIGSEGV)"), std::string::npos);
+
+  // without the hook, --resume reruns the episodes without a complete result, and only those
+  EXPECT_EQ(run({"sweep", file.string(), "--resume", "--out", (dir / "out").string()}, dir.path(), "resume"), 3);
+  EXPECT_NE(testing::read_file(dir / "resume.out").find("6 episodes: 1 completed, 2 complete already, 3 failed"),
+            std::string::npos)
+      << testing::read_file(dir / "resume.out");
+}
+
+TEST(SweepCommand, BadInputExitsTwoWithTheFileAndLineAndRunsNothing) {
+  testing::TempDir dir;
+  testing::short_scenario(dir.path());
+  const std::filesystem::path file = testing::sweep_file(
+      dir.path(), "<scenario file=\"short.xml\"/>\n<seeds values=\"1\"/>\n<vary path=\"run.duration_s\" values=\"1, x\"/>\n");
+  EXPECT_EQ(run({"sweep", file.string(), "--out", (dir / "out").string()}, dir.path(), "bad"), 2);
+  const std::string bad = testing::read_file(dir / "bad.err");
+  EXPECT_EQ(bad.rfind(file.string() + ":4: run.duration_s: expected a number in (0, ", 0), 0u) << bad;
+  EXPECT_TRUE(bad.ends_with("got 'x'\n")) << bad;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  EXPECT_EQ(run({"sweep", "--merge", (dir / "nothing").string()}, dir.path(), "merge"), 2);
+  EXPECT_EQ(run({"sweep", file.string(), "--shard", "3/2"}, dir.path(), "shard"), 2);
+  EXPECT_EQ(testing::read_file(dir / "shard.err").rfind("cera: --shard: expected K/N with 1 <= K <= N, got '3/2'\n", 0), 0u);
+}
+
+TEST(SweepCommand, AFolderHoldingAnotherSweepIsRefused) {
+  testing::TempDir dir;
+  testing::short_scenario(dir.path(), 0.5);
+  const std::filesystem::path one = testing::sweep_file(dir.path(), "<scenario file=\"short.xml\"/><seeds values=\"1\"/>");
+  ASSERT_EQ(run({"sweep", one.string(), "--out", (dir / "out").string()}, dir.path(), "one"), 0) << testing::read_file(dir / "one.err");
+  const std::filesystem::path two = testing::sweep_file(dir.path(), "<scenario file=\"short.xml\"/><seeds values=\"1-2\"/>");
+  EXPECT_EQ(run({"sweep", two.string(), "--out", (dir / "out").string()}, dir.path(), "two"), 2);
+  EXPECT_EQ(testing::read_file(dir / "two.err").rfind((dir / "out/sweep.xml").string() + ": this folder holds a different sweep", 0), 0u);
+}
+
+TEST(SweepCommand, ProgressIsOneLinePerEpisodeWithoutATerminal) {
+  testing::TempDir dir;
+  testing::short_scenario(dir.path(), 0.5);
+  const std::filesystem::path file = testing::sweep_file(dir.path(), "<scenario file=\"short.xml\"/><seeds values=\"1-3\"/>");
+  ASSERT_EQ(run({"sweep", file.string(), "--out", (dir / "out").string()}, dir.path(), "p"), 0);
+  const std::string err = testing::read_file(dir / "p.err");
+  EXPECT_EQ(err.rfind("sweep: 3 episodes to run\nsweep: [1/3] 0_seed1: completed (elapsed ", 0), 0u) << err;
+  EXPECT_NE(err.find("sweep: [3/3] 2_seed3: completed"), std::string::npos) << err;
+  EXPECT_EQ(err.find('\r'), std::string::npos);
+}
+
+TEST(CompareCommand, RunsEachModelOnTheSameScenarioAndPrintsTheTable) {
+  testing::TempDir dir;
+  const std::filesystem::path scenario = testing::short_scenario(dir.path(), 2.0);
+  ASSERT_EQ(run({"compare", scenario.string(), "--models", "null,frontier", "--seeds", "1-2", "-j2", "--out",
+                 (dir / "cmp").string()},
+                dir.path(), "cmp"),
+            0)
+      << testing::read_file(dir / "cmp.err");
+  const std::string out = testing::read_file(dir / "cmp.out");
+  EXPECT_NE(out.find("\n| model.name | episodes | coverage_final |"), std::string::npos) << out;
+  EXPECT_NE(out.find("\n| null | 2/2 | "), std::string::npos) << out;
+  EXPECT_NE(out.find("\n| frontier | 2/2 | "), std::string::npos) << out;
+  EXPECT_NE(out.find(testing::read_file(dir / "cmp/compare.md")), std::string::npos);
+  for (const char* file : {"summary.csv", "aggregate.csv", "coverage_vs_time.png", "final_coverage_vs_model.name.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / "cmp" / file)) << file;
+  }
+  EXPECT_EQ(run({"compare", scenario.string(), "--models", "null,nope", "--out", (dir / "bad").string()}, dir.path(), "bad"), 2);
+  EXPECT_EQ(testing::read_file(dir / "bad.err").rfind("--models: model.name: ", 0), 0u) << testing::read_file(dir / "bad.err");
+}
+
+}  // namespace
+}  // namespace experiments

@@ -1,0 +1,168 @@
+// A sweep folder's summary (src/experiments/src/sweep_merge.cpp, sweep_summary.cpp,
+// sweep_records.cpp, sweep_plots.cpp) from episode folders written by hand: rows, statuses,
+// statistics per condition, plots.
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include "sweep_test_support.hpp"
+
+namespace experiments {
+namespace {
+
+// A sweep of 2 models x 3 seeds, written into `dir` as `cera sweep` leaves it.
+Sweep write_sweep_folder(const std::filesystem::path& dir) {
+  Sweep s;
+  s.name = "handmade";
+  s.scenario = "/nowhere/short.xml";  // --merge does not need the scenario
+  s.seeds = {1, 2, 3};
+  s.varied = {{"model.name", {"null", "frontier"}, ""}};
+  testing::write_file(dir / "sweep.xml", to_xml(s));
+  return s;
+}
+
+void write_episode(const std::filesystem::path& dir, const std::string& status, double coverage, double wall_s) {
+  std::filesystem::create_directories(dir);
+  nlohmann::json m;
+  m["status"] = status;
+  m["message"] = status == "completed" ? "" : "stop requested, at t = 1.5 s";
+  m["coverage_final"] = coverage;
+  m["time_to_coverage_s"] = {{"0.5", coverage >= 0.5 ? nlohmann::json(4.0) : nlohmann::json(nullptr)}, {"0.8", nullptr}};
+  m["path_length_m"] = 10.0 * coverage;
+  m["bumper_events"] = 1;
+  m["wall_time_s"] = wall_s;
+  testing::write_file(dir / "metrics.json", m.dump(2));
+  testing::write_file(dir / "coverage.csv", "time_s,coverage\n0,0\n1," + std::to_string(coverage / 2) + "\n2," +
+                                                std::to_string(coverage) + "\n");
+}
+
+std::vector<std::vector<std::string>> read_csv(const std::filesystem::path& file) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(testing::read_file(file));
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::string field;
+    bool quoted = false;
+    for (char c : line) {
+      if (c == '"') {
+        quoted = !quoted;
+      } else if (c == ',' && !quoted) {
+        fields.push_back(field);
+        field.clear();
+      } else {
+        field += c;
+      }
+    }
+    fields.push_back(field);
+    rows.push_back(fields);
+  }
+  return rows;
+}
+
+std::size_t column(const std::vector<std::string>& header, const std::string& name) {
+  const auto it = std::find(header.begin(), header.end(), name);
+  EXPECT_NE(it, header.end()) << name;
+  return static_cast<std::size_t>(it - header.begin());
+}
+
+TEST(SweepMerge, SummaryHasOneRowPerEpisodeWithItsStatusAndMetrics) {
+  testing::TempDir dir;
+  const Sweep s = write_sweep_folder(dir.path());
+  const std::vector<SweepEpisode> e = expand_grid(s);
+  write_episode(dir / e[0].folder, "completed", 0.2, 1.0);
+  write_episode(dir / e[1].folder, "completed", 0.4, 1.0);
+  write_episode(dir / e[2].folder, "interrupted", 0.1, 1.0);
+  // e[3]: crashed (only the sweep's record of its process), e[4]: never ran
+  std::filesystem::create_directories(dir / e[3].folder);
+  testing::write_file(dir / e[3].folder / "exit.json",
+                      R"json({"exit_code": 0, "signal": 11, "description": "killed by signal 11 (SIGSEGV)", "reason": ""})json");
+  write_episode(dir / e[5].folder, "completed", 0.9, 1.0);
+
+  merge_sweep(dir.path());
+  const auto rows = read_csv(dir / "summary.csv");
+  ASSERT_EQ(rows.size(), 7u);
+  const std::vector<std::string>& h = rows[0];
+  EXPECT_EQ(h[0], "episode");
+  EXPECT_EQ(h[1], "model.name");
+  EXPECT_EQ(h[2], "seed");
+  const std::size_t status = column(h, "status"), message = column(h, "message"), coverage = column(h, "coverage_final");
+  EXPECT_EQ(rows[1][0], e[0].folder);
+  EXPECT_EQ(rows[1][1], "null");
+  EXPECT_EQ(rows[1][2], "1");
+  EXPECT_EQ(rows[1][status], "completed");
+  EXPECT_EQ(rows[1][coverage], "0.2");
+  EXPECT_EQ(rows[3][status], "interrupted");
+  EXPECT_EQ(rows[3][message], "stop requested, at t = 1.5 s");  // a comma: quoted in the file
+  EXPECT_EQ(rows[4][1], "frontier");
+  EXPECT_EQ(rows[4][status], "crashed");
+  EXPECT_EQ(rows[4][message], "killed by signal 11 (SIGSEGV)");
+  EXPECT_EQ(rows[4][coverage], "");
+  EXPECT_EQ(rows[5][status], "missing");
+  EXPECT_EQ(rows[1][column(h, "time_to_coverage_0.5_s")], "");  // never reached
+}
+
+TEST(SweepMerge, AggregateCountsOnlyCompleteEpisodesPerCondition) {
+  testing::TempDir dir;
+  const Sweep s = write_sweep_folder(dir.path());
+  const std::vector<SweepEpisode> e = expand_grid(s);
+  write_episode(dir / e[0].folder, "completed", 0.2, 1.0);
+  write_episode(dir / e[1].folder, "failed_expectations", 0.4, 1.0);
+  write_episode(dir / e[2].folder, "interrupted", 0.9, 1.0);
+  for (std::size_t i = 3; i < 6; ++i) write_episode(dir / e[i].folder, "completed", 0.5 + 0.1 * static_cast<double>(i - 3), 2.0);
+
+  merge_sweep(dir.path());
+  const auto rows = read_csv(dir / "aggregate.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  const std::vector<std::string>& h = rows[0];
+  EXPECT_EQ(h[0], "model.name");
+  EXPECT_EQ(rows[1][0], "null");
+  EXPECT_EQ(rows[1][column(h, "episodes")], "3");
+  EXPECT_EQ(rows[1][column(h, "complete")], "2");
+  EXPECT_NEAR(std::stod(rows[1][column(h, "coverage_final_mean")]), 0.3, 1e-12);
+  EXPECT_NEAR(std::stod(rows[1][column(h, "coverage_final_sd")]), std::sqrt(0.02), 1e-12);
+  // t(0.975, 1) = 12.7062: the mean 0.3 +- 12.7062 * 0.1414 / sqrt(2)
+  EXPECT_NEAR(std::stod(rows[1][column(h, "coverage_final_ci95_low")]), 0.3 - 12.7062 * 0.1, 1e-4);
+  EXPECT_NEAR(std::stod(rows[2][column(h, "coverage_final_mean")]), 0.6, 1e-12);
+  EXPECT_NEAR(std::stod(rows[2][column(h, "coverage_final_ci95_high")]), 0.6 + 4.3027 * 0.1 / std::sqrt(3.0), 1e-4);
+  EXPECT_EQ(rows[1][column(h, "time_to_coverage_0.5_s_n")], "0");
+  EXPECT_EQ(rows[1][column(h, "time_to_coverage_0.5_s_mean")], "");
+  EXPECT_EQ(rows[2][column(h, "time_to_coverage_0.5_s_n")], "3");
+}
+
+TEST(SweepMerge, WritesTheCoverageAndFinalCoveragePlots) {
+  testing::TempDir dir;
+  const Sweep s = write_sweep_folder(dir.path());
+  const std::vector<SweepEpisode> e = expand_grid(s);
+  for (std::size_t i = 0; i < e.size(); ++i) write_episode(dir / e[i].folder, "completed", 0.1 * static_cast<double>(i + 1), 1.0);
+  merge_sweep(dir.path());
+  EXPECT_GT(std::filesystem::file_size(dir / "coverage_vs_time.png"), 1000u);
+  EXPECT_GT(std::filesystem::file_size(dir / "final_coverage_vs_model.name.png"), 1000u);
+}
+
+TEST(SweepMerge, AFolderWithoutASweepIsBadInput) {
+  testing::TempDir dir;
+  EXPECT_EQ(testing::scenario_error([&] { merge_sweep(dir.path()); }),
+            (dir / "sweep.xml").string() + ": no sweep here (expected the sweep.xml that `cera sweep` writes)");
+}
+
+TEST(SweepMerge, ACompleteResultIsCompletedOrFailedExpectations) {
+  testing::TempDir dir;
+  write_episode(dir / "a", "completed", 0.5, 1.0);
+  write_episode(dir / "b", "failed_expectations", 0.5, 1.0);
+  write_episode(dir / "c", "interrupted", 0.5, 1.0);
+  write_episode(dir / "d", "model_error", 0.5, 1.0);
+  std::filesystem::create_directories(dir / "e");
+  testing::write_file(dir / "e/metrics.json", "{\"status\": \"compl");  // torn: not complete
+  EXPECT_TRUE(has_complete_result(dir / "a"));
+  EXPECT_TRUE(has_complete_result(dir / "b"));
+  EXPECT_FALSE(has_complete_result(dir / "c"));
+  EXPECT_FALSE(has_complete_result(dir / "d"));
+  EXPECT_FALSE(has_complete_result(dir / "e"));
+  EXPECT_FALSE(has_complete_result(dir / "none"));
+}
+
+}  // namespace
+}  // namespace experiments
