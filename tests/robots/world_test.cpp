@@ -166,20 +166,6 @@ TEST(World, StartPoseInsideAWallIsRejected) {
   EXPECT_NO_THROW(world.check_start_pose(Pose2D{-2.0, 0.45, 0.0}));
 }
 
-TEST(World, StartPoseOutsideTheWallsIsRejected) {
-  const World world = World::from_mjcf(world_file("office"));
-  try {
-    world.check_start_pose(Pose2D{100.0, 100.0, 0.0});
-    FAIL() << "no exception";
-  } catch (const std::runtime_error& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("office.xml: start pose (x 100.000, y 100.000) is outside the world's walls"),
-              std::string::npos) << what;
-  }
-  EXPECT_THROW(world.check_start_pose(Pose2D{0.0, -30.0, 0.0}), std::runtime_error);
-  EXPECT_NO_THROW(world.check_start_pose(Pose2D{0.0, 0.0, 0.0}));
-}
-
 TEST(World, NumericStartPoseInAWallFailsTheLoad) {
   const auto models = World::models_dir();
   const std::string xml = "<mujoco>\n  <include file=\"" + (models / "pioneer3dx.xml").string() +

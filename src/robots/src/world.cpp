@@ -166,23 +166,7 @@ std::optional<std::string> start_pose_problem(const mjModel* m, const detail::Ro
     return "must be finite";
   }
   const DataPtr d = reference_data(m);
-  const auto walls = detail::wall_footprints(m, d.get(), detail::blocking_zlow, detail::blocking_zhigh);
-  // Outside every wall the robot would explore an unbounded plane: refuse it.
-  if (!walls.empty()) {
-    double x0 = walls[0].xmin, x1 = walls[0].xmax, y0 = walls[0].ymin, y1 = walls[0].ymax;
-    for (const auto& f : walls) {
-      x0 = std::min(x0, f.xmin), x1 = std::max(x1, f.xmax);
-      y0 = std::min(y0, f.ymin), y1 = std::max(y1, f.ymax);
-    }
-    if (start.x < x0 || start.x > x1 || start.y < y0 || start.y > y1) {
-      char text[300];
-      std::snprintf(text, sizeof text,
-                    "(x %.3f, y %.3f) is outside the world's walls (x %.3f to %.3f, y %.3f to %.3f)",
-                    start.x, start.y, x0, x1, y0, y1);
-      return std::string(text);
-    }
-  }
-  for (const auto& f : walls) {
+  for (const auto& f : detail::wall_footprints(m, d.get(), detail::blocking_zlow, detail::blocking_zhigh)) {
     if (detail::distance_to(f, start.x, start.y) < robot.footprint_radius) {
       const char* geom = mj_id2name(m, mjOBJ_GEOM, f.geom);
       char text[400];

@@ -204,7 +204,18 @@ TEST_F(MapperTest, PublishesASnapshotEveryPeriod) {
   }
 }
 
-TEST_F(MapperTest, TheMapPerceptIsIndexedAtTheRobotAndCountsKnownFreeArea) {
+// The snapshot crop with a 3 m margin (the default margin is 30 m for now: issue 4 note).
+OccupancyMapperConfig cropped_config() {
+  OccupancyMapperConfig c;
+  c.snapshot_margin_m = 3.0;
+  return c;
+}
+class CroppedMapperTest : public MapperTest {
+ protected:
+  CroppedMapperTest() : MapperTest(cropped_config()) {}
+};
+
+TEST_F(CroppedMapperTest, TheMapPerceptIsIndexedAtTheRobotAndCountsKnownFreeArea) {
   const Pose2 robot{0.5, 0.25, 0.0};
   scans(3, robot, {sonar_reading(3, 2.0)});
   const cranium::ItemView map = bench_.items<MapPercept>().back();
