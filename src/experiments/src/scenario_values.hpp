@@ -38,6 +38,8 @@ std::vector<int> parse_index_list(std::string_view text, int count, std::string_
 std::size_t parse_choice(std::string_view text, const std::vector<std::string_view>& names);
 
 std::string format_number(double value);  // shortest text that reads back to the same double
+// Text as an XML attribute value (&, <, >, " escaped): the scenario and sweep writers.
+std::string xml_escaped(std::string_view text);
 std::string format_index_list(const std::vector<int>& indexes);
 inline std::string format_bool(bool b) { return b ? "true" : "false"; }
 

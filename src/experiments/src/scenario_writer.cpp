@@ -9,20 +9,6 @@ namespace experiments {
 
 namespace {
 
-std::string escaped(std::string_view text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 // <events> or <expectations> with its items, or "" when there are none.
 std::string list_xml(const std::string& container, const std::vector<detail::ListItemXml>& items, int depth) {
   if (items.empty()) return "";
@@ -30,7 +16,7 @@ std::string list_xml(const std::string& container, const std::vector<detail::Lis
   std::string out = indent + "<" + container + ">\n";
   for (const detail::ListItemXml& item : items) {
     out += indent + "  <" + item.element;
-    for (const auto& [name, value] : item.attributes) out += " " + name + "=\"" + escaped(value) + "\"";
+    for (const auto& [name, value] : item.attributes) out += " " + name + "=\"" + detail::xml_escaped(value) + "\"";
     out += "/>\n";
   }
   return out + indent + "</" + container + ">\n";
@@ -41,7 +27,7 @@ std::string element_xml(const Scenario& s, const std::string& path, int depth) {
   std::string attributes;
   for (const detail::Parameter& p : detail::parameters()) {
     if (p.element != path) continue;
-    if (const std::optional<std::string> value = p.get(s)) attributes += " " + p.attribute + "=\"" + escaped(*value) + "\"";
+    if (const std::optional<std::string> value = p.get(s)) attributes += " " + p.attribute + "=\"" + detail::xml_escaped(*value) + "\"";
   }
   if (path == detail::kModelParamsElement) {
     for (const auto& [name, value] : s.model_params) attributes += " " + name + "=\"" + detail::format_number(value) + "\"";

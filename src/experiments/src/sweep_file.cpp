@@ -174,20 +174,6 @@ class SweepReader {
   Sweep sweep_;
 };
 
-std::string xml_escaped(std::string_view text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 }  // namespace
 
 std::vector<std::uint64_t> parse_seed_list(std::string_view text) {
@@ -241,16 +227,16 @@ std::string to_xml(const Sweep& sweep) {
   std::string seeds;
   for (std::uint64_t s : sweep.seeds) seeds += (seeds.empty() ? "" : ", ") + std::to_string(s);
   std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- the sweep run in this folder (cera sweep --merge reads it) -->\n";
-  out += "<sweep name=\"" + xml_escaped(sweep.name) + "\">\n";
-  out += "  <scenario file=\"" + xml_escaped(sweep.scenario.string()) + "\"/>\n";
+  out += "<sweep name=\"" + detail::xml_escaped(sweep.name) + "\">\n";
+  out += "  <scenario file=\"" + detail::xml_escaped(sweep.scenario.string()) + "\"/>\n";
   out += "  <seeds values=\"" + seeds + "\"/>\n";
   for (const ParameterOverride& o : sweep.fixed) {
-    out += "  <set path=\"" + xml_escaped(o.path) + "\" value=\"" + xml_escaped(o.value) + "\"/>\n";
+    out += "  <set path=\"" + detail::xml_escaped(o.path) + "\" value=\"" + detail::xml_escaped(o.value) + "\"/>\n";
   }
   for (const SweepParameter& p : sweep.varied) {
     std::string values;
     for (const std::string& v : p.values) values += (values.empty() ? "" : ", ") + v;
-    out += "  <vary path=\"" + xml_escaped(p.path) + "\" values=\"" + xml_escaped(values) + "\"/>\n";
+    out += "  <vary path=\"" + detail::xml_escaped(p.path) + "\" values=\"" + detail::xml_escaped(values) + "\"/>\n";
   }
   return out + "</sweep>\n";
 }
