@@ -10,6 +10,11 @@ function(cera_add_gtest)
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${T_NAME} PRIVATE CERA_SOURCE_DIR="${CERA_SOURCE_DIR}")
+  # Test code is compiled for build time, not speed: the code under test lives in the libraries
+  # (built -O2). -O1 -g1 and a precompiled GoogleTest header roughly halve a test file's compile
+  # time, which is most of the test command's wall time on a 2-core CI machine.
+  target_compile_options(${T_NAME} PRIVATE $<$<CONFIG:RelWithDebInfo>:-O1 -g1>)
+  target_precompile_headers(${T_NAME} PRIVATE <gtest/gtest.h>)
   # gtest_discover_tests splits list values: pass several labels as one escaped list
   string(REPLACE ";" "\\;" labels "${T_LABELS}")
   # cera_tests_<label> builds every test program with that label (the sanitizer stages of

@@ -39,6 +39,23 @@ TEST(EpisodeSetup, AStartInsideAWallNamesTheStartLine) {
   EXPECT_NE(message.find("'wall_east'"), std::string::npos) << message;
 }
 
+TEST(EpisodeSetup, AStartOutsideTheWallsNamesTheStartLine) {
+  // On the open ground around the building: not inside any wall, but nowhere to explore.
+  for (const char* start : {"x=\"100\" y=\"100\"", "x=\"-8\" y=\"0\""}) {
+    const std::string message =
+        resolve_error("<scenario>\n" + kOffice + "\n  <start " + std::string(start) + "/>\n</scenario>");
+    EXPECT_EQ(message.rfind("test.xml:4: start: (", 0), 0u) << message;
+    EXPECT_NE(message.find("is not inside the world's walls"), std::string::npos) << message;
+  }
+}
+
+TEST(EpisodeSetup, AStartOutsideAFloorPlansWallsIsRefusedToo) {
+  const std::string map = "  <world map=\"../models/mjcf/maps/simple_rooms.yaml\"/>\n";
+  const std::string message = resolve_error("<scenario>\n" + map + "  <start x=\"-50\" y=\"-50\"/>\n</scenario>");
+  EXPECT_NE(message.find("is not inside the world's walls"), std::string::npos) << message;
+  EXPECT_NO_THROW(resolve_scenario(testing::parse("<scenario>\n" + map + "</scenario>")));
+}
+
 TEST(EpisodeSetup, TheCyclePeriodMustBeAMultipleOfTheTimestep) {
   EXPECT_EQ(resolve_error("<scenario>\n" + kOffice + "  <run cycle_period_ms=\"5\"/>\n</scenario>"),
             "test.xml:3: run.cycle_period_ms: expected a multiple of the world's physics timestep (2 ms), got 5");

@@ -174,12 +174,22 @@ std::vector<double> squared_distance_to_occupied(const OccupancyGrid& grid) {
 
 }  // namespace
 
+void OccupancyGrid::keep_clearance() {
+  clearance_ = std::make_shared<const std::vector<double>>(squared_distance_to_occupied(*this));
+}
+
+std::shared_ptr<const std::vector<double>> OccupancyGrid::squared_clearance() const {
+  if (clearance_) return clearance_;
+  return std::make_shared<const std::vector<double>>(squared_distance_to_occupied(*this));
+}
+
 std::vector<std::uint8_t> traversable_cells(const OccupancyGrid& grid, double radius, bool unknown_is_traversable) {
   if (!(std::isfinite(radius) && radius >= 0.0)) {
     throw std::invalid_argument("traversable_cells: radius must be a non-negative number of metres, got " +
                                 std::to_string(radius));
   }
-  const std::vector<double> d2 = squared_distance_to_occupied(grid);
+  const std::shared_ptr<const std::vector<double>> clearance = grid.squared_clearance();
+  const std::vector<double>& d2 = *clearance;
   // "Farther than radius": a cell exactly at the radius is blocked, whatever the rounding of
   // radius / resolution.
   const double r_cells = radius / grid.resolution();

@@ -59,6 +59,7 @@ void OccupancyGrid::add_evidence(GridCell c, float delta) {
   if (!std::isfinite(delta)) throw std::invalid_argument("OccupancyGrid::add_evidence: evidence must be finite");
   float& cell = cells_[index(c)];
   cell = std::clamp(cell + delta, -clamp_, clamp_);
+  clearance_.reset();  // the occupied cells may have changed
 }
 
 double OccupancyGrid::probability(GridCell c) const {
@@ -85,6 +86,7 @@ void OccupancyGrid::set_thresholds(double free_probability, double occupied_prob
   occupied_log_odds_ = occupied_lo;
   clamp_ = clamp;
   for (float& cell : cells_) cell = std::clamp(cell, -clamp_, clamp_);
+  clearance_.reset();
 }
 
 OccupancyGrid OccupancyGrid::crop(GridCell lo, GridCell hi) const {

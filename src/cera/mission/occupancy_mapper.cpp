@@ -139,7 +139,9 @@ void OccupancyMapper::process(cranium::ProcessorContext& ctx, std::span<const cr
   if (s.last_publish && now - *s.last_publish < config_.publish_period_ms) return;
   s.last_publish = now;
   MapPercept map;
-  map.grid = std::make_shared<const OccupancyGrid>(s.snapshot());  // immutable
+  OccupancyGrid snapshot = s.snapshot();
+  snapshot.keep_clearance();  // the novelty detector, the decomposer and models plan on it
+  map.grid = std::make_shared<const OccupancyGrid>(std::move(snapshot));  // immutable
   map.robot = s.robot;
   map.known_free_m2 = map.grid->known_free_area_m2();  // the same as the whole map's
   cranium::PostOptions options;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -28,6 +29,7 @@ void check_config(const WallCorridorConfig& c) {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   const auto fail = [](const std::string& what) { throw std::invalid_argument("WallCorridorConfig: " + what); };
   if (c.memory_ms <= 0) fail("memory_ms must be positive");
+  if (c.fit_period_ms < 0) fail("fit_period_ms must not be negative");
   if (c.min_support < 2) fail("min_support must be at least 2, got " + std::to_string(c.min_support));
   if (!positive(c.min_length_m)) fail("min_length_m must be positive");
   if (!positive(c.inlier_distance_m)) fail("inlier_distance_m must be positive");
@@ -106,6 +108,7 @@ struct WallCorridorDetector::State {
   Pose2 robot;
   PostedSegments walls;
   PostedSegments corridors;
+  std::optional<cranium::TimeMs> last_fit_ms;
 };
 
 WallCorridorDetector::WallCorridorDetector(WallCorridorConfig config)
@@ -139,6 +142,8 @@ void WallCorridorDetector::process(cranium::ProcessorContext& ctx, std::span<con
   }
   s.walls.forget_before(horizon);
   s.corridors.forget_before(horizon);
+  if (s.last_fit_ms && now - *s.last_fit_ms < config_.fit_period_ms) return;
+  s.last_fit_ms = now;
 
   std::vector<mission::EchoPoint> echoes;
   echoes.reserve(s.points.size());

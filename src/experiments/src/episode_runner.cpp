@@ -31,7 +31,6 @@ using Clock = std::chrono::steady_clock;
 
 constexpr TimeMs kCoveragePeriodMs = 1000;  // coverage.csv: one row per simulated second
 constexpr TimeMs kPathPeriodMs = 100;       // the robot's believed path, for map.png and the video
-constexpr double kGroundTruthCellM = 0.1;
 
 const char* const kOutputs[] = {"metrics.json", "scenario.xml", "trace.jsonl", "coverage.csv",
                                 "map.png",      "coverage.png", "video.mp4"};
@@ -81,7 +80,7 @@ class Episode {
         sim_(setup.world, *s_.start, s_.robot, s_.noise, s_.seed),
         loop_(sim_, loop_config(s_, setup.steps_per_cycle)),
         trace_(temporary_path(dir_ / "trace.jsonl"), s_.trace != TraceLevel::none, s_.expectations),
-        coverage_(setup.world.ground_truth(*s_.start, kGroundTruthCellM), *s_.start),
+        coverage_(setup.ground_truth, *s_.start),
         video_(setup.world, s_, dir_ / "video.mp4"),
         last_pose_(*s_.start),
         watchdog_(std::chrono::milliseconds(s_.watchdog_ms), [this](TimeMs at) { on_hang(at); }) {}

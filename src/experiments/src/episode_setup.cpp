@@ -28,6 +28,27 @@ robots::World load_world(const Scenario& s) {
   }
 }
 
+constexpr double kGroundTruthCellM = 0.1;
+
+// The free space reachable from the start, which must be enclosed: a start pose outside the
+// walls would run an "exploration" of the open plane around the building, whose coverage means
+// nothing. Reachable cells on the grid's border (the grid spans the walls plus one cell) show it.
+robots::GroundTruthGrid enclosed_free_space(const Scenario& s, const robots::World& world) {
+  robots::GroundTruthGrid truth = world.ground_truth(*s.start, kGroundTruthCellM);
+  using Cell = robots::GroundTruthGrid::Cell;
+  for (int iy = 0; iy < truth.height; ++iy) {
+    const bool edge_row = iy == 0 || iy == truth.height - 1;
+    for (int ix = 0; ix < truth.width; ix += (edge_row || ix == truth.width - 1) ? 1 : truth.width - 1) {
+      if (truth.at(ix, iy) != Cell::reachable) continue;
+      bad(s, "start",
+          "start: (" + format_number(s.start->x) + ", " + format_number(s.start->y) +
+              ") is not inside the world's walls: the free space around it reaches the world's edge "
+              "(expected a start pose in an enclosed room)");
+    }
+  }
+  return truth;
+}
+
 int steps_per_cycle(const Scenario& s, const robots::World& world) {
   const double timestep_ms = world.model()->opt.timestep * 1000.0;
   const double steps = static_cast<double>(s.cycle_period_ms) / timestep_ms;
@@ -146,9 +167,10 @@ EpisodeSetup prepare_episode(const Scenario& scenario, const cera::ModelRegistry
   } else {
     s.start = world.default_start();
   }
+  robots::GroundTruthGrid truth = enclosed_free_space(s, world);
   const int steps = steps_per_cycle(s, world);
   check_lists(s, world);
-  return EpisodeSetup{std::move(s), std::move(world), steps, std::move(model), scripted};
+  return EpisodeSetup{std::move(s), std::move(world), steps, std::move(truth), std::move(model), scripted};
 }
 
 }  // namespace experiments::detail

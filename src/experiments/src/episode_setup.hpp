@@ -13,6 +13,8 @@ struct EpisodeSetup {
   Scenario scenario;                              // resolved: start pose filled in
   robots::World world;
   int steps_per_cycle = 5;
+  // The free space reachable from the start pose (0.1 m cells): coverage is measured over it.
+  robots::GroundTruthGrid ground_truth;
   std::unique_ptr<cera::CognitiveModel> model;    // built from the episode's seed
   // The model, when scripted events change its parameters (it is `model`): it traces them.
   ScriptedModel* scripted_model = nullptr;

@@ -1,6 +1,7 @@
 // The map_server YAML (a small strict parser: flat "key: value" lines, numbers, quoted or
 // bare strings, flow sequences of numbers) and the image it names.
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -156,7 +157,8 @@ void check_extent(const YamlReader& yaml, const OccupancyMap& map, int width, in
   }
   const double c = std::cos(map.origin.theta), s = std::sin(map.origin.theta);
   double xmin = 0.0, xmax = 0.0, ymin = 0.0, ymax = 0.0;
-  for (const auto& [lx, ly] : {std::pair{0.0, 0.0}, {width_m, 0.0}, {0.0, height_m}, {width_m, height_m}}) {
+  const std::array<std::pair<double, double>, 4> corners{{{0.0, 0.0}, {width_m, 0.0}, {0.0, height_m}, {width_m, height_m}}};
+  for (const auto& [lx, ly] : corners) {
     const double x = map.origin.x + c * lx - s * ly, y = map.origin.y + s * lx + c * ly;
     xmin = std::min(xmin, x);
     xmax = std::max(xmax, x);

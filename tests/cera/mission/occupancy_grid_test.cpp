@@ -53,6 +53,28 @@ TEST(OccupancyGrid, ACropKeepsTheCellsWhereTheyWereWithTheirEvidenceAndThreshold
   EXPECT_THROW(g.crop({45, 0}, {60, 5}), std::invalid_argument);  // nothing of the grid left
 }
 
+TEST(OccupancyGrid, AKeptClearanceEqualsAFreshOneUntilTheEvidenceChanges) {
+  OccupancyGrid grid(Vec2{0, 0}, 20, 10, 0.1);
+  grid.add_evidence({5, 5}, 5.0f);  // occupied
+  const std::vector<double> fresh = *grid.squared_clearance();
+  EXPECT_EQ(fresh[5 * 20 + 5], 0.0);
+  EXPECT_EQ(fresh[5 * 20 + 8], 9.0);
+  EXPECT_EQ(fresh[2 * 20 + 9], 9.0 + 16.0);
+
+  grid.keep_clearance();
+  EXPECT_EQ(*grid.squared_clearance(), fresh);
+  EXPECT_EQ(grid.squared_clearance(), grid.squared_clearance());  // kept: the same transform
+
+  grid.add_evidence({8, 5}, 5.0f);  // a new obstacle: the kept transform no longer holds
+  const std::vector<double> after = *grid.squared_clearance();
+  EXPECT_EQ(after[5 * 20 + 8], 0.0);
+  EXPECT_EQ(traversable_cells(grid, 0.15, true)[5 * 20 + 9], 0);  // next to the new obstacle
+
+  grid.keep_clearance();
+  grid.set_thresholds(0.35, 0.999, 8.0f);  // 5.0 log-odds is no longer "occupied"
+  EXPECT_GT((*grid.squared_clearance())[5 * 20 + 8], 0.0);
+}
+
 TEST(OccupancyGrid, RejectsBadDimensions) {
   EXPECT_THROW(OccupancyGrid(Vec2{0, 0}, 0, 10, 0.1), std::invalid_argument);
   EXPECT_THROW(OccupancyGrid(Vec2{0, 0}, 10, -1, 0.1), std::invalid_argument);

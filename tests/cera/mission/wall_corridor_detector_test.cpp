@@ -74,7 +74,7 @@ TEST_F(WallCorridorTest, PointsSeenFromSeveralPosesJoinInTheOdometryFrame) {
     for (const Vec2& p : points_along({0.5 * k - 0.25, 1.0}, {0.5 * k + 0.25, 1.0}, 0.1, k + 1)) {
       local.push_back(from.from_parent(p));
     }
-    see(40 * (k + 1), local, from);
+    see(200 * (k + 1), local, from);  // one fit per scan (fit_period_ms apart)
   }
   const std::vector<WallPercept> walls = bench_.payloads<WallPercept>();
   ASSERT_FALSE(walls.empty());
@@ -87,13 +87,25 @@ TEST_F(WallCorridorTest, PointsSeenFromSeveralPosesJoinInTheOdometryFrame) {
 TEST_F(WallCorridorTest, TheSameWallIsNotPostedAgainUnlessItChanges) {
   const std::vector<Vec2> wall = points_along({-1.0, 1.0}, {1.0, 1.0}, 0.1);
   see(40, wall);
-  see(80, wall);
-  see(120, wall);
+  see(240, wall);
+  see(440, wall);
   EXPECT_EQ(bench_.items<WallPercept>().size(), 1u);
-  see(160, points_along({1.0, 1.0}, {1.6, 1.0}, 0.1, 9));  // it grows by 0.6 m
+  see(640, points_along({1.0, 1.0}, {1.6, 1.0}, 0.1, 9));  // it grows by 0.6 m
   const std::vector<WallPercept> walls = bench_.payloads<WallPercept>();
   ASSERT_EQ(walls.size(), 2u);
   EXPECT_NEAR(walls[1].a.x(), 1.6, 0.05);
+}
+
+TEST_F(WallCorridorTest, LinesAreRefittedAtMostOncePerFitPeriodWithEveryEchoSinceTheLast) {
+  ASSERT_EQ(WallCorridorConfig{}.fit_period_ms, 200);
+  see(1000, points_along({-1.0, 1.0}, {0.0, 1.0}, 0.1));  // fitted: a 1 m wall
+  ASSERT_EQ(bench_.items<WallPercept>().size(), 1u);
+  see(1040, points_along({0.1, 1.0}, {1.0, 1.0}, 0.1, 2));  // gathered, not fitted yet
+  EXPECT_EQ(bench_.items<WallPercept>().size(), 1u);
+  see(1200, {});  // the next fit sees both halves: the whole 2 m wall
+  const std::vector<WallPercept> walls = bench_.payloads<WallPercept>();
+  ASSERT_EQ(walls.size(), 2u);
+  EXPECT_NEAR((walls[1].b - walls[1].a).norm(), 2.0, 0.05);
 }
 
 TEST_F(WallCorridorTest, ScatteredPointsMakeNoWall) {
@@ -133,7 +145,7 @@ TEST_F(WallCorridorTest, ParallelWallsOnEitherSideMakeACorridor) {
   expect_near(c.axis_b, {1.5, 0.0}, 0.05, "far end");
   expect_near(to_vec2(*corridors[0]->index.primary()), c.axis_b, 1e-12, "J");
   // Seen again: not repeated.
-  see(80, concat(points_along({-1.5, 0.8}, {1.5, 0.8}, 0.1), points_along({-1.2, -0.8}, {1.8, -0.8}, 0.1, 3)));
+  see(240, concat(points_along({-1.5, 0.8}, {1.5, 0.8}, 0.1), points_along({-1.2, -0.8}, {1.8, -0.8}, 0.1, 3)));
   EXPECT_EQ(bench_.items<CorridorPercept>().size(), 1u);
 }
 
@@ -173,6 +185,7 @@ TEST(WallCorridorDetector, RejectsBadConfig) {
     return c;
   };
   EXPECT_THROW(WallCorridorDetector(with([](auto& c) { c.memory_ms = 0; })), std::invalid_argument);
+  EXPECT_THROW(WallCorridorDetector(with([](auto& c) { c.fit_period_ms = -1; })), std::invalid_argument);
   EXPECT_THROW(WallCorridorDetector(with([](auto& c) { c.min_support = 1; })), std::invalid_argument);
   EXPECT_THROW(WallCorridorDetector(with([](auto& c) { c.min_length_m = 0.0; })), std::invalid_argument);
   EXPECT_THROW(WallCorridorDetector(with([](auto& c) { c.inlier_distance_m = -0.1; })), std::invalid_argument);

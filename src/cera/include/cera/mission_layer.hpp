@@ -91,6 +91,9 @@ struct WallCorridorConfig {
   double inlier_distance_m = 0.06;
   double max_corridor_width_m = 3.0;
   double parallel_tolerance_deg = 12.0;
+  // Echoes are gathered from every scan, but lines are refitted at most this often: walls do not
+  // move, and refitting 3 s of echoes on each of 25 scans a second was an eighth of an episode.
+  cranium::TimeMs fit_period_ms = 200;
 };
 
 class WallCorridorDetector final : public cranium::SpecializedProcessor {

@@ -2,6 +2,7 @@
 // The robot's own map: a log-odds occupancy grid in the odometry frame (Moravec-Elfes
 // style evidence from sonar cones), plus the grid searches that planners and models share.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -45,6 +46,13 @@ class OccupancyGrid {
 
   const std::vector<float>& raw() const { return cells_; }
 
+  // Squared distance, in cells, from every cell centre to the nearest occupied cell centre (the
+  // distance transform traversable_cells thresholds). keep_clearance() computes it once and
+  // keeps it with the grid until the evidence changes: every planner reading one map snapshot
+  // then shares one transform. Without it, squared_clearance() computes a fresh one.
+  void keep_clearance();
+  std::shared_ptr<const std::vector<double>> squared_clearance() const;
+
   // The cells [lo, hi] (inclusive, clipped to the grid) as a grid of their own, with the same
   // resolution and thresholds: a point maps to the same place in both. Throws if the clipped
   // box is empty.
@@ -60,6 +68,7 @@ class OccupancyGrid {
   float occupied_log_odds_;
   float clamp_;
   std::vector<float> cells_;
+  std::shared_ptr<const std::vector<double>> clearance_;  // kept by keep_clearance(), else empty
 };
 
 // Which cells a robot of the given radius can stand on: known-free and farther than `radius`
