@@ -1,13 +1,21 @@
 #pragma once
 // Helpers shared by the experiments tests: the repository's folders, a fresh folder per test,
-// file reading, and inline scenarios.
+// file reading, inline scenarios and (in the targets that define CERA_BINARY) the cera program
+// started as users run it.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include "experiments/scenario.hpp"
 
@@ -68,5 +76,53 @@ std::string scenario_error(F&& f) {
 inline Scenario parse(const std::string& xml) {
   return parse_scenario(xml, "test.xml", source_dir() / "scenarios");
 }
+
+#ifdef CERA_BINARY
+// A cera program started by a test.
+struct CeraProcess {
+  pid_t pid = -1;
+  std::filesystem::path out;  // its stdout
+  std::filesystem::path err;  // its stderr
+
+  // Waits for the exit and returns the exit code (-signal if killed; 127 if it never started).
+  int wait() const {
+    if (pid < 0) return 127;
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0) {
+      if (errno != EINTR) return 127;
+    }
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+  }
+};
+
+// Starts the cera binary (CERA_BINARY) with `args`, its stdout and stderr into the files `out`
+// and `err` (truncated), with the `env` entries ("NAME=value") ahead of the test's environment.
+inline CeraProcess start_cera(const std::vector<std::string>& args, const std::filesystem::path& out,
+                              const std::filesystem::path& err, const std::vector<std::string>& env = {}) {
+  CeraProcess p{-1, out, err};
+  std::vector<std::string> argv_strings{CERA_BINARY};
+  argv_strings.insert(argv_strings.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_strings) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<std::string> env_strings = env;
+  for (char** e = environ; *e; ++e) env_strings.emplace_back(*e);
+  std::vector<char*> envp;
+  for (std::string& e : env_strings) envp.push_back(e.data());
+  envp.push_back(nullptr);
+
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, p.out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, p.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const int rc = posix_spawn(&p.pid, CERA_BINARY, &actions, nullptr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) {
+    ADD_FAILURE() << "cannot start " << CERA_BINARY << ": " << std::strerror(rc);
+    p.pid = -1;
+  }
+  return p;
+}
+#endif
 
 }  // namespace experiments::testing

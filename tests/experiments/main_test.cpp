@@ -1,10 +1,6 @@
 // The `cera` program as users run it (label "episode"): exit codes, the summary line, SIGINT,
 // and a renderer that fails without stopping the episode. Each case is its own process.
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <thread>
@@ -15,47 +11,15 @@
 
 #include "experiments_test_support.hpp"
 
-extern char** environ;
-
 namespace experiments {
 namespace {
 
-struct Process {
-  pid_t pid = -1;
-  std::filesystem::path out;  // stdout
-  std::filesystem::path err;  // stderr
+using Process = testing::CeraProcess;
 
-  // Waits for the exit and returns the exit code (-signal if killed).
-  int wait() const {
-    int status = 0;
-    waitpid(pid, &status, 0);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-  }
-};
-
-// Starts the cera binary with `args`, stdout and stderr to files in `dir`, plus `env` entries.
+// The cera binary with `args`, stdout and stderr to files in `dir`, plus `env` entries.
 Process start(const std::vector<std::string>& args, const std::filesystem::path& dir,
               const std::vector<std::string>& env = {}) {
-  Process p{-1, dir / "stdout.txt", dir / "stderr.txt"};
-  std::vector<std::string> argv_strings{CERA_BINARY};
-  argv_strings.insert(argv_strings.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_strings) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> env_strings = env;
-  for (char** e = environ; *e; ++e) env_strings.emplace_back(*e);
-  std::vector<char*> envp;
-  for (std::string& e : env_strings) envp.push_back(e.data());
-  envp.push_back(nullptr);
-
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, p.out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, 2, p.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  const int rc = posix_spawn(&p.pid, CERA_BINARY, &actions, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  EXPECT_EQ(rc, 0) << "cannot start " << CERA_BINARY;
-  return p;
+  return testing::start_cera(args, dir / "stdout.txt", dir / "stderr.txt", env);
 }
 
 // A short office scenario file in `dir`.

@@ -2,10 +2,7 @@
 // sweep_runner.cpp, process.cpp), with episodes of a few simulated seconds: the acceptance
 // (killed, resumed: the same summary as an uninterrupted run; sharded and merged: the same), a
 // crashing episode failing alone, bad input, the comparison table.
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <sstream>
@@ -18,41 +15,16 @@
 namespace experiments {
 namespace {
 
-struct Program {
-  pid_t pid = -1;
-  std::filesystem::path out;
-  std::filesystem::path err;
-  int wait() const {
-    int status = 0;
-    waitpid(pid, &status, 0);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-  }
-};
+using Program = testing::CeraProcess;
 
-// Starts the cera binary with `args`, its stdout and stderr into files named after `name`.
+// The cera binary with `args`, its stdout and stderr into dir/<name>.out and dir/<name>.err.
 Program start(const std::vector<std::string>& args, const std::filesystem::path& dir, const std::string& name,
-              const std::string& env = "") {
-  Program p{-1, dir / (name + ".out"), dir / (name + ".err")};
-  std::vector<std::string> strings{CERA_BINARY};
-  strings.insert(strings.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& s : strings) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  p.pid = fork();
-  if (p.pid == 0) {
-    const int out = open(p.out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err = open(p.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(out, 1);
-    dup2(err, 2);
-    if (!env.empty()) putenv(const_cast<char*>(env.c_str()));
-    execv(CERA_BINARY, argv.data());
-    _exit(127);
-  }
-  return p;
+              const std::vector<std::string>& env = {}) {
+  return testing::start_cera(args, dir / (name + ".out"), dir / (name + ".err"), env);
 }
 
 int run(const std::vector<std::string>& args, const std::filesystem::path& dir, const std::string& name,
-        const std::string& env = "") {
+        const std::vector<std::string>& env = {}) {
   return start(args, dir, name, env).wait();
 }
 
@@ -151,7 +123,7 @@ TEST(SweepCommand, ACrashingEpisodeFailsAloneAndResumeRerunsIt) {
                                       "<vary path=\"cranium.workers\" values=\"1, 0\"/><set path=\"run.mode\" value=\"fast\"/>\n");
   // seed 2 segfaults (the test hook); workers 0 is refused in fast mode by the episode (exit 2)
   EXPECT_EQ(run({"sweep", file.string(), "-j", "2", "--out", (dir / "out").string()}, dir.path(), "crash",
-                "CERA_TEST_CRASH_SEED=2"),
+                {"CERA_TEST_CRASH_SEED=2"}),
             3);
   const std::string summary = testing::read_file(dir / "out/summary.csv");
   EXPECT_NE(summary.find("1_cranium.workers=1_seed2,1,2,crashed,killed by signal 11 (SIGSEGV),"), std::string::npos) << summary;
