@@ -1,6 +1,7 @@
 #include "process.hpp"
 
 #include <fcntl.h>
+#include <pthread.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -30,15 +31,27 @@ pid_t start_process(const std::filesystem::path& program, const std::vector<std:
   const std::string log_path = log.string();
   const pid_t parent = getpid();
 
+  // A stop forwarded to the child before it runs the program must not reach the handler it
+  // inherits (the sweep's own, which would swallow it): the two signals stay blocked until
+  // their default action is restored, and a stop that came meanwhile then ends the child.
+  sigset_t stops, caller_mask;
+  sigemptyset(&stops);
+  sigaddset(&stops, SIGINT);
+  sigaddset(&stops, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stops, &caller_mask);
   const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("cannot start " + program_path + ": " + std::strerror(errno));
+  if (pid < 0) {
+    const int error = errno;
+    pthread_sigmask(SIG_SETMASK, &caller_mask, nullptr);
+    throw std::runtime_error("cannot start " + program_path + ": " + std::strerror(error));
+  }
   if (pid == 0) {
     setpgid(0, 0);
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() != parent) _exit(127);  // the sweep died before the line above
-    // the sweep blocks nothing, but restore default dispositions in case the caller did
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
+    sigprocmask(SIG_SETMASK, &caller_mask, nullptr);
     const int fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
     if (fd >= 0) {
       dup2(fd, STDOUT_FILENO);
@@ -51,6 +64,7 @@ pid_t start_process(const std::filesystem::path& program, const std::vector<std:
     [[maybe_unused]] const ssize_t written = write(STDERR_FILENO, message, sizeof message - 1);
     _exit(127);
   }
+  pthread_sigmask(SIG_SETMASK, &caller_mask, nullptr);
   setpgid(pid, pid);  // also from the parent, so that the group exists before any kill
   return pid;
 }

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "experiments/episode.hpp"
 #include "experiments/output_files.hpp"
 
 namespace experiments::detail {
@@ -61,9 +62,9 @@ EpisodeRecord read_record(const std::filesystem::path& episode_dir) {
   if (const std::optional<std::string> text = read_text(episode_dir / kExitFile)) {
     const nlohmann::json exit = nlohmann::json::parse(*text, nullptr, false);
     if (!exit.is_discarded() && exit.is_object()) {
-      // a stop that reached the episode before its handler was installed is still a stop
-      const int signal = exit.value("signal", 0);
-      r.status = signal == SIGTERM || signal == SIGINT ? "interrupted" : signal > 0 ? "crashed" : "failed";
+      // a record without a status (written by hand) is read as a process the sweep did not stop
+      r.status = exit.contains("status") ? exit.value("status", "failed")
+                                         : exit_status({exit.value("exit_code", 0), exit.value("signal", 0)}, false);
       r.message = exit.value("description", "");
       const std::string reason = exit.value("reason", "");
       if (!reason.empty()) r.message += ": " + reason;
@@ -75,12 +76,29 @@ EpisodeRecord read_record(const std::filesystem::path& episode_dir) {
   return r;
 }
 
-void write_exit_record(const std::filesystem::path& episode_dir, const ProcessExit& exit) {
+std::string exit_status(const ProcessExit& exit, bool stopped) {
+  // a stop that reached the episode before its handler was installed is still a stop
+  if (exit.signal == SIGTERM || exit.signal == SIGINT) return "interrupted";
+  if (stopped && (exit.signal == SIGKILL || (exit.signal == 0 && exit.exit_code == exit_code(EpisodeStatus::interrupted)))) {
+    return "interrupted";
+  }
+  return exit.signal > 0 ? "crashed" : "failed";
+}
+
+void write_exit_record(const std::filesystem::path& episode_dir, const ProcessExit& exit, bool stopped) {
   nlohmann::json j;
+  j["status"] = exit_status(exit, stopped);
   j["exit_code"] = exit.exit_code;
   j["signal"] = exit.signal;
   j["description"] = exit.describe();
   j["reason"] = last_line(read_text(episode_dir / kLogFile).value_or(""));
+  write_file_atomically(episode_dir / kExitFile, j.dump(2) + "\n");
+}
+
+void write_not_started_record(const std::filesystem::path& episode_dir) {
+  nlohmann::json j;
+  j["status"] = "interrupted";
+  j["description"] = "not started: the sweep was stopped";
   write_file_atomically(episode_dir / kExitFile, j.dump(2) + "\n");
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // What a sweep folder says about each of its episodes: the episode's metrics.json if it wrote
-// one, else how its process ended (exit.json, written by the sweep), else nothing (missing).
+// one, else how the sweep saw it end (exit.json: its process's exit, or that a stopped sweep
+// never started it), else nothing (missing: another shard's, or not run yet).
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -13,7 +14,7 @@
 namespace experiments::detail {
 
 inline constexpr const char* kMetricsFile = "metrics.json";
-inline constexpr const char* kExitFile = "exit.json";   // the episode process's end
+inline constexpr const char* kExitFile = "exit.json";   // how the sweep saw the episode end
 inline constexpr const char* kLogFile = "cera.log";     // its stdout and stderr
 
 struct CoveragePoint {
@@ -22,8 +23,7 @@ struct CoveragePoint {
 };
 
 struct EpisodeRecord {
-  std::string status;       // metrics.json's, else from exit.json: interrupted (SIGTERM, SIGINT),
-                            // crashed (another signal), failed (an exit code); else missing
+  std::string status;       // metrics.json's, else exit.json's (exit_status), else missing
   std::string message;
   nlohmann::json metrics;   // null without metrics.json
   std::vector<CoveragePoint> coverage;   // coverage.csv; empty without it
@@ -34,8 +34,17 @@ bool is_complete_status(const std::string& status);
 
 EpisodeRecord read_record(const std::filesystem::path& episode_dir);
 
-// exit.json, and the last line of the episode's log as the reason when it wrote no metrics.
-void write_exit_record(const std::filesystem::path& episode_dir, const ProcessExit& exit);
+// The status of an episode whose process ended without metrics.json: interrupted if a stop
+// reached it before its handler did (SIGTERM, SIGINT) or, once the sweep had forwarded it a
+// stop (`stopped`), if it died of the sweep's SIGKILL or exited with the code of an
+// interrupted episode; else crashed (another signal) or failed (an exit code).
+std::string exit_status(const ProcessExit& exit, bool stopped);
+
+// exit.json: the process's exit, its exit_status and the last line of the episode's log (the
+// reason, when it wrote no metrics).
+void write_exit_record(const std::filesystem::path& episode_dir, const ProcessExit& exit, bool stopped);
+// exit.json of an episode that a stopped sweep never started: interrupted.
+void write_not_started_record(const std::filesystem::path& episode_dir);
 
 // One number of a summary row, from metrics.json.
 struct MetricColumn {

@@ -1,6 +1,7 @@
 // Running a sweep: the shard's episodes, N processes at a time, each into its own folder. A stop
 // request is forwarded once to every running episode (each then writes what it has, status
-// interrupted) and the sweep waits for them; --resume later reruns what is not complete.
+// interrupted) and the sweep waits for them; the episodes it did not start are recorded
+// interrupted too (not started). --resume later reruns what is not complete.
 #include <signal.h>
 #include <unistd.h>
 
@@ -107,7 +108,7 @@ SweepOutcome run_sweep(const Sweep& sweep, const SweepOptions& options) {
         continue;
       }
       const std::filesystem::path dir = options.out_dir / running[i].episode->folder;
-      detail::write_exit_record(dir, *exit);
+      detail::write_exit_record(dir, *exit, stop_sent.has_value());
       const detail::EpisodeRecord record = detail::read_record(dir);
       const bool ok = detail::is_complete_status(record.status);
       if (ok) {
@@ -133,7 +134,14 @@ SweepOutcome run_sweep(const Sweep& sweep, const SweepOptions& options) {
     progress.update(running.size());
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  outcome.interrupted += todo.size() - next;  // never started
+  // never started: recorded so, unless an earlier attempt left a result there
+  for (; next < todo.size(); ++next) {
+    ++outcome.interrupted;
+    const std::filesystem::path dir = options.out_dir / todo[next]->folder;
+    if (detail::read_record(dir).status != "missing") continue;
+    std::filesystem::create_directories(dir);
+    detail::write_not_started_record(dir);
+  }
   progress.done();
   return outcome;
 }

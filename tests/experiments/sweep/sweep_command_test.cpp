@@ -4,6 +4,7 @@
 // crashing episode failing alone, bad input, the comparison table.
 #include <signal.h>
 
+#include <atomic>
 #include <chrono>
 #include <sstream>
 #include <thread>
@@ -84,15 +85,55 @@ TEST(SweepCommand, AKilledAndResumedSweepEndsWithTheSummaryOfAnUninterruptedOne)
   const std::size_t done = count_of(partial, ",completed,");
   EXPECT_GE(done, 6u);
   EXPECT_LT(done, 18u);
-  // the rest were stopped or never started, none lost or counted complete (a child stopped
-  // before it wrote anything is still recorded `missing`, not `interrupted`: known, issue 6)
-  EXPECT_EQ(done + count_of(partial, ",interrupted,") + count_of(partial, ",missing,"), 18u) << partial;
+  // the rest were stopped or never started: each recorded interrupted, none lost or counted complete
+  EXPECT_GE(count_of(partial, ",interrupted,"), 1u) << partial;
+  EXPECT_EQ(count_of(partial, ",missing,"), 0u) << partial;
+  EXPECT_EQ(done + count_of(partial, ",interrupted,"), 18u) << partial;
 
   ASSERT_EQ(run({"sweep", file.string(), "-j", "2", "--resume", "--out", (dir / "resumed").string()}, dir.path(), "resume"), 0)
       << testing::read_file(dir / "resume.err");
   EXPECT_NE(testing::read_file(dir / "resume.out").find(std::to_string(done) + " complete already"), std::string::npos)
       << testing::read_file(dir / "resume.out");
   EXPECT_EQ(summary_without_wall_time(dir / "resumed"), whole);
+}
+
+// run_sweep with a stop requested before it starts: no episode runs, and each one it did not
+// start is recorded interrupted (not started), except one an earlier run completed, which keeps
+// its result; --resume then runs exactly the others.
+TEST(SweepRunner, EpisodesAStoppedSweepDidNotStartAreRecordedInterrupted) {
+  testing::TempDir dir;
+  testing::short_scenario(dir.path(), 0.5);
+  const std::filesystem::path file = testing::sweep_file(dir.path(), "<scenario file=\"short.xml\"/><seeds values=\"1-3\"/>");
+  const std::filesystem::path out = dir / "out";
+  ASSERT_EQ(run({"sweep", file.string(), "--shard", "2/3", "--out", out.string()}, dir.path(), "shard"), 0)
+      << testing::read_file(dir / "shard.err");
+
+  const Sweep sweep = load_sweep(file);
+  const std::atomic<bool> stop{true};
+  SweepOptions options;
+  options.out_dir = out;
+  options.jobs = 2;
+  options.program = CERA_BINARY;
+  options.stop = &stop;
+  const SweepOutcome stopped = run_sweep(sweep, options);
+  EXPECT_TRUE(stopped.stopped);
+  EXPECT_EQ(stopped.episodes, 3u);
+  EXPECT_EQ(stopped.completed + stopped.failed, 0u);
+  EXPECT_EQ(stopped.interrupted, 3u);  // the outcome counts what this run did not finish
+
+  merge_sweep(out);
+  const std::string summary = testing::read_file(out / "summary.csv");
+  EXPECT_NE(summary.find("\n0_seed1,1,interrupted,not started: the sweep was stopped,"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\n1_seed2,2,completed,"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\n2_seed3,3,interrupted,not started: the sweep was stopped,"), std::string::npos) << summary;
+  EXPECT_FALSE(std::filesystem::exists(out / "0_seed1/cera.log"));  // no process was started
+
+  ASSERT_EQ(run({"sweep", file.string(), "--resume", "--out", out.string()}, dir.path(), "resume"), 0)
+      << testing::read_file(dir / "resume.err");
+  EXPECT_NE(testing::read_file(dir / "resume.out").find("3 episodes: 2 completed, 1 complete already, 0 failed, 0 interrupted"),
+            std::string::npos)
+      << testing::read_file(dir / "resume.out");
+  EXPECT_EQ(count_of(testing::read_file(out / "summary.csv"), ",completed,"), 3u);
 }
 
 TEST(SweepCommand, ShardsMergedGiveTheSummaryOfAnUnshardedRun) {

@@ -106,8 +106,9 @@ SweepOutcome run_sweep(const Sweep& sweep, const SweepOptions& options);
 bool has_complete_result(const std::filesystem::path& episode_dir);
 
 // Builds summary.csv, aggregate.csv and the plots of a sweep folder from its sweep.xml and its
-// episodes' folders (those of every shard). Episodes without metrics.json get the status their
-// process ended with (crashed, failed) or `missing`. Returns the sweep it read.
+// episodes' folders (those of every shard). Episodes without metrics.json get the status the
+// sweep recorded for them (interrupted: stopped, or not started by a stopped sweep; crashed;
+// failed) or, without that either, `missing`. Returns the sweep it read.
 Sweep merge_sweep(const std::filesystem::path& dir);
 
 // Statistics of one metric over a condition's episodes (aggregate.csv).
