@@ -97,10 +97,11 @@
                                                     least one) answered by a reflex command within
                                                     within_ms of simulated time (presses in the
                                                     last within_ms of the episode are not counted)
-      <post type="" signal="" ws="" after_s="0" within_s=""/>
+      <post type="" signal="" ws="" by="" after_s="0" within_s=""/>
                                                   a workspace post of item type TYPE and/or
                                                     signal match|mismatch|novelty (in ws physical
-                                                    or mission; any if not given) at most within_s
+                                                    or mission, by the processor named BY, e.g.
+                                                    sonar_predictor_3; any if not given) at most within_s
                                                     after after_s (default: before the end); needs
                                                     trace level standard or full
     </expectations>

@@ -85,6 +85,23 @@ TEST(EpisodeExpectations, AFailingOneEndsTheEpisodeAsFailedExpectationsAndSaysBy
   EXPECT_TRUE(std::filesystem::exists(dir / "coverage.csv"));
 }
 
+TEST(EpisodeExpectations, APostExpectationCanNameThePostingProcessor) {
+  testing::TempDir dir;
+  const EpisodeResult r = run_with(dir.path(),
+                                   "    <post type=\"body_state\" by=\"link:physical\" after_s=\"1\" within_s=\"0.5\"/>\n"
+                                   "    <post type=\"body_state\" by=\"sonar_predictor_3\"/>\n");
+  EXPECT_EQ(r.status, EpisodeStatus::failed_expectations);
+  const nlohmann::json x = expectations_of(dir.path());
+  ASSERT_EQ(x.size(), 2u);
+  // body states reach the mission workspace through the physical workspace's link
+  EXPECT_EQ(x[0]["expectation"], "a post of type body_state by link:physical within 0.5 s of t = 1 s");
+  EXPECT_EQ(x[0]["passed"], true) << x[0].dump();
+  EXPECT_LE(x[0]["measured"].get<double>(), 0.1);
+  EXPECT_EQ(x[1]["expectation"], "a post of type body_state by sonar_predictor_3 after t = 0 s");
+  EXPECT_EQ(x[1]["passed"], false) << x[1].dump();
+  EXPECT_EQ(x[1]["note"], "no such post after t = 0 s");
+}
+
 TEST(EpisodeExpectations, WhatCannotBeMeasuredFails) {
   testing::TempDir dir;
   const EpisodeResult r = run_with(dir.path(),

@@ -105,5 +105,23 @@ TEST(RegressionScenarios, ASilencedReflexFailsTheReflexScenariosBumpLatencyExpec
   EXPECT_NE(bump["note"].get<std::string>().find("no reflex answered the press"), std::string::npos) << bump.dump();
 }
 
+// The stuck-sonar scenario's mismatch is the fault's: without the stick, the same sonar's
+// predictor raises none in the expectation's window, and the expectation fails.
+TEST(RegressionScenarios, TheStuckSonarsMismatchExpectationFailsWithoutTheFault) {
+  Scenario s = load_scenario(regression_dir() / "fault_stuck_sonar.xml");
+  ASSERT_EQ(s.events.size(), 2u);
+  EXPECT_EQ(s.events[0].action, EventAction::stick_sonar);
+  s.events.clear();
+  testing::TempDir dir;
+  EpisodeOptions o;
+  o.out_dir = dir.path();
+  const EpisodeResult r = run_episode(s, o);
+  EXPECT_EQ(r.status, EpisodeStatus::failed_expectations) << r.metrics.message;
+  const nlohmann::json x = nlohmann::json::parse(testing::read_file(dir / "metrics.json"))["expectations"];
+  const nlohmann::json post = outcome(x, "a post with signal mismatch in physical by sonar_predictor_1 within 1 s");
+  ASSERT_FALSE(post.is_null()) << x.dump(1);
+  EXPECT_EQ(post["passed"], false) << post.dump();
+}
+
 }  // namespace
 }  // namespace experiments

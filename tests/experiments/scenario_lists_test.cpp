@@ -36,7 +36,7 @@ const std::string kExpectations = R"(  <expectations>
     <metric path="reflex_latency_ms.max" min="0" max="20"/>
     <coverage at_least="0.25" by_s="10"/>
     <bump_reflex within_ms="15" after_s="2" before_s="8"/>
-    <post signal="mismatch" ws="physical" after_s="2" within_s="1"/>
+    <post signal="mismatch" ws="physical" by="sonar_predictor_3" after_s="2" within_s="1"/>
   </expectations>
 )";
 
@@ -84,6 +84,7 @@ TEST(ScenarioLists, ExpectationsAreReadWithTheirBounds) {
   EXPECT_EQ(s.expectations[4].kind, ExpectationKind::post);
   EXPECT_EQ(s.expectations[4].signal, "mismatch");
   EXPECT_EQ(s.expectations[4].workspace, "physical");
+  EXPECT_EQ(s.expectations[4].by, "sonar_predictor_3");
   EXPECT_EQ(s.expectations[4].within_s, 1.0);
   EXPECT_EQ(s.expectations[4].origin, "test.xml:8");
 }
@@ -97,7 +98,7 @@ TEST(ScenarioLists, TheResolvedScenarioWritesBothListsBackWithTheirDefaults) {
                                "<set at_s=\"9\" path=\"model.params.curiosity_gain\" value=\"2\"/>", "<expectations>",
                                "<metric path=\"bumper_events\" max=\"3\"/>",
                                "<bump_reflex within_ms=\"15\" after_s=\"2\" before_s=\"8\"/>",
-                               "<post signal=\"mismatch\" ws=\"physical\" after_s=\"2\" within_s=\"1\"/>"}) {
+                               "<post signal=\"mismatch\" ws=\"physical\" by=\"sonar_predictor_3\" after_s=\"2\" within_s=\"1\"/>"}) {
     EXPECT_NE(xml.find(expected), std::string::npos) << expected << "\n" << xml;
   }
   // defaults are written out: a bump_reflex with none given

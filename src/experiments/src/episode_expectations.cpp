@@ -104,25 +104,27 @@ ExpectationOutcome check_post(const Expectation& x, std::optional<TimeMs> first,
 PostWatch::PostWatch(const std::vector<Expectation>& expectations) : expectations_(expectations.size()) {
   for (std::size_t i = 0; i < expectations.size(); ++i) {
     const Expectation& x = expectations[i];
-    if (x.kind == ExpectationKind::post) patterns_.push_back({i, milliseconds(x.after_s), x.type, x.signal, x.workspace});
+    if (x.kind == ExpectationKind::post) patterns_.push_back({i, milliseconds(x.after_s), x.type, x.signal, x.workspace, x.by});
   }
   first_.resize(expectations.size());
 }
 
 void PostWatch::observe(std::string_view line) {
-  // every line starts {"t":<ms>,"ws":"<name>","ev":"<event>"; a post's "signal" comes before "from"
+  // every line starts {"t":<ms>,"ws":"<name>","ev":"<event>"; a post's "by" and "signal" come
+  // before "from" (its data, after it, may hold keys of any name)
   if (patterns_.empty() || line.substr(0, 96).find("\"ev\":\"post\"") == std::string_view::npos) return;
   constexpr std::string_view kTime = "{\"t\":";
   if (!line.starts_with(kTime)) return;
   TimeMs t = 0;
   if (std::from_chars(line.data() + kTime.size(), line.data() + line.size(), t).ec != std::errc()) return;
   const std::size_t from = line.find("\"from\":");
-  const std::string_view ws = field(line, "ws"), type = field(line, "type"), signal = field(line, "signal", from);
+  const std::string_view ws = field(line, "ws"), type = field(line, "type"), signal = field(line, "signal", from),
+                         by = field(line, "by", from);
   std::lock_guard lock(mutex_);
   for (const Pattern& p : patterns_) {
     if (first_[p.expectation] || t < p.after_ms) continue;
     if ((p.type.empty() || p.type == type) && (p.signal.empty() || p.signal == signal) &&
-        (p.workspace.empty() || p.workspace == ws)) {
+        (p.workspace.empty() || p.workspace == ws) && (p.by.empty() || p.by == by)) {
       first_[p.expectation] = t;
     }
   }

@@ -28,7 +28,7 @@ class PostWatch {
   struct Pattern {
     std::size_t expectation;
     TimeMs after_ms;
-    std::string type, signal, workspace;
+    std::string type, signal, workspace, by;
   };
   std::vector<Pattern> patterns_;
   std::size_t expectations_ = 0;

@@ -184,7 +184,7 @@ ListSchema<Expectation> make_expectation_schema() {
                                                     optional_number<X>("before_s", seconds, &X::before_s)},
                                    check_bump_reflex));
   s.elements.push_back(expectation(K::post, {text<X>("type", false, &X::type), text<X>("signal", false, &X::signal),
-                                             text<X>("ws", false, &X::workspace),
+                                             text<X>("ws", false, &X::workspace), text<X>("by", false, &X::by),
                                              number<X>("after_s", false, seconds, &X::after_s),
                                              optional_number<X>("within_s", seconds, &X::within_s)},
                                    check_post));
@@ -242,6 +242,7 @@ std::string describe(const Expectation& x) {
       if (!x.type.empty()) what += " of type " + x.type;
       if (!x.signal.empty()) what += " with signal " + x.signal;
       if (!x.workspace.empty()) what += " in " + x.workspace;
+      if (!x.by.empty()) what += " by " + x.by;
       return what + " " + (x.within_s ? "within " + seconds_text(*x.within_s) + " of" : "after") + " t = " +
              seconds_text(x.after_s);
     }

@@ -83,7 +83,7 @@ enum class ExpectationKind {
   metric,      // path (a number in metrics.json, e.g. "bumper_events"), min and/or max
   coverage,    // at_least by by_s (default: the end)
   bump_reflex, // every bumper press in [after_s, before_s) answered by a reflex within within_ms
-  post,        // a post of type and/or signal (in ws) within within_s after after_s
+  post,        // a post of type and/or signal (in ws, by a processor) within within_s after after_s
 };
 
 struct Expectation {
@@ -96,6 +96,7 @@ struct Expectation {
   double after_s = 0.0;                  // bump_reflex, post
   std::optional<double> before_s;        // bump_reflex
   std::string type, signal, workspace;   // post ("" matches any)
+  std::string by;                        // post: the posting processor ("sonar_predictor_3"; "" any)
   std::optional<double> within_s;        // post (default: until the end)
   std::string origin;                    // "FILE:LINE"
 };
