@@ -21,6 +21,13 @@ elseif(CERA_SANITIZER STREQUAL "thread")
 elseif(NOT CERA_SANITIZER STREQUAL "")
   message(FATAL_ERROR "CERA_SANITIZER must be '', 'address' or 'thread', not '${CERA_SANITIZER}'")
 endif()
+if(NOT CERA_SANITIZER STREQUAL "")
+  # Sanitizer trees exist to run the tests: -O1 (the sanitizers' own advice) with line tables
+  # compiles faster than -O2 -g (a large test file here: 4.8 s instead of 7.9 s) and still
+  # gives stack traces with file and line.
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g1 -DNDEBUG")
+  set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O1 -g1 -DNDEBUG")
+endif()
 
 add_compile_options(-Wall -Wextra)
 

@@ -6,12 +6,11 @@
 #   3. builds only the programs holding tests labelled "threaded" under ThreadSanitizer
 #      (build-tsan/) and runs those tests.
 # Suppressions (one comment per entry) are in cmake/sanitizers/. Prints each stage's wall time.
-# CERA_TEST_STAGES picks stages: "plain" (the default), "plain asan tsan" for all three.
+# CERA_TEST_STAGES picks stages: "plain asan tsan" (the default: all three), or any of them,
+# e.g. CERA_TEST_STAGES=plain for the quick local run.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-# The sanitizer stages are not yet in the default: their time on a clean 2-core machine is
-# unmeasured, and the default run must stay well under 20 minutes (issue 7 note).
-stages="${CERA_TEST_STAGES:-plain}"
+stages="${CERA_TEST_STAGES:-plain asan tsan}"
 jobs="$(nproc)"
 timings=()
 

@@ -56,12 +56,20 @@ double value_of(double path_distance_m, int unknown_cells) {
 // The path distance to `target`: its own, else through the reachable cell nearest it plus the
 // straight gap from there. A scan may end where the robot cannot stand (by a wall, or past a
 // doorway the map still shows too narrow); heading as near as it can is how it finds out.
-double reach_distance(const OccupancyGrid& grid, const mission::Reach& reach, GridCell target) {
+struct Approach {
+  GridCell via;     // the reachable cell the way ends on (the target itself when reachable)
+  double distance;  // path to `via`, plus the straight gap from there
+};
+std::optional<Approach> approach(const OccupancyGrid& grid, const mission::Reach& reach, GridCell target) {
   const double own = reach.distance_to(target);
-  if (std::isfinite(own)) return own;
+  if (std::isfinite(own)) return Approach{target, own};
   const std::optional<GridCell> near = mission::nearest_reachable(grid, reach.distances, grid.center_of(target));
-  if (!near) return kInf;
-  return reach.distance_to(*near) + (grid.center_of(*near) - grid.center_of(target)).norm();
+  if (!near) return std::nullopt;
+  return Approach{*near, reach.distance_to(*near) + (grid.center_of(*near) - grid.center_of(target)).norm()};
+}
+double reach_distance(const OccupancyGrid& grid, const mission::Reach& reach, GridCell target) {
+  const std::optional<Approach> a = approach(grid, reach, target);
+  return a ? a->distance : kInf;
 }
 
 // Unknown space worth exploring: an unknown cell with no occupied cell around it. Unknown
@@ -149,6 +157,20 @@ std::optional<Candidate> scan_direction(const OccupancyGrid& grid, const mission
   return c;
 }
 
+// A frontier as a novelty going to `at`, `path` metres away, if enough open unknown space lies
+// behind it.
+std::optional<Candidate> frontier_candidate(const OccupancyGrid& grid, const Frontier& f, GridCell at, double path,
+                                            std::size_t min_cells, std::vector<std::uint8_t>& marks) {
+  const int unknown = unknown_region(grid, f, marks);
+  if (unknown < static_cast<int>(std::max<std::size_t>(min_cells, 1))) return std::nullopt;
+  Candidate c;
+  c.frontier = true;
+  c.percept.target = grid.center_of(at);
+  c.percept.path_distance_m = path;
+  c.percept.unknown_cells = unknown;
+  return c;
+}
+
 // A frontier region reached at its cell nearest the robot (by path), among those far enough,
 // if enough open unknown space lies behind it.
 std::optional<Candidate> reach_frontier(const OccupancyGrid& grid, const mission::Reach& reach, const Frontier& f,
@@ -163,14 +185,27 @@ std::optional<Candidate> reach_frontier(const OccupancyGrid& grid, const mission
     }
   }
   if (!nearest) return std::nullopt;
-  const int unknown = unknown_region(grid, f, marks);
-  if (unknown < static_cast<int>(std::max<std::size_t>(min_cells, 1))) return std::nullopt;
-  Candidate c;
-  c.frontier = true;
-  c.percept.target = grid.center_of(*nearest);
-  c.percept.path_distance_m = nearest_d;
-  c.percept.unknown_cells = unknown;
-  return c;
+  return frontier_candidate(grid, f, *nearest, nearest_d, min_cells, marks);
+}
+
+// An unreachable frontier, from the reachable cell nearest to it: its cell nearest the robot
+// (straight line) among those far enough, by its approach.
+std::optional<Candidate> approach_frontier(const OccupancyGrid& grid, const mission::Reach& reach, const Frontier& f,
+                                           const Vec2& robot, std::size_t min_cells, std::vector<std::uint8_t>& marks) {
+  std::optional<GridCell> nearest;
+  double nearest_d2 = kInf;
+  for (GridCell c : f.cells) {  // row-major: ties go to the first
+    const double d2 = (grid.center_of(c) - robot).squaredNorm();
+    if (d2 < nearest_d2 && far_enough(grid, c, robot)) {
+      nearest_d2 = d2;
+      nearest = c;
+    }
+  }
+  if (!nearest) return std::nullopt;
+  // Where the way ends must itself be somewhere to go, not where the robot stands.
+  const std::optional<Approach> a = approach(grid, reach, *nearest);
+  if (!a || !far_enough(grid, a->via, robot)) return std::nullopt;
+  return frontier_candidate(grid, f, *nearest, a->distance, min_cells, marks);
 }
 
 }  // namespace
@@ -201,9 +236,21 @@ void NoveltyDetector::process(cranium::ProcessorContext& ctx, std::span<const cr
     if (std::optional<Candidate> c = scan_direction(grid, reach, robot, angle, config_)) candidates.push_back(*c);
   }
   std::vector<std::uint8_t> marks(grid.raw().size(), 0);
-  for (const Frontier& f : find_frontiers(grid, config_.min_frontier_cells)) {
+  const std::vector<Frontier> frontiers = find_frontiers(grid, config_.min_frontier_cells);
+  for (const Frontier& f : frontiers) {
     if (std::optional<Candidate> c = reach_frontier(grid, reach, f, robot, config_.min_frontier_cells, marks)) {
       candidates.push_back(*c);
+    }
+  }
+  // Nothing novel within reach: the map may show a doorway narrower than it is (sonar cones
+  // smear its jambs). Then the frontiers beyond count from as near as the robot can get, as
+  // scans do; driving there gives closer readings of the doorway. Without this the mission
+  // layer would stand still for the rest of the episode.
+  if (candidates.empty()) {
+    for (const Frontier& f : frontiers) {
+      if (std::optional<Candidate> c = approach_frontier(grid, reach, f, robot, config_.min_frontier_cells, marks)) {
+        candidates.push_back(*c);
+      }
     }
   }
   for (Candidate& c : candidates) {

@@ -139,12 +139,37 @@ TEST_F(NoveltyTest, FrontierPerceptsCarryPathDistancesAroundCorners) {
   EXPECT_GT(n.path_distance_m, (n.target - robot).norm() + 0.5);
 }
 
-TEST_F(NoveltyTest, UnreachableFrontiersAreNotNovelty) {
-  // The corridor of the first test, closed at the east; a pocket beyond a wall borders unknown.
+TEST_F(NoveltyTest, UnreachableFrontiersAreNotNoveltyWhileAReachableOneExists) {
+  // The corridor of the first test, open to unknown space at the east; a pocket beyond its
+  // north wall borders unknown too, but nothing leads there.
+  Sketch s(45, 40);
+  s.fill(2, 10, 30, 20, '.').fill(31, 10, 40, 20, '?').fill(5, 25, 15, 30, '.').fill(5, 31, 15, 38, '?');
+  const std::vector<cranium::ItemView> out = detect(s.grid(), {centre(5, 15).x(), centre(5, 15).y(), 0.0});
+  ASSERT_FALSE(out.empty());
+  for (const cranium::ItemView& v : out) EXPECT_GT(v->as<NoveltyPercept>().target.x(), centre(25, 0).x());
+}
+
+TEST_F(NoveltyTest, WithNothingWithinReachTheNearestApproachToAFrontierIsNovel) {
+  // The corridor closed at the east: the pocket's frontier is all there is. (In a sonar map a
+  // doorway can look narrower than the robot; going as near as it can gives closer readings.)
   Sketch s(45, 40);
   s.fill(2, 10, 30, 20, '.').fill(5, 25, 15, 30, '.').fill(5, 31, 15, 38, '?');
-  const std::vector<cranium::ItemView> out = detect(s.grid(), {centre(5, 15).x(), centre(5, 15).y(), 0.0});
-  EXPECT_TRUE(out.empty());
+  const OccupancyGrid grid = s.grid();
+  const Vec2 robot = centre(25, 15);
+  const std::vector<cranium::ItemView> out = detect(grid, {robot.x(), robot.y(), 0.0});
+  ASSERT_EQ(out.size(), 1u);
+  const NoveltyPercept& n = out[0]->as<NoveltyPercept>();
+  EXPECT_EQ(grid.cell_at(n.target), (GridCell{15, 30}));  // the frontier cell nearest the robot
+  // Along the corridor to the reachable cell nearest the target, (15, 17), then the straight gap.
+  const std::vector<double> d = path_distances(grid, traversable_cells(grid, 0.3, false), {25, 15});
+  EXPECT_NEAR(n.path_distance_m, d[17 * grid.width() + 15] + 1.3, 1e-9);
+  // Where that way ends is no target when the robot already stands there.
+  MissionBench beside({type_of<MapPercept>()});
+  beside.add(std::make_unique<NoveltyDetector>());
+  const Vec2 there = centre(15, 16);
+  beside.post(test::map_percept(grid, {there.x(), there.y(), 0.0}), test::at_index(there, 500));
+  beside.run_at(500);
+  EXPECT_TRUE(beside.items<NoveltyPercept>().empty());
 }
 
 TEST_F(NoveltyTest, PerceptsArePostedCounterClockwiseFromTheHeading) {

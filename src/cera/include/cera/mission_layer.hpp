@@ -65,7 +65,10 @@ struct OccupancyMapperConfig {
   cranium::TimeMs publish_period_ms = 500;
   // The snapshot covers the cells with evidence and this much unknown space around them (not
   // the whole map): the searches over it cost what the explored area costs.
-  double snapshot_margin_m = 30.0;  // 3 m breaks MissionLayer.ExploresAnOfficeOnItsOwn: see issue 4 note
+  // 30 m: the whole map in practice. At 3 m (five times fewer cells to search) the episodes
+  // take other ways and the curiosity model stalled in the office (0.488 coverage at 300 s
+  // against 0.872): kept off until the stall is understood (issue 4 note).
+  double snapshot_margin_m = 30.0;
 };
 
 // Moravec-Elfes sonar occupancy grid in the odometry frame; bumper contacts mark occupied
