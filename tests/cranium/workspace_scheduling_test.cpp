@@ -7,6 +7,8 @@
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
+#include <optional>
+#include <stdexcept>
 #include <thread>
 
 #include "test_support.hpp"
@@ -307,6 +309,86 @@ TEST(FreeRunning, AnUndeclaredPostIsAProcessorErrorNamingProcessorAndType) {
   ASSERT_EQ(sink.lines().size(), 1u);
   EXPECT_NE(sink.lines()[0].find("'sneaky'"), std::string::npos) << sink.lines()[0];
   EXPECT_NE(sink.lines()[0].find("'pong'"), std::string::npos) << sink.lines()[0];
+}
+
+TEST(FreeRunning, AProcessorReadsItsOwnPostsOfTheSameInvocation) {
+  AgentClock clock;
+  ThreadPoolExecutor pool(2);
+  std::vector<std::size_t> seen;     // items<Pong>().size() after each post
+  std::vector<int> newest;           // newest<Pong>() after each post
+  auto ws = WorkspaceBuilder("physical", clock, pool)
+                .set_scheduling(Scheduling::free_running)
+                .accept_external<Ping>()
+                .add(processor("writer",
+                               {.inputs = {type_of<Ping>()}, .queries = {type_of<Pong>()},
+                                .outputs = {type_of<Pong>()}},
+                               [&](ProcessorContext& ctx, auto) {
+                                 for (int n = 1; n <= 3; ++n) {
+                                   ctx.post(Pong(n));
+                                   seen.push_back(ctx.items<Pong>().size());
+                                   const std::optional<ItemView> v = ctx.newest<Pong>();
+                                   newest.push_back(v ? (*v)->as<Pong>().n : -1);
+                                 }
+                               }))
+                .build();
+  ws->post(Ping());
+  ws->wait_idle();
+  EXPECT_EQ(seen, (std::vector<std::size_t>{1, 2, 3}));
+  EXPECT_EQ(newest, (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(ws->items(type_of<Pong>()).size(), 3u);
+}
+
+TEST(FreeRunning, EveryPostOfALongInvocationIsCommittedInOrderUnderCapacity) {
+  AgentClock clock;
+  ThreadPoolExecutor pool(2);
+  WorkspaceParams p;
+  p.capacity = 50;
+  constexpr int kPosts = 1000;  // many times the outbox's bound
+  std::vector<int> observed;    // observers run on the committing thread, one at a time here
+  auto ws = WorkspaceBuilder("physical", clock, pool)
+                .set_scheduling(Scheduling::free_running)
+                .set_params(p)
+                .accept_external<Ping>()
+                .add(processor("burst", {.inputs = {type_of<Ping>()}, .outputs = {type_of<Pong>()}},
+                               [&](ProcessorContext& ctx, auto) {
+                                 for (int n = 0; n < kPosts; ++n) ctx.post(Pong(n));
+                               }))
+                .build();
+  ws->observe(type_of<Pong>(), [&](const ItemView& v) { observed.push_back(v->as<Pong>().n); });
+  ws->post(Ping());
+  ws->wait_idle();
+  std::vector<int> expected(kPosts);
+  for (int n = 0; n < kPosts; ++n) expected[static_cast<std::size_t>(n)] = n;
+  EXPECT_EQ(observed, expected);
+  const WorkspaceStats s = ws->stats();
+  EXPECT_EQ(s.posted, kPosts + 1u);
+  EXPECT_EQ(s.evicted, kPosts + 1u - 50u);
+  EXPECT_EQ(s.live_items, 50u);
+  // the ping went first (oldest, equal activation), then the oldest pongs
+  const std::vector<ItemView> left = ws->items(type_of<Pong>());
+  ASSERT_EQ(left.size(), 50u);
+  EXPECT_EQ(left.front()->as<Pong>().n, kPosts - 1);
+  EXPECT_EQ(left.back()->as<Pong>().n, kPosts - 50);
+}
+
+TEST(FreeRunning, PostsMadeBeforeAProcessorThrowsAreCommitted) {
+  AgentClock clock;
+  ThreadPoolExecutor pool(2);
+  auto ws = WorkspaceBuilder("physical", clock, pool)
+                .set_scheduling(Scheduling::free_running)
+                .accept_external<Ping>()
+                .add(processor("half", {.inputs = {type_of<Ping>()}, .outputs = {type_of<Pong>()}},
+                               [](ProcessorContext& ctx, auto) {
+                                 ctx.post(Pong(1));
+                                 throw std::runtime_error("after one post");
+                               }))
+                .build();
+  ws->post(Ping());
+  ws->wait_idle();
+  EXPECT_EQ(ws->stats().processor_errors, 1u);
+  const std::vector<ItemView> pongs = ws->items(type_of<Pong>());
+  ASSERT_EQ(pongs.size(), 1u);
+  EXPECT_EQ(pongs[0]->producer, "half");
 }
 
 TEST(FreeRunning, ProcessorUnderThresholdRunsAsSoonAsAContextCommandRaisesItsInput) {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "test_support.hpp"
@@ -708,6 +709,88 @@ TEST_F(WorkspaceTest, QueriesReturnLiveItemsNewestFirstAboveThreshold) {
   ws->post(Ping());
   ws->run_cycle();
   EXPECT_EQ(seen, (std::vector<int>{3, 1}));
+}
+
+TEST_F(WorkspaceTest, NewestIsTheNewestLiveQueryableItemAboveThreshold) {
+  WorkspaceParams p;
+  p.item_threshold = 0.3;
+  p.item_ttl_ms = 100;
+  std::vector<std::optional<int>> newest;  // what newest<Pong>() said at each invocation
+  std::vector<std::optional<int>> front;   // and the front of items<Pong>() right after
+  auto ws = builder()
+                .set_params(p)
+                .accept_external<Ping>()
+                .accept_external<Pong>()
+                .add(processor("reader", {.inputs = {type_of<Ping>()}, .queries = {type_of<Pong>()}},
+                               [&](ProcessorContext& ctx, auto) {
+                                 const std::optional<ItemView> n = ctx.newest<Pong>();
+                                 newest.push_back(n ? std::optional<int>((*n)->as<Pong>().n) : std::nullopt);
+                                 const std::vector<ItemView> all = ctx.items<Pong>();
+                                 front.push_back(all.empty() ? std::nullopt
+                                                             : std::optional<int>(all.front()->as<Pong>().n));
+                                 if (n) {
+                                   EXPECT_DOUBLE_EQ(n->activation, all.front().activation);
+                                 }
+                               }))
+                .build();
+  ws->post(Ping());  // no pong yet
+  ws->run_cycle();
+  ws->post(Pong(1));
+  ws->post(Pong(2));
+  ws->post(Pong(3), with_salience(0.0));  // the newest, but at 0.25 under the threshold
+  ws->post(Ping());
+  ws->run_cycle();
+  clock.advance_to(120);  // 1, 2 and 3 expired at 100
+  ws->post(Pong(4));       // lives until 220
+  ws->post(Ping());
+  ws->run_cycle();
+  clock.advance_to(250);  // every pong has expired
+  ws->post(Ping());
+  ws->run_cycle();
+  const std::vector<std::optional<int>> expected{std::nullopt, 2, 4, std::nullopt};
+  EXPECT_EQ(newest, expected);
+  EXPECT_EQ(front, expected);
+}
+
+TEST_F(WorkspaceTest, NewestOfAnUndeclaredTypeIsAPortViolation) {
+  auto ws = builder()
+                .accept_external<Ping>()
+                .accept_external<Pong>()
+                .add(processor("nosy", {.inputs = {type_of<Ping>()}},
+                               [](ProcessorContext& ctx, auto) { (void)ctx.newest<Pong>(); }))
+                .build();
+  ws->post(Pong());
+  ws->post(Ping());
+  try {
+    ws->run_cycle();
+    FAIL() << "an undeclared query went through";
+  } catch (const PortViolation& e) {
+    EXPECT_NE(std::string(e.what()).find("'nosy'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'pong'"), std::string::npos) << e.what();
+  }
+}
+
+// A ProcessorContext of its own (a test double, say) gets newest() from its items().
+TEST(ProcessorContext, NewestDefaultsToTheFirstOfItems) {
+  struct Fake final : ProcessorContext {
+    std::vector<ItemView> held;
+    TimeMs now() const override { return 0; }
+    const std::string& processor_name() const override { return name; }
+    void post(ItemType, std::shared_ptr<const Payload>, PostOptions) override {}
+    std::vector<ItemView> items(ItemType) const override { return held; }
+    std::optional<ContextCommand> context() const override { return std::nullopt; }
+    std::string name = "fake";
+  } fake;
+  EXPECT_FALSE(fake.newest<Pong>());
+  auto first = std::make_shared<ContentItem>();
+  first->id = 7;
+  auto second = std::make_shared<ContentItem>();
+  second->id = 3;
+  fake.held = {ItemView{first, 0.75}, ItemView{second, 0.5}};
+  const std::optional<ItemView> n = fake.newest<Pong>();
+  ASSERT_TRUE(n);
+  EXPECT_EQ((*n)->id, 7u);
+  EXPECT_EQ(n->activation, 0.75);
 }
 
 TEST_F(WorkspaceTest, PostingAnUndeclaredTypeIsAPortViolation) {

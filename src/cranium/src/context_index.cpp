@@ -15,14 +15,14 @@ ContextIndex& ContextIndex::add_referent(Referent r) {
     throw std::length_error("ContextIndex::add_referent: an index holds at most " +
                             std::to_string(kMaxReferents) + " j-referents");
   }
-  referents_[referent_count_++] = r;
+  referents_.at[referent_count_++] = r;
   return *this;
 }
 
 ContextIndex& ContextIndex::set(Dimension d, double value) {
   for (std::size_t i = 0; i < dimension_count_; ++i) {
-    if (dimensions_[i].dim == d) {
-      dimensions_[i].value = value;
+    if (dimensions_.at[i].dim == d) {
+      dimensions_.at[i].value = value;
       return *this;
     }
   }
@@ -31,13 +31,13 @@ ContextIndex& ContextIndex::set(Dimension d, double value) {
                             "' does not fit; an index holds at most " +
                             std::to_string(kMaxDimensions) + " named dimensions");
   }
-  dimensions_[dimension_count_++] = NamedValue{d, value};
+  dimensions_.at[dimension_count_++] = NamedValue{d, value};
   return *this;
 }
 
 std::optional<double> ContextIndex::get(Dimension d) const {
   for (std::size_t i = 0; i < dimension_count_; ++i) {
-    if (dimensions_[i].dim == d) return dimensions_[i].value;
+    if (dimensions_.at[i].dim == d) return dimensions_.at[i].value;
   }
   return std::nullopt;
 }
@@ -48,7 +48,7 @@ std::pair<Dimension, double> ContextIndex::dimension(std::size_t i) const {
                             " past the " + std::to_string(dimension_count_) +
                             " named dimensions");
   }
-  return {dimensions_[i].dim, dimensions_[i].value};
+  return {dimensions_.at[i].dim, dimensions_.at[i].value};
 }
 
 double Kernel::operator()(double distance) const {

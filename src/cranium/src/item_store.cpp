@@ -6,6 +6,13 @@
 
 namespace cranium::detail {
 
+void ItemStore::reserve_for_capacity(std::size_t capacity) {
+  const std::size_t n = capacity < kMaxReserved ? capacity + 1 : kMaxReserved;
+  slots_.reserve(n);
+  places_.reserve(n);
+  free_.reserve(n);
+}
+
 ItemRef ItemStore::insert(ItemPtr item, std::uint32_t type_index, double base, double growth) {
   std::uint32_t slot;
   if (!free_.empty()) {

@@ -51,6 +51,12 @@ struct ItemRef {
 class ItemStore {
  public:
   explicit ItemStore(std::size_t type_count) : by_type_(type_count) {}
+
+  // Makes room up front for a workspace of this capacity (it holds one more item for a moment
+  // before evicting): slots are then never moved, and their pages are touched once, as items
+  // arrive. Past kMaxReserved items the store grows as it goes.
+  void reserve_for_capacity(std::size_t capacity);
+  static constexpr std::size_t kMaxReserved = std::size_t{1} << 17;
   ItemStore(const ItemStore&) = delete;
   ItemStore& operator=(const ItemStore&) = delete;
 

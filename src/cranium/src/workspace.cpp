@@ -87,6 +87,7 @@ WorkspaceCore::WorkspaceCore(Description d)
       store_(types_.size()),
       trace_(d.sink, d.trace_events, name_, clock_),
       max_drains_(std::max<std::size_t>(1, executor_.worker_count())) {
+  store_.reserve_for_capacity(params_.capacity);
   for (std::uint32_t i = 0; i < types_.size(); ++i) type_lookup_.emplace(types_[i].type, i);
   for (auto& [processor, ports] : d.processors) {
     const auto index = static_cast<std::uint32_t>(processors_.size());
@@ -141,7 +142,7 @@ void WorkspaceCore::post_external(ItemType type, std::shared_ptr<const Payload> 
                       "' is not accepted from outside (declare it with accept_external)");
   }
   check_submission(type, payload.get(), options);
-  submit(Submission{t, std::move(payload), std::move(options), *types_[t].external_source});
+  submit(prepare(t, std::move(payload), options, *types_[t].external_source));
 }
 
 void WorkspaceCore::post_from(ProcessorSlot& slot, ItemType type,
@@ -156,18 +157,41 @@ void WorkspaceCore::post_from(ProcessorSlot& slot, ItemType type,
                         "', which is not among its declared outputs");
   }
   check_submission(type, payload.get(), options);
-  if (scheduling_ == Scheduling::rounds) {
-    // committed at the end of the round
-    slot.outbox.push_back(Submission{t, std::move(payload), std::move(options), slot.processor->name()});
-    return;
-  }
+  // rounds: committed at the end of the round; free running: when the invocation ends (with
+  // its other posts and the hand-over of the next input, in one critical section)
+  slot.outbox.push_back(prepare(t, std::move(payload), options, slot.processor->name()));
+  if (scheduling_ == Scheduling::free_running && slot.outbox.size() >= kMaxOutbox) commit_outbox(slot);
+}
+
+void WorkspaceCore::commit_outbox(ProcessorSlot& slot) {
+  if (slot.outbox.empty()) return;
   {
     const auto lock = lock_soon(mutex_);
-    const TimeMs now = clock_.now();
-    expire_locked(now, slot.effects);
-    commit_locked(t, std::move(payload), options, slot.processor->name(), now, slot.effects);
+    commit_outbox_locked(slot, clock_.now(), slot.effects);
   }
   flush(slot.effects);
+}
+
+void WorkspaceCore::commit_outbox_locked(ProcessorSlot& slot, TimeMs now, Effects& fx) {
+  if (slot.outbox.empty()) return;
+  expire_locked(now, fx);
+  for (Submission& s : slot.outbox) commit_locked(s, now, fx);
+  slot.outbox.clear();
+}
+
+Submission WorkspaceCore::prepare(std::uint32_t type_index,
+                                  std::shared_ptr<const Payload>&& payload, PostOptions& options,
+                                  std::string_view producer) const {
+  const ItemType type = types_[type_index].type;
+  // filled in place, so that the index is copied once; id, salience and times are the commit's
+  auto item = std::make_shared<ContentItem>();
+  item->type = type;
+  item->index = options.index;
+  item->signal = options.signal.value_or(type->signal);
+  item->producer = producer;
+  item->provenance = std::move(options.provenance);
+  item->payload = std::move(payload);
+  return Submission{type_index, std::move(item), options.salience, options.ttl_ms};
 }
 
 void WorkspaceCore::submit(Submission s) {
@@ -181,7 +205,7 @@ void WorkspaceCore::submit(Submission s) {
     const auto lock = lock_soon(mutex_);
     const TimeMs now = clock_.now();
     expire_locked(now, fx);
-    commit_locked(s.type_index, std::move(s.payload), s.options, s.producer, now, fx);
+    commit_locked(s, now, fx);
   }
   flush(fx);
 }
@@ -192,30 +216,28 @@ void WorkspaceCore::receive_forward(const ContentItem& original, std::string_vie
   options.provenance = {original.id};
   options.salience = original.salience;
   options.signal = original.signal;
-  submit(Submission{type_index_of(original.type), original.payload, std::move(options), producer});
+  submit(prepare(type_index_of(original.type), std::shared_ptr<const Payload>(original.payload),
+                 options, producer));
 }
 
-void WorkspaceCore::commit_locked(std::uint32_t type_index,
-                                  std::shared_ptr<const Payload>&& payload, PostOptions& options,
-                                  std::string_view producer, TimeMs now, Effects& fx) {
+void WorkspaceCore::commit_locked(Submission& submission, TimeMs now, Effects& fx) {
+  const std::uint32_t type_index = submission.type_index;
   const TypeInfo& info = types_[type_index];
-  const Signal signal = options.signal.value_or(info.type->signal);
-  const double salience = options.salience.value_or(
-      starts_high(signal) ? params_.signal_salience : params_.default_salience);
-  // braced aggregate moved into place (clang 14 lacks parenthesised aggregate initialisation)
-  auto item = std::make_shared<ContentItem>(ContentItem{
-      (static_cast<ItemId>(id_) << 48) | next_sequence_++, info.type, options.index, signal,
-      salience, now, saturating_add(now, options.ttl_ms.value_or(params_.item_ttl_ms)), producer,
-      std::move(options.provenance), std::move(payload)});
-  if (!item->index.time()) item->index.set_time(now);
+  ContentItem& item = *submission.item;  // not yet visible to any other thread
+  item.id = (static_cast<ItemId>(id_) << 48) | next_sequence_++;
+  item.salience = submission.salience.value_or(
+      starts_high(item.signal) ? params_.signal_salience : params_.default_salience);
+  item.created_ms = now;
+  item.expires_ms = saturating_add(now, submission.ttl_ms.value_or(params_.item_ttl_ms));
+  if (!item.index.time()) item.index.set_time(now);
 
-  const ContextIndex& index = item->index;
+  const ContextIndex& index = item.index;
   const double r = relevance(index.referents(), *index.time(),
                              [&](Dimension d) { return index.get(d); }, context_,
                              params_.neutral_relevance);
-  const double base = base_activation(item->salience, r, params_.salience_weight);
-  const ContentItem& committed = *item;
-  const ItemRef ref = store_.insert(std::move(item), type_index, base, growth_locked(now));
+  const double base = base_activation(item.salience, r, params_.salience_weight);
+  const ContentItem& committed = item;
+  const ItemRef ref = store_.insert(std::move(submission.item), type_index, base, growth_locked(now));
   ++stats_.posted;
   ++committed_since_cycle_;
   if (trace_.wants(kTracePost)) trace_.post(committed, base);
@@ -337,6 +359,23 @@ std::vector<ItemView> WorkspaceCore::items(ItemType type, bool above_threshold_o
   return out;
 }
 
+std::optional<ItemView> WorkspaceCore::newest(ItemType type) const {
+  std::optional<ItemView> out;
+  const std::uint32_t t = type_index_of(type);
+  if (t == kUnknownType) return out;
+  std::lock_guard lock(mutex_);
+  const TimeMs now = clock_.now();
+  store_.newest_first_of_type(t, [&](std::uint32_t slot) {
+    const StoredItem& s = store_.at(slot);
+    if (s.expires_ms <= now) return true;
+    const double a = activation_locked(s, now);
+    if (a < params_.item_threshold) return true;
+    out = ItemView{s.item, a};
+    return false;
+  });
+  return out;
+}
+
 std::optional<ItemView> WorkspaceCore::find(ItemId id) const {
   if (workspace_of(id) != id_) return std::nullopt;
   std::lock_guard lock(mutex_);
@@ -384,7 +423,7 @@ void ProcessorSlot::post(ItemType type, std::shared_ptr<const Payload> payload,
   ws.post_from(*this, type, std::move(payload), options);
 }
 
-std::vector<ItemView> ProcessorSlot::items(ItemType type) const {
+void ProcessorSlot::check_query(ItemType type) const {
   const auto declared = [&](const std::vector<ItemType>& types) {
     return std::find(types.begin(), types.end(), type) != types.end();
   };
@@ -393,7 +432,19 @@ std::vector<ItemView> ProcessorSlot::items(ItemType type) const {
                         "' queried type '" + type_name(type) +
                         "', which is not among its declared inputs or queries");
   }
+  // free running: the processor sees its own posts (the slot is never itself const: the
+  // workspace owns it; only the processor's view of it is)
+  if (ws.scheduling() == Scheduling::free_running) ws.commit_outbox(const_cast<ProcessorSlot&>(*this));
+}
+
+std::vector<ItemView> ProcessorSlot::items(ItemType type) const {
+  check_query(type);
   return ws.items(type, true);
+}
+
+std::optional<ItemView> ProcessorSlot::newest(ItemType type) const {
+  check_query(type);
+  return ws.newest(type);
 }
 
 std::optional<ContextCommand> ProcessorSlot::context() const { return ws.context(); }

@@ -115,6 +115,7 @@ void WorkspaceCore::apply_locked(const ParameterCommand& command, TimeMs now, Ef
   const bool decay_changed =
       command.decay_rate_per_s && *command.decay_rate_per_s != params_.decay_rate_per_s;
   params_ = with_command(params_, command);
+  if (command.capacity) store_.reserve_for_capacity(params_.capacity);
   if (decay_changed) rekey_locked(false, true);
   evict_to_capacity_locked(now, fx);  // the capacity may have shrunk
   reschedule_all_locked(now, fx);     // thresholds or the decay rate may have changed
@@ -140,7 +141,7 @@ void WorkspaceCore::apply_inbox_locked(std::vector<InboxEntry>& inbox, TimeMs no
   for (InboxEntry& entry : inbox) {
     if (auto* s = std::get_if<Submission>(&entry)) {
       expire_locked(now, fx);
-      commit_locked(s->type_index, std::move(s->payload), s->options, s->producer, now, fx);
+      commit_locked(*s, now, fx);
     } else if (const auto* c = std::get_if<ContextCommand>(&entry)) {
       apply_locked(*c, now, fx);
     } else {

@@ -31,13 +31,16 @@ namespace cranium::detail {
 
 class WorkspaceCore;
 
-// A submission not yet committed: an outside post in the rounds inbox, or a processor's
-// output in a round.
+// A post not yet committed: an outside post (in the rounds inbox, or on its way in), or a
+// processor's output (committed at the end of its round, or, free running, when its
+// invocation ends). The item is built by the poster, outside the workspace's lock; the commit
+// gives it its id, its times and, unless the poster chose them, the workspace's salience and
+// ttl. Until then no other thread can see it.
 struct Submission {
   std::uint32_t type_index = 0;
-  std::shared_ptr<const Payload> payload;
-  PostOptions options;
-  std::string_view producer;
+  std::shared_ptr<ContentItem> item;
+  std::optional<double> salience;
+  std::optional<TimeMs> ttl_ms;
 };
 
 struct Forward {
@@ -59,6 +62,9 @@ struct Effects {
   std::vector<Forward> forwards;
   std::vector<Observation> observations;
   std::vector<ItemPtr> released;  // dropped items: their payloads are freed outside the lock
+  bool empty() const {
+    return tasks.empty() && forwards.empty() && observations.empty() && released.empty();
+  }
   void clear() {
     tasks.clear();
     forwards.clear();
@@ -95,7 +101,10 @@ class ProcessorSlot final : public ProcessorContext {
   const std::string& processor_name() const override { return processor->name(); }
   void post(ItemType type, std::shared_ptr<const Payload> payload, PostOptions options) override;
   std::vector<ItemView> items(ItemType type) const override;
+  std::optional<ItemView> newest(ItemType type) const override;
   std::optional<ContextCommand> context() const override;
+  // Throws PortViolation unless the processor declared `type` as an input or query.
+  void check_query(ItemType type) const;
 
   WorkspaceCore& ws;
   const std::uint32_t index;  // registration order
@@ -113,13 +122,17 @@ class ProcessorSlot final : public ProcessorContext {
 
   // touched only by the thread that runs the processor
   std::vector<ItemView> inputs;       // the current invocation's input
-  std::vector<Submission> outbox;     // rounds: submissions of the current round
-  std::exception_ptr error;           // rounds: what the current invocation threw
-  Effects effects;                    // free running: effects of the processor's posts
+  std::vector<Submission> outbox;     // posts of the current round (rounds) or invocation
+  std::exception_ptr error;           // what the current invocation threw
+  Effects effects;                    // free running: effects of commits made mid-invocation
 };
 
 class WorkspaceCore : public TaskOwner {
  public:
+  // Free running: a processor's posts are committed together when its invocation ends, or
+  // when this many are waiting.
+  static constexpr std::size_t kMaxOutbox = 64;
+
   struct Description {
     std::string name;
     std::uint16_t id = 0;
@@ -161,6 +174,10 @@ class WorkspaceCore : public TaskOwner {
   // --- for processor slots ---
   void post_from(ProcessorSlot& slot, ItemType type, std::shared_ptr<const Payload> payload,
                  PostOptions& options);
+  // Free running: commits what the processor has posted so far in this invocation (before it
+  // reads the workspace, so that it sees its own posts, and when its outbox is full).
+  void commit_outbox(ProcessorSlot& slot);
+  std::optional<ItemView> newest(ItemType type) const;  // above the item threshold
   void run_task(std::uint32_t slot) override;
 
   // Waits for this workspace's queued and running tasks; none start after it.
@@ -173,11 +190,14 @@ class WorkspaceCore : public TaskOwner {
   // posting (workspace.cpp)
   std::uint32_t type_index_of(ItemType type) const;  // UINT32_MAX when unknown
   void check_submission(ItemType type, const Payload* payload, const PostOptions& options) const;
+  // The item of a post, built outside the lock; options are taken by reference: the context
+  // index is copied once, into the item, and the provenance is moved.
+  Submission prepare(std::uint32_t type_index, std::shared_ptr<const Payload>&& payload,
+                     PostOptions& options, std::string_view producer) const;
   void submit(Submission s);  // rounds: to the inbox; free running: commit now
   void receive_forward(const ContentItem& original, std::string_view producer);
-  // Options are taken by reference: a context index is 300 bytes, copied once, into the item.
-  void commit_locked(std::uint32_t type_index, std::shared_ptr<const Payload>&& payload,
-                     PostOptions& options, std::string_view producer, TimeMs now, Effects& fx);
+  void commit_locked(Submission& s, TimeMs now, Effects& fx);
+  void commit_outbox_locked(ProcessorSlot& slot, TimeMs now, Effects& fx);
   void expire_locked(TimeMs now, Effects& fx);
   void evict_to_capacity_locked(TimeMs now, Effects& fx);
   double activation_locked(const StoredItem& s, TimeMs now) const;
@@ -201,6 +221,8 @@ class WorkspaceCore : public TaskOwner {
   void record_error_locked(ProcessorSlot& p, std::exception_ptr error);
   void make_runnable_locked(ProcessorSlot& p, double activation, Effects& fx);
   void run_drain();
+  struct Runnable;
+  const Runnable* first_runnable_locked();  // the next processor to run, if any
   void finish_locked(ProcessorSlot& p, std::exception_ptr error, TimeMs now, Effects& fx);
 
   // competition and links (workspace_competition.cpp)
@@ -243,6 +265,7 @@ class WorkspaceCore : public TaskOwner {
   };
   OrderedQueue<Runnable> runnable_;
   std::uint64_t runnable_order_ = 0;
+  std::size_t queued_ = 0;                  // processors in the queued state
   std::size_t drains_ = 0;                  // drain tasks submitted or running
   const std::size_t max_drains_;
   TimeMs epoch_ = 0;                       // see activation.hpp

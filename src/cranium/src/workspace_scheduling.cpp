@@ -9,11 +9,12 @@
 //
 // Free running keeps the queued processors in a priority queue of the workspace (highest
 // activation first, first in first out among equals) and at most one drain task per worker
-// in the executor. A drain runs queued processors one after another; ending one invocation
-// and taking the next is one critical section, so an invocation costs two lock acquisitions
-// (this one and its post's) and no executor traffic. After kDrainBatch invocations or
-// kDrainSlice a drain re-submits itself, so that other workspaces sharing the executor get
-// their turn by priority.
+// in the executor. A drain takes the highest queued processors, up to kMaxTake and no more
+// than its share (queued processors over drains), runs them one after another outside the
+// lock, then, in one critical section, commits what they posted, ends their invocations and
+// takes the next ones. An invocation thus costs a fraction of a lock acquisition and no
+// executor traffic. After kDrainBatch invocations or kDrainSlice a drain re-submits itself,
+// so that other workspaces sharing the executor get their turn by priority.
 #include <algorithm>
 #include <chrono>
 #include <limits>
@@ -29,6 +30,7 @@ namespace {
 constexpr std::uint32_t kDrainSlot = std::numeric_limits<std::uint32_t>::max();
 constexpr int kDrainBatch = 64;
 constexpr auto kDrainSlice = std::chrono::milliseconds(1);
+constexpr std::size_t kMaxTake = 8;
 }  // namespace
 
 void WorkspaceCore::offer_locked(std::uint32_t processor, ItemRef item, double activation,
@@ -52,8 +54,12 @@ void WorkspaceCore::offer_locked(std::uint32_t processor, ItemRef item, double a
 void WorkspaceCore::schedule_locked(ProcessorSlot& p, double activation, Effects& fx) {
   if (closing_) return;
   p.state = ProcessorSlot::RunState::queued;
-  if (scheduling_ == Scheduling::rounds) ready_.push_back(p.index);
-  else make_runnable_locked(p, activation, fx);
+  if (scheduling_ == Scheduling::rounds) {
+    ready_.push_back(p.index);
+  } else {
+    ++queued_;
+    make_runnable_locked(p, activation, fx);
+  }
 }
 
 void WorkspaceCore::make_runnable_locked(ProcessorSlot& p, double activation, Effects& fx) {
@@ -190,9 +196,7 @@ int WorkspaceCore::run_rounds(std::unique_lock<std::mutex>& lock, Effects& fx,
         if (!error) error = p.error;
         p.error = nullptr;
       } else {
-        for (Submission& s : p.outbox) {
-          commit_locked(s.type_index, std::move(s.payload), s.options, s.producer, commit_time, fx);
-        }
+        for (Submission& s : p.outbox) commit_locked(s, commit_time, fx);
       }
       p.outbox.clear();
       p.inputs.clear();
@@ -224,56 +228,82 @@ void WorkspaceCore::finish_locked(ProcessorSlot& p, std::exception_ptr error, Ti
   }
 }
 
+const WorkspaceCore::Runnable* WorkspaceCore::first_runnable_locked() {
+  // entries of processors no longer queued, or queued again with another priority, are stale
+  return runnable_.first([&](const Runnable& r) {
+    const ProcessorSlot& q = *processors_[r.slot];
+    return q.state != ProcessorSlot::RunState::queued || q.ticket != r.ticket;
+  });
+}
+
 void WorkspaceCore::run_drain() {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point started = Clock::now();
-  Effects fx;  // more drains, when finishing makes processors runnable and workers are free
+  Effects fx;  // what the critical sections leave to do outside the lock
+  std::vector<ProcessorSlot*> batch;  // the processors taken, in the order they run
+  batch.reserve(kMaxTake);
+  int invocations = 0;
+  int next_time_check = 8;
   std::unique_lock lock = lock_soon(mutex_);
-  ProcessorSlot* finished = nullptr;
-  std::exception_ptr error;
-  for (int invocations = 0;; ++invocations) {
-    if (finished) {
-      finish_locked(*finished, error, clock_.now(), fx);
-      finished = nullptr;
-      error = nullptr;
+  for (;;) {
+    // the last batch's posts, in the order they ran, then the end of their invocations
+    // (input that arrived meanwhile, from outside or from one another, queues them again)
+    if (!batch.empty()) {
+      const TimeMs now = clock_.now();
+      for (ProcessorSlot* p : batch) commit_outbox_locked(*p, now, fx);
+      for (ProcessorSlot* p : batch) finish_locked(*p, std::exchange(p->error, nullptr), now, fx);
+      batch.clear();
     }
-    // highest activation first; entries of processors no longer queued, or queued again
-    // with another priority, are stale
-    const Runnable* next = runnable_.first([&](const Runnable& r) {
-      const ProcessorSlot& q = *processors_[r.slot];
-      return q.state != ProcessorSlot::RunState::queued || q.ticket != r.ticket;
-    });
-    if (closing_ || next == nullptr) break;
-    if (invocations == kDrainBatch ||
-        (invocations % 8 == 7 && Clock::now() - started > kDrainSlice)) {
+    const Runnable* next = closing_ ? nullptr : first_runnable_locked();
+    if (next == nullptr) {
+      if (fx.empty()) break;
+      // forwards, observers and releases run outside the lock; then look again
+      lock.unlock();
+      flush(fx);
+      lock_soon(lock);
+      continue;
+    }
+    if (invocations >= kDrainBatch ||
+        (invocations >= next_time_check && Clock::now() - started > kDrainSlice)) {
       // let other work on the executor have its turn; this drain stays counted
       fx.tasks.push_back(Task{this, kDrainSlot, next->activation});
       lock.unlock();
       flush(fx);
       return;
     }
-    ProcessorSlot& p = *processors_[next->slot];
-    const std::optional<double> activation = take_inputs_locked(p, clock_.now());
-    if (!activation) {
-      p.state = ProcessorSlot::RunState::idle;
-      continue;
+    if (invocations >= next_time_check) next_time_check = invocations + 8;
+
+    // the highest queued processors, up to this drain's share
+    const std::size_t share =
+        std::clamp<std::size_t>((queued_ + max_drains_ - 1) / max_drains_, 1, kMaxTake);
+    while (next != nullptr && batch.size() < share) {
+      ProcessorSlot& p = *processors_[next->slot];
+      --queued_;
+      if (const std::optional<double> activation = take_inputs_locked(p, clock_.now())) {
+        p.state = ProcessorSlot::RunState::running;
+        if (trace_.wants(kTraceDispatch)) trace_.dispatch(p.processor->name(), *activation, p.inputs);
+        batch.push_back(&p);
+      } else {
+        p.state = ProcessorSlot::RunState::idle;
+      }
+      next = first_runnable_locked();
     }
-    p.state = ProcessorSlot::RunState::running;
-    if (trace_.wants(kTraceDispatch)) trace_.dispatch(p.processor->name(), *activation, p.inputs);
+    if (batch.empty()) continue;
     lock.unlock();
 
     flush(fx);
-    try {
-      p.processor->process(p, p.inputs);
-    } catch (...) {
-      error = std::current_exception();
+    for (ProcessorSlot* p : batch) {
+      try {
+        p->processor->process(*p, p->inputs);
+      } catch (...) {
+        p->error = std::current_exception();
+      }
+      p->inputs.clear();
+      ++invocations;
     }
-    p.inputs.clear();
     lock_soon(lock);
-    finished = &p;
   }
-  // fx is empty: finishing adds work only by making a processor runnable, and then the loop
-  // goes on (or, when closing, adds none)
+  // fx is empty and nothing is running: the workspace may be destroyed once drains_ is 0
   if (--drains_ == 0) idle_.notify_all();
 }  // the unlock: nothing touches *this after it
 

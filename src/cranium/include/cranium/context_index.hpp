@@ -28,8 +28,9 @@ struct Referent {
 // Dimension("range") values made anywhere are the same dimension.
 class Dimension {
  public:
-  constexpr explicit Dimension(std::string_view name) : name_(name), id_(hash(name)) {}
-  constexpr std::string_view name() const { return name_; }
+  constexpr explicit Dimension(std::string_view name)
+      : name_(name.data()), size_(static_cast<std::uint32_t>(name.size())), id_(hash(name)) {}
+  constexpr std::string_view name() const { return {name_, size_}; }
   constexpr std::uint32_t id() const { return id_; }
   friend constexpr bool operator==(Dimension a, Dimension b) { return a.id_ == b.id_; }
 
@@ -39,7 +40,8 @@ class Dimension {
     for (char c : s) h = (h ^ static_cast<unsigned char>(c)) * 16777619u;
     return h;
   }
-  std::string_view name_;
+  const char* name_;  // a pointer and a 32-bit size: an index stores six of them
+  std::uint32_t size_;
   std::uint32_t id_;
 };
 
@@ -53,8 +55,8 @@ class ContextIndex {
   // Appends a j-referent; the first one added is the primary referent.
   // Throws std::length_error past kMaxReferents.
   ContextIndex& add_referent(Referent r);
-  std::span<const Referent> referents() const { return {referents_.data(), referent_count_}; }
-  const Referent* primary() const { return referent_count_ ? &referents_[0] : nullptr; }
+  std::span<const Referent> referents() const { return {referents_.at, referent_count_}; }
+  const Referent* primary() const { return referent_count_ ? &referents_.at[0] : nullptr; }
 
   ContextIndex& set_time(TimeMs t) { time_ = t; has_time_ = true; return *this; }
   std::optional<TimeMs> time() const { return has_time_ ? std::optional<TimeMs>(time_) : std::nullopt; }
@@ -71,8 +73,16 @@ class ContextIndex {
     Dimension dim{""};
     double value = 0.0;
   };
-  std::array<Referent, kMaxReferents> referents_{};
-  std::array<NamedValue, kMaxDimensions> dimensions_{};
+  // Storage for up to N values of which only the first `count` are ever read: building an
+  // index does not fill the unused entries (an index is built for every post), and copying
+  // copies the bytes as they are.
+  template <class T, std::size_t N>
+  union Slots {
+    Slots() {}
+    T at[N];
+  };
+  Slots<Referent, kMaxReferents> referents_;
+  Slots<NamedValue, kMaxDimensions> dimensions_;
   std::uint8_t referent_count_ = 0;
   std::uint8_t dimension_count_ = 0;
   bool has_time_ = false;

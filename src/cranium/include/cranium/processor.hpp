@@ -74,6 +74,16 @@ class ProcessorContext {
   template <class T>
   std::vector<ItemView> items() const { return items(type_of<T>()); }
 
+  // The newest of items(type) (same rules: a declared input or query type, else
+  // PortViolation; items under the item threshold left out), without copying the others.
+  virtual std::optional<ItemView> newest(ItemType type) const {
+    std::vector<ItemView> all = items(type);
+    if (all.empty()) return std::nullopt;
+    return std::move(all.front());
+  }
+  template <class T>
+  std::optional<ItemView> newest() const { return newest(type_of<T>()); }
+
   // The context command currently in force, if any.
   virtual std::optional<ContextCommand> context() const = 0;
 };
