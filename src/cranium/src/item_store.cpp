@@ -8,8 +8,9 @@ namespace cranium::detail {
 
 void ItemStore::reserve_for_capacity(std::size_t capacity) {
   const std::size_t n = capacity < kMaxReserved ? capacity + 1 : kMaxReserved;
-  slots_.reserve(n);
-  places_.reserve(n);
+  if (n <= slots_.size()) return;
+  slots_.resize(n);
+  places_.resize(n);
   free_.reserve(n);
 }
 
@@ -19,9 +20,11 @@ ItemRef ItemStore::insert(ItemPtr item, std::uint32_t type_index, double base, d
     slot = free_.back();
     free_.pop_back();
   } else {
-    slot = static_cast<std::uint32_t>(slots_.size());
-    slots_.emplace_back();
-    places_.emplace_back();
+    if (used_ == slots_.size()) {
+      slots_.emplace_back();
+      places_.emplace_back();
+    }
+    slot = used_++;
   }
   Place& place = places_[slot];
   const auto referents = item->index.referents();

@@ -52,9 +52,11 @@ class ItemStore {
  public:
   explicit ItemStore(std::size_t type_count) : by_type_(type_count) {}
 
-  // Makes room up front for a workspace of this capacity (it holds one more item for a moment
-  // before evicting): slots are then never moved, and their pages are touched once, as items
-  // arrive. Past kMaxReserved items the store grows as it goes.
+  // Makes the slots of a workspace of this capacity up front (it holds one more item for a
+  // moment before evicting), so that slots are never moved and a commit, under the
+  // workspace's lock, never waits for fresh memory (a page fault there stalls every worker).
+  // Slots cost sizeof(StoredItem) + sizeof(Place), about 200 bytes each. Past kMaxReserved
+  // items the store grows as it goes. Scans stop at the highest slot ever used.
   void reserve_for_capacity(std::size_t capacity);
   static constexpr std::size_t kMaxReserved = std::size_t{1} << 17;
   ItemStore(const ItemStore&) = delete;
@@ -88,7 +90,7 @@ class ItemStore {
   void rekey(Set&& set) {
     by_activation_.rebuild([&](std::vector<Ranked>& ranked) {
       ranked.reserve(size_);
-      for (std::uint32_t slot = 0; slot < slots_.size(); ++slot) {
+      for (std::uint32_t slot = 0; slot < used_; ++slot) {
         StoredItem& s = slots_[slot];
         if (!s.item) continue;
         set(s, places_[slot]);
@@ -109,7 +111,7 @@ class ItemStore {
   // f(slot) for each live slot, in slot order (the cheapest walk, for scans).
   template <class F>
   void each(F&& f) const {
-    for (std::uint32_t i = 0; i < slots_.size(); ++i) {
+    for (std::uint32_t i = 0; i < used_; ++i) {
       if (slots_[i].item) f(i);
     }
   }
@@ -141,8 +143,9 @@ class ItemStore {
   void sweep_if_needed();
   std::optional<std::uint32_t> find_expired(TimeMs now);
 
-  std::vector<StoredItem> slots_;
-  std::vector<Place> places_;  // by slot
+  std::vector<StoredItem> slots_;  // made up front, see reserve_for_capacity()
+  std::vector<Place> places_;      // by slot
+  std::uint32_t used_ = 0;         // slots at and past it have never held an item
   std::vector<std::uint32_t> free_;
   std::size_t size_ = 0;
   CommitOrder all_;

@@ -197,7 +197,7 @@ Submission WorkspaceCore::prepare(std::uint32_t type_index,
 void WorkspaceCore::submit(Submission s) {
   if (scheduling_ == Scheduling::rounds) {
     std::lock_guard lock(mutex_);
-    inbox_.push_back(std::move(s));
+    inbox_.emplace_back(std::in_place_type<Submission>, std::move(s));
     return;
   }
   Effects fx;

@@ -266,6 +266,7 @@ class WorkspaceCore : public TaskOwner {
   OrderedQueue<Runnable> runnable_;
   std::uint64_t runnable_order_ = 0;
   std::size_t queued_ = 0;                  // processors in the queued state
+  std::size_t running_ = 0;                 // processors taken by drains, not yet finished
   std::size_t drains_ = 0;                  // drain tasks submitted or running
   const std::size_t max_drains_;
   TimeMs epoch_ = 0;                       // see activation.hpp

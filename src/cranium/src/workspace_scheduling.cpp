@@ -10,7 +10,7 @@
 // Free running keeps the queued processors in a priority queue of the workspace (highest
 // activation first, first in first out among equals) and at most one drain task per worker
 // in the executor. A drain takes the highest queued processors, up to kMaxTake and no more
-// than its share (queued processors over drains), runs them one after another outside the
+// than its share ((queued + running) processors over drains), runs them one after another outside the
 // lock, then, in one critical section, commits what they posted, ends their invocations and
 // takes the next ones. An invocation thus costs a fraction of a lock acquisition and no
 // executor traffic. After kDrainBatch invocations or kDrainSlice a drain re-submits itself,
@@ -252,6 +252,7 @@ void WorkspaceCore::run_drain() {
       const TimeMs now = clock_.now();
       for (ProcessorSlot* p : batch) commit_outbox_locked(*p, now, fx);
       for (ProcessorSlot* p : batch) finish_locked(*p, std::exchange(p->error, nullptr), now, fx);
+      running_ -= batch.size();
       batch.clear();
     }
     const Runnable* next = closing_ ? nullptr : first_runnable_locked();
@@ -273,9 +274,10 @@ void WorkspaceCore::run_drain() {
     }
     if (invocations >= next_time_check) next_time_check = invocations + 8;
 
-    // the highest queued processors, up to this drain's share
+    // the highest queued processors, up to this drain's share of the work in hand (what is
+    // queued and what the other drains are running)
     const std::size_t share =
-        std::clamp<std::size_t>((queued_ + max_drains_ - 1) / max_drains_, 1, kMaxTake);
+        std::clamp<std::size_t>((queued_ + running_ + max_drains_ - 1) / max_drains_, 1, kMaxTake);
     while (next != nullptr && batch.size() < share) {
       ProcessorSlot& p = *processors_[next->slot];
       --queued_;
@@ -283,6 +285,7 @@ void WorkspaceCore::run_drain() {
         p.state = ProcessorSlot::RunState::running;
         if (trace_.wants(kTraceDispatch)) trace_.dispatch(p.processor->name(), *activation, p.inputs);
         batch.push_back(&p);
+        ++running_;
       } else {
         p.state = ProcessorSlot::RunState::idle;
       }

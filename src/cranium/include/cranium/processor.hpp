@@ -60,7 +60,7 @@ class ProcessorContext {
   virtual const std::string& processor_name() const = 0;
 
   // Submits an item; the type must be one of the processor's outputs (else PortViolation).
-  // In rounds scheduling the item is committed at the end of the round, in a fixed order.
+  // Rounds: committed at the end of the round, in a fixed order; free running: when process() ends.
   virtual void post(ItemType type, std::shared_ptr<const Payload> payload, PostOptions options) = 0;
 
   template <class T>

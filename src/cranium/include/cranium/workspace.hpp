@@ -24,11 +24,11 @@
 //    processor is ready or max_rounds_per_cycle is reached. What processors post in a round
 //    is committed at the round's end in a fixed order (by processor registration order, then
 //    by sequence), so the result does not depend on the executor or its worker count.
-//  - free_running: posts are committed at once and processors are queued as their input
-//    arrives, highest activation first, and run on the executor (which must be a
-//    ThreadPoolExecutor): the workspace keeps at most one task per worker there, each running
-//    queued processors one after another and re-submitting itself, with the priority of the
-//    highest queued processor, after 64 invocations or 1 ms.
+//  - free_running: outside posts are committed at once, a processor's when its invocation
+//    ends (or as it reads the workspace); processors are queued as their input arrives,
+//    highest activation first, and run on the executor (a ThreadPoolExecutor): at most one
+//    task per worker, each taking up to 8 queued processors at a time (its share) and
+//    re-submitting itself with the top queued priority after 64 invocations or 1 ms.
 //    run_cycle() then only expires, evicts and runs the competition.
 // Each run_cycle() ends with the competition: the top winners_per_cycle items (of the
 // competing types) above item_threshold win and become explicit content: winner listeners
