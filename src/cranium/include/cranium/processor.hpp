@@ -60,7 +60,7 @@ class ProcessorContext {
   virtual const std::string& processor_name() const = 0;
 
   // Submits an item; the type must be one of the processor's outputs (else PortViolation).
-  // In rounds scheduling the item is committed at the end of the round, in a fixed order.
+  // Rounds: committed at the end of the round, in a fixed order; free running: when process() ends.
   virtual void post(ItemType type, std::shared_ptr<const Payload> payload, PostOptions options) = 0;
 
   template <class T>
@@ -73,6 +73,16 @@ class ProcessorContext {
   virtual std::vector<ItemView> items(ItemType type) const = 0;
   template <class T>
   std::vector<ItemView> items() const { return items(type_of<T>()); }
+
+  // The newest of items(type) (same rules: a declared input or query type, else
+  // PortViolation; items under the item threshold left out), without copying the others.
+  virtual std::optional<ItemView> newest(ItemType type) const {
+    std::vector<ItemView> all = items(type);
+    if (all.empty()) return std::nullopt;
+    return std::move(all.front());
+  }
+  template <class T>
+  std::optional<ItemView> newest() const { return newest(type_of<T>()); }
 
   // The context command currently in force, if any.
   virtual std::optional<ContextCommand> context() const = 0;
