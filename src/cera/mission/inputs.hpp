@@ -35,9 +35,7 @@ std::optional<cranium::ItemView> newest_input(std::span<const cranium::ItemView>
 // The newest live item of type T in the workspace (a query or input type of the processor).
 template <class T>
 std::optional<cranium::ItemView> newest_live(const cranium::ProcessorContext& ctx) {
-  std::vector<cranium::ItemView> items = ctx.items<T>();
-  if (items.empty()) return std::nullopt;
-  return items.front();
+  return ctx.newest<T>();
 }
 
 // The time an item refers to: its index's timestamp, else its creation time.

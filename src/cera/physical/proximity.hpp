@@ -24,10 +24,8 @@ inline bool in_the_way(const Vec2& point) {
 // The newest item of type T committed within kRecentObstacleMs of now, if any.
 template <class T>
 std::optional<cranium::ItemView> recent(const cranium::ProcessorContext& ctx) {
-  for (const cranium::ItemView& v : ctx.items<T>()) {  // newest first
-    if (ctx.now() - v->created_ms <= kRecentObstacleMs) return v;
-    break;
-  }
+  const std::optional<cranium::ItemView> v = ctx.newest<T>();
+  if (v && ctx.now() - (*v)->created_ms <= kRecentObstacleMs) return v;
   return std::nullopt;
 }
 
