@@ -6,11 +6,13 @@
 #   3. builds only the programs holding tests labelled "threaded" under ThreadSanitizer
 #      (build-tsan/) and runs those tests.
 # Suppressions (one comment per entry) are in cmake/sanitizers/. Prints each stage's wall time.
-# CERA_TEST_STAGES picks stages: "plain asan tsan" (the default: all three), or any of them,
-# e.g. CERA_TEST_STAGES=plain for the quick local run.
+# CERA_TEST_STAGES picks stages: "plain tsan" (the default), "plain asan tsan" for all three,
+# "plain" for the quick local run. The ASan stage is not in the default: on a clean clone of
+# this 2-core machine its build took 1248 s and its tests 505 s (under load), which would take
+# the default run past 20 minutes (issue 7 note).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-stages="${CERA_TEST_STAGES:-plain asan tsan}"
+stages="${CERA_TEST_STAGES:-plain tsan}"
 jobs="$(nproc)"
 timings=()
 

@@ -243,6 +243,14 @@ TEST(ScenarioReader, UnknownModelNameListsTheKnownOnes) {
             "test.xml:4: model.name: unknown cognitive model 'hal9000' (known: curiosity, frontier, null, random)");
 }
 
+TEST(ScenarioReader, AWorldPathTheSystemRefusesIsAnErrorOnItsLine) {
+  // Found by fuzz_scenario: a 300-byte path component made std::filesystem throw past the parser.
+  const std::string message =
+      error_of("<scenario>\n  <world map=\"../models/" + std::string(300, 'x') + "/maps/simple_rooms.yaml\"/>\n</scenario>");
+  EXPECT_EQ(message.rfind("test.xml:2: world.map: cannot use the path '", 0), 0u) << message;
+  EXPECT_NE(message.find("File name too long"), std::string::npos) << message;
+}
+
 TEST(ScenarioReader, MissingWorldFileNamesTheResolvedPath) {
   const std::string missing = (source_dir() / "models/mjcf/worlds/atlantis.xml").string();
   EXPECT_EQ(error_of("<scenario>\n\n  <world mjcf=\"../models/mjcf/worlds/atlantis.xml\"/>\n</scenario>"),

@@ -78,7 +78,12 @@ std::vector<std::string> split_list(const std::string& text) {
 // The sweep tests' crashing episode (cli.hpp): a segfault before the episode starts.
 void crash_if_asked(const Scenario& scenario) {
   const char* seed = std::getenv("CERA_TEST_CRASH_SEED");
-  if (seed && std::string_view(seed) == std::to_string(scenario.seed)) std::raise(SIGSEGV);
+  if (seed && std::string_view(seed) == std::to_string(scenario.seed)) {
+    // The default action, so that the process dies of the signal even where a sanitizer has a
+    // SIGSEGV handler installed (ASan would report it and exit 1 instead).
+    std::signal(SIGSEGV, SIG_DFL);
+    std::raise(SIGSEGV);
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <filesystem>
 #include <stdexcept>
 #include <type_traits>
 
@@ -81,8 +82,7 @@ Parameter world_file(std::string attribute, WorldFormat format) {
   return {"world", std::move(attribute),
           [format](Scenario& s, std::string_view text, const SetContext& ctx) {
             if (text.empty()) throw std::invalid_argument("expected a file path, got ''");
-            const std::filesystem::path p = std::filesystem::weakly_canonical(ctx.base_dir / std::filesystem::path(text));
-            if (!std::filesystem::is_regular_file(p)) throw std::invalid_argument("no such file '" + p.string() + "'");
+            const std::filesystem::path p = existing_file(ctx.base_dir / std::filesystem::path(text));
             s.world_format = format;
             s.world_file = p;
           },

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
+#include <system_error>
 
 namespace experiments::detail {
 
@@ -123,6 +124,16 @@ std::string format_index_list(const std::vector<int>& indexes) {
   std::string out;
   for (int i : indexes) out += (out.empty() ? "" : " ") + std::to_string(i);
   return out;
+}
+
+std::filesystem::path existing_file(const std::filesystem::path& path) {
+  std::error_code error;
+  const std::filesystem::path canonical = std::filesystem::weakly_canonical(path, error);
+  const bool file = !error && std::filesystem::is_regular_file(canonical, error);
+  const bool missing = !error || error == std::errc::no_such_file_or_directory || error == std::errc::not_a_directory;
+  if (!missing) throw std::invalid_argument("cannot use the path '" + path.string() + "': " + error.message());
+  if (!file) throw std::invalid_argument("no such file '" + (canonical.empty() ? path : canonical).string() + "'");
+  return canonical;
 }
 
 std::string xml_escaped(std::string_view text) {

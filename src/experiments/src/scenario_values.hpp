@@ -3,6 +3,7 @@
 // the value, numbers must be finite. Failures throw std::invalid_argument with what was
 // expected ("expected a number in [0, 1], got 'abc'").
 #include <cstdint>
+#include <filesystem>
 #include <limits>
 #include <optional>
 #include <string>
@@ -41,6 +42,11 @@ std::string format_number(double value);  // shortest text that reads back to th
 // Text as an XML attribute value (&, <, >, " escaped): the scenario and sweep writers.
 std::string xml_escaped(std::string_view text);
 std::string format_index_list(const std::vector<int>& indexes);
+
+// `path` made canonical, when it names a regular file; else std::invalid_argument: "no such
+// file 'PATH'", or "cannot use the path 'PATH': REASON" for a path the system refuses (a name
+// too long, a symlink loop). No std::filesystem error escapes: the scenario and sweep readers.
+std::filesystem::path existing_file(const std::filesystem::path& path);
 inline std::string format_bool(bool b) { return b ? "true" : "false"; }
 
 }  // namespace experiments::detail

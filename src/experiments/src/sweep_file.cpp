@@ -67,8 +67,12 @@ class SweepReader {
         once(scenario_line, line, name);
         check_attributes(*e, {"file"});
         sweep_.scenario = std::filesystem::absolute(base_dir_ / required(*e, "file")).lexically_normal();
-        if (check_scenario_ && !std::filesystem::is_regular_file(sweep_.scenario)) {
-          fail(line, "no such scenario file '" + sweep_.scenario.string() + "'");
+        if (check_scenario_) {
+          try {
+            detail::existing_file(sweep_.scenario);
+          } catch (const std::invalid_argument& error) {
+            fail(line, std::string("scenario file: ") + error.what());
+          }
         }
       } else if (name == "seeds") {
         once(seeds_line, line, name);

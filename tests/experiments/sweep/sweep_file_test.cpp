@@ -91,7 +91,11 @@ TEST(SweepFile, BadInputNamesTheFileAndLine) {
   EXPECT_EQ(error("  <scenario file=\"short.xml\"/>\n  <seeds values=\"1-3, 2\"/>\n"), f + ":3: <seeds values>: '2': the seed 2 is listed twice");
   EXPECT_EQ(error("  <scenario file=\"short.xml\"/>\n  <seeds values=\"x\"/>\n").rfind(f + ":3: <seeds values>: 'x': expected ", 0), 0u);
   EXPECT_EQ(error("  <scenario file=\"missing.xml\"/>\n  <seeds values=\"1\"/>\n"),
-            f + ":2: no such scenario file '" + (dir / "missing.xml").string() + "'");
+            f + ":2: scenario file: no such file '" + (dir / "missing.xml").string() + "'");
+  // Found by fuzz_sweep: a path component longer than the system allows is an error on its line.
+  const std::string too_long = error("  <scenario file=\"" + std::string(300, 'x') + ".xml\"/>\n  <seeds values=\"1\"/>\n");
+  EXPECT_EQ(too_long.rfind(f + ":2: scenario file: cannot use the path '", 0), 0u) << too_long;
+  EXPECT_NE(too_long.find("File name too long"), std::string::npos) << too_long;
   const std::string malformed = error("  <scenario file=\"short.xml\"/>\n  <seeds values=\"1\">\n");
   EXPECT_EQ(malformed.rfind(f + ":", 0), 0u) << malformed;
   EXPECT_NE(malformed.find("malformed XML"), std::string::npos) << malformed;
