@@ -35,16 +35,15 @@ constexpr double kGroundTruthCellM = 0.1;
 // nothing. Reachable cells on the grid's border (the grid spans the walls plus one cell) show it.
 robots::GroundTruthGrid enclosed_free_space(const Scenario& s, const robots::World& world) {
   robots::GroundTruthGrid truth = world.ground_truth(*s.start, kGroundTruthCellM);
-  using Cell = robots::GroundTruthGrid::Cell;
-  for (int iy = 0; iy < truth.height; ++iy) {
-    const bool edge_row = iy == 0 || iy == truth.height - 1;
-    for (int ix = 0; ix < truth.width; ix += (edge_row || ix == truth.width - 1) ? 1 : truth.width - 1) {
-      if (truth.at(ix, iy) != Cell::reachable) continue;
-      bad(s, "start",
-          "start: (" + format_number(s.start->x) + ", " + format_number(s.start->y) +
-              ") is not inside the world's walls: the free space around it reaches the world's edge "
-              "(expected a start pose in an enclosed room)");
-    }
+  const auto reachable = [&](int ix, int iy) { return truth.at(ix, iy) == robots::GroundTruthGrid::Cell::reachable; };
+  bool open = false;
+  for (int ix = 0; ix < truth.width; ++ix) open = open || reachable(ix, 0) || reachable(ix, truth.height - 1);
+  for (int iy = 0; iy < truth.height; ++iy) open = open || reachable(0, iy) || reachable(truth.width - 1, iy);
+  if (open) {
+    bad(s, "start",
+        "start: (" + format_number(s.start->x) + ", " + format_number(s.start->y) +
+            ") is not inside the world's walls: the free space around it reaches the world's edge "
+            "(expected a start pose in an enclosed room)");
   }
   return truth;
 }
