@@ -15,8 +15,6 @@ function(cera_add_gtest)
   # time, which is most of the test command's wall time on a 2-core CI machine.
   target_compile_options(${T_NAME} PRIVATE $<$<CONFIG:RelWithDebInfo>:-O1 -g1>)
   target_precompile_headers(${T_NAME} PRIVATE <gtest/gtest.h>)
-  # gtest_discover_tests splits list values: pass several labels as one escaped list
-  string(REPLACE ";" "\\;" labels "${T_LABELS}")
   # cera_tests_<label> builds every test program with that label (the sanitizer stages of
   # scripts/run_tests.sh build only what they run: cmake --build ... --target cera_tests_threaded)
   foreach(label ${T_LABELS})
@@ -28,5 +26,14 @@ function(cera_add_gtest)
   gtest_discover_tests(${T_NAME}
     WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
     DISCOVERY_TIMEOUT 120
-    PROPERTIES LABELS "${labels}" TIMEOUT ${T_TIMEOUT})
+    PROPERTIES TIMEOUT ${T_TIMEOUT})
+  # The labels are set by a CTest script run after the discovered tests are added: passed
+  # through gtest_discover_tests' PROPERTIES, a list loses all but its first element (CMake
+  # 3.25 expands it unquoted twice), and "-L threaded" silently selected too few tests.
+  set(label_script "${CMAKE_CURRENT_BINARY_DIR}/${T_NAME}_labels.cmake")
+  file(WRITE "${label_script}"
+    "if(DEFINED ${T_NAME}_TESTS)\n"
+    "  set_tests_properties(\${${T_NAME}_TESTS} PROPERTIES LABELS \"${T_LABELS}\")\n"
+    "endif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${label_script}")
 endfunction()

@@ -1,6 +1,5 @@
 # CRANIUM tests. Those that start threads are in their own executable, labelled "threaded",
-# so that the ThreadSanitizer run can select them: ctest -L threaded. (One label each:
-# cera_add_gtest passes LABELS unquoted to set_tests_properties, so a second label breaks.)
+# so that the ThreadSanitizer run can select them: ctest -L threaded.
 find_package(nlohmann_json REQUIRED)
 
 cera_add_gtest(NAME cranium_tests

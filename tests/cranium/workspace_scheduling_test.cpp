@@ -576,6 +576,53 @@ TEST(FreeRunning, LinksForwardFromWorkerThreads) {
   EXPECT_EQ(observed.load(), 200);  // observers ran on the committing (worker) threads
 }
 
+// Ping-pong between two workspaces linked both ways, on two workers, endless until one goes.
+struct PingPong {
+  AgentClock clock;
+  ThreadPoolExecutor pool{2};
+  std::unique_ptr<Workspace> mission;
+  std::unique_ptr<Workspace> physical;
+
+  static std::unique_ptr<Workspace> echo(const std::string& name, AgentClock& clock, Executor& pool, bool ping_in) {
+    WorkspaceBuilder b(name, clock, pool);
+    b.set_scheduling(Scheduling::free_running);
+    const ItemType in = ping_in ? type_of<Ping>() : type_of<Pong>();
+    const ItemType out = ping_in ? type_of<Pong>() : type_of<Ping>();
+    if (ping_in) b.accept_external<Ping>();
+    else b.accept_external<Pong>();
+    b.add(processor("echo", {.inputs = {in}, .outputs = {out}},
+                    [ping_in](ProcessorContext& ctx, std::span<const ItemView> items) {
+                      for (const ItemView& v : items) {
+                        if (ping_in) ctx.post(Pong(v->as<Ping>().n + 1));
+                        else ctx.post(Ping(v->as<Pong>().n + 1));
+                      }
+                    }));
+    return b.build();
+  }
+
+  PingPong() {
+    mission = echo("mission", clock, pool, false);
+    physical = echo("physical", clock, pool, true);
+    physical->link(*mission, {type_of<Pong>()}, LinkPolicy::every_item);
+    mission->link(*physical, {type_of<Ping>()}, LinkPolicy::every_item);
+  }
+};
+
+TEST(FreeRunning, DestroyingALinkTargetWhileItsSourceForwardsRemovesTheLink) {
+  for (int round = 0; round < 30; ++round) {
+    PingPong w;
+    for (int n = 0; n < 4; ++n) w.physical->post(Ping(0));
+    while (w.physical->stats().forwarded < 50) std::this_thread::yield();  // in full swing
+    w.mission.reset();  // the target goes first, with the source's drains forwarding to it
+    w.physical->wait_idle();  // the ping-pong has stopped: nothing comes back
+    const std::uint64_t forwarded = w.physical->stats().forwarded;
+    w.physical->post(Ping(0));
+    w.physical->wait_idle();
+    EXPECT_EQ(w.physical->stats().forwarded, forwarded) << "round " << round;  // the link is gone
+    EXPECT_GT(w.physical->stats().posted, forwarded);
+  }
+}
+
 TEST(FreeRunning, DestroyingTheWorkspaceWaitsForItsRunningTasks) {
   AgentClock clock;
   ThreadPoolExecutor pool(2);

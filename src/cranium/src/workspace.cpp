@@ -17,7 +17,9 @@ namespace cranium {
 // --- Workspace: forwards to its core ----------------------------------------------------
 
 Workspace::Workspace(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-Workspace::~Workspace() = default;  // the core waits for its running tasks
+// Closed before the core's destructor starts: a worker may still be about to call into the
+// core (a virtual call) until its last task has ended.
+Workspace::~Workspace() { impl_->close(); }
 
 const std::string& Workspace::name() const { return impl_->name(); }
 std::uint16_t Workspace::id() const { return impl_->id(); }
@@ -99,7 +101,53 @@ WorkspaceCore::WorkspaceCore(Description d)
   }
 }
 
-WorkspaceCore::~WorkspaceCore() { shutdown(); }
+// Linked workspaces may be destroyed in any order. A target goes after no source can reach
+// it: its sources drop their links to it (no new forward starts), the forwards already taken
+// arrive, then its own tasks end; and the targets it links to stop counting it as a source.
+// (Destroying two linked workspaces at the same moment from two threads is not supported.)
+void WorkspaceCore::close() {
+  std::vector<WorkspaceCore*> sources;
+  {
+    std::lock_guard lock(mutex_);
+    sources = std::exchange(sources_, {});
+  }
+  for (WorkspaceCore* source : sources) source->drop_links_to(*this);
+  {
+    std::unique_lock lock(mutex_);
+    idle_.wait(lock, [&] { return forwards_in_flight_.load() == 0; });
+  }
+  shutdown();
+  std::vector<WorkspaceCore*> targets;
+  {
+    std::lock_guard lock(mutex_);
+    for (Link& l : links_) {
+      if (l.target != nullptr && std::find(targets.begin(), targets.end(), l.target) == targets.end()) {
+        targets.push_back(l.target);
+      }
+      l.target = nullptr;
+    }
+  }
+  for (WorkspaceCore* target : targets) target->forget_source(*this);
+}
+
+WorkspaceCore::~WorkspaceCore() { close(); }  // done already by ~Workspace: a second time is a no-op
+
+void WorkspaceCore::drop_links_to(const WorkspaceCore& target) {
+  std::lock_guard lock(mutex_);
+  for (Link& l : links_) {
+    if (l.target == &target) l.target = nullptr;
+  }
+}
+
+void WorkspaceCore::forget_source(const WorkspaceCore& source) {
+  std::lock_guard lock(mutex_);
+  std::erase(sources_, &source);
+}
+
+void WorkspaceCore::forward_done() {
+  std::lock_guard lock(mutex_);
+  if (--forwards_in_flight_ == 0) idle_.notify_all();
+}  // the unlock: the destructor may run once it sees no forward in flight
 
 void WorkspaceCore::shutdown() {
   std::unique_lock lock(mutex_);
@@ -289,7 +337,10 @@ double WorkspaceCore::activation_locked(const StoredItem& s, TimeMs now) const {
 
 void WorkspaceCore::flush(Effects& fx) {
   for (const Task& task : fx.tasks) executor_.submit(task);
-  for (const Forward& f : fx.forwards) f.target->receive_forward(*f.item, f.producer);
+  for (const Forward& f : fx.forwards) {
+    f.target->receive_forward(*f.item, f.producer);
+    f.target->forward_done();
+  }
   for (const Observation& o : fx.observations) (*o.observer)(o.item);
   fx.clear();
 }

@@ -59,6 +59,8 @@ std::vector<ItemView> WorkspaceCore::compete_locked(TimeMs now, Effects& fx) {
 
 void WorkspaceCore::forward_locked(std::uint32_t link, const StoredItem& s, Effects& fx) {
   const Link& l = links_[link];
+  if (l.target == nullptr) return;  // the target has been destroyed
+  ++l.target->forwards_in_flight_;  // before this lock is released: the target waits for it
   ++stats_.forwarded;
   if (trace_.wants(kTraceForward)) trace_.forward(*s.item, l.target->name(), l.policy);
   fx.forwards.push_back(Forward{l.target, l.producer, s.item});
@@ -86,6 +88,7 @@ void WorkspaceCore::link(WorkspaceCore& target, const std::vector<ItemType>& typ
     source_types.push_back(here);
   }
   const std::string_view producer = target.link_producer(name_);
+  target.add_source(*this);
   std::lock_guard lock(mutex_);
   const auto index = static_cast<std::uint32_t>(links_.size());
   links_.push_back(Link{&target, producer, policy});
@@ -94,6 +97,11 @@ void WorkspaceCore::link(WorkspaceCore& target, const std::vector<ItemType>& typ
                                                    : types_[t].winner_links;
     if (std::find(links.begin(), links.end(), index) == links.end()) links.push_back(index);
   }
+}
+
+void WorkspaceCore::add_source(WorkspaceCore& source) {
+  std::lock_guard lock(mutex_);
+  if (std::find(sources_.begin(), sources_.end(), &source) == sources_.end()) sources_.push_back(&source);
 }
 
 std::string_view WorkspaceCore::link_producer(const std::string& source) {

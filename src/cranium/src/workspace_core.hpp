@@ -5,6 +5,7 @@
 // without it (submitting tasks, forwarding over links, releasing items) is collected in an
 // Effects and carried out by flush() after the lock is released, so that a workspace never
 // holds its own lock while it takes another's.
+#include <atomic>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
@@ -182,6 +183,14 @@ class WorkspaceCore : public TaskOwner {
 
   // Waits for this workspace's queued and running tasks; none start after it.
   void shutdown();
+  // shutdown(), after the links into this workspace are gone and their forwards arrived; and
+  // the links out of it are dropped (see workspace.cpp).
+  void close();
+  // Links between workspaces that live apart: a workspace being destroyed first removes the
+  // links into it and waits for the forwards already on their way (see ~WorkspaceCore).
+  void drop_links_to(const WorkspaceCore& target);
+  void forget_source(const WorkspaceCore& source);
+  void forward_done();
 
  private:
   friend class ProcessorSlot;
@@ -229,6 +238,7 @@ class WorkspaceCore : public TaskOwner {
   std::vector<ItemView> compete_locked(TimeMs now, Effects& fx);
   void forward_locked(std::uint32_t link, const StoredItem& s, Effects& fx);
   std::string_view link_producer(const std::string& source);
+  void add_source(WorkspaceCore& source);
 
   // description
   const std::string name_;
@@ -276,7 +286,11 @@ class WorkspaceCore : public TaskOwner {
   bool closing_ = false;
   bool in_cycle_ = false;
   std::size_t committed_since_cycle_ = 0;
-  std::vector<Link> links_;
+  std::vector<Link> links_;                 // a link whose target has gone has target == nullptr
+  std::vector<WorkspaceCore*> sources_;     // the workspaces with links into this one
+  // forwards taken under a source's lock and not yet received here: counted up under the
+  // source's lock, down under this one's
+  std::atomic<std::size_t> forwards_in_flight_{0};
   std::deque<std::string> link_producers_;  // "link:<source>" names; a deque keeps them put
   std::vector<std::shared_ptr<const std::function<void(std::span<const ItemView>)>>> listeners_;
   std::vector<ItemId> last_winners_;        // sorted, to trace only changes of the winner set

@@ -177,8 +177,9 @@ class Workspace {
 
   // Forwards items of `types` to `target`, which must accept them from outside (else
   // WiringError). The forwarded copy has a new id in the target and the original's id as its
-  // provenance. Rounds: it lands in the target's inbox. The target must outlive this
-  // workspace's last cycle and last running processor.
+  // provenance. Rounds: it lands in the target's inbox. Linked workspaces may be destroyed in
+  // any order: destroying the target removes the link, after the forwards already under way
+  // have arrived. (Not two linked workspaces at once from two threads.)
   void link(Workspace& target, std::vector<ItemType> types, LinkPolicy policy);
 
   // Called at the end of every run_cycle() with that cycle's winners (possibly empty).
