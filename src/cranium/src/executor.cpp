@@ -125,7 +125,10 @@ void ThreadPoolExecutor::run_batch(std::span<const Task> tasks) {
   batch.tasks = tasks;
   std::unique_lock lock(state_->mutex);
   state_->batches.push_back(&batch);
-  if (state_->idle_workers > 0) state_->work_ready.notify_all();
+  // the caller takes one task itself: wake only as many workers as there are others (a wake-up
+  // that finds nothing to do costs two context switches, and most rounds are one task)
+  const std::size_t helpers = std::min(state_->idle_workers, tasks.size() - 1);
+  for (std::size_t i = 0; i < helpers; ++i) state_->work_ready.notify_one();
   // the caller works too, so a batch finishes even when every worker is busy elsewhere
   while (batch.next < batch.tasks.size()) {
     if (state_->batches.front() == &batch) {
