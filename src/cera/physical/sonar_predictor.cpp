@@ -12,6 +12,13 @@
 // only against points sensed looking in the same direction (kSameDirectionRad): turning a
 // cone off a wall's normal silences it; a sonar that stops hearing what it heard looking the
 // same way has dropped out.
+//
+// Own echoes predict the next reading, so a sonar stuck while the robot backs away from what
+// it sees confirms itself scan after scan. A reading repeated exactly while the transducer
+// has moved along its axis is therefore a mismatch of its own: a surface that answers (near
+// its normal) would have come nearer or gone farther by most of that distance. Real echoes,
+// noisy, never repeat exactly over such a distance; a robot driving beside a wall does not
+// move along a side sonar's axis.
 #include <algorithm>
 #include <cmath>
 #include <deque>
@@ -46,9 +53,17 @@ struct Prediction {
 
 }  // namespace
 
+// The first of a run of identical readings of this transducer: where it was taken from.
+struct RepeatedReading {
+  double range = 0.0;
+  Vec2 sensor{0, 0};  // odometry frame
+  double looking = 0.0;
+};
+
 struct SonarPredictor::State {
   std::deque<EchoPoint> memory;  // in arrival order (roughly time order)
   std::optional<cranium::TimeMs> last_mismatch_ms;
+  std::optional<RepeatedReading> repeated;
 };
 
 SonarPredictor::SonarPredictor(SonarTransducer transducer, int index, SonarPredictorConfig config)
@@ -115,25 +130,43 @@ void SonarPredictor::process(cranium::ProcessorContext& ctx,
     if (p.transducer == index_) {
       const std::optional<Prediction> predicted =
           predict(p.sensed_from, p.scan, p.echo ? transducer_.cone_half_angle : kSameDirectionRad);
-      const bool cooling = s.last_mismatch_ms && t - *s.last_mismatch_ms < kMismatchRefractoryMs;
-      if (predicted && !cooling) {
-        const double tolerance =
-            std::max(config_.min_deviation_m, config_.relative_deviation * predicted->range);
-        // a missing echo where something is expected deviates too
-        if (!p.echo || std::abs(p.range_m - predicted->range) > tolerance) {
-          MismatchPercept m;
-          m.transducer = index_;
-          m.predicted_m = predicted->range;
-          m.measured_m = p.echo ? p.range_m : std::numeric_limits<double>::infinity();
-          m.sensed_from = p.sensed_from;
-          // J: where the surprise is: the measured point, or the expected one for a missing echo
-          const Vec2 j = p.echo ? physical::sonar_point(sensor, transducer_.heading, p.range_m)
-                                : predicted->point;
-          cranium::ContextIndex index;
-          index.add_referent(to_referent(j)).set_time(t);
-          ctx.post(std::move(m), physical::post_options(index, {v->id}));
-          s.last_mismatch_ms = t;
+      const auto tolerance = [&](double range) {
+        return std::max(config_.min_deviation_m, config_.relative_deviation * range);
+      };
+      // what a mismatch says was expected: a remembered point's range, or for a repeated
+      // reading, the same surface after the transducer's move along its axis
+      std::optional<Prediction> surprise;
+      if (predicted && (!p.echo || std::abs(p.range_m - predicted->range) > tolerance(predicted->range))) {
+        surprise = predicted;  // a missing echo where something is expected deviates too
+      }
+      const Vec2 sensor_now = p.sensed_from.to_parent(sensor);
+      const double looking_now = p.sensed_from.theta + transducer_.heading;
+      if (p.echo && s.repeated && p.range_m == s.repeated->range) {
+        const Vec2 axis{std::cos(s.repeated->looking), std::sin(s.repeated->looking)};
+        const double along = (sensor_now - s.repeated->sensor).dot(axis);
+        if (!surprise && std::abs(along) > 2.0 * tolerance(p.range_m)) {
+          const double expected = p.range_m - along;
+          surprise = Prediction{expected, physical::sonar_point(sensor, transducer_.heading, std::max(expected, 0.0))};
+          s.repeated.reset();  // the next report needs as long a run again
         }
+      } else if (p.echo) {
+        s.repeated = RepeatedReading{p.range_m, sensor_now, looking_now};
+      } else {
+        s.repeated.reset();
+      }
+      const bool cooling = s.last_mismatch_ms && t - *s.last_mismatch_ms < kMismatchRefractoryMs;
+      if (surprise && !cooling) {
+        MismatchPercept m;
+        m.transducer = index_;
+        m.predicted_m = surprise->range;
+        m.measured_m = p.echo ? p.range_m : std::numeric_limits<double>::infinity();
+        m.sensed_from = p.sensed_from;
+        // J: where the surprise is: the measured point, or the expected one for a missing echo
+        const Vec2 j = p.echo ? physical::sonar_point(sensor, transducer_.heading, p.range_m) : surprise->point;
+        cranium::ContextIndex index;
+        index.add_referent(to_referent(j)).set_time(t);
+        ctx.post(std::move(m), physical::post_options(index, {v->id}));
+        s.last_mismatch_ms = t;
       }
     }
     if (p.echo) {

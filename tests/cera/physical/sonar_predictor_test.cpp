@@ -121,6 +121,30 @@ TEST_F(SonarPredictorTest, StuckSonarWhileDrivingIsCaughtWithinAboutASecond) {
   for (const auto& item : items) EXPECT_EQ(item->as<MismatchPercept>().transducer, 3);
 }
 
+TEST_F(SonarPredictorTest, StuckSonarWhileBackingAwayIsCaughtByItsRepeatedReading) {
+  // Backing away, each stuck echo predicts the next (own echoes are the nearest points in the
+  // cone): only the exact repetition over the transducer's move along its axis tells.
+  walls = {{{1.8, -3.0}, {1.8, 3.0}}};
+  const double stuck = sonar_reading(base.pose, ring[3], walls);
+  distort = [stuck](int i, double range, std::uint64_t) { return i == 3 ? stuck : range; };
+  steps(25, -0.4);  // 2.5 s, 1 m back
+  const auto items = bench.items<MismatchPercept>();
+  ASSERT_FALSE(items.empty());
+  const MismatchPercept& m = items[0]->as<MismatchPercept>();
+  EXPECT_EQ(m.transducer, 3);
+  EXPECT_DOUBLE_EQ(m.measured_m, stuck);
+  EXPECT_GT(m.predicted_m, stuck + 0.7);  // the wall is that much farther now
+  EXPECT_LE(*items[0]->index.time(), 2500);
+  for (const auto& item : items) EXPECT_EQ(item->as<MismatchPercept>().transducer, 3);
+}
+
+TEST_F(SonarPredictorTest, BackingAwayFromAWallWithWorkingSonarsIsNoMismatch) {
+  walls = {{{1.8, -3.0}, {1.8, 3.0}}, {{-3.0, 1.0}, {1.8, 1.0}}};  // ahead, and along the left
+  steps(25, -0.4);
+  EXPECT_TRUE(mismatches().empty()) << mismatches().size() << " mismatches, the first on transducer "
+                                    << mismatches().front().transducer;
+}
+
 TEST_F(SonarPredictorTest, StuckSonarOnAStandingRobotCannotBeTold) {
   walls = {{{1.8, -3.0}, {1.8, 3.0}}};
   const double stuck = sonar_reading(base.pose, ring[3], walls);
