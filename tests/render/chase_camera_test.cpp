@@ -9,7 +9,6 @@
 namespace render {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 TEST(ChaseCamera, FirstUpdateSnapsToTheRobot) {
   ChaseCamera camera;
@@ -17,7 +16,7 @@ TEST(ChaseCamera, FirstUpdateSnapsToTheRobot) {
   EXPECT_DOUBLE_EQ(pose.lookat[0], 1.5);
   EXPECT_DOUBLE_EQ(pose.lookat[1], -2.0);
   EXPECT_DOUBLE_EQ(pose.lookat[2], 0.12 + camera.options().look_height_m);
-  EXPECT_NEAR(pose.azimuth_deg, 0.7 * 180.0 / kPi, 1e-12);
+  EXPECT_NEAR(pose.azimuth_deg, 0.7 * 180.0 / std::numbers::pi, 1e-12);
 }
 
 TEST(ChaseCamera, SitsBehindAndAboveTheRobot) {
@@ -25,11 +24,11 @@ TEST(ChaseCamera, SitsBehindAndAboveTheRobot) {
   options.distance_m = 3.0;
   options.elevation_deg = -30.0;
   ChaseCamera camera(options);
-  const CameraPose pose = camera.update(0.0, 0.0, 0.0, 0.0, kPi / 2);
+  const CameraPose pose = camera.update(0.0, 0.0, 0.0, 0.0, std::numbers::pi / 2);
   EXPECT_DOUBLE_EQ(pose.distance, 3.0);
   EXPECT_DOUBLE_EQ(pose.elevation_deg, -30.0);
   // MuJoCo puts a free camera at lookat - distance * (cos el cos az, cos el sin az, sin el)
-  const double az = pose.azimuth_deg * kPi / 180.0, el = pose.elevation_deg * kPi / 180.0;
+  const double az = pose.azimuth_deg * std::numbers::pi / 180.0, el = pose.elevation_deg * std::numbers::pi / 180.0;
   const double eye_y = pose.lookat[1] - pose.distance * std::cos(el) * std::sin(az);
   const double eye_z = pose.lookat[2] - pose.distance * std::sin(el);
   EXPECT_LT(eye_y, -2.0);  // the robot heads +y, so the camera is on the -y side
@@ -43,7 +42,7 @@ TEST(ChaseCamera, ConvergesOnAStillRobot) {
   for (int i = 1; i <= 300; ++i) pose = camera.update(i / 30.0, 0.3, 0.2, 0.0, 1.0);
   EXPECT_NEAR(pose.lookat[0], 0.3, 1e-4);
   EXPECT_NEAR(pose.lookat[1], 0.2, 1e-4);
-  EXPECT_NEAR(pose.azimuth_deg, 180.0 / kPi, 1e-3);
+  EXPECT_NEAR(pose.azimuth_deg, 180.0 / std::numbers::pi, 1e-3);
 }
 
 TEST(ChaseCamera, LagsBehindAMovingRobotButSmoothly) {
@@ -65,11 +64,11 @@ TEST(ChaseCamera, NeverTrailsTheRobotByMoreThanMaxLag) {
 
 TEST(ChaseCamera, TurnsTheShortWayAcrossPi) {
   ChaseCamera camera;
-  const double from = kPi - 0.05, to = -kPi + 0.05;  // 0.1 rad apart across +-pi
+  const double from = std::numbers::pi - 0.05, to = -std::numbers::pi + 0.05;  // 0.1 rad apart across +-pi
   camera.update(0.0, 0.0, 0.0, 0.0, from);
   const CameraPose pose = camera.update(0.1, 0.0, 0.0, 0.0, to);
-  const double heading = pose.azimuth_deg * kPi / 180.0;
-  EXPECT_GT(std::abs(heading), kPi - 0.06);  // near +-pi, never swinging through 0
+  const double heading = pose.azimuth_deg * std::numbers::pi / 180.0;
+  EXPECT_GT(std::abs(heading), std::numbers::pi - 0.06);  // near +-pi, never swinging through 0
 }
 
 TEST(ChaseCamera, DependsOnSimulatedTimeNotOnTheNumberOfFrames) {

@@ -21,7 +21,6 @@ using testing::render_frames;
 using testing::robot_at;
 using testing::small_frames;
 
-constexpr double kPi = std::numbers::pi;
 
 // Where the robot is: the pixels that differ between a frame showing only the robot (geom group
 // 2) and the same frame showing no geoms at all (the same sky).
@@ -75,12 +74,12 @@ std::vector<FrameState> office_drive(const mjModel& office) {
   std::vector<FrameState> frames;
   for (int i = 0; i < 150; ++i) {
     const double t = i / 30.0;
-    double x = 3.0, y = 0.0, heading = -kPi / 2;
+    double x = 3.0, y = 0.0, heading = -std::numbers::pi / 2;
     if (t < 2.5) {
       x = 1.2 * t;
       heading = 0.0;
     } else if (t < 3.5) {
-      heading = -kPi / 2 * (t - 2.5);  // turning in place at the doorway of room S2
+      heading = -std::numbers::pi / 2 * (t - 2.5);  // turning in place at the doorway of room S2
     } else {
       y = -0.6 * (t - 3.5);
     }
@@ -167,7 +166,7 @@ TEST(SceneRenderer, TheCameraLooksWhereTheRobotHeads) {
   const auto model = load_test_world();
   // the blue pillar stands at (1.5, 1.5): ahead of a robot at the origin heading 45 degrees
   const auto images = render_frames(*model, small_frames(),
-                                    {robot_at(*model, 0.0, 0.0, 0.0, kPi / 4), robot_at(*model, 10.0, 0.0, 0.0, -3 * kPi / 4)});
+                                    {robot_at(*model, 0.0, 0.0, 0.0, std::numbers::pi / 4), robot_at(*model, 10.0, 0.0, 0.0, -3 * std::numbers::pi / 4)});
   const auto blue = [](int b, int g, int r) { return b > r + 60 && b > g + 30; };
   EXPECT_GT(testing::count_pixels(images[0], blue), 100);
   EXPECT_EQ(testing::count_pixels(images[1], blue), 0);

@@ -14,9 +14,9 @@ namespace robots {
 namespace {
 
 using testing::drive;
+using testing::no_echo;
 using testing::world_file;
 
-constexpr double no_echo = std::numeric_limits<double>::infinity();
 
 const World& arena() {
   static const World world = World::from_mjcf(world_file("empty_arena"));

@@ -3,12 +3,16 @@
 // open-loop driving.
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 #include <string>
 
 #include "robots/robots.hpp"
 
 namespace robots::testing {
+
+// A sonar reading with no echo.
+inline constexpr double no_echo = std::numeric_limits<double>::infinity();
 
 inline std::filesystem::path source_dir() { return CERA_SOURCE_DIR; }
 inline std::filesystem::path world_file(const std::string& name) {

@@ -20,10 +20,10 @@ using testing::drive;
 using testing::radians;
 using testing::world_file;
 
-World arena() { return World::from_mjcf(world_file("empty_arena")); }
+World empty_arena() { return World::from_mjcf(world_file("empty_arena")); }
 
 TEST(Simulation, StartsAtRestAtTheStartPose) {
-  const World world = arena();
+  const World world = empty_arena();
   Simulation sim(world, Pose2D{1.0, -0.5, radians(30.0)});
   const Pose2D p = sim.ground_truth_pose();
   EXPECT_NEAR(p.x, 1.0, 1e-12);
@@ -34,7 +34,7 @@ TEST(Simulation, StartsAtRestAtTheStartPose) {
 }
 
 TEST(Simulation, ThreeTenthsMetrePerSecondForTwoSecondsTravelsSixTenths) {
-  const World world = arena();
+  const World world = empty_arena();
   Simulation sim(world, Pose2D{-1.0, 0.0, 0.0});
   drive(sim, 0.3, 0.0, 2.0);
   EXPECT_NEAR(sim.ground_truth_pose().x - -1.0, 0.6, 0.6 * 0.05);  // at the 2 s mark, moving
@@ -46,7 +46,7 @@ TEST(Simulation, ThreeTenthsMetrePerSecondForTwoSecondsTravelsSixTenths) {
 }
 
 TEST(Simulation, NinetyDegreeTurnInPlaceTurnsNinetyDegrees) {
-  const World world = arena();
+  const World world = empty_arena();
   for (double rate : {1.0, -2.0}) {
     Simulation sim(world, Pose2D{});
     drive(sim, 0.0, rate, (std::numbers::pi / 2) / std::abs(rate));
@@ -59,7 +59,7 @@ TEST(Simulation, NinetyDegreeTurnInPlaceTurnsNinetyDegrees) {
 
 // Full speed, hard stops, reversing, spinning: the chassis stays level and the wheels on the floor.
 TEST(Simulation, DrivesWithoutHopTiltOrJitter) {
-  const World world = arena();
+  const World world = empty_arena();
   Simulation sim(world, Pose2D{-2.0, 0.0, 0.0});
   const mjModel* m = sim.model();
   const int root = mj_name2id(m, mjOBJ_BODY, "pioneer");
@@ -90,7 +90,7 @@ TEST(Simulation, DrivesWithoutHopTiltOrJitter) {
 }
 
 TEST(Simulation, APlacedObstacleStandsOnTheFloorAndStopsTheRobot) {
-  const World world = arena();
+  const World world = empty_arena();
   Simulation sim(world, Pose2D{-1.0, 0.0, 0.0});
   sim.place_obstacle(2, Pose2D{0.0, 0.0, radians(10.0)});
   drive(sim, 0.3, 0.0, 5.0);
@@ -107,7 +107,7 @@ TEST(Simulation, APlacedObstacleStandsOnTheFloorAndStopsTheRobot) {
 }
 
 TEST(Simulation, BadObstacleIndexIsRejected) {
-  const World world = arena();
+  const World world = empty_arena();
   Simulation sim(world, Pose2D{});
   EXPECT_EQ(sim.obstacle_count(), 4);
   EXPECT_THROW(sim.place_obstacle(4, Pose2D{}), std::out_of_range);
@@ -115,7 +115,7 @@ TEST(Simulation, BadObstacleIndexIsRejected) {
 }
 
 TEST(Simulation, APushMovesTheRobotForItsDurationOnly) {
-  const World world = arena();
+  const World world = empty_arena();
   Simulation sim(world, Pose2D{});
   sim.push(60.0, 0.0, 200);  // more than the wheel servos hold (about 37 N)
   drive(sim, 0.0, 0.0, 0.2);
@@ -128,12 +128,12 @@ TEST(Simulation, APushMovesTheRobotForItsDurationOnly) {
 }
 
 TEST(Simulation, StartPoseInAWallIsRejected) {
-  const World world = arena();
+  const World world = empty_arena();
   EXPECT_THROW(Simulation(world, Pose2D{2.9, 0.0, 0.0}), std::runtime_error);
 }
 
 TEST(Simulation, SenseAndAdvanceMustAlternate) {
-  const World world = arena();
+  const World world = empty_arena();
   Simulation sim(world, Pose2D{});
   EXPECT_THROW(sim.advance(), std::logic_error);
   sim.sense();
@@ -145,7 +145,7 @@ TEST(Simulation, SenseAndAdvanceMustAlternate) {
 
 TEST(Simulation, NaNInTheStateDivergesAndWritesNoLog) {
   std::filesystem::remove("MUJOCO_LOG.TXT");
-  const World world = arena();
+  const World world = empty_arena();
   Simulation sim(world, Pose2D{});
   drive(sim, 0.3, 0.0, 0.1);
   sim.mutable_data()->qvel[0] = std::nan("");

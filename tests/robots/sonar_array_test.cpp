@@ -10,9 +10,9 @@ namespace robots {
 namespace {
 
 using testing::radians;
+using testing::no_echo;
 using testing::world_file;
 
-constexpr double no_echo = std::numeric_limits<double>::infinity();
 
 // Where transducer i's axis points, in the world, for a robot at the origin facing +x.
 struct Axis {

@@ -12,9 +12,9 @@ namespace robots {
 namespace {
 
 using testing::inline_world;
+using testing::no_echo;
 using testing::radians;
 
-constexpr double no_echo = std::numeric_limits<double>::infinity();
 constexpr int forward_sonar = 3;  // at (0.166, 0.027), heading 10 degrees
 
 // The robot at the origin turned so that the forward sonar looks along +x; returns where the

@@ -17,7 +17,6 @@ namespace cera {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kSqrt2 = 1.41421356237309504880;
 
 struct Step {

@@ -25,7 +25,6 @@ bool walk_cells(const OccupancyGrid& grid, const Vec2& a, const Vec2& b, Visit&&
   if (!grid.contains(cell)) return false;
   const GridCell last{static_cast<int>(std::floor(ax + dx)), static_cast<int>(std::floor(ay + dy))};
 
-  constexpr double kInf = std::numeric_limits<double>::infinity();
   const int step_x = dx > 0 ? 1 : (dx < 0 ? -1 : 0);
   const int step_y = dy > 0 ? 1 : (dy < 0 ? -1 : 0);
   // Segment parameter t in [0, 1] at which the walk crosses the next vertical/horizontal line.

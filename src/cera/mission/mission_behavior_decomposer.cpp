@@ -19,7 +19,6 @@ namespace cera {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 // The next waypoint is sent this close to the current one (never more than ~half the spacing,
 // so that waypoints are not skipped), so that the robot keeps moving.
 constexpr double kAdvanceDistanceM = 0.35;

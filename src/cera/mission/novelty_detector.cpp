@@ -20,7 +20,6 @@ namespace cera {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 // Salience encodes how worth visiting a novelty is, so that "the most active" means something
 // to the competition and to the null model: nearer (by path) and larger is better.
 constexpr double kProximityScaleM = 3.0;     // proximity halves at this path distance
@@ -41,7 +40,7 @@ void check_config(const NoveltyDetectorConfig& c) {
   if (c.max_percepts < 0) fail("max_percepts must not be negative, got " + std::to_string(c.max_percepts));
 }
 
-struct Candidate {
+struct NoveltyCandidate {
   NoveltyPercept percept;
   bool frontier = false;
   double value = 0.0;
@@ -122,7 +121,7 @@ bool far_enough(const OccupancyGrid& grid, GridCell c, const Vec2& robot) {
 
 // A straight scan from the robot: the last known-free cell before the first unknown one, if
 // the scan meets unknown space before an obstacle within range (and far enough to go to).
-std::optional<Candidate> scan_direction(const OccupancyGrid& grid, const mission::Reach& reach, const Vec2& robot,
+std::optional<NoveltyCandidate> scan_direction(const OccupancyGrid& grid, const mission::Reach& reach, const Vec2& robot,
                                         double angle, const NoveltyDetectorConfig& config) {
   std::optional<GridCell> last_free;
   std::optional<GridCell> first_unknown;
@@ -150,7 +149,7 @@ std::optional<Candidate> scan_direction(const OccupancyGrid& grid, const mission
   }
   const double path = reach_distance(grid, reach, *last_free);
   if (!std::isfinite(path)) return std::nullopt;
-  Candidate c;
+  NoveltyCandidate c;
   c.percept.target = grid.center_of(*last_free);
   c.percept.path_distance_m = path;
   c.percept.unknown_cells = unknown;
@@ -159,11 +158,11 @@ std::optional<Candidate> scan_direction(const OccupancyGrid& grid, const mission
 
 // A frontier as a novelty going to `at`, `path` metres away, if enough open unknown space lies
 // behind it.
-std::optional<Candidate> frontier_candidate(const OccupancyGrid& grid, const Frontier& f, GridCell at, double path,
+std::optional<NoveltyCandidate> frontier_candidate(const OccupancyGrid& grid, const Frontier& f, GridCell at, double path,
                                             std::size_t min_cells, std::vector<std::uint8_t>& marks) {
   const int unknown = unknown_region(grid, f, marks);
   if (unknown < static_cast<int>(std::max<std::size_t>(min_cells, 1))) return std::nullopt;
-  Candidate c;
+  NoveltyCandidate c;
   c.frontier = true;
   c.percept.target = grid.center_of(at);
   c.percept.path_distance_m = path;
@@ -173,7 +172,7 @@ std::optional<Candidate> frontier_candidate(const OccupancyGrid& grid, const Fro
 
 // A frontier region reached at its cell nearest the robot (by path), among those far enough,
 // if enough open unknown space lies behind it.
-std::optional<Candidate> reach_frontier(const OccupancyGrid& grid, const mission::Reach& reach, const Frontier& f,
+std::optional<NoveltyCandidate> reach_frontier(const OccupancyGrid& grid, const mission::Reach& reach, const Frontier& f,
                                         const Vec2& robot, std::size_t min_cells, std::vector<std::uint8_t>& marks) {
   std::optional<GridCell> nearest;
   double nearest_d = kInf;
@@ -190,7 +189,7 @@ std::optional<Candidate> reach_frontier(const OccupancyGrid& grid, const mission
 
 // An unreachable frontier, from the reachable cell nearest to it: its cell nearest the robot
 // (straight line) among those far enough, by its approach.
-std::optional<Candidate> approach_frontier(const OccupancyGrid& grid, const mission::Reach& reach, const Frontier& f,
+std::optional<NoveltyCandidate> approach_frontier(const OccupancyGrid& grid, const mission::Reach& reach, const Frontier& f,
                                            const Vec2& robot, std::size_t min_cells, std::vector<std::uint8_t>& marks) {
   std::optional<GridCell> nearest;
   double nearest_d2 = kInf;
@@ -230,15 +229,15 @@ void NoveltyDetector::process(cranium::ProcessorContext& ctx, std::span<const cr
   const mission::Reach reach = mission::reach_from(grid, robot, config_.robot_radius_m);
   if (!reach.start) return;  // off the map or boxed in: nothing is reachable
 
-  std::vector<Candidate> candidates;
+  std::vector<NoveltyCandidate> candidates;
   for (int k = 0; k < config_.directions; ++k) {
     const double angle = wrap_angle(2.0 * kPi * k / config_.directions);
-    if (std::optional<Candidate> c = scan_direction(grid, reach, robot, angle, config_)) candidates.push_back(*c);
+    if (std::optional<NoveltyCandidate> c = scan_direction(grid, reach, robot, angle, config_)) candidates.push_back(*c);
   }
   std::vector<std::uint8_t> marks(grid.raw().size(), 0);
   const std::vector<Frontier> frontiers = find_frontiers(grid, config_.min_frontier_cells);
   for (const Frontier& f : frontiers) {
-    if (std::optional<Candidate> c = reach_frontier(grid, reach, f, robot, config_.min_frontier_cells, marks)) {
+    if (std::optional<NoveltyCandidate> c = reach_frontier(grid, reach, f, robot, config_.min_frontier_cells, marks)) {
       candidates.push_back(*c);
     }
   }
@@ -248,44 +247,44 @@ void NoveltyDetector::process(cranium::ProcessorContext& ctx, std::span<const cr
   // layer would stand still for the rest of the episode.
   if (candidates.empty()) {
     for (const Frontier& f : frontiers) {
-      if (std::optional<Candidate> c = approach_frontier(grid, reach, f, robot, config_.min_frontier_cells, marks)) {
+      if (std::optional<NoveltyCandidate> c = approach_frontier(grid, reach, f, robot, config_.min_frontier_cells, marks)) {
         candidates.push_back(*c);
       }
     }
   }
-  for (Candidate& c : candidates) {
+  for (NoveltyCandidate& c : candidates) {
     c.percept.robot = robot;
     c.percept.bearing = std::atan2(c.percept.target.y() - robot.y(), c.percept.target.x() - robot.x());
     c.value = value_of(c.percept.path_distance_m, c.percept.unknown_cells);
   }
 
   // Keep the most valuable; post in a fixed order: counter-clockwise from the robot's heading.
-  const auto tie = [](const Candidate& c) {
+  const auto tie = [](const NoveltyCandidate& c) {
     return std::tuple{c.percept.path_distance_m, !c.frontier, c.percept.target.x(), c.percept.target.y()};
   };
-  std::sort(candidates.begin(), candidates.end(), [&](const Candidate& a, const Candidate& b) {
+  std::sort(candidates.begin(), candidates.end(), [&](const NoveltyCandidate& a, const NoveltyCandidate& b) {
     return a.value != b.value ? a.value > b.value : tie(a) < tie(b);
   });
   // The same place found twice (a scan ending on a frontier) is posted once, at its best.
-  std::vector<Candidate> kept;
-  for (const Candidate& c : candidates) {
+  std::vector<NoveltyCandidate> kept;
+  for (const NoveltyCandidate& c : candidates) {
     if (kept.size() == static_cast<std::size_t>(config_.max_percepts)) break;
-    const bool seen = std::any_of(kept.begin(), kept.end(), [&](const Candidate& k) {
+    const bool seen = std::any_of(kept.begin(), kept.end(), [&](const NoveltyCandidate& k) {
       return (k.percept.target - c.percept.target).norm() < 1.5 * grid.resolution();
     });
     if (!seen) kept.push_back(c);
   }
   candidates = std::move(kept);
-  const auto ccw_from_heading = [&](const Candidate& c) {
+  const auto ccw_from_heading = [&](const NoveltyCandidate& c) {
     double a = wrap_angle(c.percept.bearing - map.robot.theta);
     return a < 0.0 ? a + 2.0 * kPi : a;
   };
-  std::sort(candidates.begin(), candidates.end(), [&](const Candidate& a, const Candidate& b) {
+  std::sort(candidates.begin(), candidates.end(), [&](const NoveltyCandidate& a, const NoveltyCandidate& b) {
     const double ka = ccw_from_heading(a), kb = ccw_from_heading(b);
     return ka != kb ? ka < kb : tie(a) < tie(b);
   });
 
-  for (const Candidate& c : candidates) {
+  for (const NoveltyCandidate& c : candidates) {
     cranium::PostOptions options;
     options.index.add_referent(to_referent(c.percept.target)).set_time(ctx.now());
     options.provenance = {(*item)->id};

@@ -14,7 +14,6 @@ namespace cera {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 // An obstacle this close is reported even when the robot is not heading for it.
 constexpr double kCloseDistanceM = 0.5;
 // Below these the body is taken as standing still.

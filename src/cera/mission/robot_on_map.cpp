@@ -7,7 +7,6 @@
 namespace cera::mission {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 }
 
 std::optional<GridCell> standing_cell(const OccupancyGrid& grid, const std::vector<std::uint8_t>& traversable,

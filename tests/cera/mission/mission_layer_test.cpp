@@ -18,7 +18,6 @@ namespace {
 using cranium::type_of;
 using test::MissionBench;
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // A 12 x 9 m office at 5 cm: four rooms, 1.0 m doorways, a few boxes of furniture.
 class Office {

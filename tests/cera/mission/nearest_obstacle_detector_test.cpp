@@ -15,7 +15,6 @@ using test::MissionBench;
 using test::sonar_reading;
 using test::sonar_scan;
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 class NearestObstacleTest : public ::testing::Test {
  protected:

@@ -15,7 +15,6 @@ using test::MissionBench;
 using test::sonar_reading;
 using test::sonar_scan;
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Occupied evidence per cell on the axis of a 30-degree cone's arc at range r: the configured
 // 0.85, shared over the arc's width beyond 3 cells (0.1 m cells).

@@ -15,10 +15,6 @@ struct BumperAggregatorTest : ::testing::Test {
   std::vector<BumperComplexPercept> complexes() { return bench.payloads<BumperComplexPercept>(); }
 };
 
-Vec2 at_angle_deg(double deg) {
-  return kBumperRadius * Vec2(std::cos(deg_to_rad(deg)), std::sin(deg_to_rad(deg)));
-}
-
 TEST_F(BumperAggregatorTest, Figure13PressingB2B3B4GivesB2LeftAndB4RightReferents) {
   // paper b2, b3, b4 (left to right) are our panels 3 (+19), 2 (0) and 1 (-19)
   bench.post(contact(3, true, 1000));

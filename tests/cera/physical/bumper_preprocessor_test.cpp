@@ -13,10 +13,6 @@ struct BumperPreprocessorTest : ::testing::Test {
   }
 };
 
-Vec2 at_angle_deg(double deg) {
-  return kBumperRadius * Vec2(std::cos(deg_to_rad(deg)), std::sin(deg_to_rad(deg)));
-}
-
 TEST_F(BumperPreprocessorTest, PressIsJIndexedByEquation3) {
   bench.post(body_at({2.0, 1.0, 0.25}, 990));
   bench.cycle_at(990);

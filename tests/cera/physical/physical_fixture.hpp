@@ -22,7 +22,11 @@ namespace cera::test {
 
 constexpr double kBumperRadius = 0.26;
 constexpr double kPanelHalfWidth = deg_to_rad(12.0);
-constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The point of the bumper ring at `deg` degrees (robot frame).
+inline Vec2 at_angle_deg(double deg) {
+  return kBumperRadius * Vec2(std::cos(deg_to_rad(deg)), std::sin(deg_to_rad(deg)));
+}
 
 // Front panels 0..4 at -52, -19, 0, 19, 52 degrees; rear 5..9 at 180+52 ... 180-52.
 inline std::vector<BumperPanel> pioneer_panels() {

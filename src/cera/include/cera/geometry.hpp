@@ -5,6 +5,7 @@
 // frame (anchored at the start pose). Physical-layer J-indexes are in the robot frame at the
 // percept's timestamp; mission-layer J-indexes are in the odometry frame.
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Core>
 
@@ -15,6 +16,7 @@ namespace cera {
 using Vec2 = Eigen::Vector2d;
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kInf = std::numeric_limits<double>::infinity();  // no echo, unreachable
 constexpr double deg_to_rad(double d) { return d * kPi / 180.0; }
 constexpr double rad_to_deg(double r) { return r * 180.0 / kPi; }
 
