@@ -7,7 +7,13 @@
 // dropped from the front), so dropping a run of front tombstones moves no survivor and tells
 // none of them anything. Only when tombstones in the middle make up half of the list is it
 // compacted, telling the survivors their new positions.
+//
+// Cursors walk the list forwards for orders that follow commit order (see item_store.hpp):
+// next() moves a cursor to the first live entry at or after it that belongs to the order,
+// passing entries that do not (which never come to belong). Compaction keeps cursors on the
+// same entries.
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -47,6 +53,21 @@ class CommitOrder {
     if ((gone_ > 32 && 2 * gone_ > order_.size() - front_) || dropped_ > kMaxDropped) compact(moved);
   }
 
+  static constexpr std::size_t kCursors = 2;
+
+  // The slot of the first live entry at or after cursor c for which member(slot) holds, if
+  // any; the cursor moves on to it.
+  template <class Member>
+  std::optional<std::uint32_t> next(std::size_t c, Member&& member) {
+    std::size_t i = static_cast<std::size_t>(std::max<std::uint64_t>(cursors_[c], dropped_ + front_) - dropped_);
+    while (i < order_.size() && (order_[i].second == kGone || !member(order_[i].second))) ++i;
+    cursors_[c] = dropped_ + i;
+    if (i == order_.size()) return std::nullopt;
+    return order_[i].second;
+  }
+  // Moves cursor c past every entry there is now.
+  void skip_all(std::size_t c) { cursors_[c] = dropped_ + order_.size(); }
+
   std::optional<std::uint32_t> find(std::uint64_t sequence) const {
     const auto begin = order_.begin() + static_cast<std::ptrdiff_t>(front_);
     const auto it = std::lower_bound(begin, order_.end(), sequence,
@@ -79,7 +100,20 @@ class CommitOrder {
 
   template <class Moved>
   void compact(Moved&& moved) {
-    std::erase_if(order_, [](const Entry& e) { return e.second == kGone; });
+    std::array<std::size_t, kCursors> at{};  // the cursors' physical indexes, then their new ones
+    for (std::size_t c = 0; c < kCursors; ++c) {
+      at[c] = static_cast<std::size_t>(std::max<std::uint64_t>(cursors_[c], dropped_) - dropped_);
+    }
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < order_.size(); ++i) {
+      for (std::size_t& a : at) {
+        if (a == i) a = kept;  // (kept <= i: a cursor is never moved twice)
+      }
+      if (order_[i].second != kGone) order_[kept++] = order_[i];
+    }
+    for (std::size_t& a : at) a = std::min(a, kept);  // a cursor at the end stays at the end
+    order_.resize(kept);
+    for (std::size_t c = 0; c < kCursors; ++c) cursors_[c] = at[c];
     dropped_ = 0;  // positions start again from 0: every survivor is told its new one
     front_ = 0;
     gone_ = 0;
@@ -90,6 +124,7 @@ class CommitOrder {
   std::size_t front_ = 0;    // entries before it are all tombstones
   std::size_t gone_ = 0;     // tombstones at or after front_
   std::uint64_t dropped_ = 0;  // entries dropped from the front since the last compaction
+  std::array<std::uint64_t, kCursors> cursors_{};  // logical positions
 };
 
 }  // namespace cranium::detail

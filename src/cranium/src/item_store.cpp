@@ -44,8 +44,22 @@ ItemRef ItemStore::insert(ItemPtr item, std::uint32_t type_index, double base, d
   s.won = false;
   s.all_position = all_.append(s.sequence, slot);
   s.type_position = by_type_[type_index].append(s.sequence, slot);
-  by_activation_.push({s.key, s.sequence, slot, s.generation});
-  by_expiry_.push({item->expires_ms, s.sequence, slot, s.generation});
+  const Ranked ranked{s.key, s.sequence, slot, s.generation};
+  s.activation_fifo = activation_fifo_.admits(ranked);
+  if (s.activation_fifo) {
+    ++activation_fifo_.live;
+    activation_fifo_.last = ranked;
+  } else {
+    activation_heap_.push(ranked);
+  }
+  const Expiring expiring{item->expires_ms, s.sequence, slot, s.generation};
+  s.expiry_fifo = expiry_fifo_.admits(expiring);
+  if (s.expiry_fifo) {
+    ++expiry_fifo_.live;
+    expiry_fifo_.last = expiring;
+  } else {
+    expiry_heap_.push(expiring);
+  }
   no_expiry_before_ = std::min(no_expiry_before_, item->expires_ms);
   s.item = std::move(item);
   ++size_;
@@ -59,6 +73,8 @@ ItemPtr ItemStore::erase(std::uint32_t slot) {
   by_type_[s.type_index].erase(s.type_position, [&](std::uint32_t moved, std::uint32_t to) {
     slots_[moved].type_position = to;
   });
+  if (s.activation_fifo) --activation_fifo_.live;
+  if (s.expiry_fifo) --expiry_fifo_.live;
   ++s.generation;  // the heaps' entries for it are stale from now on
   --size_;
   free_.push_back(slot);
@@ -66,32 +82,39 @@ ItemPtr ItemStore::erase(std::uint32_t slot) {
 }
 
 std::uint32_t ItemStore::lowest() {
-  return by_activation_.first([&](const Ranked& e) { return stale(e); })->slot;
+  return *first_of(
+      kActivationCursor, [&](std::uint32_t slot) { return slots_[slot].activation_fifo; },
+      [&](std::uint32_t slot) {
+        const StoredItem& s = slots_[slot];
+        return Ranked{s.key, s.sequence, slot, s.generation};
+      },
+      activation_heap_);
 }
 
 std::optional<std::uint32_t> ItemStore::find_expired(TimeMs now) {
-  const Expiring* e = by_expiry_.first([&](const Expiring& x) { return stale(x); });
-  if (e == nullptr) {
+  const std::optional<std::uint32_t> slot = first_of(
+      kExpiryCursor, [&](std::uint32_t i) { return slots_[i].expiry_fifo; },
+      [&](std::uint32_t i) {
+        const StoredItem& s = slots_[i];
+        return Expiring{s.expires_ms, s.sequence, i, s.generation};
+      },
+      expiry_heap_);
+  if (!slot) {
     no_expiry_before_ = std::numeric_limits<TimeMs>::max();
     return std::nullopt;
   }
-  if (e->expires > now) {
-    no_expiry_before_ = e->expires;  // removals only raise the minimum; insert() lowers it
+  const TimeMs expires = slots_[*slot].expires_ms;
+  if (expires > now) {
+    no_expiry_before_ = expires;  // removals only raise the minimum; insert() lowers it
     return std::nullopt;
   }
-  return e->slot;
+  return slot;
 }
 
-void ItemStore::sweep_if_needed() {
-  // stale entries are dropped as they reach the front; this bounds those that never do
-  const std::size_t bound = 2 * size_ + 64;
+void ItemStore::sweep(std::size_t bound) {
   const auto is_stale = [&](const auto& e) { return stale(e); };
-  // Evicted items (oldest first) leave stale entries at the front of the expiry order, which
-  // is only read when something is due to expire: dropping them here, one or two per insert,
-  // saves a sweep of the whole queue (a cache miss per entry) every capacity inserts.
-  if (by_expiry_.size() > size_) by_expiry_.first(is_stale);
-  if (by_activation_.size() > bound) by_activation_.sweep(is_stale);
-  if (by_expiry_.size() > bound) by_expiry_.sweep(is_stale);
+  if (activation_heap_.size() > bound) activation_heap_.sweep(is_stale);
+  if (expiry_heap_.size() > bound) expiry_heap_.sweep(is_stale);
 }
 
 }  // namespace cranium::detail

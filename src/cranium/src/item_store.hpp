@@ -4,6 +4,12 @@
 // to evict) and by expiry time (the next item to expire). Every operation is O(1) or
 // O(log n) amortised, and a context command's recompute walks contiguous memory. Not
 // thread-safe: the workspace holds its lock around every call.
+//
+// Items mostly commit in activation and in expiry order (they share one ttl; with equal
+// salience and relevance, later items have higher activation keys). Each of those two orders
+// is a FIFO of the items that arrived in order (not before the last such one), which is the
+// commit order read by a cursor that passes the others, and a LazyHeap of the others. So an
+// insert touches neither order in the common case, and an erase only the commit orders.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -40,6 +46,8 @@ struct StoredItem {
   std::uint32_t all_position = 0;
   std::uint32_t type_position = 0;
   bool won = false;              // has won the competition at least once
+  bool activation_fifo = false;  // in the activation order's FIFO (else in its heap)
+  bool expiry_fifo = false;      // in the expiry order's FIFO (else in its heap)
 };
 
 // A reference that stays safe after its item is gone (get() then returns nullptr).
@@ -78,9 +86,11 @@ class ItemStore {
 
   // The lowest-activation item (ties: the oldest); the store must not be empty.
   std::uint32_t lowest();
+  // Whether some item may have expired by now (when not, first_expired(now) is empty).
+  bool may_expire(TimeMs now) const { return now >= no_expiry_before_; }
   // An item whose expiry time is at or before now, if any.
   std::optional<std::uint32_t> first_expired(TimeMs now) {
-    if (now < no_expiry_before_) return std::nullopt;  // the common case: one comparison
+    if (!may_expire(now)) return std::nullopt;  // the common case: one comparison
     return find_expired(now);
   }
 
@@ -88,16 +98,20 @@ class ItemStore {
   // are re-ordered by activation.
   template <class Set>
   void rekey(Set&& set) {
-    by_activation_.rebuild([&](std::vector<Ranked>& ranked) {
+    // every item goes to the heap; the FIFO starts again empty
+    activation_heap_.rebuild([&](std::vector<Ranked>& ranked) {
       ranked.reserve(size_);
       for (std::uint32_t slot = 0; slot < used_; ++slot) {
         StoredItem& s = slots_[slot];
         if (!s.item) continue;
         set(s, places_[slot]);
         s.key = s.base * s.growth;
+        s.activation_fifo = false;
         ranked.push_back({s.key, s.sequence, slot, s.generation});
       }
     });
+    activation_fifo_.clear();
+    all_.skip_all(kActivationCursor);
   }
 
   template <class F>
@@ -140,7 +154,33 @@ class ItemStore {
     const StoredItem& s = slots_[e.slot];
     return !s.item || s.generation != e.generation;
   }
-  void sweep_if_needed();
+  // The FIFO part of an order: how many live items it holds and the last that joined it.
+  template <class Entry>
+  struct Fifo {
+    std::size_t live = 0;
+    Entry last{};
+    // whether an item with this entry joins the FIFO (it keeps the FIFO sorted)
+    bool admits(const Entry& e) const { return live == 0 || !(e < last); }
+    void clear() { live = 0; }
+  };
+  static constexpr std::size_t kActivationCursor = 0;
+  static constexpr std::size_t kExpiryCursor = 1;
+  // The first of an order (FIFO front or heap top), if the store holds any of its items.
+  template <class Entry, class Member, class EntryOf>
+  std::optional<std::uint32_t> first_of(std::size_t cursor, Member&& member, EntryOf&& entry_of,
+                                        LazyHeap<Entry>& heap) {
+    const std::optional<std::uint32_t> in_fifo = all_.next(cursor, member);
+    const Entry* top = heap.first([&](const Entry& e) { return stale(e); });
+    if (!in_fifo) return top ? std::optional<std::uint32_t>(top->slot) : std::nullopt;
+    if (top == nullptr || entry_of(*in_fifo) < *top) return in_fifo;
+    return top->slot;
+  }
+  // stale heap entries are dropped as they reach the top; this bounds those that never do
+  void sweep_if_needed() {
+    const std::size_t bound = 2 * size_ + 64;
+    if (activation_heap_.size() > bound || expiry_heap_.size() > bound) sweep(bound);
+  }
+  void sweep(std::size_t bound);
   std::optional<std::uint32_t> find_expired(TimeMs now);
 
   std::vector<StoredItem> slots_;  // made up front, see reserve_for_capacity()
@@ -150,8 +190,10 @@ class ItemStore {
   std::size_t size_ = 0;
   CommitOrder all_;
   std::vector<CommitOrder> by_type_;
-  OrderedQueue<Ranked> by_activation_;
-  OrderedQueue<Expiring> by_expiry_;
+  Fifo<Ranked> activation_fifo_;
+  LazyHeap<Ranked> activation_heap_;
+  Fifo<Expiring> expiry_fifo_;
+  LazyHeap<Expiring> expiry_heap_;
   TimeMs no_expiry_before_ = 0;  // a lower bound of the live items' expiry times
 };
 

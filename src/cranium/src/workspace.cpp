@@ -232,7 +232,9 @@ Submission WorkspaceCore::prepare(std::uint32_t type_index,
                                   std::string_view producer) const {
   const ItemType type = types_[type_index].type;
   // filled in place, so that the index is copied once; id, salience and times are the commit's
-  auto item = std::make_shared<ContentItem>();
+  // (default-initialised, not value-initialised: the index's unused storage is not zeroed
+  // only to be overwritten by the copy)
+  auto item = std::make_shared_for_overwrite<ContentItem>();
   item->type = type;
   item->index = options.index;
   item->signal = options.signal.value_or(type->signal);
@@ -299,21 +301,19 @@ void WorkspaceCore::commit_locked(Submission& submission, TimeMs now, Effects& f
   for (const std::uint32_t consumer : info.consumers) offer_locked(consumer, ref, base, fx);
 }
 
-double WorkspaceCore::growth_locked(TimeMs created) {
+double WorkspaceCore::new_growth_locked(TimeMs created) {
   const double decay = params_.decay_rate_per_s;
   if (decay * AgentClock::to_seconds(created - epoch_) > kMaxGrowthExponent) {
     epoch_ = created;  // move the epoch on before growth overflows
     rekey_locked(false, true);
   }
-  if (!growth_memo_valid_ || created != growth_memo_ms_) {
-    growth_memo_valid_ = true;
-    growth_memo_ms_ = created;
-    growth_memo_ = growth_since(epoch_, created, decay);
-  }
+  growth_memo_valid_ = true;
+  growth_memo_ms_ = created;
+  growth_memo_ = growth_since(epoch_, created, decay);
   return growth_memo_;
 }
 
-void WorkspaceCore::expire_locked(TimeMs now, Effects& fx) {
+void WorkspaceCore::expire_some_locked(TimeMs now, Effects& fx) {
   while (const std::optional<std::uint32_t> slot = store_.first_expired(now)) {
     if (trace_.wants(kTraceDrop)) trace_.expire(*store_.at(*slot).item);
     ++stats_.expired;
@@ -329,10 +329,6 @@ void WorkspaceCore::evict_to_capacity_locked(TimeMs now, Effects& fx) {
     ++stats_.evicted;
     fx.released.push_back(store_.erase(slot));
   }
-}
-
-double WorkspaceCore::activation_locked(const StoredItem& s, TimeMs now) const {
-  return activation_at(s.base, s.created_ms, now, params_.decay_rate_per_s);
 }
 
 void WorkspaceCore::flush(Effects& fx) {

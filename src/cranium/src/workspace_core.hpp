@@ -24,6 +24,7 @@
 #include "cranium/executor.hpp"
 #include "cranium/processor.hpp"
 #include "cranium/workspace.hpp"
+#include "activation.hpp"
 #include "item_store.hpp"
 #include "ordered_queue.hpp"
 #include "trace_writer.hpp"
@@ -207,16 +208,27 @@ class WorkspaceCore : public TaskOwner {
   void receive_forward(const ContentItem& original, std::string_view producer);
   void commit_locked(Submission& s, TimeMs now, Effects& fx);
   void commit_outbox_locked(ProcessorSlot& slot, TimeMs now, Effects& fx);
-  void expire_locked(TimeMs now, Effects& fx);
+  void expire_locked(TimeMs now, Effects& fx) {
+    if (store_.may_expire(now)) expire_some_locked(now, fx);  // mostly not: one comparison
+  }
+  void expire_some_locked(TimeMs now, Effects& fx);
   void evict_to_capacity_locked(TimeMs now, Effects& fx);
-  double activation_locked(const StoredItem& s, TimeMs now) const;
+  double activation_locked(const StoredItem& s, TimeMs now) const {
+    return activation_at(s.base, s.created_ms, now, params_.decay_rate_per_s);
+  }
   void flush(Effects& fx);
 
   // commands (workspace_commands.cpp)
   void apply_locked(const ContextCommand& command, TimeMs now, Effects& fx);
   void apply_locked(const ParameterCommand& command, TimeMs now, Effects& fx);
   void rekey_locked(bool relevance_changed, bool growth_changed);
-  double growth_locked(TimeMs created);
+  double growth_locked(TimeMs created) {
+    // a hit implies the epoch check passed for this time and rate (a change of either
+    // invalidates the memo)
+    if (growth_memo_valid_ && created == growth_memo_ms_) return growth_memo_;
+    return new_growth_locked(created);
+  }
+  double new_growth_locked(TimeMs created);
   void apply_inbox_locked(std::vector<InboxEntry>& inbox, TimeMs now, Effects& fx);
 
   // scheduling (workspace_scheduling.cpp)
