@@ -515,6 +515,49 @@ TEST(FreeRunning, NewInputRaisesAQueuedProcessorsPriority) {
   EXPECT_EQ(ws->stats().delivered, 3u);
 }
 
+// Free running uses every worker: two processors that each work for a while run at the same
+// time on a pool of two, not one after the other.
+TEST(FreeRunning, SlowProcessorsRunOnEveryWorkerAtOnce) {
+  AgentClock clock;
+  ThreadPoolExecutor pool(2);
+  constexpr int kHops = 30;
+  std::atomic<int> inside{0};
+  std::atomic<int> late_overlaps{0};  // invocations past the first half that met the other loop
+  std::atomic<int> last_ping{0}, last_pong{0};
+  const auto work = [&](int n) {
+    const int others = inside.fetch_add(1);
+    std::this_thread::sleep_for(1ms);
+    if (n > kHops / 2 && (others > 0 || inside.load() > 1)) ++late_overlaps;
+    inside.fetch_sub(1);
+  };
+  auto ws = WorkspaceBuilder("physical", clock, pool)
+                .set_scheduling(Scheduling::free_running)
+                .accept_external<Ping>()
+                .accept_external<Pong>()
+                .add(processor("ping_loop", {.inputs = {type_of<Ping>()}, .outputs = {type_of<Ping>()}},
+                               [&](ProcessorContext& ctx, std::span<const ItemView> in) {
+                                 const int n = in[0]->as<Ping>().n;
+                                 work(n);
+                                 last_ping = n;
+                                 if (n < kHops) ctx.post(Ping(n + 1));
+                               }))
+                .add(processor("pong_loop", {.inputs = {type_of<Pong>()}, .outputs = {type_of<Pong>()}},
+                               [&](ProcessorContext& ctx, std::span<const ItemView> in) {
+                                 const int n = in[0]->as<Pong>().n;
+                                 work(n);
+                                 last_pong = n;
+                                 if (n < kHops) ctx.post(Pong(n + 1));
+                               }))
+                .build();
+  ws->post(Ping(1));
+  ws->post(Pong(1));
+  ws->wait_idle();
+  EXPECT_EQ(last_ping.load(), kHops);
+  EXPECT_EQ(last_pong.load(), kHops);
+  // one worker (or one drain) would run the two loops one after the other: never an overlap
+  EXPECT_GT(late_overlaps.load(), 0);
+}
+
 TEST(FreeRunning, ABusyWorkspaceDoesNotStarveAnotherOnTheSamePool) {
   AgentClock clock;
   ThreadPoolExecutor pool(1);
