@@ -44,22 +44,8 @@ ItemRef ItemStore::insert(ItemPtr item, std::uint32_t type_index, double base, d
   s.won = false;
   s.all_position = all_.append(s.sequence, slot);
   s.type_position = by_type_[type_index].append(s.sequence, slot);
-  const Ranked ranked{s.key, s.sequence, slot, s.generation};
-  s.activation_fifo = activation_fifo_.admits(ranked);
-  if (s.activation_fifo) {
-    ++activation_fifo_.live;
-    activation_fifo_.last = ranked;
-  } else {
-    activation_heap_.push(ranked);
-  }
-  const Expiring expiring{item->expires_ms, s.sequence, slot, s.generation};
-  s.expiry_fifo = expiry_fifo_.admits(expiring);
-  if (s.expiry_fifo) {
-    ++expiry_fifo_.live;
-    expiry_fifo_.last = expiring;
-  } else {
-    expiry_heap_.push(expiring);
-  }
+  s.activation_fifo = activation_fifo_.join(Ranked{s.key, s.sequence, slot, s.generation}, activation_heap_);
+  s.expiry_fifo = expiry_fifo_.join(Expiring{item->expires_ms, s.sequence, slot, s.generation}, expiry_heap_);
   no_expiry_before_ = std::min(no_expiry_before_, item->expires_ms);
   s.item = std::move(item);
   ++size_;

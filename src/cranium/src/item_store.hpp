@@ -161,6 +161,16 @@ class ItemStore {
     Entry last{};
     // whether an item with this entry joins the FIFO (it keeps the FIFO sorted)
     bool admits(const Entry& e) const { return live == 0 || !(e < last); }
+    // Takes an inserted item's entry: into the FIFO if it keeps it sorted (true), else `heap`.
+    bool join(const Entry& e, LazyHeap<Entry>& heap) {
+      if (!admits(e)) {
+        heap.push(e);
+        return false;
+      }
+      ++live;
+      last = e;
+      return true;
+    }
     void clear() { live = 0; }
   };
   static constexpr std::size_t kActivationCursor = 0;
