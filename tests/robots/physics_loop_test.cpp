@@ -1,5 +1,6 @@
-// The physics loop: MuJoCo on its own thread, CERA on the caller's; the exchange, the modes,
-// scheduled events, stopping, divergence and reflex latency.
+// The physics loop: MuJoCo on its own thread (fast, realtime) or in line with CERA on the
+// caller's (lockstep); the exchange, the modes, scheduled events, stopping, divergence and
+// reflex latency.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
@@ -8,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <set>
 #include <thread>
 
 #include "robots_test_support.hpp"
@@ -105,6 +107,28 @@ TEST(PhysicsLoop, LockstepGivesCeraOneCycleEveryStepsPerCycle) {
   ASSERT_EQ(times.size(), 100u);
   for (std::size_t i = 0; i < times.size(); ++i) EXPECT_EQ(times[i], static_cast<TimeMs>(10 * i));
   EXPECT_TRUE(frames_current);
+}
+
+// Lockstep hands nothing over between threads: the steps, the observer, the events and CERA's
+// cycles all run on the caller's thread. Fast mode steps the physics on a thread of its own.
+TEST(PhysicsLoop, LockstepRunsThePhysicsOnTheCallersThreadAndFastModeOnItsOwn) {
+  for (LoopMode mode : {LoopMode::lockstep, LoopMode::fast}) {
+    Simulation sim(office(), office().default_start());
+    PhysicsLoop loop(sim, LoopConfig{mode, 5, 0.2});
+    std::set<std::thread::id> physics, cera;
+    loop.set_step_observer([&](const StepView&) { physics.insert(std::this_thread::get_id()); });
+    loop.schedule(50, [&](Simulation&) { physics.insert(std::this_thread::get_id()); });
+    const LoopResult result = loop.run([&](TimeMs) { cera.insert(std::this_thread::get_id()); });
+    EXPECT_EQ(result.status, LoopStatus::completed);
+    ASSERT_EQ(physics.size(), 1u);
+    const std::set<std::thread::id> caller{std::this_thread::get_id()};
+    EXPECT_EQ(cera, caller);
+    if (mode == LoopMode::lockstep) {
+      EXPECT_EQ(physics, caller);
+    } else {
+      EXPECT_NE(physics, caller);
+    }
+  }
 }
 
 TEST(PhysicsLoop, ServicesAreViewsOfTheSensorFrame) {

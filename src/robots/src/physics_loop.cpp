@@ -70,16 +70,19 @@ struct PhysicsLoop::Impl {
   std::atomic<bool> stop{false};
   bool ran = false;
 
-  // the cycle handshake between the physics thread and the caller's
+  // lockstep: the caller's CERA cycle, run in line between the steps (one thread does both)
+  const std::function<void(TimeMs)>* inline_cycle = nullptr;
+  std::uint64_t inline_cycles = 0;
+  std::exception_ptr cera_error;
+
+  // fast and realtime: the frame handshake between the physics thread and the caller's
   std::mutex cycle_mutex;
   std::condition_variable cycle_changed;
   std::uint64_t cycle_ready = 0;   // id of the newest frame offered to CERA
   TimeMs cycle_time = 0;
-  std::uint64_t cycle_done = 0;    // lockstep: id of the last cycle CERA finished
   bool physics_finished = false;
-  bool cera_failed = false;
 
-  LoopResult result;               // written by the physics thread, read after join
+  LoopResult result;               // written by the physics side, read after it ended
 
   void run_due_events(TimeMs now) {
     while (true) {
@@ -98,16 +101,25 @@ struct PhysicsLoop::Impl {
     }
   }
 
-  // Offers the frame of `now` to CERA; in lockstep, waits until CERA has run its cycle.
-  // Returns false if CERA failed.
+  // Offers the frame of `now` to CERA. Lockstep runs CERA's cycle here, on this thread: the
+  // physics would only wait for it, and a hand-over to another thread costs two futex wake-ups
+  // and two context switches per cycle. Returns false if the cycle threw (lockstep).
   bool offer_cycle(TimeMs now) {
-    std::unique_lock lock(cycle_mutex);
-    const std::uint64_t id = ++cycle_ready;
+    if (inline_cycle) {
+      try {
+        (*inline_cycle)(now);
+      } catch (...) {
+        cera_error = std::current_exception();
+        return false;
+      }
+      ++inline_cycles;
+      return true;
+    }
+    std::lock_guard lock(cycle_mutex);
+    ++cycle_ready;
     cycle_time = now;
     cycle_changed.notify_all();
-    if (config.mode != LoopMode::lockstep) return true;
-    cycle_changed.wait(lock, [&] { return cycle_done == id || cera_failed; });
-    return !cera_failed;
+    return true;
   }
 
   void apply_command(std::uint64_t& seen, std::optional<ReflexLatency>& reflex) {
@@ -146,7 +158,8 @@ struct PhysicsLoop::Impl {
     result.message = std::move(message);
   }
 
-  void physics_thread() {
+  // The physics side of the loop: on its own thread (fast, realtime) or the caller's (lockstep).
+  void simulate() {
     const TimeMs end_ms = static_cast<TimeMs>(std::llround(config.duration_s * 1000.0));
     const auto wall_start = Clock::now();
     const TimeMs sim_start = sim.time_ms();
@@ -231,40 +244,39 @@ LoopResult PhysicsLoop::run(const std::function<void(TimeMs now)>& cera_cycle) {
   if (!cera_cycle) throw std::invalid_argument("PhysicsLoop::run: empty CERA cycle");
 
   const auto wall_start = Clock::now();
-  std::thread physics([&s] { s.physics_thread(); });
-
-  std::exception_ptr cera_error;
-  std::uint64_t seen = 0, cycles = 0;
-  while (true) {
-    std::uint64_t id = 0;
-    TimeMs now = 0;
-    {
-      std::unique_lock lock(s.cycle_mutex);
-      s.cycle_changed.wait(lock, [&] { return s.physics_finished || s.cycle_ready > seen; });
-      if (s.physics_finished) break;
-      id = s.cycle_ready;
-      now = s.cycle_time;
+  std::uint64_t cycles = 0;
+  if (s.config.mode == LoopMode::lockstep) {
+    s.inline_cycle = &cera_cycle;
+    s.simulate();
+    if (s.cera_error) std::rethrow_exception(s.cera_error);
+    cycles = s.inline_cycles;
+  } else {
+    std::thread physics([&s] { s.simulate(); });
+    std::exception_ptr cera_error;
+    std::uint64_t seen = 0;
+    while (true) {
+      std::uint64_t id = 0;
+      TimeMs now = 0;
+      {
+        std::unique_lock lock(s.cycle_mutex);
+        s.cycle_changed.wait(lock, [&] { return s.physics_finished || s.cycle_ready > seen; });
+        if (s.physics_finished) break;
+        id = s.cycle_ready;
+        now = s.cycle_time;
+      }
+      seen = id;
+      try {
+        cera_cycle(now);
+      } catch (...) {
+        cera_error = std::current_exception();
+        s.stop.store(true, std::memory_order_relaxed);
+        break;
+      }
+      ++cycles;
     }
-    seen = id;
-    try {
-      cera_cycle(now);
-    } catch (...) {
-      cera_error = std::current_exception();
-      s.stop.store(true, std::memory_order_relaxed);
-      std::lock_guard lock(s.cycle_mutex);
-      s.cera_failed = true;
-      s.cycle_changed.notify_all();
-      break;
-    }
-    ++cycles;
-    if (s.config.mode == LoopMode::lockstep) {
-      std::lock_guard lock(s.cycle_mutex);
-      s.cycle_done = id;
-      s.cycle_changed.notify_all();
-    }
+    physics.join();
+    if (cera_error) std::rethrow_exception(cera_error);
   }
-  physics.join();
-  if (cera_error) std::rethrow_exception(cera_error);
 
   LoopResult result = std::move(s.result);
   result.cycles = cycles;

@@ -1,8 +1,10 @@
 #pragma once
-// The physics loop: MuJoCo steps a Simulation on its own thread while CERA runs on the
-// caller's thread. The two share only a sensor frame (latest sonar scan, bumper state and
-// queued press/release events, odometry) and a motor command; the cera:: services handed to
-// CERA are views onto that exchange.
+// The physics loop: MuJoCo steps a Simulation while CERA runs its cycles. The two share only a
+// sensor frame (latest sonar scan, bumper state and queued press/release events, odometry) and
+// a motor command; the cera:: services handed to CERA are views onto that exchange. "The
+// physics thread" below is a thread of its own in fast and realtime modes; in lockstep, where
+// the physics would only wait while CERA runs, it is the caller's thread, which runs each
+// cycle in line between the steps.
 //
 // Modes:
 //   realtime  physics paced to the wall clock (times realtime_factor); CERA runs a cycle on
