@@ -147,26 +147,39 @@ void distance_transform_1d(const double* f, int n, double* d, int* v, double* z)
 }
 
 // Squared distance, in cells, from every cell centre to the nearest occupied cell centre.
+// First down the columns: the cells to the nearest occupied cell in the same column, from a
+// sweep down and a sweep up the rows (each reads the grid in its storage order); this is what
+// the 1-D transform gives on a column that is 0 or "far", without its strided copies. Then
+// along the rows, the 1-D transform of those squared column distances.
 std::vector<double> squared_distance_to_occupied(const OccupancyGrid& grid) {
   const int w = grid.width(), h = grid.height();
   // A large finite "far" keeps the parabola intersections free of inf - inf.
   const double far = 4.0 * (double(w) * w + double(h) * h) + 1.0;
+  constexpr int kNoObstacle = std::numeric_limits<int>::max();
+  std::vector<int> column(cell_count(grid));
+  std::vector<int> run(static_cast<std::size_t>(w), kNoObstacle);  // cells since the last occupied one
+  for (int y = 0; y < h; ++y) {  // down: the nearest occupied cell at or above
+    int* out = column.data() + static_cast<std::size_t>(y) * w;
+    for (int x = 0; x < w; ++x) {
+      run[x] = grid.is_occupied({x, y}) ? 0 : run[x] == kNoObstacle ? kNoObstacle : run[x] + 1;
+      out[x] = run[x];
+    }
+  }
+  std::fill(run.begin(), run.end(), kNoObstacle);
+  for (int y = h - 1; y >= 0; --y) {  // up: or below, if nearer
+    int* out = column.data() + static_cast<std::size_t>(y) * w;
+    for (int x = 0; x < w; ++x) {
+      run[x] = out[x] == 0 ? 0 : run[x] == kNoObstacle ? kNoObstacle : run[x] + 1;
+      out[x] = std::min(out[x], run[x]);
+    }
+  }
   std::vector<double> dist(cell_count(grid));
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) dist[static_cast<std::size_t>(y) * w + x] = grid.is_occupied({x, y}) ? 0.0 : far;
-  }
-  const int n = std::max(w, h);
-  std::vector<double> f(n), d(n), z(n + 1);
-  std::vector<int> v(n);
-  for (int x = 0; x < w; ++x) {  // columns
-    for (int y = 0; y < h; ++y) f[y] = dist[static_cast<std::size_t>(y) * w + x];
-    distance_transform_1d(f.data(), h, d.data(), v.data(), z.data());
-    for (int y = 0; y < h; ++y) dist[static_cast<std::size_t>(y) * w + x] = d[y];
-  }
+  std::vector<double> f(w), z(w + 1);
+  std::vector<int> v(w);
   for (int y = 0; y < h; ++y) {  // rows
-    double* row = dist.data() + static_cast<std::size_t>(y) * w;
-    std::copy(row, row + w, f.begin());
-    distance_transform_1d(f.data(), w, row, v.data(), z.data());
+    const int* in = column.data() + static_cast<std::size_t>(y) * w;
+    for (int x = 0; x < w; ++x) f[x] = in[x] == kNoObstacle ? far : double(in[x]) * in[x];
+    distance_transform_1d(f.data(), w, dist.data() + static_cast<std::size_t>(y) * w, v.data(), z.data());
   }
   return dist;
 }

@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "cera/occupancy_grid.hpp"
 #include "cranium/random.hpp"
@@ -66,6 +69,47 @@ TEST(TraversableCells, MatchABruteForceDiskTestOnARandomMap) {
       }
     }
   }
+}
+
+// The squared clearance itself, value for value, against the definition: random obstacles
+// with whole rows and columns left clear, on grids wider than tall, taller than wide and one
+// cell thin.
+TEST(SquaredClearance, IsTheExactSquaredDistanceToTheNearestOccupiedCell) {
+  cranium::Random rng = cranium::Random(11).stream("squared_clearance_test");
+  for (const auto& [w, h] : {std::pair{37, 23}, std::pair{19, 44}, std::pair{1, 30}, std::pair{30, 1}}) {
+    std::vector<std::string> rows = blank_rows(w, h, '.');
+    put(rows, 0, 0, '#');
+    for (int i = 0; i < (w * h) / 25 + 1; ++i) {
+      const int x = static_cast<int>(rng.below(static_cast<std::uint64_t>(w)));
+      const int y = static_cast<int>(rng.below(static_cast<std::uint64_t>(h)));
+      if (x % 4 != 1 && y % 5 != 2) put(rows, x, y, rng.below(3) == 0 ? '?' : '#');  // clear lines stay clear
+    }
+    const OccupancyGrid g = draw_grid(rows);
+    const std::vector<double> d2 = *g.squared_clearance();
+    ASSERT_EQ(d2.size(), static_cast<std::size_t>(w) * h);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        double nearest = std::numeric_limits<double>::infinity();
+        for (int oy = 0; oy < h; ++oy) {
+          for (int ox = 0; ox < w; ++ox) {
+            if (g.is_occupied({ox, oy})) nearest = std::min(nearest, double((ox - x) * (ox - x) + (oy - y) * (oy - y)));
+          }
+        }
+        ASSERT_EQ(d2[at(g, {x, y})], nearest) << w << "x" << h << " cell " << x << "," << y;
+      }
+    }
+  }
+}
+
+TEST(SquaredClearance, IsFartherThanTheGridEverywhereWithoutObstacles) {
+  std::vector<std::string> rows = blank_rows(12, 7, '.');
+  put(rows, 3, 3, '?');
+  const OccupancyGrid g = draw_grid(rows);
+  const std::vector<double> d2 = *g.squared_clearance();
+  ASSERT_EQ(d2.size(), 84u);
+  for (const double d : d2) EXPECT_GT(d, 12.0 * 12.0 + 7.0 * 7.0);
+  const std::vector<std::uint8_t> mask = traversable_cells(g, 2.0, false);  // wider than the grid
+  EXPECT_EQ(std::count(mask.begin(), mask.end(), 1), 83);  // every known-free cell
 }
 
 TEST(TraversableCells, InflateAnObstacleByTheRadius) {
