@@ -16,40 +16,35 @@ CycleWatchdog::~CycleWatchdog() {
   if (thread_.joinable()) thread_.join();
 }
 
+// The CERA thread only notes when its cycle began: no wake-up per cycle (thousands a second in
+// lockstep). The watch sleeps until the running cycle's deadline, or for a whole timeout when no
+// cycle runs (a cycle that starts meanwhile has its deadline later than that).
 void CycleWatchdog::cycle_started(cranium::TimeMs now) {
   if (!thread_.joinable()) return;
-  {
-    std::lock_guard lock(mutex_);
-    in_cycle_ = true;
-    ++cycle_;
-    cycle_ms_ = now;
-  }
-  changed_.notify_all();
+  const auto started = std::chrono::steady_clock::now();
+  std::lock_guard lock(mutex_);
+  in_cycle_ = true;
+  cycle_ms_ = now;
+  cycle_started_ = started;
 }
 
 void CycleWatchdog::cycle_ended() {
   if (!thread_.joinable()) return;
   std::lock_guard lock(mutex_);
-  in_cycle_ = false;  // the watch notices at its deadline: no wake-up per cycle needed
+  in_cycle_ = false;
 }
 
 void CycleWatchdog::watch() {
   std::unique_lock lock(mutex_);
   while (!quit_) {
-    changed_.wait(lock, [&] { return quit_ || in_cycle_; });
-    if (quit_) return;
-    const std::uint64_t watched = cycle_;
-    const auto deadline = std::chrono::steady_clock::now() + timeout_;
-    // wake when the deadline passes or a later cycle starts; a cycle that ended is let go
-    changed_.wait_until(lock, deadline, [&] { return quit_ || cycle_ != watched; });
-    if (quit_) return;
-    if (cycle_ == watched && in_cycle_ && std::chrono::steady_clock::now() >= deadline) {
+    const auto now = std::chrono::steady_clock::now();
+    if (in_cycle_ && now - cycle_started_ >= timeout_) {
       const cranium::TimeMs at = cycle_ms_;
       lock.unlock();
       on_hang_(at);
       return;
     }
-    if (cycle_ == watched) changed_.wait(lock, [&] { return quit_ || cycle_ != watched; });
+    changed_.wait_until(lock, in_cycle_ ? cycle_started_ + timeout_ : now + timeout_, [&] { return quit_; });
   }
 }
 

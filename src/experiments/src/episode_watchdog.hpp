@@ -33,9 +33,9 @@ class CycleWatchdog {
   std::mutex mutex_;
   std::condition_variable changed_;
   bool in_cycle_ = false;
-  bool quit_ = false;
-  std::uint64_t cycle_ = 0;              // cycles started so far
-  cranium::TimeMs cycle_ms_ = 0;
+  bool quit_ = false;                    // the only change the watch is woken for
+  cranium::TimeMs cycle_ms_ = 0;         // the running (or last) cycle's simulated time
+  std::chrono::steady_clock::time_point cycle_started_;  // and when it began
   std::thread thread_;                   // last: starts once the rest is ready
 };
 
