@@ -116,70 +116,88 @@ class BucketQueue {
   std::size_t size_ = 0;
 };
 
-// One pass of the exact 1-D squared distance transform (Felzenszwalb and Huttenlocher 2012):
-// d[q] = min_p (q - p)^2 + f[p], over n samples.
-void distance_transform_1d(const double* f, int n, double* d, int* v, double* z) {
-  // f is finite everywhere, so s is finite and never at or below z[0] = -inf.
-  int k = 0;
-  v[0] = 0;
-  z[0] = -kInf;
-  z[1] = kInf;
-  const auto intersection = [&](int q, int p) {
-    return ((f[q] + double(q) * q) - (f[p] + double(p) * p)) / (2.0 * (q - p));
-  };
-  for (int q = 1; q < n; ++q) {
-    double s = intersection(q, v[k]);
-    while (s <= z[k]) {
+// The columns' nearest obstacles, as the row pass takes them: squared distances in cells, or
+// kNoObstacleInColumn.
+constexpr std::int64_t kNoObstacleInColumn = -1;
+
+// One row of the exact squared distance transform (Felzenszwalb and Huttenlocher 2012):
+// d[x] = min_p (x - p)^2 + g2[p] over the samples p with an obstacle in their column, or `far`
+// for every x when there is none. The lower envelope of those parabolas is built in exact
+// integer arithmetic: the intersection of two is a fraction num / den (den > 0), compared
+// cross-multiplied in Wide (wide enough for num * den) instead of divided out.
+template <class Wide>
+void squared_clearance_row(const std::int64_t* g2, int n, double far, double* d, int* v, std::int64_t* znum,
+                   std::int64_t* zden) {
+  int k = -1;  // the envelope: parabolas v[0..k]; v[j] is lowest from znum[j] / zden[j] on (j > 0)
+  for (int q = 0; q < n; ++q) {
+    if (g2[q] == kNoObstacleInColumn) continue;
+    const std::int64_t hq = g2[q] + std::int64_t{q} * q;
+    std::int64_t num = 0, den = 1;
+    while (k >= 0) {
+      const int p = v[k];
+      num = hq - (g2[p] + std::int64_t{p} * p);
+      den = 2 * std::int64_t{q - p};
+      // keep v[k] if the new parabola passes below it only after v[k] became the lowest
+      if (k == 0 || Wide{num} * zden[k] > Wide{znum[k]} * den) break;
       --k;
-      s = intersection(q, v[k]);
     }
     ++k;
     v[k] = q;
-    z[k] = s;
-    z[k + 1] = kInf;
+    znum[k] = num;
+    zden[k] = den;
   }
-  k = 0;
-  for (int q = 0; q < n; ++q) {
-    while (z[k + 1] < q) ++k;
-    const double dq = q - v[k];
-    d[q] = dq * dq + f[v[k]];
+  if (k < 0) {
+    std::fill(d, d + n, far);
+    return;
+  }
+  int j = 0;
+  for (int x = 0; x < n; ++x) {
+    while (j < k && znum[j + 1] < Wide{x} * zden[j + 1]) ++j;
+    const double dx = x - v[j];
+    d[x] = dx * dx + static_cast<double>(g2[v[j]]);
   }
 }
 
 // Squared distance, in cells, from every cell centre to the nearest occupied cell centre.
 // First down the columns: the cells to the nearest occupied cell in the same column, from a
-// sweep down and a sweep up the rows (each reads the grid in its storage order); this is what
-// the 1-D transform gives on a column that is 0 or "far", without its strided copies. Then
-// along the rows, the 1-D transform of those squared column distances.
+// sweep down and a sweep up the rows (each reads the grid in its storage order). Then along the
+// rows, the 1-D transform of those squared column distances.
 std::vector<double> squared_distance_to_occupied(const OccupancyGrid& grid) {
   const int w = grid.width(), h = grid.height();
-  // A large finite "far" keeps the parabola intersections free of inf - inf.
+  // With no obstacle at all: a "far" farther than any two cells are apart.
   const double far = 4.0 * (double(w) * w + double(h) * h) + 1.0;
-  constexpr int kNoObstacle = std::numeric_limits<int>::max();
+  constexpr int kNone = std::numeric_limits<int>::max();
   std::vector<int> column(cell_count(grid));
-  std::vector<int> run(static_cast<std::size_t>(w), kNoObstacle);  // cells since the last occupied one
+  std::vector<int> run(static_cast<std::size_t>(w), kNone);  // cells since the last occupied one
   for (int y = 0; y < h; ++y) {  // down: the nearest occupied cell at or above
     int* out = column.data() + static_cast<std::size_t>(y) * w;
     for (int x = 0; x < w; ++x) {
-      run[x] = grid.is_occupied({x, y}) ? 0 : run[x] == kNoObstacle ? kNoObstacle : run[x] + 1;
+      run[x] = grid.is_occupied({x, y}) ? 0 : run[x] == kNone ? kNone : run[x] + 1;
       out[x] = run[x];
     }
   }
-  std::fill(run.begin(), run.end(), kNoObstacle);
+  std::fill(run.begin(), run.end(), kNone);
   for (int y = h - 1; y >= 0; --y) {  // up: or below, if nearer
     int* out = column.data() + static_cast<std::size_t>(y) * w;
     for (int x = 0; x < w; ++x) {
-      run[x] = out[x] == 0 ? 0 : run[x] == kNoObstacle ? kNoObstacle : run[x] + 1;
+      run[x] = out[x] == 0 ? 0 : run[x] == kNone ? kNone : run[x] + 1;
       out[x] = std::min(out[x], run[x]);
     }
   }
+  // num < w^2 + h^2 and den <= 2 w: 64 bits hold num * den unless the grid is a long strip
+  const bool narrow = 2.0 * w * (double(w) * w + double(h) * h) < 0x1p62;
   std::vector<double> dist(cell_count(grid));
-  std::vector<double> f(w), z(w + 1);
+  std::vector<std::int64_t> g2(w), znum(w), zden(w);
   std::vector<int> v(w);
   for (int y = 0; y < h; ++y) {  // rows
     const int* in = column.data() + static_cast<std::size_t>(y) * w;
-    for (int x = 0; x < w; ++x) f[x] = in[x] == kNoObstacle ? far : double(in[x]) * in[x];
-    distance_transform_1d(f.data(), w, dist.data() + static_cast<std::size_t>(y) * w, v.data(), z.data());
+    for (int x = 0; x < w; ++x) g2[x] = in[x] == kNone ? kNoObstacleInColumn : std::int64_t{in[x]} * in[x];
+    double* out = dist.data() + static_cast<std::size_t>(y) * w;
+    if (narrow) {
+      squared_clearance_row<std::int64_t>(g2.data(), w, far, out, v.data(), znum.data(), zden.data());
+    } else {
+      squared_clearance_row<__int128>(g2.data(), w, far, out, v.data(), znum.data(), zden.data());
+    }
   }
   return dist;
 }

@@ -101,6 +101,21 @@ TEST(SquaredClearance, IsTheExactSquaredDistanceToTheNearestOccupiedCell) {
   }
 }
 
+// A strip two million cells long: products of the transform's fractions pass 64 bits.
+TEST(SquaredClearance, IsExactOnAStripTooLongForSixtyFourBitProducts) {
+  const int w = 1 << 21;
+  OccupancyGrid g(Vec2{0, 0}, w, 1, 0.1);
+  const int obstacles[] = {3, 1000000, w - 2};
+  for (const int x : obstacles) g.add_evidence({x, 0}, 5.0f);
+  const std::vector<double> d2 = *g.squared_clearance();
+  ASSERT_EQ(d2.size(), static_cast<std::size_t>(w));
+  for (int x = 0; x < w; ++x) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const int p : obstacles) nearest = std::min(nearest, double(x - p) * double(x - p));
+    ASSERT_EQ(d2[static_cast<std::size_t>(x)], nearest) << "cell " << x;
+  }
+}
+
 TEST(SquaredClearance, IsFartherThanTheGridEverywhereWithoutObstacles) {
   std::vector<std::string> rows = blank_rows(12, 7, '.');
   put(rows, 3, 3, '?');
