@@ -20,8 +20,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();  // no echo, un
 constexpr double deg_to_rad(double d) { return d * kPi / 180.0; }
 constexpr double rad_to_deg(double r) { return r * 180.0 / kPi; }
 
-// Wraps an angle to (-pi, pi].
+// Wraps an angle to (-pi, pi]. Most angles are in range already, and remainder() gives those
+// back unchanged (its quotient rounds to 0): they skip it.
 inline double wrap_angle(double a) {
+  if (a > -kPi && a <= kPi) return a;
   a = std::remainder(a, 2.0 * kPi);
   return a <= -kPi ? a + 2.0 * kPi : a;
 }
