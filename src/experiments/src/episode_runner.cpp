@@ -1,6 +1,7 @@
 // One episode, start to finish (episode.hpp). The physics thread runs observe_step(), the
-// caller's thread runs cera_cycle(); they share nothing but what PhysicsLoop exchanges and the
-// video's overlay slot (guarded in EpisodeVideo).
+// caller's thread runs cera_cycle() (in lockstep the two are one thread, taking turns); they
+// share nothing but what PhysicsLoop exchanges and the video's overlay slot (guarded in
+// EpisodeVideo).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
