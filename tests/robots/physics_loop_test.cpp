@@ -122,10 +122,12 @@ TEST(PhysicsLoop, LockstepRunsThePhysicsOnTheCallersThreadAndFastModeOnItsOwn) {
     EXPECT_EQ(result.status, LoopStatus::completed);
     ASSERT_EQ(physics.size(), 1u);
     const std::set<std::thread::id> caller{std::this_thread::get_id()};
-    EXPECT_EQ(cera, caller);
     if (mode == LoopMode::lockstep) {
+      EXPECT_EQ(cera, caller);
       EXPECT_EQ(physics, caller);
     } else {
+      // fast mode may end before CERA took a frame (it skips what it is too slow for)
+      EXPECT_TRUE(cera.empty() || cera == caller);
       EXPECT_NE(physics, caller);
     }
   }
