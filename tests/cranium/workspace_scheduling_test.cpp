@@ -688,5 +688,55 @@ TEST(FreeRunning, DestroyingTheWorkspaceWaitsForItsRunningTasks) {
   EXPECT_EQ(finished.load(), 1);
 }
 
+// Items whose last references go on other threads while their workspace is being destroyed
+// (the workspace's item memory is freed by whichever of them lets go of the last item; see
+// src/cranium/src/item_pool.hpp). ThreadSanitizer checks the hand-over; AddressSanitizer
+// and its leak check that the memory is freed once, after the last item.
+TEST(FreeRunning, ItemsLetGoOnOtherThreadsWhileTheirWorkspaceIsDestroyed) {
+  for (int repeat = 0; repeat < 20; ++repeat) {
+    AgentClock clock;
+    ThreadPoolExecutor pool(2);
+    std::mutex seen_mutex;
+    std::vector<ItemView> seen;
+    auto ws = WorkspaceBuilder("physical", clock, pool)
+                  .set_scheduling(Scheduling::free_running)
+                  .accept_external<Ping>()
+                  .add(processor("echo", {.inputs = {type_of<Ping>()}, .outputs = {type_of<Pong>()}},
+                                 [](ProcessorContext& ctx, std::span<const ItemView> in) {
+                                   for (const ItemView& v : in) ctx.post(Pong(v->as<Ping>().n));
+                                 }))
+                  .build();
+    ws->observe(type_of<Pong>(), [&](const ItemView& v) {
+      std::lock_guard lock(seen_mutex);
+      seen.push_back(v);
+    });
+    for (int i = 0; i < 400; ++i) ws->post(Ping(i));
+    ws->wait_idle();
+    std::vector<ItemView> halves[2];
+    {
+      std::lock_guard lock(seen_mutex);
+      ASSERT_EQ(seen.size(), 400u);
+      for (std::size_t k = 0; k < seen.size(); ++k) halves[k % 2].push_back(seen[k]);
+      seen.clear();
+    }
+    std::atomic<bool> go{false};
+    std::atomic<int> wrong{0};
+    const auto let_go = [&](std::vector<ItemView>& items) {
+      while (!go.load()) std::this_thread::yield();
+      while (!items.empty()) {
+        if (items.back()->as<Pong>().n < 0 || items.back()->as<Pong>().n >= 400) ++wrong;
+        items.pop_back();
+      }
+    };
+    std::thread a(let_go, std::ref(halves[0]));
+    std::thread b(let_go, std::ref(halves[1]));
+    go = true;
+    ws.reset();
+    a.join();
+    b.join();
+    EXPECT_EQ(wrong.load(), 0);
+  }
+}
+
 }  // namespace
 }  // namespace cranium

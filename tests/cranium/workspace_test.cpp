@@ -855,5 +855,68 @@ TEST_F(WorkspaceTest, RoundsErrorPropagatesAfterTheRoundsOtherTasksFinish) {
   EXPECT_NO_THROW(ws->run_cycle());  // the workspace carries on
 }
 
+// --- item lifetime ----------------------------------------------------------------------
+
+// Items live in memory that their workspace recycles (src/cranium/src/item_pool.hpp). A
+// reader's reference keeps an item whole after the workspace is gone, also while other
+// workspaces made afterwards recycle memory that the first one gave back.
+TEST_F(WorkspaceTest, ItemsHeldByAReaderStayWholeAfterTheirWorkspaceIsGone) {
+  struct Expected {
+    ItemId id;
+    int n;
+    Referent where;
+    std::vector<ItemId> provenance;
+    TimeMs created;
+  };
+  std::vector<ItemView> held;
+  std::vector<Expected> expected;
+  {
+    auto ws = builder()
+                  .set_id(4)
+                  .accept_external<Ping>("sonar")
+                  .add(processor("composer",
+                                 {.inputs = {type_of<Ping>()}, .outputs = {type_of<Composite>()}},
+                                 [](ProcessorContext& ctx, std::span<const ItemView> in) {
+                                   PostOptions o = located(-1, -2);
+                                   for (const ItemView& v : in) o.provenance.push_back(v->id);
+                                   ctx.post(Composite(static_cast<int>(in.size())), o);
+                                 }))
+                  .build();
+    for (int i = 0; i < 300; ++i) ws->post(Ping(i), located(i, 2.0 * i));
+    clock.advance_to(10);
+    ws->run_cycle();
+    held = ws->items();
+    ASSERT_EQ(held.size(), 301u);
+    for (const ItemView& v : held) {
+      const int n = v->is<Ping>() ? v->as<Ping>().n : 1000 + v->as<Composite>().sum;
+      expected.push_back({v->id, n, *v->index.primary(), v->provenance, v->created_ms});
+    }
+  }
+  // the first workspace is gone; newer ones make and drop many items in the meantime
+  for (int round = 0; round < 3; ++round) {
+    WorkspaceParams params;
+    params.capacity = 100;
+    auto other = pings(params);
+    for (int i = 0; i < 2000; ++i) other->post(Ping(-1), located(99, 99));
+    other->run_cycle();
+    EXPECT_EQ(other->stats().live_items, 100u);
+  }
+  for (std::size_t k = 0; k < held.size(); ++k) {
+    const ItemView& v = held[k];
+    SCOPED_TRACE("item " + std::to_string(k));
+    EXPECT_EQ(v->id, expected[k].id);
+    EXPECT_EQ(v->is<Ping>() ? v->as<Ping>().n : 1000 + v->as<Composite>().sum, expected[k].n);
+    ASSERT_NE(v->index.primary(), nullptr);
+    EXPECT_EQ(*v->index.primary(), expected[k].where);
+    EXPECT_EQ(v->provenance, expected[k].provenance);
+    EXPECT_EQ(v->created_ms, expected[k].created);
+  }
+  const auto composite = std::find_if(held.begin(), held.end(),
+                                      [](const ItemView& v) { return v->is<Composite>(); });
+  ASSERT_NE(composite, held.end());
+  EXPECT_EQ((*composite)->provenance.size(), 300u);
+  held.clear();  // the last references: the first workspace's memory is let go here
+}
+
 }  // namespace
 }  // namespace cranium

@@ -233,8 +233,8 @@ Submission WorkspaceCore::prepare(std::uint32_t type_index,
   const ItemType type = types_[type_index].type;
   // filled in place, so that the index is copied once; id, salience and times are the commit's
   // (default-initialised, not value-initialised: the index's unused storage is not zeroed
-  // only to be overwritten by the copy)
-  auto item = std::make_shared_for_overwrite<ContentItem>();
+  // only to be overwritten by the copy); in a block of this workspace's pool
+  auto item = std::allocate_shared_for_overwrite<ContentItem>(ItemAllocator<ContentItem>(pool_.get()));
   item->type = type;
   item->index = options.index;
   item->signal = options.signal.value_or(type->signal);

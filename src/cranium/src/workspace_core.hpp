@@ -25,6 +25,7 @@
 #include "cranium/processor.hpp"
 #include "cranium/workspace.hpp"
 #include "activation.hpp"
+#include "item_pool.hpp"
 #include "item_store.hpp"
 #include "ordered_queue.hpp"
 #include "trace_writer.hpp"
@@ -251,6 +252,10 @@ class WorkspaceCore : public TaskOwner {
   void forward_locked(std::uint32_t link, const StoredItem& s, Effects& fx);
   std::string_view link_producer(const std::string& source);
   void add_source(WorkspaceCore& source);
+
+  // the memory of this workspace's items; declared first, so that it is closed last, after
+  // every item that the workspace itself holds has been let go (see item_pool.hpp)
+  ItemPoolHandle pool_;
 
   // description
   const std::string name_;
