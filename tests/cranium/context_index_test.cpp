@@ -61,6 +61,50 @@ TEST(ContextIndex, RejectsDimensionsPastTheMaximum) {
   EXPECT_NO_THROW(index.set(Dimension("a"), 2.0));  // replacing still works when full
 }
 
+// A copy writes only the entries in use: it must still give every one of them, with the
+// time, and copying a smaller index over a fuller one must leave only the smaller one's.
+TEST(ContextIndex, CopiesKeepEveryEntryAndAssignmentReplacesAFullerIndex) {
+  ContextIndex full;
+  for (std::size_t i = 0; i < ContextIndex::kMaxReferents; ++i) {
+    full.add_referent({static_cast<double>(i), -1.0 * static_cast<double>(i), 0.5});
+  }
+  const char* names[] = {"a", "b", "c", "d", "e", "f"};
+  for (std::size_t i = 0; i < ContextIndex::kMaxDimensions; ++i) {
+    full.set(Dimension(names[i]), 10.0 + static_cast<double>(i));
+  }
+  full.set_time(1234);
+
+  const ContextIndex copy(full);
+  ASSERT_EQ(copy.referents().size(), ContextIndex::kMaxReferents);
+  for (std::size_t i = 0; i < ContextIndex::kMaxReferents; ++i) {
+    EXPECT_EQ(copy.referents()[i], full.referents()[i]) << "referent " << i;
+  }
+  ASSERT_EQ(copy.dimension_count(), ContextIndex::kMaxDimensions);
+  for (std::size_t i = 0; i < ContextIndex::kMaxDimensions; ++i) {
+    EXPECT_EQ(copy.dimension(i).first.name(), names[i]);
+    EXPECT_EQ(copy.get(Dimension(names[i])), 10.0 + static_cast<double>(i));
+  }
+  EXPECT_EQ(copy.time(), 1234);
+
+  ContextIndex target = full;
+  ContextIndex small;
+  small.add_referent({7, 8, 9}).set(kHue, 0.25);
+  target = small;
+  ASSERT_EQ(target.referents().size(), 1u);
+  EXPECT_EQ(target.referents()[0], (Referent{7, 8, 9}));
+  EXPECT_EQ(target.dimension_count(), 1u);
+  EXPECT_EQ(target.get(kHue), 0.25);
+  EXPECT_EQ(target.get(Dimension("a")), std::nullopt);
+  EXPECT_EQ(target.time(), std::nullopt);
+  EXPECT_THROW((void)target.dimension(1), std::out_of_range);
+
+  target = full;  // and back: the fuller one's entries all return
+  EXPECT_EQ(target.referents().size(), ContextIndex::kMaxReferents);
+  EXPECT_EQ(target.referents()[3], full.referents()[3]);
+  EXPECT_EQ(target.get(Dimension("f")), 15.0);
+  EXPECT_EQ(target.time(), 1234);
+}
+
 TEST(ContextIndex, TimeIsOptional) {
   ContextIndex index;
   EXPECT_EQ(index.time(), std::nullopt);

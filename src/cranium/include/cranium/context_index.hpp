@@ -4,7 +4,8 @@
 // A context index is an n-dimensional record: up to kMaxReferents j-referent vectors (the
 // first is the primary referent j; the others give the extent, e.g. left and right), an
 // optional timestamp, and up to kMaxDimensions further named scalar dimensions. Storage is
-// inline: building and copying an index never allocates.
+// inline: building and copying an index never allocates, and a copy writes only the
+// entries in use (most indexes use one or two referents of the room for ten entries).
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -51,6 +52,11 @@ class ContextIndex {
   static constexpr std::size_t kMaxDimensions = 6;
 
   ContextIndex() = default;
+  ContextIndex(const ContextIndex& other) noexcept { copy_from(other); }
+  ContextIndex& operator=(const ContextIndex& other) noexcept {
+    copy_from(other);
+    return *this;
+  }
 
   // Appends a j-referent; the first one added is the primary referent.
   // Throws std::length_error past kMaxReferents.
@@ -81,12 +87,21 @@ class ContextIndex {
     Slots() {}
     T at[N];
   };
-  Slots<Referent, kMaxReferents> referents_;
-  Slots<NamedValue, kMaxDimensions> dimensions_;
+  void copy_from(const ContextIndex& other) noexcept {
+    referent_count_ = other.referent_count_;
+    dimension_count_ = other.dimension_count_;
+    has_time_ = other.has_time_;
+    time_ = other.time_;
+    for (std::size_t i = 0; i < referent_count_; ++i) referents_.at[i] = other.referents_.at[i];
+    for (std::size_t i = 0; i < dimension_count_; ++i) dimensions_.at[i] = other.dimensions_.at[i];
+  }
+  // the counts first: an index with a referent or two is read and written in one cache line
   std::uint8_t referent_count_ = 0;
   std::uint8_t dimension_count_ = 0;
   bool has_time_ = false;
   TimeMs time_ = 0;
+  Slots<Referent, kMaxReferents> referents_;
+  Slots<NamedValue, kMaxDimensions> dimensions_;
 };
 
 // How distance turns into contextual relevance in [0, 1]; relevance falls as distance grows.

@@ -68,17 +68,19 @@ ItemType type_of() {
 
 // An item as committed to a workspace. Immutable once committed; shared by reference count so
 // that a processor can keep reading an item that the workspace has since evicted.
+// (Fields in the order they are used: what letting an item go touches first, the index,
+// whose unused room is never touched, last.)
 struct ContentItem {
+  std::shared_ptr<const Payload> payload;
+  std::vector<ItemId> provenance;  // the items it was made from
   ItemId id = 0;
   ItemType type = nullptr;
-  ContextIndex index;              // J / CJ / I / CI index; index.time() defaults to created_ms
   Signal signal = Signal::none;
   double salience = 0.0;           // activation at creation, before context and decay
   TimeMs created_ms = 0;
   TimeMs expires_ms = 0;
   std::string_view producer;       // processor, source or link name; owned by the workspace
-  std::vector<ItemId> provenance;  // the items it was made from
-  std::shared_ptr<const Payload> payload;
+  ContextIndex index;              // J / CJ / I / CI index; index.time() defaults to created_ms
 
   template <class T>
   bool is() const { return type == type_of<T>(); }
