@@ -104,7 +104,7 @@ std::filesystem::path final_coverage_against(const SweepResults& r, std::size_t 
     for (const auto& [x, c] : points) {
       std::vector<double> finals;
       for (const EpisodeRecord* record : c->complete) {
-        if (const std::optional<double> v = metric_value(record->metrics, metric_columns().front())) finals.push_back(*v);
+        if (const std::optional<double> v = column_value(record->metrics, metric_columns().front())) finals.push_back(*v);
       }
       if (!finals.empty()) add_point(series, x, finals);
     }

@@ -123,7 +123,7 @@ const std::vector<MetricColumn>& metric_columns() {
   return columns;
 }
 
-std::optional<double> metric_value(const nlohmann::json& metrics, const MetricColumn& column) {
+std::optional<double> column_value(const nlohmann::json& metrics, const MetricColumn& column) {
   if (!metrics.is_object()) return std::nullopt;
   const nlohmann::json::json_pointer pointer(column.pointer);
   if (!metrics.contains(pointer)) return std::nullopt;

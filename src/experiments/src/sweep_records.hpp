@@ -54,6 +54,6 @@ struct MetricColumn {
 };
 const std::vector<MetricColumn>& metric_columns();
 // The column's value in `metrics`; nothing if it is null or absent.
-std::optional<double> metric_value(const nlohmann::json& metrics, const MetricColumn& column);
+std::optional<double> column_value(const nlohmann::json& metrics, const MetricColumn& column);
 
 }  // namespace experiments::detail

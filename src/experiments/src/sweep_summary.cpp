@@ -49,7 +49,7 @@ SweepResults read_results(const std::filesystem::path& dir) {
     for (const MetricColumn& column : metric_columns()) {
       std::vector<double> values;
       for (const EpisodeRecord* record : c.complete) {
-        if (const std::optional<double> v = metric_value(record->metrics, column)) values.push_back(*v);
+        if (const std::optional<double> v = column_value(record->metrics, column)) values.push_back(*v);
       }
       c.metrics.push_back(describe(values));
     }
@@ -71,7 +71,7 @@ std::string summary_csv(const SweepResults& r) {
     row.push_back(std::to_string(e.seed));
     row.push_back(r.records[i].status);
     row.push_back(r.records[i].message);
-    for (const MetricColumn& column : metric_columns()) row.push_back(number_field(metric_value(r.records[i].metrics, column)));
+    for (const MetricColumn& column : metric_columns()) row.push_back(number_field(column_value(r.records[i].metrics, column)));
     add_row(csv, row);
   }
   return csv;
