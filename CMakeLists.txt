@@ -30,6 +30,13 @@ if(NOT CERA_SANITIZER STREQUAL "")
 endif()
 
 add_compile_options(-Wall -Wextra)
+# A unity build (-DCMAKE_UNITY_BUILD=ON, scripts/build.sh's default) compiles each .cpp inside one
+# generated file, where GCC takes a class defined in a .cpp for one a header could give several
+# translation units, and warns about its anonymous-namespace members. Each .cpp is still in
+# exactly one translation unit, so the hazard it warns of does not exist there.
+if(CMAKE_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-subobject-linkage)
+endif()
 
 # ccache, where installed, shares objects between build trees (sanitizer and plain builds,
 # several helpers' trees); CCACHE_BASEDIR makes its keys independent of the tree's path.

@@ -7,8 +7,6 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bash "$root/scripts/setup.sh"
 build="$root/build"
-mkdir -p "$build"
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo > "$build/configure.log" 2>&1 \
-  || { cat "$build/configure.log"; exit 1; }
-cmake --build "$build" --target cera_cli -j "$(nproc)"
+# the same configuration as the test command's plain tree, so neither rebuilds the other's work
+BUILD_TARGETS=cera_cli bash "$root/scripts/build.sh" "$build"
 exec "$build/src/experiments/cera" run --out "$root/results/default" "$@"
