@@ -7,9 +7,9 @@
 #      (build-tsan/) and runs those tests.
 # Suppressions (one comment per entry) are in cmake/sanitizers/. Prints each stage's wall time.
 # CERA_TEST_STAGES picks stages: "plain tsan" (the default), "plain asan tsan" for all three,
-# "plain" for the quick local run. The ASan stage is not in the default: on a clean clone of
-# this 2-core machine its build took 1248 s and its tests 505 s (under load), which would take
-# the default run past 20 minutes (issue 7 note).
+# "plain" for the quick local run. The ASan stage is not in the default: on a fresh clone on an
+# idle 2-core machine it took 398 s to build and 317 s to test, beside 641 s for the default two
+# stages; all three (1356 s) would pass the 20 minutes CI is kept under (issue 7 note).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 stages="${CERA_TEST_STAGES:-plain tsan}"
