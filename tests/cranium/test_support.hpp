@@ -70,6 +70,14 @@ inline std::unique_ptr<SpecializedProcessor> processor(std::string name, Ports p
   return std::make_unique<FnProcessor>(std::move(name), std::move(ports), std::move(fn));
 }
 
+// "echo": a Pong(n * factor) for every Ping(n) it is handed (the workspaces' simplest relay).
+inline std::unique_ptr<SpecializedProcessor> echo_pings_as_pongs(int factor = 1) {
+  return processor("echo", {.inputs = {type_of<Ping>()}, .outputs = {type_of<Pong>()}},
+                   [factor](ProcessorContext& ctx, std::span<const ItemView> in) {
+                     for (const ItemView& v : in) ctx.post(Pong(v->as<Ping>().n * factor));
+                   });
+}
+
 // A processor that records every input it is handed (not thread-safe: rounds tests only).
 struct Recorder {
   std::vector<std::vector<ItemView>> calls;

@@ -108,10 +108,7 @@ TEST_F(CompetitionTest, ContextCommandChangesWhoWins) {
 TEST_F(CompetitionTest, ObserversSeeEveryCommittedItemOfTheirTypeInCommitOrder) {
   auto ws = builder("physical")
                 .accept_external<Ping>()
-                .add(processor("echo", {.inputs = {type_of<Ping>()}, .outputs = {type_of<Pong>()}},
-                               [](ProcessorContext& ctx, std::span<const ItemView> in) {
-                                 for (const ItemView& v : in) ctx.post(Pong(v->as<Ping>().n * 10));
-                               }))
+                .add(echo_pings_as_pongs(10))
                 .build();
   std::vector<int> pings, pongs;
   std::vector<std::size_t> live_when_seen;

@@ -250,10 +250,7 @@ TEST(FreeRunning, CommitsAtOnceAndRunsProcessorsWithoutACycle) {
   auto ws = WorkspaceBuilder("physical", clock, pool)
                 .set_scheduling(Scheduling::free_running)
                 .accept_external<Ping>()
-                .add(processor("echo", {.inputs = {type_of<Ping>()}, .outputs = {type_of<Pong>()}},
-                               [](ProcessorContext& ctx, std::span<const ItemView> in) {
-                                 for (const ItemView& v : in) ctx.post(Pong(v->as<Ping>().n));
-                               }))
+                .add(echo_pings_as_pongs())
                 .build();
   EXPECT_EQ(ws->scheduling(), Scheduling::free_running);
   ws->post(Ping(5));
@@ -600,10 +597,7 @@ TEST(FreeRunning, LinksForwardFromWorkerThreads) {
   auto physical = WorkspaceBuilder("physical", clock, pool)
                       .set_scheduling(Scheduling::free_running)
                       .accept_external<Ping>()
-                      .add(processor("echo", {.inputs = {type_of<Ping>()}, .outputs = {type_of<Pong>()}},
-                                     [](ProcessorContext& ctx, std::span<const ItemView> in) {
-                                       for (const ItemView& v : in) ctx.post(Pong(v->as<Ping>().n));
-                                     }))
+                      .add(echo_pings_as_pongs())
                       .build();
   physical->link(*mission, {type_of<Pong>()}, LinkPolicy::every_item);
   std::atomic<int> observed{0};
@@ -701,10 +695,7 @@ TEST(FreeRunning, ItemsLetGoOnOtherThreadsWhileTheirWorkspaceIsDestroyed) {
     auto ws = WorkspaceBuilder("physical", clock, pool)
                   .set_scheduling(Scheduling::free_running)
                   .accept_external<Ping>()
-                  .add(processor("echo", {.inputs = {type_of<Ping>()}, .outputs = {type_of<Pong>()}},
-                                 [](ProcessorContext& ctx, std::span<const ItemView> in) {
-                                   for (const ItemView& v : in) ctx.post(Pong(v->as<Ping>().n));
-                                 }))
+                  .add(echo_pings_as_pongs())
                   .build();
     ws->observe(type_of<Pong>(), [&](const ItemView& v) {
       std::lock_guard lock(seen_mutex);
