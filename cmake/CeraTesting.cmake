@@ -2,6 +2,23 @@
 # Builds one GoogleTest executable and registers each of its tests with CTest; the target
 # cera_tests_<label> depends on every such executable with that label.
 include(GoogleTest)
+
+# Test code is compiled for build time, not speed: the code under test lives in the libraries
+# (built -O2). -O1 -g1 and a precompiled GoogleTest header roughly halve a test file's compile
+# time, which is most of the test command's wall time on a 2-core CI machine.
+set(CERA_TEST_COMPILE_OPTIONS $<$<CONFIG:RelWithDebInfo>:-O1 -g1>)
+# The precompiled header is built once per tree and reused by every test program (each program
+# compiling its own took 5-7 CPU seconds, 15 times per tree); the flags that shape it are the
+# ones every test program gets.
+if(NOT TARGET cera_gtest_pch)
+  file(WRITE "${CMAKE_BINARY_DIR}/cera_gtest_pch.cpp" "// builds the precompiled GoogleTest header\n")
+  add_library(cera_gtest_pch OBJECT "${CMAKE_BINARY_DIR}/cera_gtest_pch.cpp")
+  target_link_libraries(cera_gtest_pch PRIVATE GTest::gtest)
+  target_compile_definitions(cera_gtest_pch PRIVATE CERA_SOURCE_DIR="${CERA_SOURCE_DIR}")
+  target_compile_options(cera_gtest_pch PRIVATE ${CERA_TEST_COMPILE_OPTIONS})
+  target_precompile_headers(cera_gtest_pch PRIVATE <gtest/gtest.h>)
+endif()
+
 function(cera_add_gtest)
   cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   if(NOT T_TIMEOUT)
@@ -10,11 +27,8 @@ function(cera_add_gtest)
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${T_NAME} PRIVATE CERA_SOURCE_DIR="${CERA_SOURCE_DIR}")
-  # Test code is compiled for build time, not speed: the code under test lives in the libraries
-  # (built -O2). -O1 -g1 and a precompiled GoogleTest header roughly halve a test file's compile
-  # time, which is most of the test command's wall time on a 2-core CI machine.
-  target_compile_options(${T_NAME} PRIVATE $<$<CONFIG:RelWithDebInfo>:-O1 -g1>)
-  target_precompile_headers(${T_NAME} PRIVATE <gtest/gtest.h>)
+  target_compile_options(${T_NAME} PRIVATE ${CERA_TEST_COMPILE_OPTIONS})
+  target_precompile_headers(${T_NAME} REUSE_FROM cera_gtest_pch)
   # cera_tests_<label> builds every test program with that label (the sanitizer stages of
   # scripts/run_tests.sh build only what they run: cmake --build ... --target cera_tests_threaded)
   foreach(label ${T_LABELS})
