@@ -19,7 +19,9 @@
 namespace experiments {
 namespace {
 
-constexpr double kEpisodeSeconds = 20.0;
+// Long enough for every layer to post and the robot to move a few metres (~2.7 m); whole
+// episodes are the slowest tests under the sanitizers, and these tests run several each.
+constexpr double kEpisodeSeconds = 10.0;
 
 // A short lockstep episode in the office, no video unless asked.
 Scenario short_office(double seconds = kEpisodeSeconds) {
@@ -79,8 +81,8 @@ TEST(LockstepEpisode, WritesEveryOutputAndNoTemporaryFile) {
   EXPECT_EQ(m["mode"], "lockstep");
   EXPECT_EQ(m["sim_time_s"], kEpisodeSeconds);
   EXPECT_GT(m["wall_time_s"].get<double>(), 0.0);
-  EXPECT_EQ(m["steps"], 10000);
-  EXPECT_EQ(m["cycles"], 2000);
+  EXPECT_EQ(m["steps"], static_cast<int>(kEpisodeSeconds * 500));  // 2 ms physics steps
+  EXPECT_EQ(m["cycles"], static_cast<int>(kEpisodeSeconds * 100));  // a CERA cycle every 10 ms
   EXPECT_GT(m["reachable_area_m2"].get<double>(), 50.0);   // the office's free floor, 12 m x 9 m less walls
   EXPECT_LT(m["reachable_area_m2"].get<double>(), 108.0);
   const double coverage = m["coverage_final"];
@@ -97,7 +99,7 @@ TEST(LockstepEpisode, WritesEveryOutputAndNoTemporaryFile) {
   if (!m["reflex_latency_ms"]["max"].is_null()) {
     EXPECT_LT(m["reflex_latency_ms"]["max"].get<double>(), 10.0);  // within a cycle
   }
-  EXPECT_GT(m["counts"]["core_cycles"].get<int>(), 150);
+  EXPECT_GT(m["counts"]["core_cycles"].get<int>(), 7.5 * kEpisodeSeconds);  // 10 per second
   EXPECT_GT(m["counts"]["physical"]["posted"].get<int>(), 1000);
   EXPECT_GT(m["counts"]["mission"]["posted"].get<int>(), 10);
   EXPECT_GT(m["counts"]["motor_commands"].get<int>(), 0);
