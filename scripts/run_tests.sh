@@ -1,18 +1,20 @@
 #!/usr/bin/env bash
 # The test command (README, .ci/run): installs the Debian packages that are missing, then
-#   1. builds everything (RelWithDebInfo, build/) and runs every test;
-#   2. builds the test programs under AddressSanitizer + UndefinedBehaviorSanitizer
+#   1. "program": builds the cera program and the benchmarks as the main command does
+#      (RelWithDebInfo, build/) and runs the regression scenarios with it (ctest -L regression);
+#   2. "asan": builds every test program under AddressSanitizer + UndefinedBehaviorSanitizer
 #      (build-asan/, no benchmarks) and runs every test there;
-#   3. builds only the programs holding tests labelled "threaded" under ThreadSanitizer
+#   3. "tsan": builds only the programs holding tests labelled "threaded" under ThreadSanitizer
 #      (build-tsan/) and runs those tests.
+# Every test runs under ASan+UBSan rather than once more in the plain build: the three stages
+# must fit the 20 minutes CI is kept under on a 2-core machine (issue 7 note), and the plain
+# -O2 program is still run end to end by the regression scenarios.
 # Suppressions (one comment per entry) are in cmake/sanitizers/. Prints each stage's wall time.
-# CERA_TEST_STAGES picks stages: "plain tsan" (the default), "plain asan tsan" for all three,
-# "plain" for the quick local run. The ASan stage is not in the default: on a fresh clone on an
-# idle 2-core machine it took 398 s to build and 317 s to test, beside 641 s for the default two
-# stages; all three (1356 s) would pass the 20 minutes CI is kept under (issue 7 note).
+# CERA_TEST_STAGES picks stages: "program asan tsan" (the default); "plain" builds everything in
+# build/ and runs every test there (the quick local run, no sanitizer).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-stages="${CERA_TEST_STAGES:-plain tsan}"
+stages="${CERA_TEST_STAGES:-program asan tsan}"
 jobs="$(nproc)"
 timings=()
 
@@ -36,6 +38,10 @@ export LSAN_OPTIONS="suppressions=$supp/lsan.supp"
 export TSAN_OPTIONS="suppressions=$supp/tsan.supp:second_deadlock_stack=1"
 
 stage setup bash "$root/scripts/setup.sh"
+if [[ " $stages " == *" program "* ]]; then
+  stage "build program" env BUILD_TARGETS="cera_cli cera_benchmarks" bash "$root/scripts/build.sh" "$root/build"
+  stage "regression" ctest --test-dir "$root/build" --output-on-failure -j "$jobs" -L regression
+fi
 if [[ " $stages " == *" plain "* ]]; then
   stage "build" bash "$root/scripts/build.sh" "$root/build"
   stage "test" ctest --test-dir "$root/build" --output-on-failure -j "$jobs"
