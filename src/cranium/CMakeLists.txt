@@ -6,6 +6,7 @@ add_library(cranium
   src/item.cpp
   src/item_store.cpp
   src/json_writer.cpp
+  src/producer_names.cpp
   src/trace.cpp
   src/trace_writer.cpp
   src/workspace.cpp

@@ -867,6 +867,7 @@ TEST_F(WorkspaceTest, ItemsHeldByAReaderStayWholeAfterTheirWorkspaceIsGone) {
     Referent where;
     std::vector<ItemId> provenance;
     TimeMs created;
+    std::string producer;
   };
   std::vector<ItemView> held;
   std::vector<Expected> expected;
@@ -889,7 +890,7 @@ TEST_F(WorkspaceTest, ItemsHeldByAReaderStayWholeAfterTheirWorkspaceIsGone) {
     ASSERT_EQ(held.size(), 301u);
     for (const ItemView& v : held) {
       const int n = v->is<Ping>() ? v->as<Ping>().n : 1000 + v->as<Composite>().sum;
-      expected.push_back({v->id, n, *v->index.primary(), v->provenance, v->created_ms});
+      expected.push_back({v->id, n, *v->index.primary(), v->provenance, v->created_ms, std::string(v->producer)});
     }
   }
   // the first workspace is gone; newer ones make and drop many items in the meantime
@@ -910,6 +911,8 @@ TEST_F(WorkspaceTest, ItemsHeldByAReaderStayWholeAfterTheirWorkspaceIsGone) {
     EXPECT_EQ(*v->index.primary(), expected[k].where);
     EXPECT_EQ(v->provenance, expected[k].provenance);
     EXPECT_EQ(v->created_ms, expected[k].created);
+    EXPECT_EQ(v->producer, expected[k].producer);  // the processor and the workspace are gone too
+    EXPECT_EQ(v->producer, v->is<Ping>() ? "sonar" : "composer");
   }
   const auto composite = std::find_if(held.begin(), held.end(),
                                       [](const ItemView& v) { return v->is<Composite>(); });

@@ -9,6 +9,7 @@
 
 #include "activation.hpp"
 #include "checks.hpp"
+#include "producer_names.hpp"
 #include "spin_lock.hpp"
 #include "workspace_core.hpp"
 
@@ -157,7 +158,7 @@ void WorkspaceCore::shutdown() {
 
 ProcessorSlot::ProcessorSlot(WorkspaceCore& w, std::uint32_t i,
                              std::unique_ptr<SpecializedProcessor> p, Ports declared)
-    : ws(w), index(i), processor(std::move(p)), ports(std::move(declared)) {}
+    : ws(w), index(i), processor(std::move(p)), producer(producer_name(processor->name())), ports(std::move(declared)) {}
 
 // --- posting ----------------------------------------------------------------------------
 
@@ -207,7 +208,7 @@ void WorkspaceCore::post_from(ProcessorSlot& slot, ItemType type,
   check_submission(type, payload.get(), options);
   // rounds: committed at the end of the round; free running: when the invocation ends (with
   // its other posts and the hand-over of the next input, in one critical section)
-  slot.outbox.push_back(prepare(t, std::move(payload), options, slot.processor->name()));
+  slot.outbox.push_back(prepare(t, std::move(payload), options, slot.producer));
   if (scheduling_ == Scheduling::free_running && slot.outbox.size() >= kMaxOutbox) commit_outbox(slot);
 }
 

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "checks.hpp"
+#include "producer_names.hpp"
 #include "workspace_core.hpp"
 
 namespace cranium {
@@ -143,9 +144,9 @@ std::unique_ptr<Workspace> WorkspaceBuilder::build() {
     detail::TypeInfo& info = types.intern(type);
     if (info.external_source && *info.external_source != source) {
       throw WiringError(ws + "type '" + detail::type_name(type) + "' is accepted from two sources, '" +
-                        *info.external_source + "' and '" + source + "'");
+                        std::string(*info.external_source) + "' and '" + source + "'");
     }
-    info.external_source = source;
+    info.external_source = detail::producer_name(source);
   }
   std::unordered_set<ItemType> written;
   for (const Ports& p : ports) {

@@ -6,6 +6,7 @@
 
 #include "activation.hpp"
 #include "checks.hpp"
+#include "producer_names.hpp"
 #include "workspace_core.hpp"
 
 namespace cranium::detail {
@@ -87,7 +88,7 @@ void WorkspaceCore::link(WorkspaceCore& target, const std::vector<ItemType>& typ
     }
     source_types.push_back(here);
   }
-  const std::string_view producer = target.link_producer(name_);
+  const std::string_view producer = producer_name("link:" + name_);
   target.add_source(*this);
   std::lock_guard lock(mutex_);
   const auto index = static_cast<std::uint32_t>(links_.size());
@@ -102,15 +103,6 @@ void WorkspaceCore::link(WorkspaceCore& target, const std::vector<ItemType>& typ
 void WorkspaceCore::add_source(WorkspaceCore& source) {
   std::lock_guard lock(mutex_);
   if (std::find(sources_.begin(), sources_.end(), &source) == sources_.end()) sources_.push_back(&source);
-}
-
-std::string_view WorkspaceCore::link_producer(const std::string& source) {
-  const std::string name = "link:" + source;
-  std::lock_guard lock(mutex_);
-  for (const std::string& existing : link_producers_) {
-    if (existing == name) return existing;
-  }
-  return link_producers_.emplace_back(name);
 }
 
 void WorkspaceCore::on_winners(std::function<void(std::span<const ItemView>)> listener) {

@@ -48,7 +48,7 @@ struct Submission {
 
 struct Forward {
   WorkspaceCore* target = nullptr;
-  std::string_view producer;  // "link:<source>", owned by the target
+  std::string_view producer;  // "link:<source>" (producer_name())
   ItemPtr item;
 };
 
@@ -85,7 +85,7 @@ struct Link {
 struct TypeInfo {
   ItemType type = nullptr;
   std::vector<std::uint32_t> consumers;       // processor slots with this type as an input
-  std::optional<std::string> external_source; // accepted from outside, under this producer
+  std::optional<std::string_view> external_source; // accepted from outside, under this producer (producer_name())
   bool competes = true;
   std::vector<std::uint32_t> every_item_links;  // indexes into WorkspaceCore::links_
   std::vector<std::uint32_t> winner_links;
@@ -112,6 +112,7 @@ class ProcessorSlot final : public ProcessorContext {
   WorkspaceCore& ws;
   const std::uint32_t index;  // registration order
   const std::unique_ptr<SpecializedProcessor> processor;
+  const std::string_view producer;  // the processor's name as its items carry it (producer_name())
   const Ports ports;
   std::vector<std::pair<ItemType, std::uint32_t>> outputs;  // declared type -> type index
 
@@ -250,7 +251,6 @@ class WorkspaceCore : public TaskOwner {
   // competition and links (workspace_competition.cpp)
   std::vector<ItemView> compete_locked(TimeMs now, Effects& fx);
   void forward_locked(std::uint32_t link, const StoredItem& s, Effects& fx);
-  std::string_view link_producer(const std::string& source);
   void add_source(WorkspaceCore& source);
 
   // the memory of this workspace's items; declared first, so that it is closed last, after
@@ -308,7 +308,6 @@ class WorkspaceCore : public TaskOwner {
   // forwards taken under a source's lock and not yet received here: counted up under the
   // source's lock, down under this one's
   std::atomic<std::size_t> forwards_in_flight_{0};
-  std::deque<std::string> link_producers_;  // "link:<source>" names; a deque keeps them put
   std::vector<std::shared_ptr<const std::function<void(std::span<const ItemView>)>>> listeners_;
   std::vector<ItemId> last_winners_;        // sorted, to trace only changes of the winner set
   struct Candidate {

@@ -79,7 +79,7 @@ struct ContentItem {
   double salience = 0.0;           // activation at creation, before context and decay
   TimeMs created_ms = 0;
   TimeMs expires_ms = 0;
-  std::string_view producer;       // processor, source or link name; owned by the workspace
+  std::string_view producer;       // processor, source or link name; valid for the process's life
   ContextIndex index;              // J / CJ / I / CI index; index.time() defaults to created_ms
 
   template <class T>
