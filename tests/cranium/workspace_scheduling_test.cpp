@@ -660,6 +660,38 @@ TEST(FreeRunning, DestroyingALinkTargetWhileItsSourceForwardsRemovesTheLink) {
   }
 }
 
+// A forward is counted in its target until it has been delivered, and the target waits for
+// the count before it goes. Delivering one can throw (here the target's observer does): the
+// exception reaches whoever posted, and the forward still counts as delivered.
+TEST(FreeRunning, AnObserverThrowingInALinkTargetReachesThePosterAndTheTargetCanStillGo) {
+  AgentClock clock;
+  ThreadPoolExecutor pool(1);
+  const auto build = [&](const std::string& name) {
+    return WorkspaceBuilder(name, clock, pool).set_scheduling(Scheduling::free_running).accept_external<Ping>().build();
+  };
+  auto source = build("physical");
+  auto target = build("mission");
+  source->link(*target, {type_of<Ping>()}, LinkPolicy::every_item);
+  target->observe(type_of<Ping>(), [](const ItemView&) { throw std::runtime_error("observer failed"); });
+  EXPECT_THROW(source->post(Ping(1)), std::runtime_error);
+  EXPECT_EQ(source->stats().forwarded, 1u);
+  EXPECT_EQ(target->stats().posted, 1u);  // committed before its observer threw
+
+  std::atomic<bool> gone{false};
+  std::thread destroy([&] {
+    target.reset();
+    gone = true;
+  });
+  for (int i = 0; i < 1000 && !gone; ++i) std::this_thread::sleep_for(10ms);
+  if (!gone) {
+    destroy.detach();  // stuck for good; failing beats hanging the suite
+    FAIL() << "destroying the target waits for a forward that was delivered";
+  }
+  destroy.join();
+  source->post(Ping(2));  // the link went with the target
+  EXPECT_EQ(source->stats().forwarded, 1u);
+}
+
 TEST(FreeRunning, DestroyingTheWorkspaceWaitsForItsRunningTasks) {
   AgentClock clock;
   ThreadPoolExecutor pool(2);

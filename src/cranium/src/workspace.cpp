@@ -334,9 +334,23 @@ void WorkspaceCore::evict_to_capacity_locked(TimeMs now, Effects& fx) {
 
 void WorkspaceCore::flush(Effects& fx) {
   for (const Task& task : fx.tasks) executor_.submit(task);
+  // Each forward is counted in its target, which waits for the count before it goes: every one
+  // is marked done, also when delivering it or an earlier one throws (a target's observer may);
+  // after a throw the rest are not delivered and the exception goes on to the poster.
+  std::exception_ptr error;
   for (const Forward& f : fx.forwards) {
-    f.target->receive_forward(*f.item, f.producer);
+    if (!error) {
+      try {
+        f.target->receive_forward(*f.item, f.producer);
+      } catch (...) {
+        error = std::current_exception();
+      }
+    }
     f.target->forward_done();
+  }
+  if (error) {
+    fx.clear();
+    std::rethrow_exception(error);
   }
   for (const Observation& o : fx.observations) (*o.observer)(o.item);
   fx.clear();
