@@ -1,8 +1,9 @@
 # render: the off-screen OSMesa renderer (render thread, chase camera, sonar cones, bumper
 # lights, map inset and text overlays, H.264 MP4 writer) and the end-of-episode map.png and
-# coverage.png writers.
+# coverage.png writers (PNG through libpng).
 find_package(mujoco REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio)
+find_package(PNG REQUIRED)
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
 find_library(OSMESA_LIBRARY OSMesa REQUIRED)
 
@@ -27,4 +28,4 @@ target_include_directories(render
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${OSMESA_INCLUDE_DIR})
 target_link_libraries(render
   PUBLIC mujoco::mujoco
-  PRIVATE ${OSMESA_LIBRARY} opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio Threads::Threads)
+  PRIVATE ${OSMESA_LIBRARY} opencv_core opencv_imgproc opencv_videoio PNG::PNG Threads::Threads)

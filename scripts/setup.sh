@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   cmake g++ make pkg-config
   libmujoco-dev libmujoco-samples libqhull-dev
-  libosmesa6-dev libeigen3-dev libopencv-dev libtinyxml2-dev
+  libosmesa6-dev libeigen3-dev libopencv-dev libpng-dev libtinyxml2-dev
   libgtest-dev nlohmann-json3-dev
   ffmpeg
   clang libclang-rt-14-dev

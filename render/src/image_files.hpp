@@ -13,7 +13,8 @@ std::string coverage_label(double coverage);
 // `value` with `decimals` digits after the point.
 std::string fixed(double value, int decimals);
 
-// Writes `image` as PNG; throws std::runtime_error naming the file when it cannot.
+// Writes `image` (8-bit grey, BGR or BGRA; any row stride) as PNG through libpng; throws
+// std::runtime_error with one line naming the file when it cannot.
 void write_png(const std::filesystem::path& path, const cv::Mat& image);
 
 }  // namespace render::detail

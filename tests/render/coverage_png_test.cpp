@@ -5,10 +5,10 @@
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "expect_error.hpp"
+#include "png_file.hpp"
 #include "temp_dir.hpp"
 
 namespace render {
@@ -45,7 +45,7 @@ TEST(CoveragePng, HasTheRequestedSize) {
   options.width = 640;
   options.height = 400;
   write_coverage_png(dir / "coverage.png", rising(50, 60.0), options);
-  const cv::Mat image = cv::imread((dir / "coverage.png").string());
+  const cv::Mat image = test_support::read_png(dir / "coverage.png");
   ASSERT_FALSE(image.empty());
   EXPECT_EQ(image.cols, 640);
   EXPECT_EQ(image.rows, 400);
@@ -55,7 +55,7 @@ TEST(CoveragePng, CurveRisesWithCoverage) {
   TempDir dir;
   const CoveragePngOptions options;
   write_coverage_png(dir / "coverage.png", rising(100, 300.0), options);
-  const cv::Mat mask = curve_mask(cv::imread((dir / "coverage.png").string()), options.line);
+  const cv::Mat mask = curve_mask(test_support::read_png(dir / "coverage.png"), options.line);
   ASSERT_GT(cv::countNonZero(mask), 300);
   const double left = mean_curve_row(mask, 80, 200);
   const double right = mean_curve_row(mask, 600, 760);
@@ -68,14 +68,14 @@ TEST(CoveragePng, ConstantCoverageIsAFlatLine) {
   TempDir dir;
   const CoveragePngOptions options;
   write_coverage_png(dir / "coverage.png", std::vector<CoverageSample>{{0.0, 0.5}, {10.0, 0.5}, {20.0, 0.5}}, options);
-  const cv::Mat mask = curve_mask(cv::imread((dir / "coverage.png").string()), options.line);
+  const cv::Mat mask = curve_mask(test_support::read_png(dir / "coverage.png"), options.line);
   EXPECT_NEAR(mean_curve_row(mask, 100, 200), mean_curve_row(mask, 600, 700), 1.0);
 }
 
 TEST(CoveragePng, DrawsAxesTicksAndLabels) {
   TempDir dir;
   write_coverage_png(dir / "coverage.png", rising(20, 120.0));
-  const cv::Mat image = cv::imread((dir / "coverage.png").string());
+  const cv::Mat image = test_support::read_png(dir / "coverage.png");
   cv::Mat ink;
   cv::inRange(image, cv::Scalar(0, 0, 0), cv::Scalar(100, 100, 100), ink);
   const auto inked = [&](cv::Rect area) { return cv::countNonZero(ink(area)); };

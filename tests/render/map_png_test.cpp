@@ -4,9 +4,9 @@
 #include <stdexcept>
 
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include "expect_error.hpp"
+#include "png_file.hpp"
 #include "temp_dir.hpp"
 
 namespace render {
@@ -51,7 +51,7 @@ TEST(MapPng, HasTheDocumentedSize) {
   const ImageSize size = write_map_png(dir / "map.png", map, 0.5, options);
   EXPECT_EQ(size, (ImageSize{800, 640 + options.banner_px}));
   EXPECT_EQ(size, map_png_size(map.grid, options));
-  const cv::Mat image = cv::imread((dir / "map.png").string());
+  const cv::Mat image = test_support::read_png(dir / "map.png");
   ASSERT_FALSE(image.empty());
   EXPECT_EQ(image.cols, 800);
   EXPECT_EQ(image.rows, 640 + options.banner_px);
@@ -63,7 +63,7 @@ TEST(MapPng, ShadesCellsByOccupancy) {
   map.grid.cells[40 * 100 + 50] = 50;  // half-certain, in the room
   const MapPngOptions options;
   write_map_png(dir / "map.png", map, 0.5, options);
-  const cv::Mat image = cv::imread((dir / "map.png").string());
+  const cv::Mat image = test_support::read_png(dir / "map.png");
   const auto at = [&](int col, int row) { return cell_pixel(image, col, row, 8, options.banner_px, 80); };
   EXPECT_EQ(at(2, 2), bgr(options.style.unknown));
   EXPECT_EQ(at(30, 30), bgr(options.style.free));
@@ -80,7 +80,7 @@ TEST(MapPng, PathPixelsHaveThePathColour) {
   MapPngOptions options;
   options.style.path_thickness_px = 3;
   write_map_png(dir / "map.png", map, 0.25, options);
-  const cv::Mat image = cv::imread((dir / "map.png").string());
+  const cv::Mat image = test_support::read_png(dir / "map.png");
   // the path runs through the middle of cell row 40, from column 20 to 80
   for (int col = 25; col <= 75; col += 10) {
     const int x = col * 8 + 4;
@@ -103,8 +103,8 @@ TEST(MapPng, MarksTheRobotAttentionNoveltyAndTarget) {
   const MapPngOptions options;
   write_map_png(dir / "plain.png", plain, 0.5, options);
   write_map_png(dir / "marked.png", marked, 0.5, options);
-  const cv::Mat a = cv::imread((dir / "plain.png").string());
-  const cv::Mat b = cv::imread((dir / "marked.png").string());
+  const cv::Mat a = test_support::read_png(dir / "plain.png");
+  const cv::Mat b = test_support::read_png(dir / "marked.png");
   // each mark's colour appears at its place: cell (col, row) of map point (x, y) is ((x+5)/0.1, (y+4)/0.1)
   EXPECT_EQ(cell_pixel(b, 50, 40, 8, options.banner_px, 80), bgr(options.style.robot));
   EXPECT_EQ(cell_pixel(b, 30, 60, 8, options.banner_px, 80), bgr(options.style.novelty));
@@ -125,8 +125,8 @@ TEST(MapPng, WritesTheCoverageInTheBanner) {
   const MapPngOptions options;
   write_map_png(dir / "a.png", map, 0.724, options);
   write_map_png(dir / "b.png", map, 0.113, options);
-  const cv::Mat a = cv::imread((dir / "a.png").string());
-  const cv::Mat b = cv::imread((dir / "b.png").string());
+  const cv::Mat a = test_support::read_png(dir / "a.png");
+  const cv::Mat b = test_support::read_png(dir / "b.png");
   const cv::Rect banner(0, 0, a.cols, options.banner_px);
   cv::Mat dark;
   cv::inRange(a(banner), cv::Scalar(0, 0, 0), cv::Scalar(120, 120, 120), dark);
@@ -145,7 +145,7 @@ TEST(MapPng, DrawsAReadyGreyImageAsGiven) {
   MapPngOptions options;
   options.max_side_px = 40;  // 10 px per cell
   write_map_png(dir / "map.png", map, std::nan(""), options);
-  const cv::Mat image = cv::imread((dir / "map.png").string());
+  const cv::Mat image = test_support::read_png(dir / "map.png");
   EXPECT_EQ(cell_pixel(image, 1, 0, 10, options.banner_px, 2), cv::Vec3b(50, 50, 50));
   EXPECT_EQ(cell_pixel(image, 3, 1, 10, options.banner_px, 2), cv::Vec3b(255, 255, 255));
 }

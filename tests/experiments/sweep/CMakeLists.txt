@@ -1,7 +1,7 @@
 # Tests of cera sweep and cera compare (label "sweep"): the sweep file, the grid, statistics,
 # summaries and plots without episodes (fast), and the program with short episodes (episode).
 find_package(nlohmann_json 3 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)  # the plot tests read the PNGs back
+find_package(OpenCV REQUIRED COMPONENTS core)  # the plot tests read the PNGs back (tests/support)
 
 cera_add_gtest(NAME experiments_sweep_test
   SOURCES
@@ -12,7 +12,7 @@ cera_add_gtest(NAME experiments_sweep_test
     sweep_file_test.cpp
     sweep_grid_test.cpp
     sweep_merge_test.cpp
-  LIBS experiments render nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs
+  LIBS experiments render nlohmann_json::nlohmann_json opencv_core cera_test_support
   LABELS sweep experiments)
 
 cera_add_gtest(NAME experiments_sweep_program_test

@@ -1,10 +1,11 @@
 // The sweeps' line plots (render/line_plot.hpp, drawn by render/src/coverage_png.cpp with
 // coverage.png): curves where the data says, bands, categorical axes, bad input.
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/core.hpp>
 
 #include <gtest/gtest.h>
 
 #include "../experiments_test_support.hpp"
+#include "png_file.hpp"
 #include "render/line_plot.hpp"
 
 namespace render {
@@ -41,7 +42,7 @@ TEST(LinePlot, EachCurveIsDrawnAtItsLevelInItsColour) {
   plot.x_from_zero = true;
   plot.series = {flat(0.25, 0), flat(0.75, 1, 0.1)};
   write_line_plot_png(dir / "plot.png", plot);
-  const cv::Mat image = cv::imread((dir / "plot.png").string());
+  const cv::Mat image = test_support::read_png(dir / "plot.png");
   ASSERT_EQ(image.cols, 800);
   ASSERT_EQ(image.rows, 500);
   // the frame spans rows 40..445 for y in [1, 0]: 0.25 near row 344, 0.75 near row 141
@@ -70,7 +71,7 @@ TEST(LinePlot, ACategoricalAxisPutsOnePointPerCategory) {
   s.high = {0.15, 0.6, 1.0};
   plot.series = {s};
   write_line_plot_png(dir / "plot.png", plot);
-  const cv::Mat image = cv::imread((dir / "plot.png").string());
+  const cv::Mat image = test_support::read_png(dir / "plot.png");
   // three slots over the frame's 705 px from x = 70: centres at 188, 423, 658
   for (int x : {188, 423, 658}) EXPECT_FALSE(rows_of(image, x, series_colour(2)).empty()) << x;
 }

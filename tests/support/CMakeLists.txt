@@ -1,0 +1,8 @@
+# Test-side helpers shared by tests/render and tests/experiments (library cera_test_support):
+# reading PNG files back through libpng (no OpenCV imgcodecs, which loads FFmpeg and GDAL).
+find_package(OpenCV REQUIRED COMPONENTS core)
+find_package(PNG REQUIRED)
+
+add_library(cera_test_support STATIC png_file.cpp)
+target_include_directories(cera_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cera_test_support PUBLIC opencv_core PRIVATE PNG::PNG)
