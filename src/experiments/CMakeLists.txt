@@ -13,6 +13,8 @@ target_include_directories(experiments
 target_link_libraries(experiments
   PUBLIC cera robots cranium
   PRIVATE render tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)
+# episodes record through render's video module, which render loads at run time: build it too
+add_dependencies(experiments render_video_module)
 # the built-in scenarios (scenarios/default.xml is what `cera run` runs without a file)
 target_compile_definitions(experiments PRIVATE CERA_SCENARIOS_DIR="${CERA_SOURCE_DIR}/scenarios")
 

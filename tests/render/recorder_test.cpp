@@ -13,6 +13,7 @@
 #include <opencv2/core.hpp>
 
 #include "expect_error.hpp"
+#include "scoped_environment.hpp"
 #include "temp_dir.hpp"
 #include "test_world.hpp"
 
@@ -21,17 +22,9 @@ namespace {
 
 using testing::load_test_world;
 using testing::robot_at;
+using testing::ScopedEnvironment;
 using testing::small_frames;
 using testing::TempDir;
-
-class ScopedEnvironment {
- public:
-  ScopedEnvironment(const char* name, const char* value) : name_(name) { ::setenv(name, value, 1); }
-  ~ScopedEnvironment() { ::unsetenv(name_); }
-
- private:
-  const char* name_;
-};
 
 std::string start_failure(const mjModel& model, RecorderOptions options) {
   try {

@@ -12,9 +12,11 @@
 // renamed to video_path by close(). A Recorder destroyed without close() (an exception, an
 // aborted episode) stops at once and leaves the partial file under its temporary name.
 //
-// Failures of the renderer (no GL, OSMesa context creation fails, mjr_makeContext fails, the
-// H.264 writer cannot open) throw render::RenderError with a one-line message, from the
-// constructor or from a later submit()/close(). For tests, the environment variable
+// Failures of the renderer (the video module cannot be loaded, no GL, OSMesa context creation
+// fails, mjr_makeContext fails, the H.264 writer cannot open) throw render::RenderError with a
+// one-line message, from the constructor or from a later submit()/close(). The first Recorder of
+// a process loads the video module (render/README.md): the one the build made, or the file
+// named by the environment variable CERA_RENDER_VIDEO_MODULE. For tests, the environment variable
 // CERA_RENDER_FAIL=1, read once per Recorder when its render thread starts, makes the OSMesa
 // context creation fail on purpose.
 #include <cstdint>

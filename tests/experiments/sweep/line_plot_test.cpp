@@ -1,11 +1,13 @@
 // The sweeps' line plots (render/line_plot.hpp, drawn by render/src/coverage_png.cpp with
-// coverage.png): curves where the data says, bands, categorical axes, bad input.
+// coverage.png): curves where the data says, bands, categorical axes, bad input; and that a
+// program writing them (this one links the experiments library) loads no video library.
 #include <opencv2/core.hpp>
 
 #include <gtest/gtest.h>
 
 #include "../experiments_test_support.hpp"
 #include "png_file.hpp"
+#include "process_maps.hpp"
 #include "render/line_plot.hpp"
 
 namespace render {
@@ -107,6 +109,15 @@ TEST(LinePlot, RejectsBadSeries) {
   plot.width = 100;
   EXPECT_EQ(message(plot), "line plot: the image must be at least 200 x 150 pixels");
   EXPECT_FALSE(std::filesystem::exists(dir / "plot.png"));
+}
+
+TEST(LinePlot, WritingAPlotLoadsNoVideoLibrary) {
+  experiments::testing::TempDir dir;
+  LinePlot plot;
+  plot.series = {flat(0.5, 0)};
+  write_line_plot_png(dir / "plot.png", plot);
+  ASSERT_EQ(test_support::read_png(dir / "plot.png").cols, 800);
+  EXPECT_EQ(test_support::mapped_libraries(test_support::video_library_prefixes()), std::vector<std::string>{});
 }
 
 TEST(LinePlot, AnUnwritablePathNamesTheFile) {

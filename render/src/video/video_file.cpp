@@ -4,15 +4,7 @@
 
 #include "render/recorder.hpp"
 
-namespace render {
-
-std::filesystem::path partial_video_path(const std::filesystem::path& video_path) {
-  std::filesystem::path partial = video_path;
-  partial += ".partial.mp4";  // the container is chosen by the extension, so it stays .mp4
-  return partial;
-}
-
-namespace detail {
+namespace render::detail {
 
 VideoFile::VideoFile(std::filesystem::path path, int width, int height, double fps)
     : path_(std::move(path)), partial_(partial_video_path(path_)) {
@@ -40,5 +32,4 @@ void VideoFile::finish() {
   }
 }
 
-}  // namespace detail
-}  // namespace render
+}  // namespace render::detail

@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "frame_layout.hpp"
+#include "model_bindings.hpp"
 #include "mujoco_handles.hpp"
 #include "osmesa_context.hpp"
 #include "render/chase_camera.hpp"
@@ -17,15 +18,6 @@
 #include "scene_decorations.hpp"
 
 namespace render::detail {
-
-// Names in RecorderOptions resolved against the model.
-struct ModelBindings {
-  int robot_body = -1;
-  std::vector<int> bumper_sites;
-};
-
-// Throws std::invalid_argument naming the missing body or site.
-ModelBindings bind_model(const mjModel& model, const RecorderOptions& options);
 
 struct RenderTimes {
   double render_ms = 0.0;
