@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <exception>
+#include <span>
+#include <stdexcept>
 
 #include "frame_overlay.hpp"
 #include "scene_renderer.hpp"
