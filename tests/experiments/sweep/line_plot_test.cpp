@@ -1,10 +1,13 @@
 // The sweeps' line plots (render/line_plot.hpp, drawn by render/src/coverage_png.cpp with
-// coverage.png): curves where the data says, bands, categorical axes, bad input.
-#include <opencv2/imgcodecs.hpp>
+// coverage.png): curves where the data says, bands, categorical axes, bad input; and that a
+// program writing them (this one links the experiments library) loads no video library.
+#include <opencv2/core.hpp>
 
 #include <gtest/gtest.h>
 
 #include "../experiments_test_support.hpp"
+#include "png_file.hpp"
+#include "process_maps.hpp"
 #include "render/line_plot.hpp"
 
 namespace render {
@@ -41,7 +44,7 @@ TEST(LinePlot, EachCurveIsDrawnAtItsLevelInItsColour) {
   plot.x_from_zero = true;
   plot.series = {flat(0.25, 0), flat(0.75, 1, 0.1)};
   write_line_plot_png(dir / "plot.png", plot);
-  const cv::Mat image = cv::imread((dir / "plot.png").string());
+  const cv::Mat image = test_support::read_png(dir / "plot.png");
   ASSERT_EQ(image.cols, 800);
   ASSERT_EQ(image.rows, 500);
   // the frame spans rows 40..445 for y in [1, 0]: 0.25 near row 344, 0.75 near row 141
@@ -70,7 +73,7 @@ TEST(LinePlot, ACategoricalAxisPutsOnePointPerCategory) {
   s.high = {0.15, 0.6, 1.0};
   plot.series = {s};
   write_line_plot_png(dir / "plot.png", plot);
-  const cv::Mat image = cv::imread((dir / "plot.png").string());
+  const cv::Mat image = test_support::read_png(dir / "plot.png");
   // three slots over the frame's 705 px from x = 70: centres at 188, 423, 658
   for (int x : {188, 423, 658}) EXPECT_FALSE(rows_of(image, x, series_colour(2)).empty()) << x;
 }
@@ -106,6 +109,15 @@ TEST(LinePlot, RejectsBadSeries) {
   plot.width = 100;
   EXPECT_EQ(message(plot), "line plot: the image must be at least 200 x 150 pixels");
   EXPECT_FALSE(std::filesystem::exists(dir / "plot.png"));
+}
+
+TEST(LinePlot, WritingAPlotLoadsNoVideoLibrary) {
+  experiments::testing::TempDir dir;
+  LinePlot plot;
+  plot.series = {flat(0.5, 0)};
+  write_line_plot_png(dir / "plot.png", plot);
+  ASSERT_EQ(test_support::read_png(dir / "plot.png").cols, 800);
+  EXPECT_EQ(test_support::mapped_libraries(test_support::video_library_prefixes()), std::vector<std::string>{});
 }
 
 TEST(LinePlot, AnUnwritablePathNamesTheFile) {
