@@ -8,7 +8,8 @@ packages=(
   libosmesa6-dev libeigen3-dev libopencv-dev libpng-dev libtinyxml2-dev
   libgtest-dev nlohmann-json3-dev
   ffmpeg
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev  # the fuzz targets (libFuzzer)
+  lld                       # the linker the build uses where installed
 )
 
 missing=()

@@ -1,6 +1,9 @@
 find_package(GTest REQUIRED)
 include(${CERA_SOURCE_DIR}/cmake/CeraTesting.cmake)
 
+# Test-side helpers (cera_test_support: a PNG reader, the libraries a process has mapped)
+add_subdirectory(support)
+
 # One folder per module, mirroring src/ (and render/).
 foreach(module cranium cera robots render experiments)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt")

@@ -2,10 +2,6 @@
 # map.png, coverage.png, PNG files, Recorder without its video module), and everything that
 # renders, kept apart because MuJoCo resolves GL entry points once per process.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio)
-# tests/support (cera_test_support: PNG reader, mapped libraries) serves tests/experiments too
-if(NOT TARGET cera_test_support)
-  add_subdirectory(${CERA_SOURCE_DIR}/tests/support ${CMAKE_BINARY_DIR}/tests/support)
-endif()
 
 # links no GL, no imgcodecs, no videoio, and never loads the video module: loaded_libraries_test
 # checks that in its own process
