@@ -13,8 +13,8 @@ endif()
 set(CERA_SANITIZER "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) or 'thread' (TSan)")
 set_property(CACHE CERA_SANITIZER PROPERTY STRINGS "" address thread)
 if(CERA_SANITIZER STREQUAL "address")
-  # UBSan's alignment check is off: it was about a quarter of the compile time of a large test
-  # file here (median of 3: 42.5 CPU s with it, 30.7 without it and the null checks), and the
+  # UBSan's alignment check is off: it was about a fifth of the compile time of a large test
+  # file here (medians of 3 without the null checks: 38.9 CPU s with it, 30.7 without), and the
   # code has nothing for it to find: no type punning through pointers, and the item pool
   # checks its blocks' alignment at compile time (src/cranium/src/item_pool.hpp).
   add_compile_options(-fsanitize=address,undefined -fno-sanitize=alignment -fno-omit-frame-pointer

@@ -1,20 +1,19 @@
 #!/usr/bin/env bash
 # The test command (README, .ci/run): installs the Debian packages that are missing, then
-#   1. "program": builds the cera program and the benchmarks as the main command does
-#      (RelWithDebInfo, build/) and runs the regression scenarios with it (ctest -L regression);
-#   2. "asan": builds every test program under AddressSanitizer + UndefinedBehaviorSanitizer
-#      (build-asan/, no benchmarks) and runs every test there;
-#   3. "tsan": builds only the programs holding tests labelled "threaded" under ThreadSanitizer
+#   1. "asan": builds everything (the program, the benchmarks, every test program) under
+#      AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/) and runs every test there;
+#   2. "tsan": builds only the programs holding tests labelled "threaded" under ThreadSanitizer
 #      (build-tsan/) and runs those tests.
-# Every test runs under ASan+UBSan rather than once more in the plain build: the three stages
-# must fit the 20 minutes CI is kept under on a 2-core machine (issue 7 note), and the plain
-# -O2 program is still run end to end by the regression scenarios.
+# The tests run under ASan+UBSan instead of once more in a plain build: on a 2-core machine from
+# a fresh clone the plain stage (build and tests) was about 6 minutes of the 20 that CI must stay
+# well under (issue 7 note). The plain -O2 program is what the main command builds and runs.
 # Suppressions (one comment per entry) are in cmake/sanitizers/. Prints each stage's wall time.
-# CERA_TEST_STAGES picks stages: "program asan tsan" (the default); "plain" builds everything in
-# build/ and runs every test there (the quick local run, no sanitizer).
+# CERA_TEST_STAGES picks stages: "asan tsan" (the default); "plain" builds everything in build/
+# and runs every test there without a sanitizer (the quick local run); "program" builds the
+# program and the benchmarks in build/ and runs the regression scenarios with that program.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-stages="${CERA_TEST_STAGES:-program asan tsan}"
+stages="${CERA_TEST_STAGES:-asan tsan}"
 jobs="$(nproc)"
 timings=()
 
@@ -47,7 +46,7 @@ if [[ " $stages " == *" plain "* ]]; then
   stage "test" ctest --test-dir "$root/build" --output-on-failure -j "$jobs"
 fi
 if [[ " $stages " == *" asan "* ]]; then
-  stage "build asan+ubsan" bash "$root/scripts/build.sh" "$root/build-asan" -DCERA_SANITIZER=address -DCERA_BUILD_BENCH=OFF
+  stage "build asan+ubsan" bash "$root/scripts/build.sh" "$root/build-asan" -DCERA_SANITIZER=address
   stage "test asan+ubsan" ctest --test-dir "$root/build-asan" --output-on-failure -j "$jobs"
 fi
 if [[ " $stages " == *" tsan "* ]]; then
