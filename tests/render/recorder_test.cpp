@@ -24,16 +24,8 @@ using testing::load_test_world;
 using testing::robot_at;
 using testing::ScopedEnvironment;
 using testing::small_frames;
+using testing::start_failure;
 using testing::TempDir;
-
-std::string start_failure(const mjModel& model, RecorderOptions options) {
-  try {
-    Recorder recorder(model, std::move(options));
-  } catch (const RenderError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(Recorder, ForcedFailureIsAClearOneLineRenderError) {
   const auto model = load_test_world();

@@ -102,6 +102,15 @@ RecorderOptions small_frames(int width, int height) {
   return options;
 }
 
+std::string start_failure(const mjModel& model, RecorderOptions options) {
+  try {
+    Recorder recorder(model, std::move(options));
+  } catch (const RenderError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 std::vector<cv::Mat> render_frames(const mjModel& model, RecorderOptions options,
                                    const std::vector<FrameState>& frames) {
   std::mutex mutex;

@@ -4,6 +4,7 @@
 // free joint, a red chassis (group 2) and ten bumper sites, and one mocap obstacle parked under
 // the floor.
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <mujoco/mujoco.h>
@@ -29,6 +30,9 @@ FrameState robot_at(const mjModel& model, double t, double x, double y, double h
 
 // Small frames, no text or map: what most pixel tests want.
 RecorderOptions small_frames(int width = 160, int height = 120);
+
+// The RenderError message of a Recorder that fails to start with these options; "" if it starts.
+std::string start_failure(const mjModel& model, RecorderOptions options);
 
 // Renders `frames` through a Recorder (no video file) and returns the composed images (BGR).
 std::vector<cv::Mat> render_frames(const mjModel& model, RecorderOptions options,

@@ -24,18 +24,10 @@ using testing::expect_error;
 using testing::load_test_world;
 using testing::ScopedEnvironment;
 using testing::small_frames;
+using testing::start_failure;
 using testing::TempDir;
 
 constexpr const char* kModuleVariable = "CERA_RENDER_VIDEO_MODULE";
-
-std::string start_failure(const mjModel& model, RecorderOptions options) {
-  try {
-    Recorder recorder(model, std::move(options));
-  } catch (const RenderError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(VideoModule, AMissingModuleIsAOneLineRenderErrorNamingThePath) {
   const auto model = load_test_world();
