@@ -1,5 +1,5 @@
 # Benchmarks print their figures; they are programs, not tests. Target cera_benchmarks builds
-# them all (the test command's plain stage builds the program and the benchmarks, no tests).
+# them all (the test command's opt-in "program" stage builds the program and the benchmarks).
 add_custom_target(cera_benchmarks)
 foreach(module cranium robots render cera experiments)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt")

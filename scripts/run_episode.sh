@@ -7,6 +7,7 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bash "$root/scripts/setup.sh"
 build="$root/build"
-# the same configuration as the test command's plain tree, so neither rebuilds the other's work
+# the same configuration as the test command's plain and program stages (build/), so neither
+# rebuilds the other's work
 BUILD_TARGETS=cera_cli bash "$root/scripts/build.sh" "$build"
 exec "$build/src/experiments/cera" run --out "$root/results/default" "$@"
