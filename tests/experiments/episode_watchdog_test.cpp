@@ -2,6 +2,7 @@
 // as model_hung, the process exits with code 3, and the folder holds what the episode had at
 // its last finished cycle. A model that is merely slow, within the timeout, is left alone.
 #include <chrono>
+#include <cstdio>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -65,6 +66,32 @@ TEST(EpisodeWatchdog, AHungModelEndsTheProcessAsModelHungWithTheDataSoFarWritten
   EXPECT_EQ(testing::read_file(dir / "coverage.csv").rfind("time_s,coverage\n0,", 0), 0u);
   EXPECT_TRUE(std::filesystem::exists(dir / "map.png"));
   EXPECT_FALSE(std::filesystem::exists(dir / "metrics.tmp.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "trace.tmp.jsonl"));
+}
+
+// The first core step hangs: nothing was sampled yet (no coverage, no counts), and the folder is
+// still written whole. Before the fix the watchdog's save read the last of no coverage samples
+// and crashed (SIGSEGV), leaving scenario.xml and an empty trace.tmp.jsonl.
+TEST(EpisodeWatchdog, AModelHungInItsFirstStepStillEndsAsModelHung) {
+  GTEST_FLAG_SET(death_test_style, "fast");
+  const Stalling stalling;
+  const Scenario s = stalling.scenario("hang_at=\"1\"", "200");
+  testing::TempDir dir;
+  EpisodeOptions o;
+  o.out_dir = dir.path();
+  o.models = &stalling.models;
+  o.on_hang = [](const EpisodeResult& r) { std::fprintf(stderr, "on_hang: %s\n", r.metrics.status.c_str()); };
+  EXPECT_EXIT(run_episode(s, o), ::testing::ExitedWithCode(exit_code(EpisodeStatus::model_hung)), "on_hang: model_hung");
+  const nlohmann::json m = nlohmann::json::parse(testing::read_file(dir / "metrics.json"));
+  EXPECT_EQ(m["status"], "model_hung");
+  EXPECT_EQ(m["message"], "a CERA cycle at t = 0 s ran for more than 200 ms (the watchdog's run.watchdog_ms)");
+  EXPECT_EQ(m["coverage_final"], 0.0);
+  EXPECT_EQ(m["cycles"], 0);
+  EXPECT_TRUE(m["counts"].is_null());
+  EXPECT_EQ(testing::read_file(dir / "coverage.csv"), "time_s,coverage\n0,0\n");  // nothing mapped at t = 0
+  for (const char* name : {"trace.jsonl", "map.png", "coverage.png", "scenario.xml"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / name)) << name;
+  }
   EXPECT_FALSE(std::filesystem::exists(dir / "trace.tmp.jsonl"));
 }
 

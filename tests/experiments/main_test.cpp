@@ -82,6 +82,23 @@ TEST(CeraProgram, SigintInterruptsTheEpisodeAndItsDataIsWritten) { expect_interr
 
 TEST(CeraProgram, SigtermInterruptsTheEpisodeAndItsDataIsWritten) { expect_interrupted_by(SIGTERM); }
 
+// A watchdog shorter than any real cycle: the first cycle outruns it, before the first coverage
+// sample (this crashed with SIGSEGV, leaving a scenario.xml and an empty trace.tmp.jsonl).
+TEST(CeraProgram, AWatchdogFiringBeforeTheFirstSampleEndsAsModelHung) {
+  testing::TempDir dir;
+  const Process p = start({"run", scenario_in(dir.path()).string(), "--no-video", "--duration", "5", "--set",
+                           "run.watchdog_ms=1", "--out", (dir / "ep").string()},
+                          dir.path());
+  EXPECT_EQ(p.wait(), 3) << testing::read_file(p.err);
+  EXPECT_EQ(metrics_of(dir / "ep")["status"], "model_hung");
+  const std::string err = testing::read_file(p.err);
+  EXPECT_EQ(err.rfind("cera: model_hung: a CERA cycle at t = ", 0), 0u) << err;
+  EXPECT_NE(testing::read_file(p.out).find("model_hung: short (office"), std::string::npos);
+  for (const auto& e : std::filesystem::directory_iterator(dir / "ep")) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
+}
+
 TEST(CeraProgram, FailedExpectationsExitFourAndSayWhich) {
   testing::TempDir dir;
   const std::filesystem::path file =

@@ -86,6 +86,19 @@ void crash_if_asked(const Scenario& scenario) {
   }
 }
 
+// The summary line on `out`, and on `err` why the episode did not complete.
+void report(const EpisodeResult& r, std::ostream& out, std::ostream& err) {
+  const EpisodeMetrics& m = r.metrics;
+  out << m.status << ": " << m.scenario << " (" << m.world << ", " << m.model << ", seed " << m.seed << ", " << m.mode
+      << "): coverage " << detail::format_number(std::round(m.coverage_final * 1000.0) / 1000.0) << " after "
+      << detail::format_number(m.sim_time_s) << " s simulated, " << detail::format_number(std::round(m.wall_time_s * 10.0) / 10.0)
+      << " s wall -> " << r.out_dir.string() << "\n";
+  if (r.status != EpisodeStatus::completed) err << "cera: " << m.status << ": " << m.message << "\n";
+  if (m.video.error) err << "cera: video dropped: " << *m.video.error << "\n";
+  out.flush();
+  err.flush();
+}
+
 }  // namespace
 
 CommandLine parse_command_line(const std::vector<std::string>& args) {
@@ -278,14 +291,9 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     EpisodeOptions options;
     options.out_dir = command.out_dir ? *command.out_dir : default_out_dir(scenario);
     options.stop = stop;
+    options.on_hang = [&](const EpisodeResult& r) { report(r, out, err); };
     const EpisodeResult r = run_episode(scenario, options);
-    const EpisodeMetrics& m = r.metrics;
-    out << m.status << ": " << m.scenario << " (" << m.world << ", " << m.model << ", seed " << m.seed << ", " << m.mode
-        << "): coverage " << detail::format_number(std::round(m.coverage_final * 1000.0) / 1000.0) << " after "
-        << detail::format_number(m.sim_time_s) << " s simulated, " << detail::format_number(std::round(m.wall_time_s * 10.0) / 10.0)
-        << " s wall -> " << r.out_dir.string() << "\n";
-    if (r.status != EpisodeStatus::completed) err << "cera: " << m.status << ": " << m.message << "\n";
-    if (m.video.error) err << "cera: video dropped: " << *m.video.error << "\n";
+    report(r, out, err);
     return exit_code(r.status);
   } catch (const ScenarioError& e) {
     err << e.what() << "\n";

@@ -104,8 +104,6 @@ class Episode {
       } catch (const std::exception& e) {  // an agent that failed may not show itself any more
         if (!model_error_) model_error_ = std::string("the agent's final snapshot failed: ") + e.what();
       }
-    } else {
-      samples_.push_back({0.0, 0.0});
     }
     const std::lock_guard lock(physics_state_);  // the physics thread has ended
     contacts_.finish(result.end_ms);
@@ -208,6 +206,7 @@ class Episode {
     r.cycles = cycles_done_;
     contacts_.finish(std::max(last_cycle_ms_, step_start_ms_));
     const EpisodeResult result = finish(r, false);
+    if (options_.on_hang) options_.on_hang(result);
     std::_Exit(exit_code(result.status));
   }
 
@@ -245,6 +244,8 @@ class Episode {
     m.steps = r.steps;
     m.cycles = r.cycles;
     m.reachable_area_m2 = coverage_.reachable_area_m2();
+    // before the first cycle ended nothing was mapped: a cycle that hung (or failed) then leaves none
+    if (samples_.empty()) samples_.push_back({0.0, 0.0});
     m.coverage_final = samples_.back().coverage;
     for (double fraction : kCoverageMilestones) m.time_to_coverage_s.emplace_back(fraction, time_to_coverage(samples_, fraction));
     m.path_length_m = path_length_m_;

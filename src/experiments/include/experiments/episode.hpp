@@ -45,12 +45,17 @@ const char* to_string(EpisodeStatus status);
 // starts).
 int exit_code(EpisodeStatus status);
 
+struct EpisodeResult;
+
 struct EpisodeOptions {
   std::filesystem::path out_dir;                    // created if missing
   const cera::ModelRegistry* models = &cera::ModelRegistry::builtin();
   // When it becomes true the episode stops at its next cycle (status interrupted). Read from
   // the CERA thread; a signal handler may set it.
   const std::atomic<bool>* stop = nullptr;
+  // Called with the result of a hung episode, on the watchdog's thread, just before the process
+  // ends (run_episode does not return then): the program's last word on stderr.
+  std::function<void(const EpisodeResult&)> on_hang = nullptr;
   // Called once the physics loop exists, before it runs: schedule events on it (fault
   // injection, scripted disturbances, tests).
   std::function<void(robots::PhysicsLoop&)> before_run;
