@@ -7,6 +7,7 @@ add_library(robots
   src/geom_footprint.cpp
   src/grey_image.cpp
   src/ground_truth.cpp
+  src/input_file.cpp
   src/map_world.cpp
   src/map_yaml.cpp
   src/motor.cpp

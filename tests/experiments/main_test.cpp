@@ -1,6 +1,7 @@
 // The `cera` program as users run it (label "episode"): exit codes, the summary line, SIGINT,
 // and a renderer that fails without stopping the episode. Each case is its own process.
 #include <signal.h>
+#include <sys/stat.h>
 
 #include <chrono>
 #include <thread>
@@ -20,6 +21,15 @@ using Process = testing::CeraProcess;
 Process start(const std::vector<std::string>& args, const std::filesystem::path& dir,
               const std::vector<std::string>& env = {}) {
   return testing::start_cera(args, dir / "stdout.txt", dir / "stderr.txt", env);
+}
+
+// The same, run from `dir` as its working folder (where results/ would appear).
+Process start_in(const std::vector<std::string>& args, const std::filesystem::path& dir) {
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  std::filesystem::current_path(dir);  // the child inherits it
+  const Process p = start(args, dir);
+  std::filesystem::current_path(cwd);
+  return p;
 }
 
 // A short office scenario file in `dir`.
@@ -134,6 +144,37 @@ TEST(CeraProgram, BadInputExitsTwoWithTheFileAndLine) {
   const Process p = start({"run", bad.string()}, dir.path());
   EXPECT_EQ(p.wait(), 2);
   EXPECT_EQ(testing::read_file(p.err), bad.string() + ":5: duplicate element <run> (first given at " + bad.string() + ":3)\n");
+}
+
+// cera run /dev/zero grew to 24 GB and ignored SIGTERM for 84 s; a FIFO blocked for ever; a
+// 200 MB scenario was accepted. Each is refused at once: one line, exit 2, nothing written.
+TEST(CeraProgram, DevicesFifosAndHugeInputsAreRefusedAtOnce) {
+  testing::TempDir dir;
+  const std::filesystem::path fifo = dir / "fifo.xml";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const std::filesystem::path huge = dir / "huge.xml";
+  testing::write_file(huge, "<scenario>");
+  std::filesystem::resize_file(huge, std::uintmax_t{200} << 20);
+  struct Case {
+    std::vector<std::string> args;
+    std::string err;
+  };
+  const Case cases[] = {
+      {{"run", "/dev/zero"}, "/dev/zero: is a device, not a file (expected a scenario file)\n"},
+      {{"run", fifo.string()}, fifo.string() + ": is a FIFO, not a file (expected a scenario file)\n"},
+      {{"run", huge.string()}, huge.string() + ": is 209715200 bytes, more than the 1048576 bytes allowed (expected a scenario file)\n"},
+      {{"run", dir.path().string()}, dir.path().string() + ": is a folder, not a file (expected a scenario file)\n"},
+      {{"sweep", "/dev/zero"}, "/dev/zero: is a device, not a file (expected a sweep file)\n"},
+      {{"compare", fifo.string()}, fifo.string() + ": is a FIFO, not a file (expected a scenario file)\n"},
+  };
+  for (const Case& c : cases) {
+    const auto start = std::chrono::steady_clock::now();
+    const Process p = start_in(c.args, dir.path());
+    EXPECT_EQ(p.wait(), 2) << c.args[1];
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20)) << c.args[1];
+    EXPECT_EQ(testing::read_file(p.err), c.err);
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "results"));
 }
 
 TEST(CeraProgram, ModelsListsTheModels) {

@@ -1,5 +1,7 @@
 // Scenario files: the default scenario, path resolution, and every bad input as a one-line
 // "FILE:LINE: what was expected" message with the exact line.
+#include <sys/stat.h>
+
 #include <algorithm>
 
 #include <gtest/gtest.h>
@@ -280,8 +282,29 @@ TEST(ScenarioReader, MalformedXmlNamesTheParsersLine) {
 TEST(ScenarioReader, UnreadableFileIsAnError) {
   testing::TempDir dir;
   EXPECT_EQ(scenario_error([&] { load_scenario(dir / "nope.xml"); }),
-            (dir / "nope.xml").string() + ": cannot read the scenario file");
-  EXPECT_EQ(scenario_error([&] { load_scenario(dir.path()); }), dir.path().string() + ": cannot read the scenario file");
+            (dir / "nope.xml").string() + ": no such file (expected a scenario file)");
+  EXPECT_EQ(scenario_error([&] { load_scenario(dir.path()); }),
+            dir.path().string() + ": is a folder, not a file (expected a scenario file)");
+}
+
+// A device or a FIFO never ends (cera run /dev/zero grew to 24 GB), a huge file was read whole:
+// each is refused before it is read.
+TEST(ScenarioReader, DevicesFifosAndHugeFilesAreRefusedUnread) {
+  testing::TempDir dir;
+  EXPECT_EQ(scenario_error([&] { load_scenario("/dev/zero"); }), "/dev/zero: is a device, not a file (expected a scenario file)");
+  const std::filesystem::path fifo = dir / "fifo.xml";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(scenario_error([&] { load_scenario(fifo); }), fifo.string() + ": is a FIFO, not a file (expected a scenario file)");
+  const std::filesystem::path huge = dir / "huge.xml";
+  testing::write_file(huge, "<scenario>");
+  std::filesystem::resize_file(huge, std::uintmax_t{200} << 20);
+  EXPECT_EQ(scenario_error([&] { load_scenario(huge); }),
+            huge.string() + ": is 209715200 bytes, more than the 1048576 bytes allowed (expected a scenario file)");
+  // a world that is a folder or a device names what it is, not "no such file"
+  EXPECT_EQ(scenario_error([&] { testing::parse("<scenario><world mjcf=\"/tmp\"/></scenario>"); }),
+            "test.xml:1: world.mjcf: '/tmp' is a folder, not a file");
+  EXPECT_EQ(scenario_error([&] { testing::parse("<scenario><world map=\"/dev/zero\"/></scenario>"); }),
+            "test.xml:1: world.map: '/dev/zero' is not a regular file (a device, a FIFO or a socket)");
 }
 
 TEST(ScenarioReader, EveryErrorIsOneLine) {

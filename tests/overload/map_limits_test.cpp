@@ -107,7 +107,7 @@ TEST_F(MapLimits, ImageFileLargerThanTheLimitIsRefusedUnread) {
   write("big.pgm", "P5\n10 10\n255\n");
   std::filesystem::resize_file(folder_ / "big.pgm", robots::kMaxMapImageBytes + 1);  // sparse
   const auto path = yaml("big.pgm");
-  expect_one_line_naming(load_error(path), path.string() + ":1:", "image file too large");
+  expect_one_line_naming(load_error(path), path.string() + ":1:", "the image file is 536870913 bytes, more than the");
 }
 
 TEST_F(MapLimits, SmallImageAtAKilometrePerPixelIsRefusedAtItsResolution) {

@@ -4,6 +4,7 @@ cera_add_gtest(NAME robots_test
   SOURCES
     bumper_array_test.cpp
     ground_truth_test.cpp
+    input_file_test.cpp
     map_world_test.cpp
     map_yaml_test.cpp
     motor_test.cpp

@@ -1,6 +1,7 @@
 // Reading map_server YAML files and their images; every bad input is a one-line error naming
 // the file and, where there is one, the line.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cmath>
@@ -155,7 +156,27 @@ TEST_F(MapYamlFiles, UnreadableImageNamesTheFileAndLine) {
 
 TEST_F(MapYamlFiles, MissingYamlIsANamedError) {
   EXPECT_EQ(error_of([&] { read_occupancy_map(file("absent.yaml")); }),
-            file("absent.yaml").string() + ": cannot open the map file");
+            file("absent.yaml").string() + ": no such file (expected a map_server YAML file)");
+}
+
+// Neither a YAML nor the image it names may be a device, a FIFO (a reader would wait for ever) or
+// a YAML past 1 MiB (read whole before any check).
+TEST_F(MapYamlFiles, DevicesFifosAndHugeYamlsAreRefusedUnread) {
+  const std::filesystem::path fifo = file("fifo.yaml");
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(error_of([&] { read_occupancy_map(fifo); }), fifo.string() + ": is a FIFO, not a file (expected a map_server YAML file)");
+  const auto huge = write("huge.yaml", "image: a.pgm\n");
+  std::filesystem::resize_file(huge, std::uintmax_t{200} << 20);
+  EXPECT_EQ(error_of([&] { read_occupancy_map(huge); }),
+            huge.string() + ": is 209715200 bytes, more than the 1048576 bytes allowed (expected a map_server YAML file)");
+  const std::filesystem::path image_fifo = file("fifo.pgm");
+  ASSERT_EQ(mkfifo(image_fifo.c_str(), 0600), 0);
+  const auto yaml = write_yaml("fifo_image.yaml", "fifo.pgm");
+  EXPECT_EQ(error_of([&] { read_occupancy_map(yaml); }),
+            yaml.string() + ":1: cannot read image '" + image_fifo.string() + "': the image file is a FIFO, not a file");
+  const auto zero = write_yaml("zero_image.yaml", "/dev/zero");
+  EXPECT_EQ(error_of([&] { read_occupancy_map(zero); }),
+            zero.string() + ":1: cannot read image '/dev/zero': the image file is a device, not a file");
 }
 
 TEST_F(MapYamlFiles, MalformedValuesNameTheLine) {

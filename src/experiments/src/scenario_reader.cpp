@@ -1,12 +1,11 @@
 // Scenario files: XML -> Scenario, through the parameter table. Every error names the file,
 // the line of the element or attribute at fault and what was expected.
 #include <algorithm>
-#include <fstream>
-#include <sstream>
 
 #include <tinyxml2.h>
 
 #include "experiments/scenario.hpp"
+#include "robots/input_file.hpp"
 #include "scenario_lists.hpp"
 #include "scenario_parameters.hpp"
 
@@ -193,11 +192,13 @@ Scenario parse_scenario(std::string_view xml, const std::string& source, const s
 }
 
 Scenario load_scenario(const std::filesystem::path& file, const cera::ModelRegistry& models) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in || std::filesystem::is_directory(file)) throw ScenarioError(file.string() + ": cannot read the scenario file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_scenario(text.str(), file.string(), std::filesystem::absolute(file).parent_path(), models);
+  std::string text;
+  try {
+    text = robots::read_input_file(file, robots::kMaxTextInputBytes);
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(file.string() + ": " + e.what() + " (expected a scenario file)");
+  }
+  return parse_scenario(text, file.string(), std::filesystem::absolute(file).parent_path(), models);
 }
 
 }  // namespace experiments

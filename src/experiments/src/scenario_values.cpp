@@ -129,10 +129,15 @@ std::string format_index_list(const std::vector<int>& indexes) {
 std::filesystem::path existing_file(const std::filesystem::path& path) {
   std::error_code error;
   const std::filesystem::path canonical = std::filesystem::weakly_canonical(path, error);
-  const bool file = !error && std::filesystem::is_regular_file(canonical, error);
+  const std::filesystem::file_status status = error ? std::filesystem::file_status() : std::filesystem::status(canonical, error);
   const bool missing = !error || error == std::errc::no_such_file_or_directory || error == std::errc::not_a_directory;
   if (!missing) throw std::invalid_argument("cannot use the path '" + path.string() + "': " + error.message());
-  if (!file) throw std::invalid_argument("no such file '" + (canonical.empty() ? path : canonical).string() + "'");
+  const std::string shown = (canonical.empty() ? path : canonical).string();
+  if (std::filesystem::is_directory(status)) throw std::invalid_argument("'" + shown + "' is a folder, not a file");
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    throw std::invalid_argument("'" + shown + "' is not a regular file (a device, a FIFO or a socket)");
+  }
+  if (!std::filesystem::is_regular_file(status)) throw std::invalid_argument("no such file '" + shown + "'");
   return canonical;
 }
 

@@ -44,8 +44,9 @@ std::string xml_escaped(std::string_view text);
 std::string format_index_list(const std::vector<int>& indexes);
 
 // `path` made canonical, when it names a regular file; else std::invalid_argument: "no such
-// file 'PATH'", or "cannot use the path 'PATH': REASON" for a path the system refuses (a name
-// too long, a symlink loop). No std::filesystem error escapes: the scenario and sweep readers.
+// file 'PATH'", "'PATH' is a folder, not a file", "'PATH' is not a regular file (...)", or
+// "cannot use the path 'PATH': REASON" for a path the system refuses (a name too long, a
+// symlink loop). No std::filesystem error escapes: the scenario and sweep readers.
 std::filesystem::path existing_file(const std::filesystem::path& path);
 inline std::string format_bool(bool b) { return b ? "true" : "false"; }
 

@@ -10,6 +10,7 @@
 #include <tinyxml2.h>
 
 #include "experiments/sweep.hpp"
+#include "robots/input_file.hpp"
 #include "scenario_values.hpp"
 
 namespace experiments {
@@ -220,11 +221,13 @@ Sweep parse_sweep(std::string_view xml, const std::string& source, const std::fi
 }
 
 Sweep load_sweep(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ScenarioError(file.string() + ": cannot read the sweep file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_sweep(text.str(), file.string(), std::filesystem::absolute(file).parent_path());
+  std::string text;
+  try {
+    text = robots::read_input_file(file, robots::kMaxTextInputBytes);
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(file.string() + ": " + e.what() + " (expected a sweep file)");
+  }
+  return parse_sweep(text, file.string(), std::filesystem::absolute(file).parent_path());
 }
 
 std::string to_xml(const Sweep& sweep) {

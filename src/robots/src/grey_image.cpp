@@ -13,6 +13,7 @@
 
 #include "mujoco_handlers.hpp"
 #include "robots/errors.hpp"
+#include "robots/input_file.hpp"
 
 namespace robots::detail {
 namespace {
@@ -182,11 +183,10 @@ GreyImage read_png(const std::filesystem::path& path, std::int64_t max_pixels) {
 
 GreyImage read_grey_image(const std::filesystem::path& path, std::int64_t max_pixels, std::uintmax_t max_bytes) {
   const std::string ext = lower_extension(path);
-  std::error_code size_error;
-  const std::uintmax_t bytes = std::filesystem::file_size(path, size_error);
-  if (!size_error && bytes > max_bytes) {
-    throw std::runtime_error("image file too large: " + std::to_string(bytes) + " bytes (at most " +
-                             std::to_string(max_bytes) + ")");
+  try {
+    check_input_file(path, max_bytes);  // a FIFO or a device would never end
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("the image file ") + e.what());
   }
   if (ext == ".png") return read_png(path, max_pixels);
   if (ext == ".pgm" || ext == ".ppm" || ext == ".pnm") {

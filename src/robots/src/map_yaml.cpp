@@ -6,7 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "grey_image.hpp"
+#include "robots/input_file.hpp"
 #include "robots/map_world.hpp"
 
 namespace robots {
@@ -46,8 +47,13 @@ class YamlReader {
   }
 
   std::map<std::string, Entry> read() const {
-    std::ifstream in(path_);
-    if (!in) fail(0, "cannot open the map file");
+    std::string whole;
+    try {
+      whole = read_input_file(path_, kMaxTextInputBytes);
+    } catch (const std::invalid_argument& e) {
+      fail(0, std::string(e.what()) + " (expected a map_server YAML file)");
+    }
+    std::istringstream in(whole);
     std::map<std::string, Entry> entries;
     std::string text;
     for (int line = 1; std::getline(in, text); ++line) {
@@ -246,7 +252,8 @@ OccupancyMap read_occupancy_map(const std::filesystem::path& yaml_path) {
   std::filesystem::path image_path = yaml.string(image, "image");
   if (image_path.is_relative()) image_path = yaml_path.parent_path() / image_path;
   map.image_path = image_path;
-  if (!std::filesystem::is_regular_file(image_path)) {
+  std::error_code missing;
+  if (!std::filesystem::exists(image_path, missing)) {
     yaml.fail(image.line, "image '" + image_path.string() + "' not found");
   }
   detail::GreyImage pixels;

@@ -13,6 +13,7 @@
 #include "mujoco_handlers.hpp"
 #include "robot_model.hpp"
 #include "robots/errors.hpp"
+#include "robots/input_file.hpp"
 
 namespace robots {
 namespace {
@@ -197,7 +198,11 @@ World::~World() = default;
 
 World World::from_mjcf(const std::filesystem::path& path) {
   const std::string name = path.string();
-  if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(name + ": no such MJCF file");
+  try {
+    check_input_file(path, kMaxMjcfBytes);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(name + ": " + e.what() + " (expected an MJCF file)");
+  }
   Loaded loaded = load_xml(name.c_str(), nullptr, name);
   World world = from_loaded(loaded.model, name, "", name);
   world.impl_->load_warnings = std::move(loaded.warnings);

@@ -92,6 +92,10 @@ TEST(SweepFile, BadInputNamesTheFileAndLine) {
   EXPECT_EQ(error("  <scenario file=\"short.xml\"/>\n  <seeds values=\"x\"/>\n").rfind(f + ":3: <seeds values>: 'x': expected ", 0), 0u);
   EXPECT_EQ(error("  <scenario file=\"missing.xml\"/>\n  <seeds values=\"1\"/>\n"),
             f + ":2: scenario file: no such file '" + (dir / "missing.xml").string() + "'");
+  EXPECT_EQ(error("  <scenario file=\".\"/>\n  <seeds values=\"1\"/>\n"),
+            f + ":2: scenario file: '" + std::filesystem::canonical(dir.path()).string() + "' is a folder, not a file");
+  EXPECT_EQ(error("  <scenario file=\"/dev/zero\"/>\n  <seeds values=\"1\"/>\n"),
+            f + ":2: scenario file: '/dev/zero' is not a regular file (a device, a FIFO or a socket)");
   // Found by fuzz_sweep: a path component longer than the system allows is an error on its line.
   const std::string too_long = error("  <scenario file=\"" + std::string(300, 'x') + ".xml\"/>\n  <seeds values=\"1\"/>\n");
   EXPECT_EQ(too_long.rfind(f + ":2: scenario file: cannot use the path '", 0), 0u) << too_long;
