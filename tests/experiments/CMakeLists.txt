@@ -30,7 +30,9 @@ cera_add_gtest(NAME experiments_episode_test
   LABELS episode experiments threaded)
 
 cera_add_gtest(NAME experiments_program_test
-  SOURCES main_test.cpp
+  SOURCES
+    episode_folder_test.cpp
+    main_test.cpp
   LIBS experiments nlohmann_json::nlohmann_json
   LABELS episode experiments)
 target_compile_definitions(experiments_program_test PRIVATE CERA_BINARY="$<TARGET_FILE:cera_cli>")

@@ -67,7 +67,7 @@ TEST(LockstepEpisode, WritesEveryOutputAndNoTemporaryFile) {
   const EpisodeResult r = run_short(dir.path());
   EXPECT_EQ(r.status, EpisodeStatus::completed);
   EXPECT_EQ(r.out_dir, dir.path());
-  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"coverage.csv", "coverage.png", "map.png", "metrics.json",
+  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{".cera-episode", "coverage.csv", "coverage.png", "map.png", "metrics.json",
                                                             "scenario.xml", "trace.jsonl"}));
   EXPECT_TRUE(is_png(dir / "map.png"));
   EXPECT_TRUE(is_png(dir / "coverage.png"));
@@ -177,7 +177,7 @@ TEST(LockstepEpisode, VideoOnOrOffChangesNoMetricAndNoTraceLine) {
   run_short(dir / "with", [](Scenario& s) { set_parameter(s, "video.enabled", "true", "test"); });
   EXPECT_EQ(comparable_metrics(dir / "without"), comparable_metrics(dir / "with"));
   EXPECT_EQ(testing::read_file(dir / "without/trace.jsonl"), testing::read_file(dir / "with/trace.jsonl"));
-  EXPECT_EQ(files_in(dir / "with"), (std::vector<std::string>{"coverage.csv", "coverage.png", "map.png", "metrics.json",
+  EXPECT_EQ(files_in(dir / "with"), (std::vector<std::string>{".cera-episode", "coverage.csv", "coverage.png", "map.png", "metrics.json",
                                                              "scenario.xml", "trace.jsonl", "video.mp4"}));
   EXPECT_GT(std::filesystem::file_size(dir / "with/video.mp4"), 1000u);
   const nlohmann::json v = metrics_of(dir / "with");
@@ -205,7 +205,7 @@ TEST(FreeRunningEpisode, FastModeRunsCeraBesideThePhysicsOnAThreadPool) {
   EXPECT_GT(r.metrics.cycles, 0u);
   EXPECT_LE(r.metrics.cycles, 300u);  // at most one per frame; CERA skips frames it is too slow for
   EXPECT_GT(r.metrics.counts->physical.posted, 0u);
-  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"coverage.csv", "coverage.png", "map.png", "metrics.json",
+  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{".cera-episode", "coverage.csv", "coverage.png", "map.png", "metrics.json",
                                                             "scenario.xml", "trace.jsonl"}));
 }
 
@@ -325,6 +325,7 @@ TEST(EpisodeRunner, BumpsAreCountedAndTheirReflexLatencyMeasured) {
 
 TEST(EpisodeRunner, AnEarlierEpisodesFilesAreNotLeftBehind) {
   testing::TempDir dir;
+  testing::write_file(dir / ".cera-episode", "an episode folder\n");  // as an earlier run left it
   testing::write_file(dir / "metrics.json", "{\"status\":\"completed\",\"old\":true}");
   testing::write_file(dir / "video.mp4", "old video");
   testing::write_file(dir / "metrics.tmp.json", "half");

@@ -95,12 +95,13 @@ struct CeraProcess {
   }
 };
 
-// Starts the cera binary (CERA_BINARY) with `args`, its stdout and stderr into the files `out`
-// and `err` (truncated), with the `env` entries ("NAME=value") ahead of the test's environment.
-inline CeraProcess start_cera(const std::vector<std::string>& args, const std::filesystem::path& out,
-                              const std::filesystem::path& err, const std::vector<std::string>& env = {}) {
+// Starts `program` with `args`, its stdout and stderr into the files `out` and `err`
+// (truncated), with the `env` entries ("NAME=value") ahead of the test's environment.
+inline CeraProcess start_program(const std::filesystem::path& program, const std::vector<std::string>& args,
+                                 const std::filesystem::path& out, const std::filesystem::path& err,
+                                 const std::vector<std::string>& env = {}) {
   CeraProcess p{-1, out, err};
-  std::vector<std::string> argv_strings{CERA_BINARY};
+  std::vector<std::string> argv_strings{program.string()};
   argv_strings.insert(argv_strings.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (std::string& a : argv_strings) argv.push_back(a.data());
@@ -115,13 +116,19 @@ inline CeraProcess start_cera(const std::vector<std::string>& args, const std::f
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, p.out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, p.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  const int rc = posix_spawn(&p.pid, CERA_BINARY, &actions, nullptr, argv.data(), envp.data());
+  const int rc = posix_spawn(&p.pid, program.c_str(), &actions, nullptr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) {
-    ADD_FAILURE() << "cannot start " << CERA_BINARY << ": " << std::strerror(rc);
+    ADD_FAILURE() << "cannot start " << program << ": " << std::strerror(rc);
     p.pid = -1;
   }
   return p;
+}
+
+// The cera binary (CERA_BINARY) started so.
+inline CeraProcess start_cera(const std::vector<std::string>& args, const std::filesystem::path& out,
+                              const std::filesystem::path& err, const std::vector<std::string>& env = {}) {
+  return start_program(CERA_BINARY, args, out, err, env);
 }
 #endif
 

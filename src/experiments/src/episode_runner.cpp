@@ -13,6 +13,7 @@
 #include "cera/agent.hpp"
 #include "episode_events.hpp"
 #include "episode_expectations.hpp"
+#include "episode_folder.hpp"
 #include "episode_setup.hpp"
 #include "episode_trace.hpp"
 #include "episode_video.hpp"
@@ -33,14 +34,10 @@ using Clock = std::chrono::steady_clock;
 constexpr TimeMs kCoveragePeriodMs = 1000;  // coverage.csv: one row per simulated second
 constexpr TimeMs kPathPeriodMs = 100;       // the robot's believed path, for map.png and the video
 
-const char* const kOutputs[] = {"metrics.json", "scenario.xml", "trace.jsonl", "coverage.csv",
-                                "map.png",      "coverage.png", "video.mp4"};
-
 // Clears what an earlier episode left in the folder, metrics.json first, so that no reader
 // takes the old files for this episode's.
 void prepare_folder(const std::filesystem::path& dir) {
-  std::filesystem::create_directories(dir);
-  for (const char* name : kOutputs) {
+  for (const std::string& name : detail::episode_outputs()) {
     std::filesystem::remove(dir / name);
     std::filesystem::remove(temporary_path(dir / name));
   }
@@ -391,7 +388,8 @@ Scenario resolve_scenario(const Scenario& scenario, const cera::ModelRegistry& m
 
 EpisodeResult run_episode(const Scenario& scenario, const EpisodeOptions& options) {
   const Clock::time_point started = Clock::now();
-  detail::EpisodeSetup setup = detail::prepare_episode(scenario, *options.models);
+  detail::EpisodeSetup setup = detail::prepare_episode(scenario, *options.models);  // every check first
+  const detail::EpisodeFolder folder = detail::EpisodeFolder::claim(options.out_dir);  // held to the end
   prepare_folder(options.out_dir);
   write_file_atomically(options.out_dir / "scenario.xml", to_xml(setup.scenario));
   Episode episode(setup, options, started);

@@ -48,14 +48,39 @@ robots::GroundTruthGrid enclosed_free_space(const Scenario& s, const robots::Wor
   return truth;
 }
 
+// Where a setting that does not fit the world is blamed: its own line, or the world's when it was
+// left at its default (the world is then what does not fit).
+std::string_view setting_or_world(const Scenario& s, std::string_view path) {
+  return s.origins.contains(std::string(path)) ? path : "world";
+}
+std::string default_note(const Scenario& s, std::string_view path) {
+  return s.origins.contains(std::string(path)) ? "" : " (its default; set " + std::string(path) + " to fit the world)";
+}
+
+// Sensor times are whole milliseconds: the physics step must be too, and the sonar's period a
+// multiple of it (robots::Simulation refuses both; checked here, before the episode's folder is
+// touched, with the setting's line).
+void check_timing(const Scenario& s, const robots::World& world) {
+  const double timestep_ms = world.model()->opt.timestep * 1000.0;
+  const long long step = std::llround(timestep_ms);
+  if (timestep_ms < 1.0 - 1e-9 || std::abs(timestep_ms - static_cast<double>(step)) > 1e-9) {
+    bad(s, "world", "world: expected a world whose physics timestep is a whole number of milliseconds, got " +
+                        format_number(timestep_ms) + " ms (<option timestep> in its MJCF)");
+  }
+  if (s.robot.sonar.period_ms % step != 0) {
+    bad(s, setting_or_world(s, "robot.sonar.period_ms"),
+        "robot.sonar.period_ms: expected a multiple of the world's physics timestep (" + std::to_string(step) +
+            " ms), got " + std::to_string(s.robot.sonar.period_ms) + default_note(s, "robot.sonar.period_ms"));
+  }
+}
+
 int steps_per_cycle(const Scenario& s, const robots::World& world) {
   const double timestep_ms = world.model()->opt.timestep * 1000.0;
   const double steps = static_cast<double>(s.cycle_period_ms) / timestep_ms;
   if (std::abs(steps - std::round(steps)) > 1e-9 || std::round(steps) < 1) {
-    bad(s, "run.cycle_period_ms",
-        "run.cycle_period_ms: expected a multiple of the world's physics timestep (" +
-            format_number(timestep_ms) +
-            " ms), got " + std::to_string(s.cycle_period_ms));
+    bad(s, setting_or_world(s, "run.cycle_period_ms"),
+        "run.cycle_period_ms: expected a multiple of the world's physics timestep (" + format_number(timestep_ms) +
+            " ms), got " + std::to_string(s.cycle_period_ms) + default_note(s, "run.cycle_period_ms"));
   }
   return static_cast<int>(std::round(steps));
 }
@@ -166,6 +191,7 @@ EpisodeSetup prepare_episode(const Scenario& scenario, const cera::ModelRegistry
   } else {
     s.start = world.default_start();
   }
+  check_timing(s, world);
   robots::GroundTruthGrid truth = enclosed_free_space(s, world);
   const int steps = steps_per_cycle(s, world);
   check_lists(s, world);

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <thread>
 
+#include "episode_folder.hpp"
 #include "experiments/sweep.hpp"
 #include "process.hpp"
 #include "sweep_progress.hpp"
@@ -50,9 +51,12 @@ void claim_folder(const Sweep& sweep, const std::filesystem::path& dir) {
   std::filesystem::rename(temp, file);
 }
 
-// Leftovers of an earlier attempt would otherwise pass for this one's result.
+// Leftovers of an earlier attempt would otherwise pass for this one's result. The folder is
+// marked as an episode folder for the `cera run` that writes there; one that another process
+// holds right now is left alone (that run refuses it, and the refusal is this attempt's record).
 void clear_episode(const std::filesystem::path& dir) {
-  std::filesystem::create_directories(dir);
+  detail::mark_episode_folder(dir);
+  if (detail::episode_folder_busy(dir)) return;
   for (const char* name : {detail::kMetricsFile, detail::kExitFile, detail::kLogFile}) std::filesystem::remove(dir / name);
 }
 
@@ -65,7 +69,7 @@ bool has_complete_result(const std::filesystem::path& episode_dir) {
 
 SweepOutcome run_sweep(const Sweep& sweep, const SweepOptions& options) {
   if (options.jobs < 1) throw std::invalid_argument("run_sweep: expected at least one job");
-  std::filesystem::create_directories(options.out_dir);
+  detail::check_sweep_folder(options.out_dir);
   claim_folder(sweep, options.out_dir);
 
   const std::vector<SweepEpisode> episodes = expand_grid(sweep);
@@ -139,7 +143,7 @@ SweepOutcome run_sweep(const Sweep& sweep, const SweepOptions& options) {
     ++outcome.interrupted;
     const std::filesystem::path dir = options.out_dir / todo[next]->folder;
     if (detail::read_record(dir).status != "missing") continue;
-    std::filesystem::create_directories(dir);
+    detail::mark_episode_folder(dir);
     detail::write_not_started_record(dir);
   }
   progress.done();
