@@ -32,6 +32,8 @@
                                                     separated by spaces
       <bumper dead_panels=""/>                    panel indexes 0..9 (0..4 front, 5..9 rear)
       <odometry left_scale_error="0" right_scale_error="0" slip_sd_per_sqrt_rad="0"/>
+                                                  scale errors in (-1, 1): a fraction of the
+                                                    wheel's radius; slip in [0, 1]
     </noise>
     <model name="curiosity" period_ms="100">      model.name: see `cera models`; model.period_ms:
                                                     how often the core layer runs the model

@@ -108,6 +108,44 @@ TEST(Cli, BadScenarioFilesExitWithCodeTwoNamingFileAndLine) {
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));  // nothing is written for bad input
 }
 
+// Settings checked against each other, or too large for the robot's map, said in the robots
+// module's words ("SonarConfig.max_range") or as a model_error deep in the episode
+// ("cannot create std::vector larger than max_size()"); each is bad input at its setting.
+TEST(Cli, RobotSettingsAreRefusedUpFrontInTheScenariosWords) {
+  testing::TempDir dir;
+  testing::write_file(dir / "s.xml", "<scenario>\n  <world mjcf=\"" + testing::world_file("office").string() +
+                                         "\"/>\n  <robot>\n    <sonar min_range_m=\"0.5\"/>\n  </robot>\n</scenario>\n");
+  const std::string s = (dir / "s.xml").string();
+  struct Case {
+    std::vector<std::string> set;
+    std::string err;
+  };
+  const Case cases[] = {
+      {{"robot.sonar.max_range_m=0.3"},
+       "--set robot.sonar.max_range_m: robot.sonar.max_range_m: expected a number > robot.sonar.min_range_m (0.5), got 0.3\n"},
+      {{}, ""},
+      {{"robot.sonar.max_incidence_deg=0"},
+       "--set robot.sonar.max_incidence_deg: robot.sonar.max_incidence_deg: expected a number in (0, 90], got '0'\n"},
+      {{"noise.odometry.left_scale_error=1e15"},
+       "--set noise.odometry.left_scale_error: noise.odometry.left_scale_error: expected a number in (-1, 1), got '1e15'\n"},
+      {{"noise.odometry.slip_sd_per_sqrt_rad=2"},
+       "--set noise.odometry.slip_sd_per_sqrt_rad: noise.odometry.slip_sd_per_sqrt_rad: expected a number in [0, 1], got '2'\n"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args{"run", s, "--out", (dir / "out").string(), "--duration", "0.05", "--no-video"};
+    for (const std::string& set : c.set) args.insert(args.end(), {"--set", set});
+    const CliRun r = run(args);
+    EXPECT_EQ(r.code, c.err.empty() ? 0 : 2) << r.err;
+    if (!c.err.empty()) EXPECT_EQ(r.err, c.err);
+  }
+  // a min_range at or past the default max_range is blamed on min_range's line
+  testing::write_file(dir / "m.xml", "<scenario>\n  <world mjcf=\"" + testing::world_file("office").string() +
+                                         "\"/>\n  <robot><sonar\n min_range_m=\"6\"/></robot>\n</scenario>\n");
+  const CliRun m = run({"run", (dir / "m.xml").string(), "--out", (dir / "out2").string()});
+  EXPECT_EQ(m.code, 2);
+  EXPECT_EQ(m.err, (dir / "m.xml").string() + ":4: robot.sonar.min_range_m: expected a number < robot.sonar.max_range_m (5), got 6\n");
+}
+
 TEST(Cli, ModelsListsEveryModelWithItsDescription) {
   const CliRun r = run({"models"});
   EXPECT_EQ(r.code, 0);

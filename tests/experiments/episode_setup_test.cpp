@@ -56,6 +56,48 @@ TEST(EpisodeSetup, AStartOutsideAFloorPlansWallsIsRefusedToo) {
   EXPECT_NO_THROW(resolve_scenario(testing::parse("<scenario>\n" + map + "</scenario>")));
 }
 
+// Worlds with no room at all (an all-black, all-grey or tiny floor plan, an MJCF without walls)
+// said "start (-2.55,-2.55) is not inside the world's walls", with no line and about a start the
+// user never gave. They say what is wrong with the world, on the world's line; a default start
+// outside the walls is the world's fault too.
+TEST(EpisodeSetup, AWorldWithoutARoomSaysSoOnItsLine) {
+  testing::TempDir dir;
+  const auto pgm = [&](const std::string& name, int w, int h, char level) {
+    testing::write_file(dir / (name + ".pgm"), "P5\n" + std::to_string(w) + " " + std::to_string(h) + "\n255\n" +
+                                                   std::string(static_cast<std::size_t>(w) * h, level));
+    testing::write_file(dir / (name + ".yaml"), "image: " + name + ".pgm\nresolution: 0.05\norigin: [-2.5, -2.5, 0]\n"
+                                                "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+    return (dir / (name + ".yaml")).string();
+  };
+  const std::string models = std::filesystem::relative(testing::source_dir() / "models/mjcf", dir.path()).string();
+  const auto mjcf = [&](const std::string& name, const std::string& body) {
+    testing::write_file(dir / (name + ".xml"), "<mujoco model=\"" + name + "\">\n  <include file=\"" + models +
+                                                   "/pioneer3dx.xml\"/>\n  <include file=\"" + models +
+                                                   "/scene.xml\"/>\n" + body + "</mujoco>\n");
+    return (dir / (name + ".xml")).string();
+  };
+  const std::string no_room = "the world has no free space enclosed by walls (";
+  for (const std::string& map : {pgm("black", 100, 100, '\0'), pgm("grey", 100, 100, '\x80'), pgm("tiny", 8, 8, '\xff')}) {
+    const std::string message = resolve_error("<scenario>\n  <world map=\"" + map + "\"/>\n</scenario>");
+    EXPECT_EQ(message.rfind("test.xml:2: world.map: " + no_room + "the floor plan is all walls or unknown pixels", 0), 0u)
+        << message;
+  }
+  const std::string bare = resolve_error("<scenario>\n\n  <world mjcf=\"" + mjcf("bare", "") + "\"/>\n</scenario>");
+  EXPECT_EQ(bare.rfind("test.xml:3: world.mjcf: " + no_room + "its MJCF has no walls", 0), 0u) << bare;
+
+  const std::string room =
+      "  <custom><numeric name=\"start_pose\" data=\"5 5 0\"/></custom>\n  <worldbody>\n"
+      "    <geom class=\"wall\" pos=\"0 1.05 0.25\" size=\"1.1 0.05 0.25\"/>\n"
+      "    <geom class=\"wall\" pos=\"0 -1.05 0.25\" size=\"1.1 0.05 0.25\"/>\n"
+      "    <geom class=\"wall\" pos=\"1.05 0 0.25\" size=\"0.05 1 0.25\"/>\n"
+      "    <geom class=\"wall\" pos=\"-1.05 0 0.25\" size=\"0.05 1 0.25\"/>\n  </worldbody>\n";
+  const std::string outside = resolve_error("<scenario>\n  <world mjcf=\"" + mjcf("room", room) + "\"/>\n</scenario>");
+  EXPECT_EQ(outside, "test.xml:2: world.mjcf: the world's default start (5, 5) is not inside its walls: the free space "
+                     "around it reaches the world's edge (give the scenario a <start x=\"...\" y=\"...\"/> in one of its rooms)");
+  EXPECT_NO_THROW(resolve_scenario(testing::parse("<scenario>\n  <world mjcf=\"" + (dir / "room.xml").string() +
+                                                  "\"/>\n  <start x=\"0\" y=\"0\"/>\n</scenario>")));
+}
+
 TEST(EpisodeSetup, TheCyclePeriodMustBeAMultipleOfTheTimestep) {
   EXPECT_EQ(resolve_error("<scenario>\n" + kOffice + "  <run cycle_period_ms=\"5\"/>\n</scenario>"),
             "test.xml:3: run.cycle_period_ms: expected a multiple of the world's physics timestep (2 ms), got 5");

@@ -210,7 +210,7 @@ TEST(ScenarioReader, MalformedNumbersSayWhatWasExpected) {
   EXPECT_EQ(error_of(head + "  <noise>\n    <sonar dropout_probability=\"1.5\"/>\n  </noise>\n</scenario>"),
             "test.xml:4: noise.sonar.dropout_probability: expected a number in [0, 1], got '1.5'");
   EXPECT_EQ(error_of(head + "  <noise><odometry slip_sd_per_sqrt_rad=\"-0.1\"/></noise>\n</scenario>"),
-            "test.xml:3: noise.odometry.slip_sd_per_sqrt_rad: expected a number >= 0, got '-0.1'");
+            "test.xml:3: noise.odometry.slip_sd_per_sqrt_rad: expected a number in [0, 1], got '-0.1'");
   EXPECT_EQ(error_of(head + "  <run seed=\"-1\"/>\n</scenario>"),
             "test.xml:3: run.seed: expected a non-negative integer below 2^64, got '-1'");
   EXPECT_EQ(error_of(head + "  <run cycle_period_ms=\"2.5\"/>\n</scenario>"),

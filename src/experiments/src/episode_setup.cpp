@@ -1,7 +1,10 @@
 #include "episode_setup.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string_view>
+#include <utility>
 
 #include "robots/errors.hpp"
 #include "robots/noise.hpp"
@@ -30,22 +33,74 @@ robots::World load_world(const Scenario& s) {
 
 constexpr double kGroundTruthCellM = 0.1;
 
+// True when `truth` holds a room the robot fits in: a free cell enclosed by walls (not connected,
+// 4-neighbours through cells that are not occupied, to the grid's border, which lies outside
+// every wall) with no occupied cell within `clearance` cells. Only asked when a start is outside.
+bool has_room(const robots::GroundTruthGrid& truth, int clearance) {
+  using Cell = robots::GroundTruthGrid::Cell;
+  const int w = truth.width, h = truth.height;
+  std::vector<char> outside(static_cast<std::size_t>(w) * h, 0);
+  std::vector<std::pair<int, int>> todo;
+  const auto visit = [&](int ix, int iy) {
+    const std::size_t i = static_cast<std::size_t>(iy) * w + ix;
+    if (ix < 0 || iy < 0 || ix >= w || iy >= h || outside[i] || truth.cells[i] == Cell::occupied) return;
+    outside[i] = 1;
+    todo.emplace_back(ix, iy);
+  };
+  for (int ix = 0; ix < w; ++ix) visit(ix, 0), visit(ix, h - 1);
+  for (int iy = 0; iy < h; ++iy) visit(0, iy), visit(w - 1, iy);
+  while (!todo.empty()) {
+    const auto [ix, iy] = todo.back();
+    todo.pop_back();
+    visit(ix + 1, iy), visit(ix - 1, iy), visit(ix, iy + 1), visit(ix, iy - 1);
+  }
+  const auto clear = [&](int ix, int iy) {
+    for (int y = std::max(0, iy - clearance); y <= std::min(h - 1, iy + clearance); ++y) {
+      for (int x = std::max(0, ix - clearance); x <= std::min(w - 1, ix + clearance); ++x) {
+        if (truth.at(x, y) == Cell::occupied) return false;
+      }
+    }
+    return true;
+  };
+  for (int iy = 0; iy < h; ++iy) {
+    for (int ix = 0; ix < w; ++ix) {
+      const std::size_t i = static_cast<std::size_t>(iy) * w + ix;
+      if (!outside[i] && truth.cells[i] != Cell::occupied && clear(ix, iy)) return true;
+    }
+  }
+  return false;
+}
+
+std::string rounded(double v) { return format_number(std::round(v * 1000.0) / 1000.0); }
+
 // The free space reachable from the start, which must be enclosed: a start pose outside the
 // walls would run an "exploration" of the open plane around the building, whose coverage means
 // nothing. Reachable cells on the grid's border (the grid spans the walls plus one cell) show it.
-robots::GroundTruthGrid enclosed_free_space(const Scenario& s, const robots::World& world) {
+// `start_given`: the scenario's own start, else the world's default.
+robots::GroundTruthGrid enclosed_free_space(const Scenario& s, const robots::World& world, bool start_given) {
   robots::GroundTruthGrid truth = world.ground_truth(*s.start, kGroundTruthCellM);
   const auto reachable = [&](int ix, int iy) { return truth.at(ix, iy) == robots::GroundTruthGrid::Cell::reachable; };
   bool open = false;
   for (int ix = 0; ix < truth.width; ++ix) open = open || reachable(ix, 0) || reachable(ix, truth.height - 1);
   for (int iy = 0; iy < truth.height; ++iy) open = open || reachable(0, iy) || reachable(truth.width - 1, iy);
-  if (open) {
-    bad(s, "start",
-        "start: (" + format_number(s.start->x) + ", " + format_number(s.start->y) +
-            ") is not inside the world's walls: the free space around it reaches the world's edge "
-            "(expected a start pose in an enclosed room)");
+  if (!open) return truth;
+  const std::string world_path = s.world_format == WorldFormat::mjcf ? "world.mjcf" : "world.map";
+  const int clearance = static_cast<int>(std::floor(world.robot_footprint_radius() / truth.cell_size));
+  if (!has_room(truth, clearance)) {
+    bad(s, "world", world_path + ": the world has no free space enclosed by walls (" +
+                        (s.world_format == WorldFormat::map_yaml
+                             ? "the floor plan is all walls or unknown pixels, or has no room the robot fits in"
+                             : "its MJCF has no walls (geoms of group 1) around a room") +
+                        "; expected a building whose rooms are closed by walls)");
   }
-  return truth;
+  const std::string at = "(" + rounded(s.start->x) + ", " + rounded(s.start->y) + ")";
+  if (!start_given) {
+    bad(s, "world", world_path + ": the world's default start " + at +
+                        " is not inside its walls: the free space around it reaches the world's edge (give the "
+                        "scenario a <start x=\"...\" y=\"...\"/> in one of its rooms)");
+  }
+  bad(s, "start", "start: " + at + " is not inside the world's walls: the free space around it reaches the world's edge "
+                               "(expected a start pose in an enclosed room)");
 }
 
 // Where a setting that does not fit the world is blamed: its own line, or the world's when it was
@@ -158,21 +213,62 @@ void check_lists(const Scenario& s, const robots::World& world) {
   }
 }
 
+// The robots module's names of the settings it checks, and their scenario paths: messages name
+// what the user wrote.
+constexpr std::pair<std::string_view, std::string_view> kRobotFields[] = {
+    {"SonarConfig.rays_per_cone", "robot.sonar.rays_per_cone"},
+    {"SonarConfig.cone_aperture_deg", "robot.sonar.cone_aperture_deg"},
+    {"SonarConfig.min_range", "robot.sonar.min_range_m"},
+    {"SonarConfig.max_range", "robot.sonar.max_range_m"},
+    {"SonarConfig.period_ms", "robot.sonar.period_ms"},
+    {"SonarConfig.max_incidence_deg", "robot.sonar.max_incidence_deg"},
+    {"BumperConfig.press_threshold_n", "robot.bumper.press_threshold_n"},
+    {"MotorLimits.max_speed", "robot.motor.max_speed_mps"},
+    {"MotorLimits.max_turn_rate", "robot.motor.max_turn_rate_radps"},
+    {"SonarNoise.", "noise.sonar."},
+    {"BumperNoise.", "noise.bumper."},
+    {"OdometryNoise.", "noise.odometry."},
+    {"> min_range", "> robot.sonar.min_range_m"},
+};
+
+// robots::validate's message in the scenario's words, at the line of the setting it names.
+[[noreturn]] void bad_robot_setting(const Scenario& s, std::string message) {
+  std::string path;
+  for (const auto& [internal, scenario_path] : kRobotFields) {
+    const std::size_t at = message.find(internal);
+    if (at == std::string::npos) continue;
+    message.replace(at, internal.size(), scenario_path);
+    if (path.empty() && at == 0) path = message.substr(0, message.find(' '));
+  }
+  bad(s, path.empty() ? "robot" : path, message);
+}
+
+// What the parameter table's ranges cannot say (one setting against another), then the robots
+// module's own checks.
+void check_robot_settings(const Scenario& s) {
+  const robots::SonarConfig& sonar = s.robot.sonar;
+  if (!(sonar.max_range > sonar.min_range)) {
+    const bool max_given = s.origins.contains("robot.sonar.max_range_m");
+    bad(s, max_given ? "robot.sonar.max_range_m" : "robot.sonar.min_range_m",
+        max_given ? "robot.sonar.max_range_m: expected a number > robot.sonar.min_range_m (" + format_number(sonar.min_range) +
+                        "), got " + format_number(sonar.max_range)
+                  : "robot.sonar.min_range_m: expected a number < robot.sonar.max_range_m (" +
+                        format_number(sonar.max_range) + "), got " + format_number(sonar.min_range));
+  }
+  try {
+    robots::validate(s.robot);
+    robots::validate(s.noise);
+  } catch (const std::invalid_argument& e) {
+    bad_robot_setting(s, e.what());
+  }
+}
+
 }  // namespace
 
 EpisodeSetup prepare_episode(const Scenario& scenario, const cera::ModelRegistry& models) {
   robots::install_mujoco_handlers();
   Scenario s = scenario;
-  try {
-    robots::validate(s.robot);
-  } catch (const std::invalid_argument& e) {
-    bad(s, "robot", e.what());
-  }
-  try {
-    robots::validate(s.noise);
-  } catch (const std::invalid_argument& e) {
-    bad(s, "noise", e.what());
-  }
+  check_robot_settings(s);
   if (s.workers == 0 && s.mode != robots::LoopMode::lockstep) {
     bad(s, "cranium.workers",
         std::string("cranium.workers: ") + to_string(s.mode) +
@@ -182,6 +278,7 @@ EpisodeSetup prepare_episode(const Scenario& scenario, const cera::ModelRegistry
   std::unique_ptr<cera::CognitiveModel> model = build_model(s, models, scripted);
 
   robots::World world = load_world(s);
+  const bool start_given = s.start.has_value();
   if (s.start) {
     try {
       world.check_start_pose(*s.start);
@@ -192,7 +289,7 @@ EpisodeSetup prepare_episode(const Scenario& scenario, const cera::ModelRegistry
     s.start = world.default_start();
   }
   check_timing(s, world);
-  robots::GroundTruthGrid truth = enclosed_free_space(s, world);
+  robots::GroundTruthGrid truth = enclosed_free_space(s, world, start_given);
   const int steps = steps_per_cycle(s, world);
   check_lists(s, world);
   return EpisodeSetup{std::move(s), std::move(world), steps, std::move(truth), std::move(model), scripted};

@@ -144,7 +144,7 @@ std::vector<Parameter> make_parameters() {
   p.push_back(integer<cranium::TimeMs>("robot.sonar", "period_ms", 1, 60000,
                                        [](Scenario& s) -> cranium::TimeMs& { return s.robot.sonar.period_ms; }));
   p.push_back(boolean("robot.sonar", "specular_loss", [](Scenario& s) -> bool& { return s.robot.sonar.specular_loss; }));
-  p.push_back(number("robot.sonar", "max_incidence_deg", NumberRange::closed(0, 90),
+  p.push_back(number("robot.sonar", "max_incidence_deg", NumberRange::left_open(0, 90),
                      [](Scenario& s) -> double& { return s.robot.sonar.max_incidence_deg; }));
   p.push_back(number("robot.bumper", "press_threshold_n", NumberRange::above(0),
                      [](Scenario& s) -> double& { return s.robot.bumper.press_threshold_n; }));
@@ -167,11 +167,13 @@ std::vector<Parameter> make_parameters() {
                          [](Scenario& s) -> std::vector<int>& { return s.noise.sonar.stuck; }));
   p.push_back(index_list("noise.bumper", "dead_panels", robots::bumper_panel_count, "bumper panel",
                          [](Scenario& s) -> std::vector<int>& { return s.noise.bumper.dead_panels; }));
-  p.push_back(number("noise.odometry", "left_scale_error", NumberRange::above(-1),
+  // A wheel's scale error is a fraction of its radius, and slip a fraction of its turn: past 1
+  // the believed pose runs off without bound (1e15 overflowed the robot's map).
+  p.push_back(number("noise.odometry", "left_scale_error", NumberRange::open(-1, 1),
                      [](Scenario& s) -> double& { return s.noise.odometry.left_scale_error; }));
-  p.push_back(number("noise.odometry", "right_scale_error", NumberRange::above(-1),
+  p.push_back(number("noise.odometry", "right_scale_error", NumberRange::open(-1, 1),
                      [](Scenario& s) -> double& { return s.noise.odometry.right_scale_error; }));
-  p.push_back(number("noise.odometry", "slip_sd_per_sqrt_rad", NumberRange::at_least(0),
+  p.push_back(number("noise.odometry", "slip_sd_per_sqrt_rad", NumberRange::closed(0, 1),
                      [](Scenario& s) -> double& { return s.noise.odometry.slip_sd_per_sqrt_rad; }));
 
   p.push_back({"model", "name",
