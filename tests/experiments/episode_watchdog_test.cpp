@@ -1,6 +1,11 @@
 // The watchdog on CERA cycles (label "episode"): a cognitive model that hangs ends the episode
 // as model_hung, the process exits with code 3, and the folder holds what the episode had at
 // its last finished cycle. A model that is merely slow, within the timeout, is left alone.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <thread>
@@ -15,32 +20,48 @@
 namespace experiments {
 namespace {
 
-// From its `hang_at`-th step on it sleeps `step_ms` per step (forever when step_ms < 0).
+// From its `hang_at`-th step on it sleeps `step_ms` per step (forever when step_ms < 0), in 1 ms
+// slices, as work that takes that long would (a stopped process resumes with the rest of it still
+// to do); or with spin="1" keeps its core busy that long instead.
 class StallingModel final : public cera::CognitiveModel {
  public:
   explicit StallingModel(cera::ModelContext& ctx)
-      : hang_at_(static_cast<int>(ctx.params.get("hang_at", 10))), step_ms_(ctx.params.get("step_ms", -1)) {}
+      : hang_at_(static_cast<int>(ctx.params.get("hang_at", 10))),
+        step_ms_(ctx.params.get("step_ms", -1)),
+        spin_(ctx.params.get("spin", 0) != 0) {}
   cera::CoreCommands step(const cera::CoreInput&) override {
     if (++steps_ < hang_at_) return {};
-    do std::this_thread::sleep_for(std::chrono::milliseconds(step_ms_ < 0 ? 1000 : static_cast<int>(step_ms_)));
-    while (step_ms_ < 0);
+    const int slices = step_ms_ < 0 ? 1000 : static_cast<int>(step_ms_);
+    do {
+      for (int i = 0; i < slices; ++i) {
+        if (spin_) {
+          const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(1);
+          while (std::chrono::steady_clock::now() < until) spins_.fetch_add(1, std::memory_order_relaxed);
+        } else {
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+      }
+    } while (step_ms_ < 0);
     return {};
   }
 
  private:
   int hang_at_;
   double step_ms_;
+  bool spin_;
   int steps_ = 0;
+  std::atomic<std::uint64_t> spins_{0};
 };
 
 struct Stalling {
   cera::ModelRegistry models;
   Stalling() { models.add<StallingModel>("staller", "stalls"); }
 
-  Scenario scenario(const std::string& params, const std::string& watchdog_ms) const {
+  Scenario scenario(const std::string& params, const std::string& watchdog_ms, const std::string& period_ms = "100",
+                    const std::string& duration_s = "3") const {
     return parse_scenario("<scenario name=\"stall\">\n  <world mjcf=\"../models/mjcf/worlds/office.xml\"/>\n"
-                          "  <model name=\"staller\" period_ms=\"100\"><params " + params + "/></model>\n"
-                          "  <run duration_s=\"3\" watchdog_ms=\"" + watchdog_ms + "\"/>\n"
+                          "  <model name=\"staller\" period_ms=\"" + period_ms + "\"><params " + params + "/></model>\n"
+                          "  <run duration_s=\"" + duration_s + "\" watchdog_ms=\"" + watchdog_ms + "\"/>\n"
                           "  <video enabled=\"false\"/>\n</scenario>",
                           "stall.xml", testing::source_dir() / "scenarios", models);
   }
@@ -106,6 +127,47 @@ TEST(EpisodeWatchdog, ASlowModelWithinTheTimeoutIsLeftAlone) {
   const EpisodeResult r = run_episode(s, o);
   EXPECT_EQ(r.status, EpisodeStatus::completed) << r.metrics.message;
   EXPECT_EQ(r.metrics.sim_time_s, 3.0);
+}
+
+// A model that keeps its core busy (no sleep, no lock) is as hung as one that blocks.
+TEST(EpisodeWatchdog, ASpinningModelEndsAsModelHungToo) {
+  GTEST_FLAG_SET(death_test_style, "fast");
+  const Stalling stalling;
+  const Scenario s = stalling.scenario("hang_at=\"6\" spin=\"1\"", "300");
+  testing::TempDir dir;
+  EpisodeOptions o;
+  o.out_dir = dir.path();
+  o.models = &stalling.models;
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EXIT(run_episode(s, o), ::testing::ExitedWithCode(exit_code(EpisodeStatus::model_hung)), "");
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(30));
+  EXPECT_EQ(nlohmann::json::parse(testing::read_file(dir / "metrics.json"))["status"], "model_hung");
+}
+
+// The whole process stopped (SIGSTOP here; SIGTSTP, a suspended Slurm job and a frozen cgroup
+// stop it the same way) for longer than the watchdog's timeout, in the middle of a cycle: time
+// stopped is no hung model. Every core step of this model takes 20 ms, so the stop lands inside
+// a cycle; before the fix the episode ended as model_hung on SIGCONT.
+TEST(EpisodeWatchdog, AStoppedProcessIsNoHungModel) {
+  const Stalling stalling;
+  const Scenario s = stalling.scenario("hang_at=\"1\" step_ms=\"20\"", "1000", "10", "1");
+  testing::TempDir dir;
+  EpisodeOptions o;
+  o.out_dir = dir.path();
+  o.models = &stalling.models;
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) _exit(exit_code(run_episode(s, o).status));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  kill(child, SIGSTOP);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1600));
+  kill(child, SIGCONT);
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  const nlohmann::json m = nlohmann::json::parse(testing::read_file(dir / "metrics.json"));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << m["message"];
+  EXPECT_EQ(m["status"], "completed");
 }
 
 TEST(EpisodeWatchdog, ZeroTurnsItOff) {

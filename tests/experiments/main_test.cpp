@@ -109,6 +109,45 @@ TEST(CeraProgram, AWatchdogFiringBeforeTheFirstSampleEndsAsModelHung) {
   }
 }
 
+// True once `pid` is stopped (state T in /proc/PID/stat), within 200 ms.
+bool stopped_soon(pid_t pid) {
+  for (int i = 0; i < 20; ++i) {
+    const std::string stat = testing::read_file("/proc/" + std::to_string(pid) + "/stat");
+    const std::size_t paren = stat.rfind(')');
+    if (paren != std::string::npos && paren + 2 < stat.size() && stat[paren + 2] == 'T') return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+// Ctrl-Z (SIGTSTP) for longer than the watchdog, then SIGCONT: the whole process was stopped, no
+// model hung. Four stops of 1.3 s under a 1 s watchdog: before the fix each one that landed in a
+// cycle (about half) ended the episode as model_hung.
+TEST(CeraProgram, SuspendedAndContinuedItIsNoHungModel) {
+  testing::TempDir dir;
+  const Process p = start({"run", scenario_in(dir.path()).string(), "--no-video", "--duration", "100000", "--trace", "none",
+                           "--set", "run.watchdog_ms=1000", "--out", (dir / "ep").string()},
+                          dir.path());
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!std::filesystem::exists(dir / "ep/scenario.xml") && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (int i = 0; i < 4; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    kill(p.pid, SIGTSTP);
+    // in an orphaned process group (a test runner in a session of its own) SIGTSTP is discarded:
+    // SIGSTOP then stops it the same way
+    if (!stopped_soon(p.pid)) kill(p.pid, SIGSTOP);
+    ASSERT_TRUE(stopped_soon(p.pid));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1300));
+    kill(p.pid, SIGCONT);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(p.pid, SIGTERM);
+  EXPECT_EQ(p.wait(), 3) << testing::read_file(p.err);
+  EXPECT_EQ(metrics_of(dir / "ep")["status"], "interrupted") << testing::read_file(p.err);
+}
+
 TEST(CeraProgram, FailedExpectationsExitFourAndSayWhich) {
   testing::TempDir dir;
   const std::filesystem::path file =

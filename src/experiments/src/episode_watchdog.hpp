@@ -1,8 +1,17 @@
 #pragma once
-// The watchdog on CERA cycles: a thread that times each cycle on the wall clock and, when one
-// runs longer than the timeout, calls `on_hang` (once, on its own thread) with the cycle's
-// simulated time. A hung cycle cannot be taken back from its thread: on_hang is expected to
-// save what it can and end the process.
+// The watchdog on CERA cycles: a thread that times each cycle and, when one runs longer than the
+// timeout, calls `on_hang` (once, on its own thread) with the cycle's simulated time. A hung
+// cycle cannot be taken back from its thread: on_hang is expected to save what it can and end
+// the process.
+//
+// What is timed is the time the watchdog itself ran to see, not the wall clock: it wakes every
+// tick (a fraction of the timeout) and counts each wake-up's interval, but never more than two
+// ticks of it. A stopped process (SIGTSTP, SIGSTOP, a suspended Slurm job, a frozen cgroup, a
+// debugger) stops the watchdog's thread with the rest, so its stop shows as one long interval
+// and counts as at most two ticks: it never trips the watchdog. A model that blocks (a sleep, a
+// lock) or spins leaves the watchdog's thread running, ticking, and ends as model_hung after
+// the timeout (and at most a tick more). Under a load that keeps the watchdog's thread from
+// running for more than two ticks it errs the same way: later, never sooner.
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -16,6 +25,8 @@ namespace experiments::detail {
 
 class CycleWatchdog {
  public:
+  using Clock = std::chrono::steady_clock;
+
   // A zero timeout watches nothing (no thread).
   CycleWatchdog(std::chrono::milliseconds timeout, std::function<void(cranium::TimeMs cycle_ms)> on_hang);
   ~CycleWatchdog();
@@ -25,17 +36,22 @@ class CycleWatchdog {
   void cycle_started(cranium::TimeMs now);  // the CERA thread, around each cycle
   void cycle_ended();
 
+  // The interval between wake-ups, and the most of one interval that counts.
+  static Clock::duration tick_of(std::chrono::milliseconds timeout);
+
  private:
   void watch();
 
   std::chrono::milliseconds timeout_;
+  Clock::duration tick_;
   std::function<void(cranium::TimeMs)> on_hang_;
   std::mutex mutex_;
   std::condition_variable changed_;
-  bool in_cycle_ = false;
   bool quit_ = false;                    // the only change the watch is woken for
+  bool in_cycle_ = false;
+  std::uint64_t cycle_ = 0;              // cycles started so far
   cranium::TimeMs cycle_ms_ = 0;         // the running (or last) cycle's simulated time
-  std::chrono::steady_clock::time_point cycle_started_;  // and when it began
+  Clock::time_point cycle_started_;      // and when it began
   std::thread thread_;                   // last: starts once the rest is ready
 };
 
