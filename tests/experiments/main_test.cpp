@@ -88,6 +88,43 @@ void expect_interrupted_by(int signal) {
   EXPECT_NE(testing::read_file(p.err).find("cera: interrupted: stop requested at t = "), std::string::npos);
 }
 
+// SIGHUP (a closed terminal, a batch system) is a stop too: it gave exit 129 and no metrics.json.
+TEST(CeraProgram, SighupInterruptsTheEpisodeAndItsDataIsWritten) { expect_interrupted_by(SIGHUP); }
+
+// Two stop signals about 50 ms apart, video on: exit 130, no metrics.json and a 48-byte
+// video.mp4.partial.mp4 before the fix. The second may cut the clean-up short (the video is
+// dropped), never the metrics.
+void expect_a_second_signal_to_keep_the_metrics(int signal) {
+  testing::TempDir dir;
+  const Process p = start({"run", scenario_in(dir.path()).string(), "--duration", "600", "--out", (dir / "ep").string()},
+                          dir.path());
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!std::filesystem::exists(dir / "ep/video.mp4.partial.mp4") && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  kill(p.pid, signal);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  kill(p.pid, signal);
+  EXPECT_EQ(p.wait(), 3) << testing::read_file(p.err);
+  const nlohmann::json m = metrics_of(dir / "ep");
+  EXPECT_EQ(m["status"], "interrupted");
+  if (std::filesystem::exists(dir / "ep/video.mp4")) {
+    EXPECT_TRUE(m["video"]["written"].get<bool>());  // finished before the second signal came
+  } else {
+    EXPECT_FALSE(m["video"]["written"].get<bool>());
+    EXPECT_EQ(m["video_error"], "interrupted: a second stop signal came before the video was finished");
+  }
+  for (const auto& e : std::filesystem::directory_iterator(dir / "ep")) {
+    EXPECT_EQ(e.path().filename().string().find("partial"), std::string::npos) << e.path();
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
+}
+
+TEST(CeraProgram, ASecondSigintShortensTheCleanUpButKeepsTheMetrics) { expect_a_second_signal_to_keep_the_metrics(SIGINT); }
+
+TEST(CeraProgram, ASecondSigtermShortensTheCleanUpButKeepsTheMetrics) { expect_a_second_signal_to_keep_the_metrics(SIGTERM); }
+
 TEST(CeraProgram, SigintInterruptsTheEpisodeAndItsDataIsWritten) { expect_interrupted_by(SIGINT); }
 
 TEST(CeraProgram, SigtermInterruptsTheEpisodeAndItsDataIsWritten) { expect_interrupted_by(SIGTERM); }

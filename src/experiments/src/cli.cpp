@@ -261,7 +261,8 @@ Scenario scenario_for(const CommandLine& command, const cera::ModelRegistry& mod
   return s;
 }
 
-int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, const std::atomic<bool>* stop) {
+int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, const std::atomic<bool>* stop,
+            const std::atomic<bool>* hurry) {
   CommandLine command;
   try {
     command = parse_command_line(args);
@@ -282,8 +283,8 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     return 0;
   }
 
-  if (command.command == CommandLine::Command::sweep) return detail::run_sweep_command(command, out, err, stop);
-  if (command.command == CommandLine::Command::compare) return detail::run_compare_command(command, out, err, stop);
+  if (command.command == CommandLine::Command::sweep) return detail::run_sweep_command(command, out, err, stop, hurry);
+  if (command.command == CommandLine::Command::compare) return detail::run_compare_command(command, out, err, stop, hurry);
 
   try {
     const Scenario scenario = scenario_for(command);
@@ -291,6 +292,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     EpisodeOptions options;
     options.out_dir = command.out_dir ? *command.out_dir : default_out_dir(scenario);
     options.stop = stop;
+    options.hurry = hurry;
     options.on_hang = [&](const EpisodeResult& r) { report(r, out, err); };
     const EpisodeResult r = run_episode(scenario, options);
     report(r, out, err);

@@ -272,7 +272,7 @@ class Episode {
     commit_file(dir_ / "trace.jsonl");
     write_coverage_csv();
     write_images(m.coverage_final);
-    m.video = video_.finish();
+    m.video = video_.finish(options_.hurry && options_.hurry->load());
 
     m.status = to_string(out.status);
     m.expectations = detail::check_expectations(

@@ -81,9 +81,14 @@ void EpisodeVideo::on_step(const robots::StepView& view) {
   }
 }
 
-VideoOutcome EpisodeVideo::finish() {
+VideoOutcome EpisodeVideo::finish(bool abandon) {
   VideoOutcome out;
   out.enabled = enabled_;
+  if (abandon && recording()) {
+    std::lock_guard lock(mutex_);
+    if (!error_) error_ = "interrupted: a second stop signal came before the video was finished";
+    failed_.store(true);
+  }
   if (recorder_ && !failed_.load()) {
     try {
       const render::RecorderStats stats = recorder_->close();

@@ -37,8 +37,9 @@ class EpisodeVideo {
   // Physics thread, after every step: submits a frame when one is due.
   void on_step(const robots::StepView& view);
 
-  // After the episode: finishes (or drops) the file.
-  VideoOutcome finish();
+  // After the episode: finishes the file, or drops it (a renderer that failed; `abandon`: no time
+  // to finish it).
+  VideoOutcome finish(bool abandon = false);
 
  private:
   struct Overlay {

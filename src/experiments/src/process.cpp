@@ -32,12 +32,13 @@ pid_t start_process(const std::filesystem::path& program, const std::vector<std:
   const pid_t parent = getpid();
 
   // A stop forwarded to the child before it runs the program must not reach the handler it
-  // inherits (the sweep's own, which would swallow it): the two signals stay blocked until
+  // inherits (the sweep's own, which would swallow it): the three signals stay blocked until
   // their default action is restored, and a stop that came meanwhile then ends the child.
   sigset_t stops, caller_mask;
   sigemptyset(&stops);
   sigaddset(&stops, SIGINT);
   sigaddset(&stops, SIGTERM);
+  sigaddset(&stops, SIGHUP);
   pthread_sigmask(SIG_BLOCK, &stops, &caller_mask);
   const pid_t pid = fork();
   if (pid < 0) {
@@ -51,6 +52,7 @@ pid_t start_process(const std::filesystem::path& program, const std::vector<std:
     if (getppid() != parent) _exit(127);  // the sweep died before the line above
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
+    signal(SIGHUP, SIG_DFL);
     sigprocmask(SIG_SETMASK, &caller_mask, nullptr);
     const int fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
     if (fd >= 0) {

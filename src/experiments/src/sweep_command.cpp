@@ -33,13 +33,14 @@ std::string tally(const SweepResults& r) {
 // Runs `sweep` into `dir` as the command line says, then (unsharded) writes its summary.
 // Returns the exit code and whether the summary was written.
 int execute(const Sweep& sweep, const std::filesystem::path& dir, const CommandLine& c, std::ostream& out,
-            std::ostream& err, const std::atomic<bool>* stop) {
+            std::ostream& err, const std::atomic<bool>* stop, const std::atomic<bool>* hurry) {
   SweepOptions options;
   options.out_dir = dir;
   options.jobs = c.jobs;
   options.shard = {c.shard_index, c.shard_count};
   options.resume = c.resume;
   options.stop = stop;
+  options.hurry = hurry;
   options.progress = &err;
   options.tty = &err == &std::cerr && isatty(STDERR_FILENO);
   const SweepOutcome r = run_sweep(sweep, options);
@@ -74,7 +75,8 @@ int guarded(std::ostream& err, F&& f) {
 
 }  // namespace
 
-int run_sweep_command(const CommandLine& c, std::ostream& out, std::ostream& err, const std::atomic<bool>* stop) {
+int run_sweep_command(const CommandLine& c, std::ostream& out, std::ostream& err, const std::atomic<bool>* stop,
+                      const std::atomic<bool>* hurry) {
   return guarded(err, [&] {
     if (c.merge_dir) {
       const SweepResults results = read_results(*c.merge_dir);
@@ -85,11 +87,12 @@ int run_sweep_command(const CommandLine& c, std::ostream& out, std::ostream& err
     const Sweep sweep = load_sweep(*c.sweep_file);
     const std::filesystem::path dir =
         c.out_dir ? *c.out_dir : std::filesystem::current_path() / "results" / ("sweep-" + sweep.name);
-    return execute(sweep, dir, c, out, err, stop);
+    return execute(sweep, dir, c, out, err, stop, hurry);
   });
 }
 
-int run_compare_command(const CommandLine& c, std::ostream& out, std::ostream& err, const std::atomic<bool>* stop) {
+int run_compare_command(const CommandLine& c, std::ostream& out, std::ostream& err, const std::atomic<bool>* stop,
+                        const std::atomic<bool>* hurry) {
   return guarded(err, [&] {
     Comparison comparison;
     comparison.scenario = scenario_file(c);
@@ -99,7 +102,7 @@ int run_compare_command(const CommandLine& c, std::ostream& out, std::ostream& e
     comparison.overrides = c.overrides;
     const Sweep sweep = comparison_sweep(comparison);
     const std::filesystem::path dir = c.out_dir ? *c.out_dir : std::filesystem::current_path() / "results" / sweep.name;
-    const int code = execute(sweep, dir, c, out, err, stop);
+    const int code = execute(sweep, dir, c, out, err, stop, hurry);
     const std::string table = comparison_table(dir);
     write_file_atomically(dir / "compare.md", table);
     out << "\n" << table;

@@ -7,7 +7,10 @@
 
 namespace experiments::detail {
 
-int run_sweep_command(const CommandLine& command, std::ostream& out, std::ostream& err, const std::atomic<bool>* stop);
-int run_compare_command(const CommandLine& command, std::ostream& out, std::ostream& err, const std::atomic<bool>* stop);
+// `stop` and `hurry` as SweepOptions takes them.
+int run_sweep_command(const CommandLine& command, std::ostream& out, std::ostream& err, const std::atomic<bool>* stop,
+                      const std::atomic<bool>* hurry = nullptr);
+int run_compare_command(const CommandLine& command, std::ostream& out, std::ostream& err, const std::atomic<bool>* stop,
+                        const std::atomic<bool>* hurry = nullptr);
 
 }  // namespace experiments::detail

@@ -78,7 +78,7 @@ EpisodeRecord read_record(const std::filesystem::path& episode_dir) {
 
 std::string exit_status(const ProcessExit& exit, bool stopped) {
   // a stop that reached the episode before its handler was installed is still a stop
-  if (exit.signal == SIGTERM || exit.signal == SIGINT) return "interrupted";
+  if (exit.signal == SIGTERM || exit.signal == SIGINT || exit.signal == SIGHUP) return "interrupted";
   if (stopped && (exit.signal == SIGKILL || (exit.signal == 0 && exit.exit_code == exit_code(EpisodeStatus::interrupted)))) {
     return "interrupted";
   }

@@ -35,7 +35,7 @@ bool is_complete_status(const std::string& status);
 EpisodeRecord read_record(const std::filesystem::path& episode_dir);
 
 // The status of an episode whose process ended without metrics.json: interrupted if a stop
-// reached it before its handler did (SIGTERM, SIGINT) or, once the sweep had forwarded it a
+// reached it before its handler did (SIGTERM, SIGINT, SIGHUP) or, once the sweep had forwarded it a
 // stop (`stopped`), if it died of the sweep's SIGKILL or exited with the code of an
 // interrupted episode; else crashed (another signal) or failed (an exit code).
 std::string exit_status(const ProcessExit& exit, bool stopped);

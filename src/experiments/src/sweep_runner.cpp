@@ -90,6 +90,7 @@ SweepOutcome run_sweep(const Sweep& sweep, const SweepOptions& options) {
   std::size_t next = 0;
   std::optional<Clock::time_point> stop_sent;
   bool killed = false;
+  bool hurried = false;
   const auto stop_requested = [&] { return options.stop && options.stop->load(); };
 
   while (true) {
@@ -98,6 +99,10 @@ SweepOutcome run_sweep(const Sweep& sweep, const SweepOptions& options) {
       for (const RunningEpisode& r : running) kill(r.pid, SIGTERM);
       stop_sent = Clock::now();
       outcome.stopped = true;
+    }
+    if (stop_sent && !hurried && options.hurry && options.hurry->load()) {
+      for (const RunningEpisode& r : running) kill(r.pid, SIGTERM);  // their second: skip the video
+      hurried = true;
     }
     if (stop_sent && !killed && Clock::now() - *stop_sent > kStopGrace) {
       for (const RunningEpisode& r : running) kill(r.pid, SIGKILL);

@@ -78,8 +78,9 @@ std::filesystem::path scenario_file(const CommandLine& command);
 Scenario scenario_for(const CommandLine& command,
                       const cera::ModelRegistry& models = cera::ModelRegistry::builtin());
 
-// The whole program; returns the exit code. `stop` interrupts a running episode.
+// The whole program; returns the exit code. `stop` interrupts a running episode (or sweep);
+// `hurry`, set after it, shortens the episode's clean-up (EpisodeOptions::hurry).
 int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
-            const std::atomic<bool>* stop = nullptr);
+            const std::atomic<bool>* stop = nullptr, const std::atomic<bool>* hurry = nullptr);
 
 }  // namespace experiments

@@ -53,6 +53,9 @@ struct EpisodeOptions {
   // When it becomes true the episode stops at its next cycle (status interrupted). Read from
   // the CERA thread; a signal handler may set it.
   const std::atomic<bool>* stop = nullptr;
+  // When it becomes true (a second stop signal) the clean-up after the loop is shortened: the
+  // video is dropped instead of finished. metrics.json is written all the same.
+  const std::atomic<bool>* hurry = nullptr;
   // Called with the result of a hung episode, on the watchdog's thread, just before the process
   // ends (run_episode does not return then): the program's last word on stderr.
   std::function<void(const EpisodeResult&)> on_hang = nullptr;

@@ -85,6 +85,7 @@ struct SweepOptions {
   bool resume = false;                          // skip episodes with a complete result
   std::filesystem::path program = "/proc/self/exe";  // the cera binary the episodes run in
   const std::atomic<bool>* stop = nullptr;      // when true: the episodes are stopped, reaped
+  const std::atomic<bool>* hurry = nullptr;     // when true too: each gets a second stop (hurry)
   std::ostream* progress = nullptr;             // progress lines (or a bar, if `tty`)
   bool tty = false;
 };
