@@ -27,6 +27,7 @@ add_library(render STATIC
   src/map_drawing.cpp
   src/map_png.cpp
   src/model_bindings.cpp
+  src/mp4_boxes.cpp
   src/recorder.cpp
   src/video_module.cpp)
 target_include_directories(render

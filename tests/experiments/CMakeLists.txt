@@ -33,6 +33,7 @@ cera_add_gtest(NAME experiments_program_test
   SOURCES
     episode_folder_test.cpp
     main_test.cpp
+    output_errors_test.cpp
   LIBS experiments nlohmann_json::nlohmann_json
   LABELS episode experiments)
 target_compile_definitions(experiments_program_test PRIVATE CERA_BINARY="$<TARGET_FILE:cera_cli>")

@@ -136,7 +136,9 @@ TEST(Cli, RobotSettingsAreRefusedUpFrontInTheScenariosWords) {
     for (const std::string& set : c.set) args.insert(args.end(), {"--set", set});
     const CliRun r = run(args);
     EXPECT_EQ(r.code, c.err.empty() ? 0 : 2) << r.err;
-    if (!c.err.empty()) EXPECT_EQ(r.err, c.err);
+    if (!c.err.empty()) {
+      EXPECT_EQ(r.err, c.err);
+    }
   }
   // a min_range at or past the default max_range is blamed on min_range's line
   testing::write_file(dir / "m.xml", "<scenario>\n  <world mjcf=\"" + testing::world_file("office").string() +

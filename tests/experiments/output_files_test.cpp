@@ -29,10 +29,25 @@ TEST(OutputFiles, FailuresNameTheFile) {
   try {
     write_file_atomically(dir / "missing/m.json", "x");
     FAIL() << "expected an error";
-  } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()), (dir / "missing/m.tmp.json").string() + ": cannot write the file");
+  } catch (const OutputError& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "missing/m.json").string() + ": cannot write the file: No such file or directory");
   }
-  EXPECT_THROW(commit_file(dir / "never_written.csv"), std::runtime_error);
+  EXPECT_THROW(commit_file(dir / "never_written.csv"), OutputError);
+}
+
+// /dev/full fails every write with ENOSPC, as a full disk does: nothing reaches the final name and
+// the temporary file goes. (A symlink as the temporary name makes the write land there.)
+TEST(OutputFiles, AWriteThatFailsLeavesNeitherTheFileNorItsTemporary) {
+  testing::TempDir dir;
+  std::filesystem::create_symlink("/dev/full", dir / "m.tmp.json");
+  try {
+    write_file_atomically(dir / "m.json", "{\"a\":1}\n");
+    FAIL() << "expected an error";
+  } catch (const OutputError& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "m.json").string() + ": cannot write the file: No space left on device");
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "m.json"));
+  EXPECT_FALSE(std::filesystem::exists(std::filesystem::symlink_status(dir / "m.tmp.json")));
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <system_error>
 
+#include "mp4_boxes.hpp"
 #include "render/recorder.hpp"
 
 namespace render::detail {
@@ -24,6 +25,10 @@ void VideoFile::finish() {
   std::error_code error;
   if (std::filesystem::file_size(partial_, error) == 0 || error) {
     throw RenderError("render: the video writer left no data in '" + partial_.string() + "'");
+  }
+  // the writer reports no write error: a full disk shows only in the file
+  if (const std::optional<std::string> problem = mp4_problem(partial_)) {
+    throw RenderError("render: the video '" + partial_.string() + "' is incomplete: " + *problem);
   }
   std::filesystem::rename(partial_, path_, error);
   if (error) {

@@ -7,6 +7,7 @@
 #include <iomanip>
 
 #include "experiments/episode.hpp"
+#include "experiments/output_files.hpp"
 #include "experiments/sweep.hpp"
 #include "sweep_command.hpp"
 #include "scenario_values.hpp"
@@ -300,6 +301,9 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   } catch (const ScenarioError& e) {
     err << e.what() << "\n";
     return kBadInput;
+  } catch (const OutputError& e) {  // not even metrics.json could be written
+    err << "cera: io_error: " << e.what() << "\n";
+    return kFailed;
   } catch (const std::exception& e) {
     err << "cera: " << e.what() << "\n";
     return kFailed;

@@ -31,7 +31,7 @@ constexpr std::string_view kResolvedScenarioStart =
 // disk or an I/O error is not (runtime_error, exit 3).
 [[noreturn]] void fail(const std::filesystem::path& dir, const std::string& what, int error) {
   const std::string message = dir.string() + ": " + what + ": " + std::strerror(error);
-  if (error == ENOSPC || error == EDQUOT || error == EIO) throw std::runtime_error(message);
+  if (error == ENOSPC || error == EDQUOT || error == EIO) throw OutputError(message);
   throw ScenarioError(message + " (--out)");
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <mutex>
 #include <system_error>
@@ -77,7 +78,7 @@ class Episode {
         started_(started),
         sim_(setup.world, *s_.start, s_.robot, s_.noise, s_.seed),
         loop_(sim_, loop_config(s_, setup.steps_per_cycle)),
-        trace_(temporary_path(dir_ / "trace.jsonl"), s_.trace != TraceLevel::none, s_.expectations),
+        trace_(temporary_path(dir_ / "trace.jsonl"), s_.trace != TraceLevel::none, s_.expectations, dir_ / "trace.jsonl"),
         coverage_(setup.ground_truth, *s_.start),
         video_(setup.world, s_, dir_ / "video.mp4"),
         last_pose_(*s_.start),
@@ -139,6 +140,10 @@ class Episode {
     watchdog_.cycle_ended();
     if (!model_error_) model_error_ = trace_.first_processor_error();
     if (model_error_) return end();
+    if (trace_.failed()) {  // the disk is full: the rest could not be kept either
+      io_stopped_at_ms_ = now;
+      return end();
+    }
     ++cycles_done_;
     last_cycle_ms_ = now;
     look_at_agent(now, false);
@@ -202,12 +207,18 @@ class Episode {
     r.steps = steps_;
     r.cycles = cycles_done_;
     contacts_.finish(std::max(last_cycle_ms_, step_start_ms_));
-    const EpisodeResult result = finish(r, false);
-    if (options_.on_hang) options_.on_hang(result);
-    std::_Exit(exit_code(result.status));
+    try {
+      const EpisodeResult result = finish(r, false);
+      if (options_.on_hang) options_.on_hang(result);
+      std::_Exit(exit_code(result.status));
+    } catch (const std::exception& e) {  // metrics.json could not be written: stderr is all there is
+      std::fprintf(stderr, "cera: io_error: %s (the episode had ended as model_hung: %s)\n", e.what(), hung_->c_str());
+      std::_Exit(exit_code(EpisodeStatus::io_error));
+    }
   }
 
   EpisodeStatus status_of(const robots::LoopResult& r) const {
+    if (io_stopped_at_ms_ && !hung_ && !model_error_) return EpisodeStatus::io_error;
     if (hung_) return EpisodeStatus::model_hung;
     if (model_error_) return EpisodeStatus::model_error;
     if (interrupted_at_ms_) return EpisodeStatus::interrupted;
@@ -220,17 +231,31 @@ class Episode {
     return EpisodeStatus::physics_error;
   }
 
+  std::string message_of(const robots::LoopResult& r) const {
+    if (hung_) return *hung_;
+    if (model_error_) return *model_error_;
+    if (interrupted_at_ms_) return "stop requested at t = " + detail::format_number(*interrupted_at_ms_ / 1000.0) + " s";
+    return r.message;
+  }
+
+  // An output that could not be written is given up (no file at its final name, no temporary
+  // file); the first such failure is the episode's io_error.
+  template <class Write>
+  void write_output(const std::filesystem::path& file, Write&& write) {
+    try {
+      write();
+    } catch (const std::exception& e) {
+      discard_file(file);
+      if (!io_error_) io_error_ = e.what();
+    }
+  }
+
   // `agent_alive`: the agent can still be asked for its counts and destroyed (not so when a
-  // cycle hung inside it).
+  // cycle hung inside it). Throws OutputError when metrics.json cannot be written.
   EpisodeResult finish(const robots::LoopResult& r, bool agent_alive) {
     EpisodeResult out;
-    out.status = status_of(r);
     out.out_dir = dir_;
     EpisodeMetrics& m = out.metrics;
-    m.message = hung_ ? *hung_
-                : model_error_ ? *model_error_
-                : interrupted_at_ms_ ? "stop requested at t = " + detail::format_number(*interrupted_at_ms_ / 1000.0) + " s"
-                               : r.message;
     m.scenario = s_.name;
     m.seed = s_.seed;
     m.model = s_.model;
@@ -269,11 +294,28 @@ class Episode {
     } else {
       trace_.flush();  // the hung thread may still write: the file stays open
     }
-    commit_file(dir_ / "trace.jsonl");
-    write_coverage_csv();
-    write_images(m.coverage_final);
+    if (const std::optional<std::string> trace_error = trace_.io_error()) {
+      io_error_ = *trace_error + (io_stopped_at_ms_ ? " (the episode stopped at t = " +
+                                                          detail::format_number(*io_stopped_at_ms_ / 1000.0) + " s)"
+                                                    : "");
+      discard_file(dir_ / "trace.jsonl");
+    } else {
+      write_output(dir_ / "trace.jsonl", [&] { commit_file(dir_ / "trace.jsonl"); });
+    }
+    write_output(dir_ / "coverage.csv", [&] { write_coverage_csv(); });
+    write_output(dir_ / "map.png", [&] { write_map_png(m.coverage_final); });
+    write_output(dir_ / "coverage.png", [&] { write_coverage_png(); });
     m.video = video_.finish(options_.hurry && options_.hurry->load());
 
+    out.status = status_of(r);
+    m.message = message_of(r);
+    if (io_error_) {  // the data is incomplete, however the episode ended
+      const bool other_end = out.status != EpisodeStatus::completed && out.status != EpisodeStatus::io_error;
+      m.message = *io_error_ + (other_end ? " (the episode had ended as " + std::string(to_string(out.status)) + ": " +
+                                                m.message + ")"
+                                          : "");
+      out.status = EpisodeStatus::io_error;
+    }
     m.status = to_string(out.status);
     m.expectations = detail::check_expectations(
         s_.expectations, {to_json(m), samples_, contacts_.press_times(), &latencies, trace_.first_posts(), r.end_ms});
@@ -287,7 +329,11 @@ class Episode {
       }
     }
     m.wall_time_s = std::chrono::duration<double>(Clock::now() - started_).count();
-    write_file_atomically(dir_ / "metrics.json", to_json(m));  // last: the folder is complete
+    try {
+      write_file_atomically(dir_ / "metrics.json", to_json(m));  // last: the folder is complete
+    } catch (const OutputError& e) {
+      throw OutputError(std::string(e.what()) + (io_error_ ? " (after " + *io_error_ + ")" : ""));
+    }
     return out;
   }
 
@@ -299,7 +345,7 @@ class Episode {
     write_file_atomically(dir_ / "coverage.csv", csv);
   }
 
-  void write_images(double coverage_final) const {
+  void write_map_png(double coverage_final) const {
     render::MapOverlay map;
     if (latest_snapshot_ && latest_snapshot_->map) {
       map = detail::map_overlay(*latest_snapshot_, detail::map_grid(*latest_snapshot_->map, path_), path_);
@@ -309,7 +355,9 @@ class Episode {
     }
     render::write_map_png(temporary_path(dir_ / "map.png"), map, coverage_final);
     commit_file(dir_ / "map.png");
+  }
 
+  void write_coverage_png() const {
     std::vector<render::CoverageSample> samples;
     for (const CoverageSample& s : samples_) samples.push_back({s.time_s, s.coverage});
     render::write_coverage_png(temporary_path(dir_ / "coverage.png"), samples);
@@ -347,6 +395,8 @@ class Episode {
   std::optional<cera::AgentCounts> latest_counts_;
   std::optional<TimeMs> interrupted_at_ms_;
   std::optional<std::string> model_error_;
+  std::optional<TimeMs> io_stopped_at_ms_;      // a trace line could not be written
+  std::optional<std::string> io_error_;         // the first output that could not be written
   TimeMs next_coverage_ms_ = 0;
   TimeMs next_path_ms_ = 0;
   double latest_coverage_ = 0.0;
@@ -370,6 +420,7 @@ const char* to_string(EpisodeStatus status) {
     case EpisodeStatus::model_hung: return "model_hung";
     case EpisodeStatus::interrupted: return "interrupted";
     case EpisodeStatus::failed_expectations: return "failed_expectations";
+    case EpisodeStatus::io_error: return "io_error";
   }
   return "unknown";
 }

@@ -1,9 +1,13 @@
 #include "episode_trace.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
+
+#include "experiments/output_files.hpp"
 
 namespace experiments::detail {
 
@@ -17,12 +21,26 @@ std::uint32_t trace_events(TraceLevel level) {
   return cranium::kTraceAll;
 }
 
-EpisodeTrace::EpisodeTrace(const std::filesystem::path& file, bool record, const std::vector<Expectation>& expectations)
-    : posts_(expectations) {
+EpisodeTrace::EpisodeTrace(const std::filesystem::path& file, bool record, const std::vector<Expectation>& expectations,
+                           const std::filesystem::path& shown_as)
+    : shown_as_(shown_as.empty() ? file : shown_as), posts_(expectations) {
   std::ofstream empty(file, std::ios::trunc);  // the file sink appends
-  if (!empty) throw std::runtime_error(file.string() + ": cannot write the trace");
+  if (!empty) throw OutputError(shown_as_.string() + ": cannot write the file: " + std::strerror(errno));
   empty.close();
   if (record) file_ = std::make_unique<cranium::JsonLinesFileSink>(file.string());
+}
+
+void EpisodeTrace::write_failed(int error) {
+  std::lock_guard lock(mutex_);
+  if (!io_error_) {
+    io_error_ = shown_as_.string() + ": cannot write the file" + (error ? std::string(": ") + std::strerror(error) : "");
+  }
+  failed_.store(true);
+}
+
+std::optional<std::string> EpisodeTrace::io_error() const {
+  std::lock_guard lock(mutex_);
+  return io_error_;
 }
 
 void EpisodeTrace::write_line(std::string_view line) {
@@ -40,15 +58,27 @@ void EpisodeTrace::write_line(std::string_view line) {
     }
   }
   posts_.observe(line);
-  if (file_) file_->write_line(line);
+  if (!file_ || failed_.load()) return;
+  errno = 0;
+  try {
+    file_->write_line(line);
+  } catch (const std::exception&) {
+    write_failed(errno);  // the sink's write(2) failed just now
+  }
 }
 
 void EpisodeTrace::flush() {
-  if (file_) file_->flush();
+  if (!file_ || failed_.load()) return;
+  errno = 0;
+  try {
+    file_->flush();
+  } catch (const std::exception&) {
+    write_failed(errno);
+  }
 }
 
 void EpisodeTrace::close() {
-  if (file_) file_->flush();
+  flush();
   file_.reset();
 }
 

@@ -37,6 +37,8 @@ enum class EpisodeStatus {
   model_hung,     // a CERA cycle outran the watchdog (run.watchdog_ms); the process ends (below)
   interrupted,    // a stop was requested (SIGINT/SIGTERM in `cera run`); the data so far is kept
   failed_expectations,  // ran for its duration, but some of the scenario's expectations failed
+  io_error,       // an output could not be written (a full disk, a file-size limit): it is missing,
+                  // and the message names the first such file
 };
 
 const char* to_string(EpisodeStatus status);
@@ -79,8 +81,9 @@ Scenario resolve_scenario(const Scenario& scenario,
                           const cera::ModelRegistry& models = cera::ModelRegistry::builtin());
 
 // Runs one episode and writes its folder. Throws ScenarioError for bad input (before anything is
-// written) and std::runtime_error if an output cannot be written; every other way an episode
-// can end is a status in the result and in metrics.json. The scenario's expectations are
+// written) and OutputError if scenario.xml or metrics.json cannot be written (the first and the
+// last file; any other output that cannot be written makes the episode's status io_error);
+// every other way an episode can end is a status in the result and in metrics.json. The scenario's expectations are
 // checked at the end (metrics.json lists each); a completed episode with one failing ends as
 // failed_expectations.
 //
