@@ -1,6 +1,7 @@
 // The `cera` command line: parsing, flags overriding the scenario, the default output folder,
 // `cera models`, and bad input as exit code 2 with a one-line message.
 #include <algorithm>
+#include <set>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -146,6 +147,31 @@ TEST(Cli, RobotSettingsAreRefusedUpFrontInTheScenariosWords) {
   const CliRun m = run({"run", (dir / "m.xml").string(), "--out", (dir / "out2").string()});
   EXPECT_EQ(m.code, 2);
   EXPECT_EQ(m.err, (dir / "m.xml").string() + ":4: robot.sonar.min_range_m: expected a number < robot.sonar.max_range_m (5), got 6\n");
+}
+
+// `--out --no-video` took the flag for the folder's name.
+TEST(CommandLine, AFlagIsNoFlagsValue) {
+  EXPECT_EQ(usage_error({"run", "--out", "--no-video"}), "--out: expected a value, got the option '--no-video'");
+  EXPECT_EQ(usage_error({"sweep", "s.xml", "--out", "--resume"}), "--out: expected a value, got the option '--resume'");
+  EXPECT_EQ(usage_error({"run", "--set", "--seed=2"}), "--set: expected a value, got the option '--seed=2'");
+  EXPECT_EQ(parse_command_line({"run", "--out=--odd"}).out_dir, std::filesystem::path("--odd"));  // said so on purpose
+  EXPECT_EQ(parse_command_line({"run", "--set", "noise.sonar.bias_m=-0.1"}).overrides.at(0).value, "-0.1");
+}
+
+// A scenario file named with spaces or non-ASCII letters was named "scenario": runs of different
+// files collided in results/scenario-<model>-seed<N>/.
+TEST(Cli, FileNamesThatAreNoScenarioNamesGiveDistinctOnes) {
+  testing::TempDir dir;
+  std::set<std::filesystem::path> folders;
+  for (const std::string name : {"my run.xml", "my_run.xml", "caf\xc3\xa9.xml", "caf\xc3\xa8.xml", "\xce\xb1\xce\xb2.xml"}) {
+    testing::write_file(dir / name, "<scenario><world mjcf=\"" + testing::world_file("office").string() + "\"/></scenario>");
+    const Scenario s = load_scenario(dir / name);
+    folders.insert(default_out_dir(s, dir.path()));
+    EXPECT_NO_THROW(parse_scenario(to_xml(s), "resolved.xml", dir.path())) << s.name;  // a name the schema takes
+  }
+  EXPECT_EQ(folders.size(), 5u);
+  EXPECT_EQ(load_scenario(dir / "my_run.xml").name, "my_run");  // a plain name stays as it is
+  EXPECT_EQ(load_scenario(dir / "my run.xml").name.rfind("my_run-", 0), 0u);
 }
 
 TEST(Cli, ModelsListsEveryModelWithItsDescription) {

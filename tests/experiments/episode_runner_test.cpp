@@ -2,6 +2,8 @@
 // determinism (repeated runs, 1 and 2 CRANIUM workers, video on and off), and the ways an
 // episode can end (model error, interruption, divergence).
 #include <algorithm>
+#include <chrono>
+#include <thread>
 #include <atomic>
 #include <functional>
 #include <limits>
@@ -204,9 +206,52 @@ TEST(FreeRunningEpisode, FastModeRunsCeraBesideThePhysicsOnAThreadPool) {
   EXPECT_EQ(r.metrics.steps, 1500u);
   EXPECT_GT(r.metrics.cycles, 0u);
   EXPECT_LE(r.metrics.cycles, 300u);  // at most one per frame; CERA skips frames it is too slow for
+  EXPECT_EQ(r.metrics.cycles_due, 300u);  // one frame every 10 ms of 3 s
   EXPECT_GT(r.metrics.counts->physical.posted, 0u);
   EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{".cera-episode", "coverage.csv", "coverage.png", "map.png", "metrics.json",
                                                             "scenario.xml", "trace.jsonl"}));
+}
+
+// With 2 workers fast mode ran 111 of 500 cycles and said nothing. The cycles due are in
+// metrics.json, and fewer than 90% of them run is a warning. A model whose every step takes 5 ms
+// cannot keep up with unpaced physics that offers a frame every 10 simulated ms.
+class SlowModel final : public cera::CognitiveModel {
+ public:
+  explicit SlowModel(cera::ModelContext&) {}
+  cera::CoreCommands step(const cera::CoreInput&) override {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    return {};
+  }
+};
+
+TEST(FreeRunningEpisode, FastModeSaysHowManyOfTheCyclesDueRan) {
+  cera::ModelRegistry models;
+  models.add<SlowModel>("slow", "5 ms a step");
+  Scenario s = parse_scenario("<scenario name=\"slow\">\n  <world mjcf=\"../models/mjcf/worlds/office.xml\"/>\n"
+                              "  <model name=\"slow\" period_ms=\"10\"/>\n  <run duration_s=\"2\" mode=\"fast\"/>\n"
+                              "  <cranium workers=\"2\"/>\n  <video enabled=\"false\"/>\n  <trace level=\"none\"/>\n</scenario>",
+                              "slow.xml", testing::source_dir() / "scenarios", models);
+  testing::TempDir dir;
+  EpisodeOptions o;
+  o.out_dir = dir.path();
+  o.models = &models;
+  const EpisodeResult r = run_episode(s, o);
+  ASSERT_EQ(r.status, EpisodeStatus::completed) << r.metrics.message;
+  EXPECT_EQ(r.metrics.cycles_due, 200u);
+  ASSERT_LT(r.metrics.cycles, 180u);
+  const nlohmann::json m = metrics_of(dir.path());
+  EXPECT_EQ(m["cycles_due"], 200);
+  const std::string expected = "CERA ran " + std::to_string(r.metrics.cycles) + " of the 200 cycles due (";
+  ASSERT_FALSE(m["warnings"].empty());
+  EXPECT_EQ(m["warnings"].back().get<std::string>().rfind(expected, 0), 0u) << m["warnings"].dump();
+
+  // lockstep runs every cycle due, and warns of nothing
+  set_parameter(s, "run.mode", "lockstep", "test", {}, models);
+  set_parameter(s, "run.duration_s", "0.5", "test", {}, models);
+  const EpisodeResult all = run_episode(s, o);
+  EXPECT_EQ(all.metrics.cycles, 50u);
+  EXPECT_EQ(all.metrics.cycles_due, 50u);
+  EXPECT_TRUE(all.metrics.warnings.empty());
 }
 
 TEST(FreeRunningEpisode, RealtimeModeIsPacedByTheWallClock) {

@@ -49,7 +49,7 @@ TEST(MetricsJson, HoldsEveryFieldInOrder) {
   std::vector<std::string> keys;
   for (const auto& [key, value] : j.items()) keys.push_back(key);
   EXPECT_EQ(keys, (std::vector<std::string>{"status", "message", "scenario", "seed", "model", "world", "mode",
-                                            "workers", "sim_time_s", "wall_time_s", "steps", "cycles",
+                                            "workers", "sim_time_s", "wall_time_s", "steps", "cycles", "cycles_due",
                                             "reachable_area_m2", "coverage_final", "time_to_coverage_s",
                                             "path_length_m", "bumper_events", "bump_max_duration_s",
                                             "reflex_latency_ms", "other_reflexes", "counts", "video", "video_error",
@@ -116,6 +116,22 @@ TEST(MetricsJson, EndsWithANewlineAndIsTheSameForTheSameMetrics) {
   const std::string a = to_json(sample_metrics());
   EXPECT_EQ(a.back(), '\n');
   EXPECT_EQ(a, to_json(sample_metrics()));
+}
+
+}  // namespace
+}  // namespace experiments
+
+namespace experiments {
+namespace {
+
+TEST(CycleShortfall, WarnsBelowNinetyPercentOfTheCyclesDue) {
+  EXPECT_EQ(cycle_shortfall(500, 500), std::nullopt);
+  EXPECT_EQ(cycle_shortfall(450, 500), std::nullopt);
+  EXPECT_EQ(cycle_shortfall(0, 0), std::nullopt);
+  EXPECT_EQ(cycle_shortfall(111, 500),
+            "CERA ran 111 of the 500 cycles due (22%): the machine could not keep up (fewer workers, --mode lockstep, "
+            "or a lower realtime_factor)");
+  EXPECT_TRUE(cycle_shortfall(449, 500).has_value());
 }
 
 }  // namespace

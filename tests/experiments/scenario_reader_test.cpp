@@ -69,7 +69,7 @@ TEST(ScenarioReader, EverySettingIsReadFromItsAttribute) {
   </robot>
   <noise>
     <sonar range_sd_m="0.02" bias_m="-0.01" dropout_probability="0.1" spurious_max_range_probability="0.05"
-           dead="1, 3" stuck="7"/>
+           dead="1 3" stuck="7"/>
     <bumper dead_panels="0 9"/>
     <odometry left_scale_error="0.01" right_scale_error="-0.02" slip_sd_per_sqrt_rad="0.003"/>
   </noise>
@@ -125,7 +125,9 @@ TEST(ScenarioReader, EverySettingIsReadFromItsAttribute) {
 
 TEST(ScenarioReader, WithoutANameTheScenarioIsNamedAfterItsFile) {
   EXPECT_EQ(parse("<scenario>\n  <world mjcf=\"../models/mjcf/worlds/office.xml\"/>\n</scenario>").name, "test");
-  EXPECT_EQ(parse_scenario("<scenario><world mjcf=\"" + office() + "\"/></scenario>", "odd name!.xml", "/").name, "scenario");
+  // a file name that is no scenario name: its other characters become '_', and a hash of it follows
+  EXPECT_EQ(parse_scenario("<scenario><world mjcf=\"" + office() + "\"/></scenario>", "odd name!.xml", "/").name,
+            "odd_name_-fc53dd40");
 }
 
 TEST(ScenarioReader, RelativePathsResolveAgainstTheScenarioFolder) {

@@ -96,6 +96,9 @@ void report(const EpisodeResult& r, std::ostream& out, std::ostream& err) {
       << " s wall -> " << r.out_dir.string() << "\n";
   if (r.status != EpisodeStatus::completed) err << "cera: " << m.status << ": " << m.message << "\n";
   if (m.video.error) err << "cera: video dropped: " << *m.video.error << "\n";
+  if (const std::optional<std::string> shortfall = cycle_shortfall(m.cycles, m.cycles_due)) {
+    if (r.status != EpisodeStatus::model_hung && r.status != EpisodeStatus::model_error) err << "cera: warning: " << *shortfall << "\n";
+  }
   out.flush();
   err.flush();
 }
@@ -139,6 +142,8 @@ CommandLine parse_command_line(const std::vector<std::string>& args) {
     const auto value = [&]() -> std::string {
       if (inline_value) return *inline_value;
       if (i + 1 >= args.size()) throw UsageError(flag + ": expected a value");
+      // `--out --no-video` took the flag for the folder's name (a value that starts so: --out=--x)
+      if (args[i + 1].starts_with("--")) throw UsageError(flag + ": expected a value, got the option '" + args[i + 1] + "'");
       return args[++i];
     };
     const auto unknown = [&] { return UsageError(command + ": unknown option '" + flag + "'"); };

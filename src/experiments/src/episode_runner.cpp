@@ -76,6 +76,7 @@ class Episode {
         options_(options),
         dir_(options.out_dir),
         started_(started),
+        steps_per_cycle_(static_cast<std::uint64_t>(setup.steps_per_cycle)),
         sim_(setup.world, *s_.start, s_.robot, s_.noise, s_.seed),
         loop_(sim_, loop_config(s_, setup.steps_per_cycle)),
         trace_(temporary_path(dir_ / "trace.jsonl"), s_.trace != TraceLevel::none, s_.expectations, dir_ / "trace.jsonl"),
@@ -265,6 +266,7 @@ class Episode {
     m.sim_time_s = static_cast<double>(r.end_ms) / 1000.0;
     m.steps = r.steps;
     m.cycles = r.cycles;
+    m.cycles_due = (r.steps + steps_per_cycle_ - 1) / steps_per_cycle_;  // a frame every steps_per_cycle steps from t = 0
     m.reachable_area_m2 = coverage_.reachable_area_m2();
     // before the first cycle ended nothing was mapped: a cycle that hung (or failed) then leaves none
     if (samples_.empty()) samples_.push_back({0.0, 0.0});
@@ -309,6 +311,9 @@ class Episode {
 
     out.status = status_of(r);
     m.message = message_of(r);
+    if (!hung_ && !model_error_) {
+      if (const std::optional<std::string> shortfall = cycle_shortfall(m.cycles, m.cycles_due)) m.warnings.push_back(*shortfall);
+    }
     if (io_error_) {  // the data is incomplete, however the episode ended
       const bool other_end = out.status != EpisodeStatus::completed && out.status != EpisodeStatus::io_error;
       m.message = *io_error_ + (other_end ? " (the episode had ended as " + std::string(to_string(out.status)) + ": " +
@@ -369,6 +374,7 @@ class Episode {
   const EpisodeOptions& options_;
   std::filesystem::path dir_;
   Clock::time_point started_;
+  std::uint64_t steps_per_cycle_;
 
   robots::Simulation sim_;
   robots::PhysicsLoop loop_;

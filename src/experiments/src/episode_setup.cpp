@@ -295,4 +295,10 @@ EpisodeSetup prepare_episode(const Scenario& scenario, const cera::ModelRegistry
   return EpisodeSetup{std::move(s), std::move(world), steps, std::move(truth), std::move(model), scripted};
 }
 
+void check_model(const Scenario& scenario, const cera::ModelRegistry& models) {
+  Scenario s = scenario;
+  ScriptedModel* scripted = nullptr;
+  build_model(s, models, scripted);
+}
+
 }  // namespace experiments::detail

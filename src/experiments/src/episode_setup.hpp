@@ -23,5 +23,9 @@ struct EpisodeSetup {
 // Throws ScenarioError for everything the file alone could not check (episode.hpp).
 EpisodeSetup prepare_episode(const Scenario& scenario, const cera::ModelRegistry& models);
 
+// The model part of prepare_episode alone (no world is loaded): the model exists and takes every
+// parameter given it, by building it. Throws ScenarioError at the parameter's line.
+void check_model(const Scenario& scenario, const cera::ModelRegistry& models);
+
 
 }  // namespace experiments::detail

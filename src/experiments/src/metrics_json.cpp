@@ -85,6 +85,13 @@ void collect_paths(const Json& j, const std::string& prefix, std::vector<std::st
 
 }  // namespace
 
+std::optional<std::string> cycle_shortfall(std::uint64_t cycles, std::uint64_t cycles_due) {
+  if (cycles_due == 0 || static_cast<double>(cycles) >= 0.9 * static_cast<double>(cycles_due)) return std::nullopt;
+  return "CERA ran " + std::to_string(cycles) + " of the " + std::to_string(cycles_due) + " cycles due (" +
+         std::to_string(static_cast<int>(100.0 * static_cast<double>(cycles) / static_cast<double>(cycles_due))) +
+         "%): the machine could not keep up (fewer workers, --mode lockstep, or a lower realtime_factor)";
+}
+
 std::optional<double> metric_value(std::string_view metrics_json, std::string_view path) {
   const Json j = Json::parse(metrics_json);
   const Json* at = &j;
@@ -122,6 +129,7 @@ std::string to_json(const EpisodeMetrics& m) {
   j["wall_time_s"] = m.wall_time_s;
   j["steps"] = m.steps;
   j["cycles"] = m.cycles;
+  j["cycles_due"] = m.cycles_due;
   j["reachable_area_m2"] = m.reachable_area_m2;
   j["coverage_final"] = m.coverage_final;
   Json ttc = Json::object();

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 #include <type_traits>
@@ -269,6 +271,24 @@ std::vector<std::string> attributes_of(std::string_view element) {
     if (p.element == element) out.push_back(p.attribute);
   }
   return out;
+}
+
+std::string name_from_file(std::string_view stem) {
+  if (is_name(stem, true)) return std::string(stem);
+  std::string name;
+  for (const char c : stem) {
+    const bool plain = std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+    if (plain) {
+      name += c;
+    } else if (name.empty() || name.back() != '_') {
+      name += '_';
+    }
+  }
+  std::uint32_t hash = 2166136261u;  // FNV-1a of the file name as given
+  for (const char c : stem) hash = (hash ^ static_cast<unsigned char>(c)) * 16777619u;
+  char hex[9];
+  std::snprintf(hex, sizeof hex, "%08x", hash);
+  return (name.empty() ? std::string("scenario") : name) + "-" + hex;
 }
 
 void set_model_param(Scenario& s, std::string_view name, std::string_view text) {

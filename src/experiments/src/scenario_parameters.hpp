@@ -46,6 +46,12 @@ std::vector<std::string> child_elements(std::string_view element);
 // The attributes an element accepts, in order.
 std::vector<std::string> attributes_of(std::string_view element);
 
+// A scenario name (letters, digits, '.', '_', '-') from a file name: each run of other characters
+// (spaces, non-ASCII letters) becomes '_', and then a short hash of the whole file name follows
+// ("my run.xml" -> "my_run-9c1185a5"), so that files whose names differ only there do not share
+// a results folder.
+std::string name_from_file(std::string_view stem);
+
 // Sets one of the model's own parameters ("model.params.<name>").
 void set_model_param(Scenario& s, std::string_view name, std::string_view text);
 

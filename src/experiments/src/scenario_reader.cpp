@@ -182,11 +182,7 @@ Scenario parse_scenario(std::string_view xml, const std::string& source, const s
   scenario.source = source;
   const SetContext ctx{std::filesystem::absolute(base_dir), models};
   // without a name attribute, the scenario is named after its file
-  try {
-    detail::find_parameter("scenario.name")->set(scenario, std::filesystem::path(source).stem().string(), ctx);
-  } catch (const std::invalid_argument&) {
-    scenario.name = "scenario";
-  }
+  scenario.name = detail::name_from_file(std::filesystem::path(source).stem().string());
   Reader(source, ctx, scenario).read(doc);
   return scenario;
 }

@@ -87,10 +87,10 @@ std::vector<int> parse_index_list(std::string_view text, int count, std::string_
   const std::string expectation =
       std::string(what) + " indexes 0.." + std::to_string(count - 1) + " separated by spaces, each once";
   while (true) {
-    const std::size_t start = rest.find_first_not_of(" \t\r\n,");
+    const std::size_t start = rest.find_first_not_of(" \t\r\n");
     if (start == std::string_view::npos) break;
     rest.remove_prefix(start);
-    const std::size_t end = std::min(rest.find_first_of(" \t\r\n,"), rest.size());
+    const std::size_t end = std::min(rest.find_first_of(" \t\r\n"), rest.size());
     const std::optional<int> v = read_whole<int>(rest.substr(0, end));
     if (!v || *v < 0 || *v >= count || std::find(out.begin(), out.end(), *v) != out.end()) {
       expected(expectation, text);

@@ -33,7 +33,8 @@ std::int64_t parse_integer(std::string_view text, std::int64_t lo,
                            std::int64_t hi = std::numeric_limits<std::int64_t>::max());
 std::uint64_t parse_unsigned(std::string_view text);
 bool parse_bool(std::string_view text);
-// Indexes in [0, count), separated by spaces or commas; may be empty. No duplicates.
+// Indexes in [0, count), separated by spaces (not commas: in a sweep's values a comma separates
+// one list from the next); may be empty. No duplicates.
 std::vector<int> parse_index_list(std::string_view text, int count, std::string_view what);
 // One of `names`; returns its position.
 std::size_t parse_choice(std::string_view text, const std::vector<std::string_view>& names);

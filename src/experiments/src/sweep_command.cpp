@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <iostream>
 
 #include "experiments/compare.hpp"
@@ -82,7 +83,11 @@ int run_sweep_command(const CommandLine& c, std::ostream& out, std::ostream& err
       const SweepResults results = read_results(*c.merge_dir);
       write_results(results, *c.merge_dir);
       out << results.sweep.name << ": merged " << tally(results) << " -> " << c.merge_dir->string() << "\n";
-      return 0;
+      // as `cera sweep` exits: a pipeline must not take a merge of missing episodes for done
+      const bool all_complete = std::all_of(results.records.begin(), results.records.end(),
+                                            [](const EpisodeRecord& r) { return is_complete_status(r.status); });
+      if (!all_complete) err << "cera: not every episode is complete: " << tally(results) << "\n";
+      return all_complete ? 0 : kIncomplete;
     }
     const Sweep sweep = load_sweep(*c.sweep_file);
     const std::filesystem::path dir =

@@ -4,13 +4,16 @@
 #include <algorithm>
 #include <cctype>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
 #include <tinyxml2.h>
 
 #include "experiments/sweep.hpp"
+#include "episode_setup.hpp"
 #include "robots/input_file.hpp"
+#include "scenario_parameters.hpp"
 #include "scenario_values.hpp"
 
 namespace experiments {
@@ -160,18 +163,58 @@ class SweepReader {
     return text;
   }
 
-  // Every fixed value, and each varied value on its own, set on the base scenario.
+  // Every fixed value, and each varied value on its own, set on the base scenario; no two values
+  // of one <vary> the same once read ("0" and "0.0"); and the model of every condition built with
+  // every model parameter the sweep gives it (so a parameter only one of the varied models has
+  // stops the sweep here, not its episodes).
   void check_values() const {
     const Scenario base = load_scenario(sweep_.scenario);
     Scenario fixed = base;
     for (const ParameterOverride& o : sweep_.fixed) set_parameter(fixed, o.path, o.value, o.origin, base_dir_);
     for (const SweepParameter& p : sweep_.varied) {
+      std::map<std::string, std::string> read;  // the value as the scenario holds it -> as written
       for (const std::string& v : p.values) {
         Scenario s = fixed;
         set_parameter(s, p.path, v, p.origin, base_dir_);
+        const auto [it, fresh] = read.emplace(value_read(s, p.path), v);
+        if (!fresh) {
+          throw ScenarioError(p.origin + ": <vary values>: '" + it->second + "' and '" + v +
+                              "' are the same value of " + p.path + " (one condition, listed twice)");
+        }
       }
     }
+    check_models(fixed);
   }
+
+  // A parameter's value as the scenario holds it, written back (the resolved scenario's text).
+  static std::string value_read(const Scenario& s, const std::string& path) {
+    const std::string params = "model.params.";
+    if (path.starts_with(params)) return detail::format_number(s.model_params.at(path.substr(params.size())));
+    const detail::Parameter* p = detail::find_parameter(path);
+    return p ? p->get(s).value_or("") : "";
+  }
+
+  // Every combination of the varied model settings (model.name, model.params.*), built.
+  void check_models(const Scenario& fixed) const {
+    std::vector<const SweepParameter*> model_settings;
+    std::size_t combinations = 1;
+    for (const SweepParameter& p : sweep_.varied) {
+      if (!p.path.starts_with("model.")) continue;
+      model_settings.push_back(&p);
+      combinations = std::min<std::size_t>(combinations * p.values.size(), kMaxModelChecks + 1);
+    }
+    if (combinations > kMaxModelChecks) return;  // each value was checked on its own above
+    for (std::size_t c = 0; c < combinations; ++c) {
+      Scenario s = fixed;
+      std::size_t rest = c;
+      for (const SweepParameter* p : model_settings) {
+        set_parameter(s, p->path, p->values[rest % p->values.size()], p->origin, base_dir_);
+        rest /= p->values.size();
+      }
+      detail::check_model(s, cera::ModelRegistry::builtin());
+    }
+  }
+  static constexpr std::size_t kMaxModelChecks = 10000;
 
   std::string source_;
   std::filesystem::path base_dir_;

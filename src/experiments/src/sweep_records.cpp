@@ -68,6 +68,10 @@ EpisodeRecord read_record(const std::filesystem::path& episode_dir) {
       r.message = exit.value("description", "");
       const std::string reason = exit.value("reason", "");
       if (!reason.empty()) r.message += ": " + reason;
+      if (is_complete_status(r.status)) {  // a complete result is its metrics.json, which is not there
+        r.status = "failed";
+        r.message += " (but no metrics.json)";
+      }
       return r;
     }
   }
@@ -82,7 +86,11 @@ std::string exit_status(const ProcessExit& exit, bool stopped) {
   if (stopped && (exit.signal == SIGKILL || (exit.signal == 0 && exit.exit_code == exit_code(EpisodeStatus::interrupted)))) {
     return "interrupted";
   }
-  return exit.signal > 0 ? "crashed" : "failed";
+  if (exit.signal > 0) return "crashed";
+  // the exit codes of `cera run` that mean a complete result (its metrics.json says which)
+  if (exit.exit_code == exit_code(EpisodeStatus::completed)) return "completed";
+  if (exit.exit_code == exit_code(EpisodeStatus::failed_expectations)) return "failed_expectations";
+  return "failed";
 }
 
 void write_exit_record(const std::filesystem::path& episode_dir, const ProcessExit& exit, bool stopped) {
@@ -118,6 +126,7 @@ const std::vector<MetricColumn>& metric_columns() {
       {"other_reflexes", "/other_reflexes", false},
       {"sim_time_s", "/sim_time_s", false},
       {"cycles", "/cycles", false},
+      {"cycles_due", "/cycles_due", false},
       {"wall_time_s", "/wall_time_s", true},
   };
   return columns;

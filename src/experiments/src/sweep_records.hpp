@@ -37,7 +37,8 @@ EpisodeRecord read_record(const std::filesystem::path& episode_dir);
 // The status of an episode whose process ended without metrics.json: interrupted if a stop
 // reached it before its handler did (SIGTERM, SIGINT, SIGHUP) or, once the sweep had forwarded it a
 // stop (`stopped`), if it died of the sweep's SIGKILL or exited with the code of an
-// interrupted episode; else crashed (another signal) or failed (an exit code).
+// interrupted episode; else crashed (another signal), completed or failed_expectations (exit
+// codes 0 and 4: read with its metrics.json; without it, failed) or failed (another exit code).
 std::string exit_status(const ProcessExit& exit, bool stopped);
 
 // exit.json: the process's exit, its exit_status and the last line of the episode's log (the

@@ -13,6 +13,7 @@
 #include "episode_folder.hpp"
 #include "experiments/sweep.hpp"
 #include "process.hpp"
+#include "sweep_inputs.hpp"
 #include "sweep_progress.hpp"
 #include "sweep_records.hpp"
 
@@ -71,6 +72,7 @@ SweepOutcome run_sweep(const Sweep& sweep, const SweepOptions& options) {
   if (options.jobs < 1) throw std::invalid_argument("run_sweep: expected at least one job");
   detail::check_sweep_folder(options.out_dir);
   claim_folder(sweep, options.out_dir);
+  detail::check_sweep_inputs(sweep, options.out_dir);  // the files its episodes read are those it started with
 
   const std::vector<SweepEpisode> episodes = expand_grid(sweep);
   SweepOutcome outcome;

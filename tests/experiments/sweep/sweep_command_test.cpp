@@ -9,6 +9,8 @@
 #include <sstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include <gtest/gtest.h>
 
 #include "sweep_test_support.hpp"
@@ -214,6 +216,112 @@ TEST(SweepCommand, ProgressIsOneLinePerEpisodeWithoutATerminal) {
   EXPECT_EQ(err.rfind("sweep: 3 episodes to run\nsweep: [1/3] 0_seed1: completed (elapsed ", 0), 0u) << err;
   EXPECT_NE(err.find("sweep: [3/3] 2_seed3: completed"), std::string::npos) << err;
   EXPECT_EQ(err.find('\r'), std::string::npos);
+}
+
+// A merge with episodes missing or interrupted exited 0: a Slurm pipeline saw "done". It exits as
+// `cera sweep` does: 0 only when every episode is complete.
+TEST(SweepCommand, AMergeOfAnIncompleteSweepExitsThree) {
+  testing::TempDir dir;
+  testing::short_scenario(dir.path(), 0.3);
+  const std::filesystem::path file = testing::sweep_file(dir.path(), "<scenario file=\"short.xml\"/><seeds values=\"1-3\"/>");
+  const std::string out = (dir / "out").string();
+  ASSERT_EQ(run({"sweep", file.string(), "--shard", "1/2", "--out", out}, dir.path(), "s1"), 0);
+  EXPECT_EQ(run({"sweep", "--merge", out}, dir.path(), "merge1"), 3);
+  EXPECT_EQ(testing::read_file(dir / "merge1.err"),
+            "cera: not every episode is complete: 3 episodes: 2 complete, 0 failed or interrupted, 1 missing\n");
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/summary.csv"));  // written all the same
+  ASSERT_EQ(run({"sweep", file.string(), "--shard", "2/2", "--out", out}, dir.path(), "s2"), 0);
+  EXPECT_EQ(run({"sweep", "--merge", out}, dir.path(), "merge2"), 0) << testing::read_file(dir / "merge2.err");
+  // exit.json of an episode that exited 0 said "failed"
+  EXPECT_EQ(nlohmann::json::parse(testing::read_file(dir / "out/0_seed1/exit.json"))["status"], "completed");
+}
+
+// --resume after the base scenario (or a map it uses) was edited mixed 5 m and 2 m episodes in one
+// condition and exited 0. The files' content hashes, recorded when the sweep started, catch it.
+TEST(SweepCommand, AResumeAfterTheBaseScenarioOrItsMapChangedIsRefused) {
+  testing::TempDir dir;
+  for (const char* name : {"simple_rooms.yaml", "simple_rooms.png"}) {
+    std::filesystem::copy_file(testing::source_dir() / "models/mjcf/maps" / name, dir / name);
+  }
+  const auto scenario = [&](const std::string& sonar) {
+    testing::write_file(dir / "rooms.xml", "<scenario name=\"rooms\">\n  <world map=\"simple_rooms.yaml\"/>\n  <robot><sonar " +
+                                               sonar + "/></robot>\n  <run duration_s=\"0.3\"/>\n  <video enabled=\"false\"/>\n"
+                                               "  <trace level=\"none\"/>\n</scenario>\n");
+  };
+  scenario("max_range_m=\"5\"");
+  const std::filesystem::path file = testing::sweep_file(dir.path(), "<scenario file=\"rooms.xml\"/><seeds values=\"1-2\"/>");
+  const std::string out = (dir / "out").string();
+  ASSERT_EQ(run({"sweep", file.string(), "--shard", "1/2", "--out", out}, dir.path(), "first"), 0) << testing::read_file(dir / "first.err");
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/inputs.json"));
+
+  scenario("max_range_m=\"2\"");
+  EXPECT_EQ(run({"sweep", file.string(), "--resume", "--out", out}, dir.path(), "edited"), 2);
+  EXPECT_EQ(testing::read_file(dir / "edited.err"),
+            (dir / "rooms.xml").string() + ": changed since the sweep in " + out +
+                " started (its episodes so far read another version of it); restore the file, or run the changed sweep "
+                "into a new --out\n");
+  EXPECT_EQ(run({"sweep", file.string(), "--shard", "2/2", "--out", out}, dir.path(), "shard"), 2);  // another shard too
+  EXPECT_FALSE(std::filesystem::exists(dir / "out/1_seed2/metrics.json"));
+
+  scenario("max_range_m=\"5\"");  // restored: the same bytes
+  testing::write_file(dir / "simple_rooms.png", testing::read_file(dir / "simple_rooms.png") + " ");  // the floor plan edited
+  EXPECT_EQ(run({"sweep", file.string(), "--resume", "--out", out}, dir.path(), "map"), 2);
+  EXPECT_EQ(testing::read_file(dir / "map.err").rfind((dir / "simple_rooms.png").string() + ": changed since the sweep", 0), 0u)
+      << testing::read_file(dir / "map.err");
+}
+
+// Sweep surprises that are each caught before any episode runs, with the line.
+TEST(SweepCommand, ConditionsThatCannotRunOrRepeatAnotherAreRefusedUpFront) {
+  testing::TempDir dir;
+  testing::short_scenario(dir.path(), 0.3);
+  const auto refusal = [&](const std::string& body) {
+    const std::filesystem::path file = testing::sweep_file(dir.path(), "<scenario file=\"short.xml\"/>\n<seeds values=\"1\"/>\n" + body);
+    EXPECT_EQ(run({"sweep", file.string(), "--out", (dir / "out").string()}, dir.path(), "bad"), 2);
+    EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+    return testing::read_file(dir / "bad.err");
+  };
+  const std::string f = (dir / "sweep_file.xml").string();
+  // a parameter only one of the varied models has: the other's episodes failed one by one
+  EXPECT_EQ(refusal("<vary path=\"model.name\" values=\"curiosity, null\"/>\n<set path=\"model.params.fear_gain\" value=\"2\"/>\n"),
+            f + ":5: model.params.fear_gain: cognitive model 'null' has no parameter 'fear_gain'\n");
+  // 0 and 0.0 were two conditions
+  EXPECT_EQ(refusal("<vary path=\"noise.sonar.range_sd_m\" values=\"0, 0.0, 0.02\"/>\n"),
+            f + ":4: <vary values>: '0' and '0.0' are the same value of noise.sonar.range_sd_m (one condition, listed twice)\n");
+  // dead="1,2" was taken as dead="1 2"
+  EXPECT_EQ(refusal("<set path=\"noise.sonar.dead\" value=\"1,2\"/>\n"),
+            f + ":4: noise.sonar.dead: expected transducer indexes 0..7 separated by spaces, each once, got '1,2'\n");
+}
+
+// A sweep folder must be the sweep's: one holding other files (a user's folder) is refused.
+TEST(SweepCommand, AFolderHoldingOtherFilesIsRefused) {
+  testing::TempDir dir;
+  testing::short_scenario(dir.path(), 0.3);
+  const std::filesystem::path file = testing::sweep_file(dir.path(), "<scenario file=\"short.xml\"/><seeds values=\"1\"/>");
+  EXPECT_EQ(run({"sweep", file.string(), "--out", dir.path().string()}, dir.path(), "mine"), 2);
+  EXPECT_EQ(testing::read_file(dir / "mine.err"),
+            dir.path().string() + ": the folder holds files but no sweep.xml: expected a new or empty folder, or the folder "
+                                  "of this sweep (--out)\n");
+  EXPECT_FALSE(std::filesystem::exists(dir / "summary.csv"));
+}
+
+// SIGHUP (the terminal closed) stops a sweep as SIGTERM does: its episodes end interrupted.
+TEST(SweepCommand, SighupStopsTheSweepCleanly) {
+  testing::TempDir dir;
+  testing::short_scenario(dir.path(), 600.0);
+  const std::filesystem::path file = testing::sweep_file(dir.path(), "<scenario file=\"short.xml\"/><seeds values=\"1-2\"/>");
+  const Program p = start({"sweep", file.string(), "-j", "2", "--out", (dir / "out").string()}, dir.path(), "hup");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!std::filesystem::exists(dir / "out/1_seed2/scenario.xml") && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(p.pid, SIGHUP);
+  EXPECT_EQ(p.wait(), 3) << testing::read_file(p.err);
+  const std::string summary = testing::read_file(dir / "out/summary.csv");
+  EXPECT_EQ(count_of(summary, ",interrupted,"), 2u) << summary;
+  for (const char* episode : {"0_seed1", "1_seed2"}) {
+    EXPECT_EQ(nlohmann::json::parse(testing::read_file(dir / "out" / episode / "metrics.json"))["status"], "interrupted");
+  }
 }
 
 TEST(CompareCommand, RunsEachModelOnTheSameScenarioAndPrintsTheTable) {

@@ -126,6 +126,7 @@ struct EpisodeMetrics {
   double wall_time_s = 0.0;
   std::uint64_t steps = 0;
   std::uint64_t cycles = 0;
+  std::uint64_t cycles_due = 0;               // frames offered to CERA: one per cycle period
   double reachable_area_m2 = 0.0;
   double coverage_final = 0.0;
   std::vector<std::pair<double, std::optional<double>>> time_to_coverage_s;  // (fraction, time)
@@ -139,6 +140,10 @@ struct EpisodeMetrics {
   std::vector<std::string> warnings;          // MuJoCo's
   std::vector<ExpectationOutcome> expectations;  // the scenario's, in file order
 };
+
+// The warning for an episode whose CERA ran fewer than 90% of the cycles due (free-running
+// modes on a machine too slow for them skip frames): nothing otherwise.
+std::optional<std::string> cycle_shortfall(std::uint64_t cycles, std::uint64_t cycles_due);
 
 // metrics.json: the fields in a fixed order, two-space indentation, a final newline. Only
 // "wall_time_s" and the "video" object depend on the wall clock or on rendering.

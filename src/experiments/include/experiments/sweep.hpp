@@ -99,8 +99,10 @@ struct SweepOutcome {
   bool stopped = false;
 };
 
-// Runs the shard's episodes into options.out_dir/<folder>/ and writes out_dir/sweep.xml. Throws
-// ScenarioError if out_dir holds a different sweep, std::runtime_error if it cannot be written.
+// Runs the shard's episodes into options.out_dir/<folder>/ and writes out_dir/sweep.xml and
+// out_dir/inputs.json (the content hashes of the files the episodes read). Throws ScenarioError
+// if out_dir holds files but no sweep, a different sweep, or the same sweep whose base scenario,
+// worlds or maps have changed since it started; OutputError if the folder cannot be written.
 SweepOutcome run_sweep(const Sweep& sweep, const SweepOptions& options);
 
 // A complete result: metrics.json with status completed or failed_expectations.
