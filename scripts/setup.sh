@@ -10,6 +10,7 @@ packages=(
   ffmpeg
   clang libclang-rt-14-dev  # the fuzz targets (libFuzzer)
   lld                       # the linker the build uses where installed
+  slurm-wlm munge           # the Slurm test (label slurm) starts a one-node cluster
 )
 
 missing=()

@@ -14,3 +14,6 @@ endforeach()
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/overload/CMakeLists.txt")
   add_subdirectory(overload)
 endif()
+# the README's Slurm job array on a one-node cluster started here (label slurm; skipped, with the
+# reason, where the daemons cannot start)
+add_subdirectory(slurm)
