@@ -57,6 +57,12 @@ struct Stalling {
   cera::ModelRegistry models;
   Stalling() { models.add<StallingModel>("staller", "stalls"); }
 
+  // The episode's folder and this registry.
+  void into(EpisodeOptions& o, const std::filesystem::path& dir) const {
+    o.out_dir = dir;
+    o.models = &models;
+  }
+
   Scenario scenario(const std::string& params, const std::string& watchdog_ms, const std::string& period_ms = "100",
                     const std::string& duration_s = "3") const {
     return parse_scenario("<scenario name=\"stall\">\n  <world mjcf=\"../models/mjcf/worlds/office.xml\"/>\n"
@@ -73,8 +79,7 @@ TEST(EpisodeWatchdog, AHungModelEndsTheProcessAsModelHungWithTheDataSoFarWritten
   const Scenario s = stalling.scenario("hang_at=\"6\"", "300");  // the 6th core step is at t = 0.5 s
   testing::TempDir dir;
   EpisodeOptions o;
-  o.out_dir = dir.path();
-  o.models = &stalling.models;
+  stalling.into(o, dir.path());
   EXPECT_EXIT(run_episode(s, o), ::testing::ExitedWithCode(exit_code(EpisodeStatus::model_hung)), "");
   const nlohmann::json m = nlohmann::json::parse(testing::read_file(dir / "metrics.json"));
   EXPECT_EQ(m["status"], "model_hung");
@@ -99,8 +104,7 @@ TEST(EpisodeWatchdog, AModelHungInItsFirstStepStillEndsAsModelHung) {
   const Scenario s = stalling.scenario("hang_at=\"1\"", "200");
   testing::TempDir dir;
   EpisodeOptions o;
-  o.out_dir = dir.path();
-  o.models = &stalling.models;
+  stalling.into(o, dir.path());
   o.on_hang = [](const EpisodeResult& r) { std::fprintf(stderr, "on_hang: %s\n", r.metrics.status.c_str()); };
   EXPECT_EXIT(run_episode(s, o), ::testing::ExitedWithCode(exit_code(EpisodeStatus::model_hung)), "on_hang: model_hung");
   const nlohmann::json m = nlohmann::json::parse(testing::read_file(dir / "metrics.json"));
@@ -122,8 +126,7 @@ TEST(EpisodeWatchdog, ASlowModelWithinTheTimeoutIsLeftAlone) {
   const Scenario s = stalling.scenario("hang_at=\"25\" step_ms=\"20\"", "2000");
   testing::TempDir dir;
   EpisodeOptions o;
-  o.out_dir = dir.path();
-  o.models = &stalling.models;
+  stalling.into(o, dir.path());
   const EpisodeResult r = run_episode(s, o);
   EXPECT_EQ(r.status, EpisodeStatus::completed) << r.metrics.message;
   EXPECT_EQ(r.metrics.sim_time_s, 3.0);
@@ -136,8 +139,7 @@ TEST(EpisodeWatchdog, ASpinningModelEndsAsModelHungToo) {
   const Scenario s = stalling.scenario("hang_at=\"6\" spin=\"1\"", "300");
   testing::TempDir dir;
   EpisodeOptions o;
-  o.out_dir = dir.path();
-  o.models = &stalling.models;
+  stalling.into(o, dir.path());
   const auto start = std::chrono::steady_clock::now();
   EXPECT_EXIT(run_episode(s, o), ::testing::ExitedWithCode(exit_code(EpisodeStatus::model_hung)), "");
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(30));
@@ -153,8 +155,7 @@ TEST(EpisodeWatchdog, AStoppedProcessIsNoHungModel) {
   const Scenario s = stalling.scenario("hang_at=\"1\" step_ms=\"20\"", "1000", "10", "1");
   testing::TempDir dir;
   EpisodeOptions o;
-  o.out_dir = dir.path();
-  o.models = &stalling.models;
+  stalling.into(o, dir.path());
   const pid_t child = fork();
   ASSERT_GE(child, 0);
   if (child == 0) _exit(exit_code(run_episode(s, o).status));
@@ -177,8 +178,7 @@ TEST(EpisodeWatchdog, ZeroTurnsItOff) {
   EXPECT_EQ(s.watchdog_ms, 0);
   testing::TempDir dir;
   EpisodeOptions o;
-  o.out_dir = dir.path();
-  o.models = &stalling.models;
+  stalling.into(o, dir.path());
   EXPECT_EQ(run_episode(s, o).status, EpisodeStatus::completed);
 }
 

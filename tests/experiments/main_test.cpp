@@ -73,10 +73,7 @@ void expect_interrupted_by(int signal) {
                            (dir / "ep").string()},
                           dir.path());
   // wait until the episode runs (its coverage has been sampled at least once), then interrupt
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (!std::filesystem::exists(dir / "ep/scenario.xml") && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  ASSERT_TRUE(testing::wait_for_file(dir / "ep/scenario.xml"));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   kill(p.pid, signal);
   EXPECT_EQ(p.wait(), 3) << testing::read_file(p.err);
@@ -98,10 +95,7 @@ void expect_a_second_signal_to_keep_the_metrics(int signal) {
   testing::TempDir dir;
   const Process p = start({"run", scenario_in(dir.path()).string(), "--duration", "600", "--out", (dir / "ep").string()},
                           dir.path());
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (!std::filesystem::exists(dir / "ep/video.mp4.partial.mp4") && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  ASSERT_TRUE(testing::wait_for_file(dir / "ep/video.mp4.partial.mp4"));
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));
   kill(p.pid, signal);
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -165,10 +159,7 @@ TEST(CeraProgram, SuspendedAndContinuedItIsNoHungModel) {
   const Process p = start({"run", scenario_in(dir.path()).string(), "--no-video", "--duration", "100000", "--trace", "none",
                            "--set", "run.watchdog_ms=1000", "--out", (dir / "ep").string()},
                           dir.path());
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (!std::filesystem::exists(dir / "ep/scenario.xml") && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  ASSERT_TRUE(testing::wait_for_file(dir / "ep/scenario.xml"));
   for (int i = 0; i < 4; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     kill(p.pid, SIGTSTP);

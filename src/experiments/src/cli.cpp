@@ -51,7 +51,8 @@ std::string help_text() {
       "built-in scenario (" + builtin_scenarios_dir().string() + "/NAME.xml); default: default.xml.\n"
       "Flags override the scenario; --set PATH=VALUE sets any parameter by its path:\n";
   for (const std::string& path : parameter_paths()) text += "  " + path + "\n";
-  text += "Exit codes: 0 completed, 2 bad input, 3 any other end (diverged, model_error, interrupted, ...).\n"
+  text += "Exit codes: 0 completed, 2 bad input, 4 failed_expectations, 3 any other end (diverged, model_error,\n"
+          "interrupted, io_error, ...). --out DIR: a new or empty folder, or an episode folder of cera's.\n"
           "cera sweep: runs a sweep file's grid (schema: scenarios/sweeps/sonar_noise.xml), each episode in\n"
           "its own process, N at a time, into DIR (default results/sweep-<name>/): one folder per episode,\n"
           "summary.csv, aggregate.csv (mean, sd, 95% CI per condition) and plots. --resume reruns only the\n"
@@ -60,7 +61,7 @@ std::string help_text() {
           "cera compare: each model on the same scenario and seeds (a sweep over model.name; default\n"
           "--models null,curiosity,frontier --seeds 1-10, DIR results/compare-<scenario name>/); prints\n"
           "the Markdown table (also compare.md in DIR).\n"
-          "Exit codes of sweep and compare: 0 every episode complete, 2 bad input, 3 otherwise.\n"
+          "Exit codes of sweep, compare and sweep --merge: 0 every episode complete, 2 bad input, 3 otherwise.\n"
           "cera models: lists the cognitive models.\n";
   return text;
 }

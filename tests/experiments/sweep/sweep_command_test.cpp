@@ -310,10 +310,7 @@ TEST(SweepCommand, SighupStopsTheSweepCleanly) {
   testing::short_scenario(dir.path(), 600.0);
   const std::filesystem::path file = testing::sweep_file(dir.path(), "<scenario file=\"short.xml\"/><seeds values=\"1-2\"/>");
   const Program p = start({"sweep", file.string(), "-j", "2", "--out", (dir / "out").string()}, dir.path(), "hup");
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (!std::filesystem::exists(dir / "out/1_seed2/scenario.xml") && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  ASSERT_TRUE(testing::wait_for_file(dir / "out/1_seed2/scenario.xml"));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   kill(p.pid, SIGHUP);
   EXPECT_EQ(p.wait(), 3) << testing::read_file(p.err);

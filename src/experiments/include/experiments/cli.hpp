@@ -21,8 +21,9 @@
 // (default results/sweep-<name>/) and writes summary.csv, aggregate.csv and plots there; with
 // --shard only the K-th of N fixed parts (no summary: --merge DIR builds it from every shard's
 // folders). compare is a sweep over model.name (default models null,curiosity,frontier, seeds
-// 1-10, DIR results/compare-<scenario name>/) that also prints its Markdown table. Exit codes:
-// 0 every episode complete, 2 bad input, 3 otherwise (a failed or interrupted episode).
+// 1-10, DIR results/compare-<scenario name>/) that also prints its Markdown table. Exit codes
+// (also of --merge): 0 every episode complete, 2 bad input, 3 otherwise (a failed, interrupted
+// or missing episode).
 //
 // Test hook: with CERA_TEST_CRASH_SEED=N in the environment, `cera run` of seed N kills itself
 // with SIGSEGV before its episode starts (the sweep tests' crashing model).

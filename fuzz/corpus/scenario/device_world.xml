@@ -1,0 +1,3 @@
+<scenario>
+  <world mjcf="/dev/zero"/>
+</scenario>

@@ -1,0 +1,3 @@
+<scenario>
+  <world map="../scenarios"/>
+</scenario>

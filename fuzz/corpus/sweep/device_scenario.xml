@@ -1,0 +1,4 @@
+<sweep>
+  <scenario file="/dev/zero"/>
+  <seeds values="1"/>
+</sweep>

@@ -1,0 +1,4 @@
+<sweep>
+  <scenario file="."/>
+  <seeds values="1"/>
+</sweep>
