@@ -2,5 +2,6 @@
 add_executable(cranium_bench
   cranium_bench.cpp
   baseline_queue.cpp
+  ring_workload.cpp
 )
 target_link_libraries(cranium_bench PRIVATE cranium)

@@ -1,26 +1,28 @@
 // cranium_bench: CRANIUM's figures, medians of repeated runs, in one run.
 //   (a) processor invocations per second, free running and rounds, 10 / 1,000 / 10,000
-//       trivial processors on 1 and 2 workers
+//       trivial processors on 1 and 2 workers (interleaved runs)
 //   (b) post-to-consumer latency, p50 and p99 (free running)
 //   (c) time to recompute activations after a context command, 1,000 to 100,000 items
 //   (d) the (a) workload through a minimal baseline queue, and the ratio to it
+//   (e) the parallel workload: relays that each compute for 2, 10 or 50 microseconds per
+//       invocation, 1,000 and 10,000 of them with 100 tokens in flight, free running and
+//       rounds; one line per case, `speedup MODE work_us=W processors=P: S`, S being the
+//       2-worker throughput over the 1-worker throughput of runs interleaved in this run
+// and, when every part ran, the issue's targets with what was measured against each.
+// The workload is in ring_workload.hpp.
 //
-// The workload: P relay processors in K rings (a relay reads its own type and posts the next
-// relay's), one token per ring, each token travelling a fixed number of hops. A relay's work
-// is trivial: it reposts the token it gets. One token per ring, because tokens sharing a ring
-// catch each other up and travel as one batch, and invocations would count batches.
-//
-// Usage: cranium_bench [--quick] [--only a|b|c] [--processors N] [--workers N]
-//                      [--side engine|baseline]
-//   --only runs one part ((a) includes (d)); --processors and --workers restrict (a) to one
-//   configuration (for profiling: perf stat -e instructions cranium_bench --only a ...).
+// Usage: cranium_bench [--quick] [--only a|b|c|e] [--processors N] [--workers N]
+//                      [--side engine|baseline] [--work-us W]
+//   --only runs one part ((a) includes (d)); --processors restricts (a) and (e), --workers
+//   restricts (a) to one free-running configuration and --work-us (e) to one work size (for
+//   profiling: perf stat -e instructions cranium_bench --only a ...).
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <deque>
+#include <optional>
 #include <memory>
 #include <string>
 #include <thread>
@@ -29,140 +31,15 @@
 #include <cranium/cranium.hpp>
 
 #include "baseline_queue.hpp"
+#include "ring_workload.hpp"
 
 namespace cranium::bench {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 double percentile(std::vector<double>& v, double p) {
   std::sort(v.begin(), v.end());
   const auto i = static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5);
   return v[std::min(i, v.size() - 1)];
-}
-
-struct Token : Payload {
-  static constexpr std::string_view kTypeName = "token";
-  int hops = 0;
-  Clock::time_point stamp;
-  Token(int h, Clock::time_point s) : hops(h), stamp(s) {}
-};
-
-// Item types made at run time: one per relay.
-class RingTypes {
- public:
-  explicit RingTypes(std::size_t n) {
-    for (std::size_t i = 0; i < n; ++i) names_.push_back("relay_input_" + std::to_string(i));
-    for (std::size_t i = 0; i < n; ++i) keys_.push_back(TypeKey{names_[i], Signal::none});
-  }
-  ItemType operator[](std::size_t i) const { return &keys_[i % keys_.size()]; }
-
- private:
-  std::deque<std::string> names_;
-  std::deque<TypeKey> keys_;
-};
-
-// Reposts each token onward until its hops run out; optionally records hop latencies.
-class Relay final : public SpecializedProcessor {
- public:
-  Relay(std::string name, ItemType in, ItemType out, bool timed)
-      : SpecializedProcessor(std::move(name)), in_(in), out_(out), timed_(timed) {}
-  Ports ports() const override { return {.inputs = {in_}, .queries = {}, .outputs = {out_}}; }
-  void process(ProcessorContext& ctx, std::span<const ItemView> inputs) override {
-    for (const ItemView& v : inputs) {
-      const auto& token = static_cast<const Token&>(*v->payload);
-      const Clock::time_point now = timed_ ? Clock::now() : Clock::time_point{};
-      if (timed_) latencies_us.push_back(std::chrono::duration<double, std::micro>(now - token.stamp).count());
-      if (token.hops > 0) ctx.post(out_, std::make_shared<const Token>(token.hops - 1, now), {});
-    }
-  }
-  std::vector<double> latencies_us;  // touched only by process(), never on two threads at once
-
- private:
-  ItemType in_, out_;
-  bool timed_;
-};
-
-struct RingResult {
-  double seconds = 0;
-  std::uint64_t invocations = 0;
-  std::uint64_t delivered = 0;
-  std::vector<double> latencies_us;
-};
-
-struct RingSpec {
-  std::size_t processors = 1000;
-  std::size_t rings = 16;  // at most one per processor
-  int hops = 20000;
-  bool timed = false;
-  // Items are evicted in steady state (a run posts several times this many). It is large
-  // enough that a token waiting at a relay whose worker the OS has descheduled for a few
-  // milliseconds is not the oldest item yet: evicted input is not delivered, by design.
-  std::size_t capacity = 100000;
-  std::size_t ring_count() const { return std::min(rings, processors); }
-  std::size_t ring_length() const { return processors / ring_count(); }
-  // the relay after relay i in its ring
-  std::size_t next(std::size_t i) const {
-    const std::size_t length = ring_length();
-    return (i / length) * length + (i % length + 1) % length;
-  }
-  std::size_t start(std::size_t ring) const { return ring * ring_length(); }
-  std::size_t relays() const { return ring_count() * ring_length(); }
-};
-
-// One run of the ring through the engine.
-RingResult run_ring(const RingSpec& spec, Scheduling scheduling, Executor& executor) {
-  const RingTypes types(spec.relays());
-  AgentClock clock;
-  WorkspaceParams params;
-  params.capacity = spec.capacity;
-  WorkspaceBuilder b("bench", clock, executor);
-  b.set_scheduling(scheduling).set_params(params);
-  std::vector<Relay*> relays;
-  for (std::size_t i = 0; i < spec.relays(); ++i) {
-    auto relay = std::make_unique<Relay>("relay_" + std::to_string(i), types[i], types[spec.next(i)],
-                                         spec.timed);
-    relays.push_back(relay.get());
-    b.add(std::move(relay));
-  }
-  std::vector<ItemType> starts;
-  for (std::size_t ring = 0; ring < spec.ring_count(); ++ring) {
-    starts.push_back(types[spec.start(ring)]);
-    b.accept_external(starts.back());
-  }
-  auto ws = b.build();
-
-  const Clock::time_point start = Clock::now();
-  for (const ItemType t : starts) ws->post(t, std::make_shared<const Token>(spec.hops, Clock::now()));
-  if (scheduling == Scheduling::free_running) {
-    ws->wait_idle();
-  } else {
-    while (ws->run_cycle().rounds > 0) {
-    }
-  }
-  RingResult r;
-  r.seconds = seconds_since(start);
-  r.invocations = ws->stats().invocations;
-  r.delivered = ws->stats().delivered;
-  const std::uint64_t expected = static_cast<std::uint64_t>(spec.ring_count()) * (spec.hops + 1);
-  if (r.delivered != expected) {
-    std::printf("    note: %llu of %llu deliveries: tokens were evicted while waiting\n",
-                static_cast<unsigned long long>(r.delivered), static_cast<unsigned long long>(expected));
-  }
-  for (Relay* relay : relays) {
-    r.latencies_us.insert(r.latencies_us.end(), relay->latencies_us.begin(), relay->latencies_us.end());
-  }
-  return r;
 }
 
 // The same ring through the baseline: one std::function per token hop.
@@ -198,63 +75,157 @@ double run_baseline_ring(const RingSpec& spec, std::size_t workers) {
 
 struct Options {
   bool quick = false;
-  char only = 0;               // 'a', 'b' or 'c'; 0: all
-  std::size_t processors = 0;  // 0: 10, 1,000 and 10,000
+  char only = 0;               // 'a', 'b', 'c' or 'e'; 0: all
+  std::size_t processors = 0;  // 0: every size of (a) and (e)
   std::size_t workers = 0;     // 0: 1 and 2 (and the rounds executors)
   bool engine = true;          // --side engine|baseline: run only one side of (a)/(d)
   bool baseline = true;
+  double work_us = 0;          // 0: every work size of (e)
 };
 
+// What the targets are checked against (the issue's table), as measured.
+struct Figures {
+  std::optional<double> free_1000[3];    // trivial relays, 1,000 processors, by workers
+  std::optional<double> rounds_1000[3];
+  std::optional<double> recompute_100k_ms;
+  std::optional<double> speedup[2][2];   // [free running, rounds][work_us 10, 2], 1,000 processors
+};
+
+std::unique_ptr<Executor> executor_for(std::size_t workers) {
+  if (workers == 0) return std::make_unique<SequentialExecutor>();
+  return std::make_unique<ThreadPoolExecutor>(workers);
+}
+
 // (a) and (d)
-void throughput(int repeats, int hops, const Options& options) {
+void throughput(int repeats, int hops, const Options& options, Figures& figures) {
   std::printf("\n(a) invocations per second: trivial relays in 16 rings (10 with 10 relays), a token per ring, %d hops each\n", hops);
   std::printf("    (d) baseline: mutex + condition-variable queue of std::function, same workload\n");
   std::printf("%10s %8s %13s | %14s %14s %14s | %14s %7s\n", "processors", "workers", "mode",
               "invocations/s", "deliveries/s", "items/invoc.", "baseline/s", "ratio");
   for (const std::size_t processors : {10u, 1000u, 10000u}) {
     if (options.processors != 0 && processors != options.processors) continue;
-    for (const std::size_t workers : {1u, 2u}) {
-      if (options.workers != 0 && workers != options.workers) continue;
+    // the worker counts of one mode are run in turn in each repeat, so that a change in the
+    // machine's load falls on all of them alike
+    const auto run_mode = [&](Scheduling mode, std::vector<std::size_t> worker_counts, int mode_hops) {
       RingSpec spec;
       spec.processors = processors;
-      spec.hops = hops;
-      std::vector<double> inv, del, base;
+      spec.hops = mode_hops;
+      const std::size_t n = worker_counts.size();
+      std::vector<std::vector<double>> inv(n), del(n), base(n);
       for (int r = 0; r < repeats; ++r) {
-        if (options.engine) {
-          ThreadPoolExecutor pool(workers);
-          const RingResult res = run_ring(spec, Scheduling::free_running, pool);
-          inv.push_back(static_cast<double>(res.invocations) / res.seconds);
-          del.push_back(static_cast<double>(res.delivered) / res.seconds);
+        for (std::size_t w = 0; w < n; ++w) {
+          if (options.engine) {
+            const std::unique_ptr<Executor> executor = executor_for(worker_counts[w]);
+            const RingResult res = run_ring(spec, mode, *executor);
+            inv[w].push_back(res.invocations_per_s());
+            del[w].push_back(static_cast<double>(res.delivered) / res.seconds);
+          }
+          if (mode == Scheduling::free_running && options.baseline) {
+            base[w].push_back(run_baseline_ring(spec, worker_counts[w]));
+          }
         }
-        if (options.baseline) base.push_back(run_baseline_ring(spec, workers));
       }
-      if (inv.empty()) inv = del = {0.0};
-      if (base.empty()) base = {0.0};
-      const double baseline = median(base);
-      std::printf("%10zu %8zu %13s | %14.0f %14.0f %14.2f | %14.0f %7.2f\n", processors, workers,
-                  "free_running", median(inv), median(del), median(del) / median(inv), baseline,
-                  median(del) / baseline);
-    }
-    for (const std::size_t workers : {0u, 1u, 2u}) {  // 0: SequentialExecutor
-      if (options.workers != 0) continue;  // one free-running configuration only
-      RingSpec spec;
-      spec.processors = processors;
-      spec.hops = hops / 4;
-      std::vector<double> inv, del;
-      for (int r = 0; r < repeats; ++r) {
-        std::unique_ptr<Executor> executor;
-        if (workers == 0) executor = std::make_unique<SequentialExecutor>();
-        else executor = std::make_unique<ThreadPoolExecutor>(workers);
-        const RingResult res = run_ring(spec, Scheduling::rounds, *executor);
-        inv.push_back(static_cast<double>(res.invocations) / res.seconds);
-        del.push_back(static_cast<double>(res.delivered) / res.seconds);
+      for (std::size_t w = 0; w < n; ++w) {
+        if (inv[w].empty()) inv[w] = del[w] = {0.0};
+        const std::string workers = worker_counts[w] == 0 ? "seq" : std::to_string(worker_counts[w]);
+        const char* name = mode == Scheduling::free_running ? "free_running" : "rounds";
+        std::printf("%10zu %8s %13s | %14.0f %14.0f %14.2f |", processors, workers.c_str(), name,
+                    median(inv[w]), median(del[w]), median(del[w]) / median(inv[w]));
+        if (mode == Scheduling::free_running) {
+          const double baseline = base[w].empty() ? 0.0 : median(base[w]);
+          std::printf(" %14.0f %7.2f", baseline, baseline > 0 ? median(del[w]) / baseline : 0.0);
+        }
+        std::printf("\n");
+        if (processors == 1000 && options.engine) {
+          auto& row = mode == Scheduling::free_running ? figures.free_1000 : figures.rounds_1000;
+          row[worker_counts[w]] = median(inv[w]);
+        }
       }
-      std::printf("%10zu %8s %13s | %14.0f %14.0f %14.2f |\n", processors,
-                  workers == 0 ? "seq" : std::to_string(workers).c_str(), "rounds", median(inv),
-                  median(del), median(del) / median(inv));
+    };
+    if (options.workers != 0) {
+      run_mode(Scheduling::free_running, {options.workers}, hops);  // one configuration only
+      continue;
     }
+    run_mode(Scheduling::free_running, {1, 2}, hops);
+    run_mode(Scheduling::rounds, {0, 1, 2}, hops / 4);  // 0: SequentialExecutor
   }
   std::printf("    ratio = engine deliveries/s over baseline tasks/s (one token hop each)\n");
+}
+
+// (e)
+void parallel_workload(int repeats, double seconds_per_run, const Options& options, Figures& figures) {
+  constexpr std::size_t kTokens = 100;
+  std::printf("\n(e) parallel workload: relays computing for W microseconds per invocation (kernel: %.2f ns an iteration), "
+              "%zu tokens in flight, 1 and 2 workers interleaved; invocations/s\n",
+              kernel_ns_per_iteration(), kTokens);
+  for (const Scheduling mode : {Scheduling::free_running, Scheduling::rounds}) {
+    const char* name = mode == Scheduling::free_running ? "free_running" : "rounds";
+    for (const double work_us : {2.0, 10.0, 50.0}) {
+      if (options.work_us != 0 && work_us != options.work_us) continue;
+      for (const std::size_t processors : {1000u, 10000u}) {
+        if (options.processors != 0 && processors != options.processors) continue;
+        RingSpec spec;
+        spec.processors = processors;
+        spec.rings = kTokens;
+        spec.work_iterations = kernel_iterations_for(work_us);
+        // about seconds_per_run on one worker
+        spec.hops = std::max(10, static_cast<int>(seconds_per_run * 1e6 / work_us / static_cast<double>(kTokens)));
+        std::vector<double> one, two;
+        for (int r = 0; r < repeats; ++r) {
+          for (const std::size_t workers : {1u, 2u}) {
+            ThreadPoolExecutor pool(workers);
+            (workers == 1 ? one : two).push_back(run_ring(spec, mode, pool).invocations_per_s());
+          }
+        }
+        const double s = median(two) / median(one);
+        std::printf("    %-12s work_us=%-2.0f processors=%-5zu hops=%-5d 1 worker %9.0f/s, 2 workers %9.0f/s\n", name,
+                    work_us, processors, spec.hops, median(one), median(two));
+        std::printf("speedup %s work_us=%.0f processors=%zu: %.2f\n", name, work_us, processors, s);
+        std::fflush(stdout);
+        const int w = work_us == 10.0 ? 0 : work_us == 2.0 ? 1 : -1;
+        if (processors == 1000 && w >= 0) figures.speedup[mode == Scheduling::rounds][w] = s;
+      }
+    }
+  }
+}
+
+// The issue's targets (2-core machine), each beside what this run measured.
+void targets(const Figures& f) {
+  std::printf("\ntargets (issue 17), as measured in this run:\n");
+  const auto line = [](const std::string& what, bool met, const std::string& measured) {
+    std::printf("  %-72s %-8s %s\n", what.c_str(), met ? "met" : "NOT met", measured.c_str());
+  };
+  const auto fmt = [](const char* format, auto... v) {
+    char buffer[160];
+    std::snprintf(buffer, sizeof buffer, format, v...);
+    return std::string(buffer);
+  };
+  const char* modes[] = {"free_running", "rounds"};
+  for (int m = 0; m < 2; ++m) {
+    for (int w = 0; w < 2; ++w) {
+      const double bound = w == 0 ? 1.8 : 1.5;
+      const auto& s = f.speedup[m][w];
+      if (!s) continue;
+      line(fmt("speedup %s work_us=%d processors=1000 >= %.1f", modes[m], w == 0 ? 10 : 2, bound), *s >= bound,
+           fmt("%.2f", *s));
+    }
+  }
+  if (f.free_1000[1] && f.free_1000[2]) {
+    line("trivial relays, 1000 processors, free running: >= 5 M/s on 1 worker", *f.free_1000[1] >= 5e6,
+         fmt("%.2f M/s", *f.free_1000[1] / 1e6));
+    line("  and 2 workers not slower than 1", *f.free_1000[2] >= *f.free_1000[1],
+         fmt("%.2f M/s (x%.2f)", *f.free_1000[2] / 1e6, *f.free_1000[2] / *f.free_1000[1]));
+  }
+  if (f.rounds_1000[1] && f.rounds_1000[2]) {
+    line("trivial relays, 1000 processors, rounds: >= 2 M/s on 1 worker", *f.rounds_1000[1] >= 2e6,
+         fmt("%.2f M/s", *f.rounds_1000[1] / 1e6));
+    line("  and 2 workers not slower than 1", *f.rounds_1000[2] >= *f.rounds_1000[1],
+         fmt("%.2f M/s (x%.2f)", *f.rounds_1000[2] / 1e6, *f.rounds_1000[2] / *f.rounds_1000[1]));
+  }
+  if (f.recompute_100k_ms) {
+    line("recompute after a context command, 100,000 items: <= 2 ms", *f.recompute_100k_ms <= 2.0,
+         fmt("%.3f ms", *f.recompute_100k_ms));
+  }
 }
 
 // (b)
@@ -295,7 +266,7 @@ void latency(int samples) {
 }
 
 // (c)
-void recompute(int repeats) {
+void recompute(int repeats, Figures& figures) {
   std::printf("\n(c) recompute after a context command (median of %d, milliseconds)\n", repeats);
   for (const std::size_t n : {1000u, 10000u, 100000u}) {
     ThreadPoolExecutor pool(1);
@@ -326,6 +297,7 @@ void recompute(int repeats) {
       ms.push_back(seconds_since(start) * 1e3);
     }
     std::printf("    %7zu items: %8.3f ms\n", n, median(ms));
+    if (n == 100000) figures.recompute_100k_ms = median(ms);
   }
 }
 
@@ -340,7 +312,7 @@ int main(int argc, char** argv) {
     if (arg == "--quick") {
       options.quick = true;
     } else if (arg == "--only" && has_value && std::strlen(argv[i + 1]) == 1 &&
-               std::strchr("abc", argv[i + 1][0]) != nullptr) {
+               std::strchr("abce", argv[i + 1][0]) != nullptr) {
       options.only = argv[++i][0];
     } else if (arg == "--side" && has_value &&
                (std::strcmp(argv[i + 1], "engine") == 0 || std::strcmp(argv[i + 1], "baseline") == 0)) {
@@ -349,10 +321,12 @@ int main(int argc, char** argv) {
     } else if ((arg == "--processors" || arg == "--workers") && has_value &&
                std::strtoul(argv[i + 1], nullptr, 10) > 0) {
       (arg == "--processors" ? options.processors : options.workers) = std::strtoul(argv[++i], nullptr, 10);
+    } else if (arg == "--work-us" && has_value && std::strtod(argv[i + 1], nullptr) > 0) {
+      options.work_us = std::strtod(argv[++i], nullptr);
     } else {
       std::fprintf(stderr,
-                   "cranium_bench: unexpected argument '%s'; expected --quick, --only a|b|c, "
-                   "--processors N, --workers N or --side engine|baseline\n",
+                   "cranium_bench: unexpected argument '%s'; expected --quick, --only a|b|c|e, "
+                   "--processors N, --workers N, --side engine|baseline or --work-us W\n",
                    arg.c_str());
       return 2;
     }
@@ -360,10 +334,15 @@ int main(int argc, char** argv) {
   const int repeats = options.quick ? 3 : 5;
   std::printf("cranium_bench: %u hardware threads; medians of %d runs%s\n",
               std::thread::hardware_concurrency(), repeats, options.quick ? " (--quick)" : "");
+  cranium::bench::Figures figures;
   if (options.only == 0 || options.only == 'a') {
-    cranium::bench::throughput(repeats, options.quick ? 5000 : 20000, options);
+    cranium::bench::throughput(repeats, options.quick ? 5000 : 20000, options, figures);
   }
   if (options.only == 0 || options.only == 'b') cranium::bench::latency(options.quick ? 2000 : 10000);
-  if (options.only == 0 || options.only == 'c') cranium::bench::recompute(options.quick ? 5 : 15);
+  if (options.only == 0 || options.only == 'c') cranium::bench::recompute(options.quick ? 5 : 15, figures);
+  if (options.only == 0 || options.only == 'e') {
+    cranium::bench::parallel_workload(repeats, options.quick ? 0.1 : 0.3, options, figures);
+  }
+  cranium::bench::targets(figures);
   return 0;
 }
