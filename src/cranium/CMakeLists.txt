@@ -3,10 +3,12 @@ add_library(cranium
   src/clock.cpp
   src/context_index.cpp
   src/executor.cpp
+  src/free_running_scheduler.cpp
   src/item.cpp
   src/item_store.cpp
   src/json_writer.cpp
   src/producer_names.cpp
+  src/rounds_scheduler.cpp
   src/trace.cpp
   src/trace_writer.cpp
   src/workspace.cpp

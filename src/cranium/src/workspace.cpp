@@ -88,8 +88,7 @@ WorkspaceCore::WorkspaceCore(Description d)
       types_(std::move(d.types)),
       params_(d.params),
       store_(types_.size()),
-      trace_(d.sink, d.trace_events, name_, clock_),
-      max_drains_(std::max<std::size_t>(1, executor_.worker_count())) {
+      trace_(d.sink, d.trace_events, name_, clock_) {
   store_.reserve_for_capacity(params_.capacity);
   for (std::uint32_t i = 0; i < types_.size(); ++i) type_lookup_.emplace(types_[i].type, i);
   for (auto& [processor, ports] : d.processors) {
@@ -100,6 +99,8 @@ WorkspaceCore::WorkspaceCore(Description d)
     for (const ItemType t : slot.ports.outputs) slot.outputs.emplace_back(t, type_index_of(t));
     processor_lookup_.emplace(slot.processor->name(), index);
   }
+  // the one place that looks at the policy
+  scheduler_ = scheduling_ == Scheduling::rounds ? make_rounds_scheduler(*this) : make_free_running_scheduler(*this);
 }
 
 // Linked workspaces may be destroyed in any order. A target goes after no source can reach
@@ -153,7 +154,7 @@ void WorkspaceCore::forward_done() {
 void WorkspaceCore::shutdown() {
   std::unique_lock lock(mutex_);
   closing_ = true;
-  idle_.wait(lock, [&] { return drains_ == 0; });
+  scheduler_->stop_locked(lock);
 }
 
 ProcessorSlot::ProcessorSlot(WorkspaceCore& w, std::uint32_t i,
@@ -191,7 +192,7 @@ void WorkspaceCore::post_external(ItemType type, std::shared_ptr<const Payload> 
                       "' is not accepted from outside (declare it with accept_external)");
   }
   check_submission(type, payload.get(), options);
-  submit(prepare(t, std::move(payload), options, *types_[t].external_source));
+  scheduler_->submit(prepare(t, std::move(payload), options, *types_[t].external_source));
 }
 
 void WorkspaceCore::post_from(ProcessorSlot& slot, ItemType type,
@@ -206,19 +207,10 @@ void WorkspaceCore::post_from(ProcessorSlot& slot, ItemType type,
                         "', which is not among its declared outputs");
   }
   check_submission(type, payload.get(), options);
-  // rounds: committed at the end of the round; free running: when the invocation ends (with
-  // its other posts and the hand-over of the next input, in one critical section)
+  // committed when the scheduler says: rounds, at the end of the round; free running, when
+  // the invocation ends (with its other posts and the hand-over of the next input)
   slot.outbox.push_back(prepare(t, std::move(payload), options, slot.producer));
-  if (scheduling_ == Scheduling::free_running && slot.outbox.size() >= kMaxOutbox) commit_outbox(slot);
-}
-
-void WorkspaceCore::commit_outbox(ProcessorSlot& slot) {
-  if (slot.outbox.empty()) return;
-  {
-    const auto lock = lock_soon(mutex_);
-    commit_outbox_locked(slot, clock_.now(), slot.effects);
-  }
-  flush(slot.effects);
+  scheduler_->posted(slot);
 }
 
 void WorkspaceCore::commit_outbox_locked(ProcessorSlot& slot, TimeMs now, Effects& fx) {
@@ -245,29 +237,13 @@ Submission WorkspaceCore::prepare(std::uint32_t type_index,
   return Submission{type_index, std::move(item), options.salience, options.ttl_ms};
 }
 
-void WorkspaceCore::submit(Submission s) {
-  if (scheduling_ == Scheduling::rounds) {
-    std::lock_guard lock(mutex_);
-    inbox_.emplace_back(std::in_place_type<Submission>, std::move(s));
-    return;
-  }
-  Effects fx;
-  {
-    const auto lock = lock_soon(mutex_);
-    const TimeMs now = clock_.now();
-    expire_locked(now, fx);
-    commit_locked(s, now, fx);
-  }
-  flush(fx);
-}
-
 void WorkspaceCore::receive_forward(const ContentItem& original, std::string_view producer) {
   PostOptions options;
   options.index = original.index;
   options.provenance = {original.id};
   options.salience = original.salience;
   options.signal = original.signal;
-  submit(prepare(type_index_of(original.type), std::shared_ptr<const Payload>(original.payload),
+  scheduler_->submit(prepare(type_index_of(original.type), std::shared_ptr<const Payload>(original.payload),
                  options, producer));
 }
 
@@ -376,12 +352,9 @@ CycleReport WorkspaceCore::run_cycle() {
     } end_cycle{in_cycle_};
 
     const TimeMs now = clock_.now();
-    if (scheduling_ == Scheduling::rounds) {
-      std::vector<InboxEntry> inbox = std::exchange(inbox_, {});
-      apply_inbox_locked(inbox, now, fx);
-    }
+    scheduler_->begin_cycle_locked(now, fx);
     expire_locked(now, fx);
-    if (scheduling_ == Scheduling::rounds) report.rounds = run_rounds(lock, fx, error);
+    report.rounds = scheduler_->run_cycle_locked(lock, fx, error);
     if (!error) {
       report.winners = compete_locked(clock_.now(), fx);
       listeners = listeners_;
@@ -394,11 +367,7 @@ CycleReport WorkspaceCore::run_cycle() {
   return report;
 }
 
-void WorkspaceCore::wait_idle() {
-  if (scheduling_ == Scheduling::rounds) return;
-  std::unique_lock lock(mutex_);
-  idle_.wait(lock, [&] { return drains_ == 0; });
-}
+void WorkspaceCore::wait_idle() { scheduler_->wait_idle(); }
 
 // --- reads ------------------------------------------------------------------------------
 
@@ -494,9 +463,9 @@ void ProcessorSlot::check_query(ItemType type) const {
                         "' queried type '" + type_name(type) +
                         "', which is not among its declared inputs or queries");
   }
-  // free running: the processor sees its own posts (the slot is never itself const: the
-  // workspace owns it; only the processor's view of it is)
-  if (ws.scheduling() == Scheduling::free_running) ws.commit_outbox(const_cast<ProcessorSlot&>(*this));
+  // (free running: the processor sees its own posts; the slot is never itself const: the
+  // workspace owns it, only the processor's view of it is)
+  ws.scheduler().reading(const_cast<ProcessorSlot&>(*this));
 }
 
 std::vector<ItemView> ProcessorSlot::items(ItemType type) const {

@@ -60,17 +60,7 @@ void WorkspaceCore::command(const ContextCommand& command) {
     throw std::invalid_argument("workspace '" + name_ +
                                 "': context command target has a NaN or infinite value");
   }
-  if (scheduling_ == Scheduling::rounds) {
-    std::lock_guard lock(mutex_);
-    inbox_.emplace_back(command);
-    return;
-  }
-  Effects fx;
-  {
-    std::lock_guard lock(mutex_);
-    apply_locked(command, clock_.now(), fx);
-  }
-  flush(fx);
+  scheduler_->command(command);
 }
 
 void WorkspaceCore::command(const ParameterCommand& command) {
@@ -78,17 +68,8 @@ void WorkspaceCore::command(const ParameterCommand& command) {
     // every constraint is on one field, so checking against the current values is enough
     std::lock_guard lock(mutex_);
     check_params(with_command(params_, command), name_);
-    if (scheduling_ == Scheduling::rounds) {
-      inbox_.emplace_back(command);
-      return;
-    }
   }
-  Effects fx;
-  {
-    std::lock_guard lock(mutex_);
-    apply_locked(command, clock_.now(), fx);
-  }
-  flush(fx);
+  scheduler_->command(command);
 }
 
 void WorkspaceCore::apply_locked(const ContextCommand& command, TimeMs now, Effects& fx) {
@@ -135,19 +116,6 @@ void WorkspaceCore::rekey_locked(bool relevance_changed, bool growth_changed) {
     }
     if (growth_changed) s.growth = growth_since(epoch_, s.created_ms, decay);
   });
-}
-
-void WorkspaceCore::apply_inbox_locked(std::vector<InboxEntry>& inbox, TimeMs now, Effects& fx) {
-  for (InboxEntry& entry : inbox) {
-    if (auto* s = std::get_if<Submission>(&entry)) {
-      expire_locked(now, fx);
-      commit_locked(*s, now, fx);
-    } else if (const auto* c = std::get_if<ContextCommand>(&entry)) {
-      apply_locked(*c, now, fx);
-    } else {
-      apply_locked(std::get<ParameterCommand>(entry), now, fx);
-    }
-  }
 }
 
 }  // namespace cranium::detail

@@ -1,7 +1,8 @@
 #pragma once
 // The workspace's implementation, shared by the workspace_*.cpp files (Workspace::Impl is a
-// thin subclass of WorkspaceCore). Description (fixed at build) and state (under `mutex`) are
-// kept apart. Methods named *_locked expect the caller to hold the lock; work that must run
+// thin subclass of WorkspaceCore): what every scheduling policy shares. The policy itself is a
+// Scheduler (scheduler.hpp) with its own queues and state. Description (fixed at build) and
+// state (under `mutex`) are kept apart. Methods named *_locked expect the caller to hold the lock; work that must run
 // without it (submitting tasks, forwarding over links, releasing items) is collected in an
 // Effects and carried out by flush() after the lock is released, so that a workspace never
 // holds its own lock while it takes another's.
@@ -17,7 +18,6 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
-#include <variant>
 #include <vector>
 
 #include "cranium/executor.hpp"
@@ -26,7 +26,7 @@
 #include "activation.hpp"
 #include "item_pool.hpp"
 #include "item_store.hpp"
-#include "ordered_queue.hpp"
+#include "scheduler.hpp"
 #include "trace_writer.hpp"
 
 namespace cranium::detail {
@@ -117,9 +117,7 @@ class ProcessorSlot final : public ProcessorContext {
 
   // state, under the workspace's lock
   enum class RunState : std::uint8_t { idle, queued, running };
-  RunState state = RunState::idle;   // queued: waiting to run (rounds: in the ready list)
-  std::uint32_t ticket = 0;          // free running: which runnable_ entry is current
-  double queued_activation = 0.0;    // free running: the priority it is queued with
+  RunState state = RunState::idle;   // queued: waiting to run, in its scheduler's queue
   std::vector<ItemRef> pending;      // committed input not yet handed over
   std::size_t compact_pending_at = 16;
 
@@ -127,15 +125,10 @@ class ProcessorSlot final : public ProcessorContext {
   std::vector<ItemView> inputs;       // the current invocation's input
   std::vector<Submission> outbox;     // posts of the current round (rounds) or invocation
   std::exception_ptr error;           // what the current invocation threw
-  Effects effects;                    // free running: effects of commits made mid-invocation
 };
 
-class WorkspaceCore : public TaskOwner {
+class WorkspaceCore {
  public:
-  // Free running: a processor's posts are committed together when its invocation ends, or
-  // when this many are waiting.
-  static constexpr std::size_t kMaxOutbox = 64;
-
   struct Description {
     std::string name;
     std::uint16_t id = 0;
@@ -177,11 +170,8 @@ class WorkspaceCore : public TaskOwner {
   // --- for processor slots ---
   void post_from(ProcessorSlot& slot, ItemType type, std::shared_ptr<const Payload> payload,
                  PostOptions& options);
-  // Free running: commits what the processor has posted so far in this invocation (before it
-  // reads the workspace, so that it sees its own posts, and when its outbox is full).
-  void commit_outbox(ProcessorSlot& slot);
   std::optional<ItemView> newest(ItemType type) const;  // above the item threshold
-  void run_task(std::uint32_t slot) override;
+  Scheduler& scheduler() { return *scheduler_; }
 
   // Waits for this workspace's queued and running tasks; none start after it.
   void shutdown();
@@ -196,7 +186,8 @@ class WorkspaceCore : public TaskOwner {
 
  private:
   friend class ProcessorSlot;
-  using InboxEntry = std::variant<Submission, ContextCommand, ParameterCommand>;
+  friend class RoundsScheduler;
+  friend class FreeRunningScheduler;
 
   // posting (workspace.cpp)
   std::uint32_t type_index_of(ItemType type) const;  // UINT32_MAX when unknown
@@ -205,7 +196,6 @@ class WorkspaceCore : public TaskOwner {
   // index is copied once, into the item, and the provenance is moved.
   Submission prepare(std::uint32_t type_index, std::shared_ptr<const Payload>&& payload,
                      PostOptions& options, std::string_view producer) const;
-  void submit(Submission s);  // rounds: to the inbox; free running: commit now
   void receive_forward(const ContentItem& original, std::string_view producer);
   void commit_locked(Submission& s, TimeMs now, Effects& fx);
   void commit_outbox_locked(ProcessorSlot& slot, TimeMs now, Effects& fx);
@@ -230,21 +220,16 @@ class WorkspaceCore : public TaskOwner {
     return new_growth_locked(created);
   }
   double new_growth_locked(TimeMs created);
-  void apply_inbox_locked(std::vector<InboxEntry>& inbox, TimeMs now, Effects& fx);
 
-  // scheduling (workspace_scheduling.cpp)
+  // pending input and the processors' state, shared by the schedulers (workspace_scheduling.cpp)
   void offer_locked(std::uint32_t processor, ItemRef item, double activation, Effects& fx);
   void schedule_locked(ProcessorSlot& p, double activation, Effects& fx);
   void reschedule_all_locked(TimeMs now, Effects& fx);
   double pending_activation_locked(ProcessorSlot& p, TimeMs now);
   std::optional<double> take_inputs_locked(ProcessorSlot& p, TimeMs now);
-  int run_rounds(std::unique_lock<std::mutex>& lock, Effects& fx, std::exception_ptr& error);
-  void run_round_task(ProcessorSlot& p);
   void record_error_locked(ProcessorSlot& p, std::exception_ptr error);
-  void make_runnable_locked(ProcessorSlot& p, double activation, Effects& fx);
-  void run_drain();
-  struct Runnable;
-  const Runnable* first_runnable_locked();  // the next processor to run, if any
+  // p's invocation has ended (with `error`, if it threw): idle again, and queued again if
+  // input above threshold arrived meanwhile.
   void finish_locked(ProcessorSlot& p, std::exception_ptr error, TimeMs now, Effects& fx);
 
   // competition and links (workspace_competition.cpp)
@@ -259,7 +244,7 @@ class WorkspaceCore : public TaskOwner {
   // description
   const std::string name_;
   const std::uint16_t id_;
-  const Scheduling scheduling_;
+  const Scheduling scheduling_;  // reported by scheduling(); scheduler_ is the policy
   const AgentClock& clock_;
   Executor& executor_;
   std::vector<TypeInfo> types_;  // links are added under the lock; the rest is fixed
@@ -276,25 +261,6 @@ class WorkspaceCore : public TaskOwner {
   TraceWriter trace_;
   WorkspaceStats stats_;
   std::uint64_t next_sequence_ = 1;
-  std::vector<InboxEntry> inbox_;          // rounds
-  std::vector<std::uint32_t> ready_;       // rounds: processors to run in the next round
-  // free running: processors waiting to run, highest activation first, and the drain
-  // tasks (at most one per worker) that run them
-  struct Runnable {
-    double activation;
-    std::uint64_t order;  // first in, first out among equals
-    std::uint32_t slot;
-    std::uint32_t ticket;
-    bool operator<(const Runnable& o) const {  // runs first
-      return activation > o.activation || (activation == o.activation && order < o.order);
-    }
-  };
-  OrderedQueue<Runnable> runnable_;
-  std::uint64_t runnable_order_ = 0;
-  std::size_t queued_ = 0;                  // processors in the queued state
-  std::size_t running_ = 0;                 // processors taken by drains, not yet finished
-  std::size_t drains_ = 0;                  // drain tasks submitted or running
-  const std::size_t max_drains_;
   TimeMs epoch_ = 0;                       // see activation.hpp
   bool growth_memo_valid_ = false;         // growth of items created at growth_memo_ms_
   TimeMs growth_memo_ms_ = 0;
@@ -315,6 +281,8 @@ class WorkspaceCore : public TaskOwner {
     std::uint32_t slot;
   };
   std::vector<Candidate> best_candidates_;  // compete_locked's, kept to reuse its storage
+  // the policy; declared last, so that it goes first (it refers to all of the above)
+  std::unique_ptr<Scheduler> scheduler_;
 };
 
 // Throws std::invalid_argument naming the workspace and the first parameter out of range.

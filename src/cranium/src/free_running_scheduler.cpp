@@ -1,0 +1,227 @@
+// Free-running scheduling: posts and commands take effect at once; queued processors wait in
+// a priority queue (highest activation first, first in first out among equals) and drain
+// tasks on the executor (at most one per worker) run them.
+//
+// A drain takes the highest queued processors, up to kMaxTake and no more than its share
+// ((queued + running) processors over drains), runs them one after another outside the lock,
+// then, in one critical section, commits what they posted, ends their invocations and takes
+// the next ones. An invocation thus costs a fraction of a lock acquisition and no executor
+// traffic. After kDrainBatch invocations or kDrainSlice a drain re-submits itself, so that
+// other workspaces sharing the executor get their turn by priority.
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <utility>
+#include <vector>
+
+#include "ordered_queue.hpp"
+#include "spin_lock.hpp"
+#include "workspace_core.hpp"
+
+namespace cranium::detail {
+
+class FreeRunningScheduler final : public Scheduler {
+ public:
+  explicit FreeRunningScheduler(WorkspaceCore& ws);
+
+  void submit(Submission s) override;
+  void command(const ContextCommand& c) override { apply(c); }
+  void command(const ParameterCommand& c) override { apply(c); }
+  void posted(ProcessorSlot& p) override {
+    if (p.outbox.size() >= kMaxOutbox) commit_outbox(p);
+  }
+  void reading(ProcessorSlot& p) override { commit_outbox(p); }  // it sees its own posts
+  void queue_locked(ProcessorSlot& p, double activation, Effects& fx) override {
+    ++queued_;
+    make_runnable_locked(p, activation, fx);
+  }
+  void input_locked(ProcessorSlot& p, double activation, Effects& fx) override {
+    if (activation > queue_state_[p.index].activation) make_runnable_locked(p, activation, fx);
+  }
+  void requeue_locked(ProcessorSlot& p, double activation, Effects& fx) override {
+    if (activation != queue_state_[p.index].activation) make_runnable_locked(p, activation, fx);
+  }
+  void begin_cycle_locked(TimeMs, Effects&) override {}
+  int run_cycle_locked(std::unique_lock<std::mutex>&, Effects&, std::exception_ptr&) override { return 0; }
+  void wait_idle() override;
+  void stop_locked(std::unique_lock<std::mutex>& lock) override {
+    idle_.wait(lock, [&] { return drains_ == 0; });
+  }
+  void run_task(std::uint32_t) override { run_drain(); }
+
+ private:
+  // A processor's posts are committed together when its invocation ends, or when this many
+  // are waiting.
+  static constexpr std::size_t kMaxOutbox = 64;
+  static constexpr int kDrainBatch = 64;
+  static constexpr std::chrono::milliseconds kDrainSlice{1};
+  static constexpr std::size_t kMaxTake = 8;
+
+  struct Runnable {
+    double activation;
+    std::uint64_t order;  // first in, first out among equals
+    std::uint32_t slot;
+    std::uint32_t ticket;
+    bool operator<(const Runnable& o) const {  // runs first
+      return activation > o.activation || (activation == o.activation && order < o.order);
+    }
+  };
+  // per processor
+  struct QueueState {
+    std::uint32_t ticket = 0;  // which runnable_ entry is current (a re-queue makes a new one)
+    double activation = 0.0;   // the priority it is queued with
+    Effects effects;           // of commits made during an invocation (on the running thread)
+  };
+
+  template <class Command>
+  void apply(const Command& c) {
+    Effects fx;
+    {
+      std::lock_guard lock(ws_.mutex_);
+      ws_.apply_locked(c, ws_.clock_.now(), fx);
+    }
+    ws_.flush(fx);
+  }
+  // Commits what the processor has posted so far in this invocation.
+  void commit_outbox(ProcessorSlot& p);
+  void make_runnable_locked(ProcessorSlot& p, double activation, Effects& fx);
+  const Runnable* first_runnable_locked();  // the next processor to run, if any
+  void run_drain();
+
+  WorkspaceCore& ws_;
+  std::vector<QueueState> queue_state_;  // by processor slot
+  OrderedQueue<Runnable> runnable_;
+  std::uint64_t order_ = 0;
+  std::size_t queued_ = 0;   // processors in the queued state
+  std::size_t running_ = 0;  // processors taken by drains, not yet finished
+  std::size_t drains_ = 0;   // drain tasks submitted or running
+  const std::size_t max_drains_;
+  std::condition_variable idle_;  // drains_ reached 0
+};
+
+std::unique_ptr<Scheduler> make_free_running_scheduler(WorkspaceCore& ws) {
+  return std::make_unique<FreeRunningScheduler>(ws);
+}
+
+FreeRunningScheduler::FreeRunningScheduler(WorkspaceCore& ws)
+    : ws_(ws), queue_state_(ws.processors_.size()), max_drains_(std::max<std::size_t>(1, ws.executor_.worker_count())) {}
+
+void FreeRunningScheduler::submit(Submission s) {
+  Effects fx;
+  {
+    const auto lock = lock_soon(ws_.mutex_);
+    const TimeMs now = ws_.clock_.now();
+    ws_.expire_locked(now, fx);
+    ws_.commit_locked(s, now, fx);
+  }
+  ws_.flush(fx);
+}
+
+void FreeRunningScheduler::wait_idle() {
+  std::unique_lock lock(ws_.mutex_);
+  idle_.wait(lock, [&] { return drains_ == 0; });
+}
+
+void FreeRunningScheduler::commit_outbox(ProcessorSlot& p) {
+  if (p.outbox.empty()) return;
+  Effects& fx = queue_state_[p.index].effects;
+  {
+    const auto lock = lock_soon(ws_.mutex_);
+    ws_.commit_outbox_locked(p, ws_.clock_.now(), fx);
+  }
+  ws_.flush(fx);
+}
+
+void FreeRunningScheduler::make_runnable_locked(ProcessorSlot& p, double activation, Effects& fx) {
+  QueueState& q = queue_state_[p.index];
+  q.activation = activation;
+  runnable_.push(Runnable{activation, order_++, p.index, ++q.ticket});
+  if (drains_ < max_drains_) {
+    ++drains_;
+    fx.tasks.push_back(Task{this, 0, activation});
+  }
+}
+
+const FreeRunningScheduler::Runnable* FreeRunningScheduler::first_runnable_locked() {
+  // entries of processors no longer queued, or queued again with another priority, are stale
+  return runnable_.first([&](const Runnable& r) {
+    return ws_.processors_[r.slot]->state != ProcessorSlot::RunState::queued ||
+           queue_state_[r.slot].ticket != r.ticket;
+  });
+}
+
+void FreeRunningScheduler::run_drain() {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point started = Clock::now();
+  Effects fx;  // what the critical sections leave to do outside the lock
+  std::vector<ProcessorSlot*> batch;  // the processors taken, in the order they run
+  batch.reserve(kMaxTake);
+  int invocations = 0;
+  int next_time_check = 8;
+  std::unique_lock lock = lock_soon(ws_.mutex_);
+  for (;;) {
+    // the last batch's posts, in the order they ran, then the end of their invocations
+    // (input that arrived meanwhile, from outside or from one another, queues them again)
+    if (!batch.empty()) {
+      const TimeMs now = ws_.clock_.now();
+      for (ProcessorSlot* p : batch) ws_.commit_outbox_locked(*p, now, fx);
+      for (ProcessorSlot* p : batch) ws_.finish_locked(*p, std::exchange(p->error, nullptr), now, fx);
+      running_ -= batch.size();
+      batch.clear();
+    }
+    const Runnable* next = ws_.closing_ ? nullptr : first_runnable_locked();
+    if (next == nullptr) {
+      if (fx.empty()) break;
+      // forwards, observers and releases run outside the lock; then look again
+      lock.unlock();
+      ws_.flush(fx);
+      lock_soon(lock);
+      continue;
+    }
+    if (invocations >= kDrainBatch ||
+        (invocations >= next_time_check && Clock::now() - started > kDrainSlice)) {
+      // let other work on the executor have its turn; this drain stays counted
+      fx.tasks.push_back(Task{this, 0, next->activation});
+      lock.unlock();
+      ws_.flush(fx);
+      return;
+    }
+    if (invocations >= next_time_check) next_time_check = invocations + 8;
+
+    // the highest queued processors, up to this drain's share of the work in hand (what is
+    // queued and what the other drains are running)
+    const std::size_t share =
+        std::clamp<std::size_t>((queued_ + running_ + max_drains_ - 1) / max_drains_, 1, kMaxTake);
+    while (next != nullptr && batch.size() < share) {
+      ProcessorSlot& p = *ws_.processors_[next->slot];
+      --queued_;
+      if (const std::optional<double> activation = ws_.take_inputs_locked(p, ws_.clock_.now())) {
+        p.state = ProcessorSlot::RunState::running;
+        if (ws_.trace_.wants(kTraceDispatch)) ws_.trace_.dispatch(p.processor->name(), *activation, p.inputs);
+        batch.push_back(&p);
+        ++running_;
+      } else {
+        p.state = ProcessorSlot::RunState::idle;
+      }
+      next = first_runnable_locked();
+    }
+    if (batch.empty()) continue;
+    lock.unlock();
+
+    ws_.flush(fx);
+    for (ProcessorSlot* p : batch) {
+      try {
+        p->processor->process(*p, p->inputs);
+      } catch (...) {
+        p->error = std::current_exception();
+      }
+      p->inputs.clear();
+      ++invocations;
+    }
+    lock_soon(lock);
+  }
+  // fx is empty and nothing is running: the workspace may be destroyed once drains_ is 0
+  if (--drains_ == 0) idle_.notify_all();
+}  // the unlock: nothing touches *this after it
+
+}  // namespace cranium::detail

@@ -1,0 +1,136 @@
+// Rounds scheduling: what arrives between cycles waits in an inbox; run_cycle() applies it,
+// then runs rounds (every ready processor once, on the executor) until none is ready or
+// max_rounds_per_cycle is reached. A round's posts are committed at its end, in registration
+// order then post order, so the outcome does not depend on the executor or its workers.
+#include <algorithm>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "workspace_core.hpp"
+
+namespace cranium::detail {
+
+class RoundsScheduler final : public Scheduler {
+ public:
+  explicit RoundsScheduler(WorkspaceCore& ws) : ws_(ws) {}
+
+  void submit(Submission s) override { keep(Entry(std::in_place_type<Submission>, std::move(s))); }
+  void command(const ContextCommand& c) override { keep(Entry(c)); }
+  void command(const ParameterCommand& c) override { keep(Entry(c)); }
+  void posted(ProcessorSlot&) override {}   // committed at the round's end
+  void reading(ProcessorSlot&) override {}  // a round's posts are not seen before its end
+  void queue_locked(ProcessorSlot& p, double, Effects&) override { ready_.push_back(p.index); }
+  void input_locked(ProcessorSlot&, double, Effects&) override {}  // a round takes them all
+  void requeue_locked(ProcessorSlot&, double, Effects&) override {}
+  void begin_cycle_locked(TimeMs now, Effects& fx) override;
+  int run_cycle_locked(std::unique_lock<std::mutex>& lock, Effects& fx, std::exception_ptr& error) override;
+  void wait_idle() override {}
+  void stop_locked(std::unique_lock<std::mutex>&) override {}  // nothing runs outside run_cycle()
+  void run_task(std::uint32_t slot) override;
+
+ private:
+  using Entry = std::variant<Submission, ContextCommand, ParameterCommand>;
+  void keep(Entry e) {
+    std::lock_guard lock(ws_.mutex_);
+    inbox_.push_back(std::move(e));
+  }
+
+  WorkspaceCore& ws_;
+  std::vector<Entry> inbox_;          // in the order received
+  std::vector<std::uint32_t> ready_;  // processors to run in the next round
+};
+
+std::unique_ptr<Scheduler> make_rounds_scheduler(WorkspaceCore& ws) {
+  return std::make_unique<RoundsScheduler>(ws);
+}
+
+void RoundsScheduler::begin_cycle_locked(TimeMs now, Effects& fx) {
+  std::vector<Entry> inbox = std::exchange(inbox_, {});
+  for (Entry& entry : inbox) {
+    if (auto* s = std::get_if<Submission>(&entry)) {
+      ws_.expire_locked(now, fx);
+      ws_.commit_locked(*s, now, fx);
+    } else if (const auto* c = std::get_if<ContextCommand>(&entry)) {
+      ws_.apply_locked(*c, now, fx);
+    } else {
+      ws_.apply_locked(std::get<ParameterCommand>(entry), now, fx);
+    }
+  }
+}
+
+int RoundsScheduler::run_cycle_locked(std::unique_lock<std::mutex>& lock, Effects& fx,
+                                      std::exception_ptr& error) {
+  using RunState = ProcessorSlot::RunState;
+  int rounds = 0;
+  std::vector<std::pair<double, std::uint32_t>> dispatched;  // (activation, slot)
+  std::vector<Task> tasks;
+  while (rounds < ws_.params_.max_rounds_per_cycle && !ready_.empty()) {
+    const TimeMs now = ws_.clock_.now();
+    dispatched.clear();
+    for (const std::uint32_t slot : ready_) {
+      ProcessorSlot& p = *ws_.processors_[slot];
+      if (const std::optional<double> a = ws_.take_inputs_locked(p, now)) {
+        p.state = RunState::running;
+        dispatched.emplace_back(*a, slot);
+      } else {
+        p.state = RunState::idle;
+      }
+    }
+    ready_.clear();
+    if (dispatched.empty()) break;
+
+    // dispatch order: activation, then registration order
+    std::sort(dispatched.begin(), dispatched.end(), [](const auto& a, const auto& b) {
+      return a.first > b.first || (a.first == b.first && a.second < b.second);
+    });
+    tasks.clear();
+    for (const auto& [activation, slot] : dispatched) {
+      const ProcessorSlot& p = *ws_.processors_[slot];
+      if (ws_.trace_.wants(kTraceDispatch)) ws_.trace_.dispatch(p.processor->name(), activation, p.inputs);
+      tasks.push_back(Task{this, slot, activation});
+    }
+    ++rounds;
+
+    lock.unlock();
+    std::exception_ptr executor_error;
+    try {
+      ws_.executor_.run_batch(tasks);
+    } catch (...) {
+      executor_error = std::current_exception();  // run_task does not throw; an executor might
+    }
+    lock.lock();
+
+    // commit in registration order, then by post sequence, whatever order the tasks ran in
+    std::sort(dispatched.begin(), dispatched.end(),
+              [](const auto& a, const auto& b) { return a.second < b.second; });
+    for (const auto& entry : dispatched) ws_.processors_[entry.second]->state = RunState::idle;
+    const TimeMs commit_time = ws_.clock_.now();
+    for (const auto& entry : dispatched) {
+      ProcessorSlot& p = *ws_.processors_[entry.second];
+      if (p.error) {
+        ws_.record_error_locked(p, p.error);  // its partial output is dropped
+        if (!error) error = p.error;
+        p.error = nullptr;
+      } else {
+        for (Submission& s : p.outbox) ws_.commit_locked(s, commit_time, fx);
+      }
+      p.outbox.clear();
+      p.inputs.clear();
+    }
+    if (!error) error = executor_error;
+    if (error) break;
+  }
+  return rounds;
+}
+
+void RoundsScheduler::run_task(std::uint32_t slot) {
+  ProcessorSlot& p = *ws_.processors_[slot];
+  try {
+    p.processor->process(p, p.inputs);
+  } catch (...) {
+    p.error = std::current_exception();
+  }
+}
+
+}  // namespace cranium::detail
