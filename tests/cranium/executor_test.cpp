@@ -92,7 +92,8 @@ TEST(ThreadPoolExecutor, RunsEveryBatchTaskExactlyOnce) {
 }
 
 TEST(ThreadPoolExecutor, RunsBatchTasksInParallelWithTheCaller) {
-  // three tasks that each wait for the other two: only two workers plus the caller finish them
+  // three tasks that each wait for the other two: only three threads at once finish them, the
+  // caller and two of the pool's three workers (a batch runs on worker_count() threads)
   std::mutex mutex;
   std::condition_variable all_here;
   int arrived = 0;
@@ -105,11 +106,49 @@ TEST(ThreadPoolExecutor, RunsBatchTasksInParallelWithTheCaller) {
     all_here.notify_all();
     if (!all_here.wait_for(lock, 10s, [&] { return arrived == 3; })) ++timed_out;
   });
-  ThreadPoolExecutor pool(2);
+  ThreadPoolExecutor pool(3);
   pool.run_batch(tasks_for(owner, 3));
   EXPECT_EQ(timed_out.load(), 0);
   EXPECT_EQ(threads.size(), 3u);
   EXPECT_TRUE(threads.contains(std::this_thread::get_id()));
+}
+
+TEST(ThreadPoolExecutor, ABatchRunsOnAtMostWorkerCountThreadsTheCallerFirst) {
+  // tasks that wait a while, so that every thread that could join does
+  for (const std::size_t workers : {1u, 2u}) {
+    std::mutex mutex;
+    std::set<std::thread::id> threads;
+    Owner owner(40, [&](std::uint32_t) {
+      {
+        std::lock_guard lock(mutex);
+        threads.insert(std::this_thread::get_id());
+      }
+      std::this_thread::sleep_for(1ms);
+    });
+    ThreadPoolExecutor pool(workers);
+    pool.run_batch(tasks_for(owner, 40));
+    for (std::uint32_t i = 0; i < 40; ++i) EXPECT_EQ(owner.runs(i), 1) << i;
+    EXPECT_EQ(threads.size(), workers) << workers << " workers";
+    EXPECT_TRUE(threads.contains(std::this_thread::get_id()));
+  }
+}
+
+TEST(ThreadPoolExecutor, TellsWhetherSubmittedTasksWait) {
+  Gate gate;
+  Owner owner(2, [&](std::uint32_t slot) {
+    if (slot == 0) gate.wait();
+  });
+  ThreadPoolExecutor pool(1);
+  EXPECT_FALSE(pool.has_waiting_tasks());
+  pool.submit(Task{&owner, 0, 1.0});
+  gate.wait_until_entered();  // taken by the only worker: nothing waits
+  EXPECT_FALSE(pool.has_waiting_tasks());
+  pool.submit(Task{&owner, 1, 1.0});
+  EXPECT_TRUE(pool.has_waiting_tasks());
+  gate.open();
+  while (owner.runs(1) == 0) std::this_thread::yield();
+  EXPECT_FALSE(pool.has_waiting_tasks());
+  EXPECT_FALSE(SequentialExecutor().has_waiting_tasks());
 }
 
 TEST(ThreadPoolExecutor, RunBatchRethrowsAfterEveryTaskHasRun) {

@@ -21,12 +21,14 @@ class Model {
   struct Item {
     double x, y, salience, base;
     TimeMs created, expires;
+    bool competes;
   };
   explicit Model(WorkspaceParams p) : p_(p) {}
 
-  void post(std::uint64_t sequence, double x, double y, double salience, TimeMs ttl, TimeMs now) {
+  void post(std::uint64_t sequence, double x, double y, double salience, TimeMs ttl, TimeMs now,
+            bool competes = true) {
     expire(now);
-    items_[sequence] = Item{x, y, salience, base(x, y, salience, now), now, now + ttl};
+    items_[sequence] = Item{x, y, salience, base(x, y, salience, now), now, now + ttl, competes};
     while (items_.size() > p_.capacity) {
       auto lowest = items_.begin();  // ties: the oldest, which comes first in the map
       for (auto it = items_.begin(); it != items_.end(); ++it) {
@@ -46,6 +48,19 @@ class Model {
     return i.base * std::exp(-p_.decay_rate_per_s * (now - i.created) / 1000.0);
   }
   const std::map<std::uint64_t, Item>& items() const { return items_; }
+  // The competition: the k most active competing items at or above the item threshold,
+  // ties oldest first.
+  std::vector<std::uint64_t> winners(std::size_t k, TimeMs now) const {
+    std::vector<std::pair<double, std::uint64_t>> ranked;
+    for (const auto& [seq, item] : items_) {
+      const double a = activation(item, now);
+      if (item.competes && a >= p_.item_threshold) ranked.emplace_back(-a, seq);
+    }
+    std::sort(ranked.begin(), ranked.end());
+    std::vector<std::uint64_t> out;
+    for (std::size_t i = 0; i < k && i < ranked.size(); ++i) out.push_back(ranked[i].second);
+    return out;
+  }
 
  private:
   double base(double x, double y, double salience, TimeMs now) const {
@@ -62,21 +77,31 @@ class Model {
   std::map<std::uint64_t, Item> items_;
 };
 
-void run_against_model(std::uint64_t seed, std::size_t capacity, double decay) {
+// Random posts of two types (Ping competes, Pong does not), context commands and changes of
+// winners_per_cycle; after every cycle the live items, their activations and the winners must
+// be the model's.
+void run_against_model(std::uint64_t seed, std::size_t capacity, double decay, int steps = 300,
+                       std::uint64_t max_posts = 5) {
   AgentClock clock;
   SequentialExecutor executor;
   WorkspaceParams p;
   p.capacity = capacity;
   p.decay_rate_per_s = decay;
   p.item_ttl_ms = 700;
-  auto ws = WorkspaceBuilder("physical", clock, executor).set_params(p).accept_external<Ping>().build();
+  auto ws = WorkspaceBuilder("physical", clock, executor)
+                .set_params(p)
+                .accept_external<Ping>()
+                .accept_external<Pong>()
+                .compete_over({type_of<Ping>()})
+                .build();
   Model model(p);
+  std::size_t winners_per_cycle = p.winners_per_cycle;
   Random rng(seed);
   std::uint64_t sequence = 0;
-  for (int step = 0; step < 300; ++step) {
+  for (int step = 0; step < steps; ++step) {
     clock.advance_by(static_cast<TimeMs>(rng.below(60)));
     const TimeMs now = clock.now();
-    const int posts = static_cast<int>(rng.below(6));
+    const int posts = static_cast<int>(rng.below(max_posts + 1));
     for (int k = 0; k < posts; ++k) {
       const double x = rng.uniform(-5, 5), y = rng.uniform(-5, 5), s = rng.uniform();
       // mostly the default ttl (in order), sometimes a shorter or longer one (out of order)
@@ -84,8 +109,18 @@ void run_against_model(std::uint64_t seed, std::size_t capacity, double decay) {
       PostOptions o = located(x, y);
       o.salience = s;
       o.ttl_ms = ttl;
-      ws->post(Ping(static_cast<int>(sequence)), o);
-      model.post(++sequence, x, y, s, ttl, now);
+      const bool competes = rng.bernoulli(0.8);
+      if (competes) ws->post(Ping(static_cast<int>(sequence)), o);
+      else ws->post(Pong(static_cast<int>(sequence)), o);
+      model.post(++sequence, x, y, s, ttl, now, competes);
+    }
+    if (step % 40 == 13) {
+      // few winners, many, and more than the store keeps ready
+      const std::size_t choices[] = {1, 3, 7, 64, 65, 200};
+      winners_per_cycle = choices[rng.below(6)];
+      ParameterCommand c;
+      c.winners_per_cycle = winners_per_cycle;
+      ws->command(c);
     }
     if (step % 25 == 24) {
       const ContextCommand c = focus_on(rng.uniform(-5, 5), rng.uniform(-5, 5),
@@ -93,8 +128,11 @@ void run_against_model(std::uint64_t seed, std::size_t capacity, double decay) {
       ws->command(c);
       model.focus(c, now);
     }
-    ws->run_cycle();
+    const CycleReport report = ws->run_cycle();
     model.expire(now);
+    std::vector<std::uint64_t> winners;
+    for (const ItemView& v : report.winners) winners.push_back(sequence_of(v->id));
+    ASSERT_EQ(winners, model.winners(winners_per_cycle, now)) << "seed " << seed << ", step " << step;
 
     std::vector<std::uint64_t> live;
     for (const ItemView& v : ws->items()) live.push_back(sequence_of(v->id));
@@ -123,6 +161,12 @@ TEST(ItemStoreModel, EvictionAndExpiryMatchTheRulesUnderRandomTraffic) {
 
 TEST(ItemStoreModel, TightCapacityWithoutDecay) {
   for (std::uint64_t seed = 7; seed <= 10; ++seed) run_against_model(seed, 5, 0.0);
+}
+
+TEST(ItemStoreModel, MoreItemsThanTheStoreKeepsReadyForTheCompetition) {
+  // capacity past the store's set of best items: winners leave it by expiry and eviction
+  for (std::uint64_t seed = 11; seed <= 13; ++seed) run_against_model(seed, 300, 0.3, 150, 40);
+  run_against_model(14, 300, 0.0, 150, 40);  // no decay: the most salient win until they expire
 }
 
 TEST(ItemStoreModel, FastDecayOverALongRunMovesTheEpochSafely) {

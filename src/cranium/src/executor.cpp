@@ -1,12 +1,16 @@
 #include "cranium/executor.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <exception>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
 #include <vector>
+
+#include "spin_lock.hpp"
 
 namespace cranium {
 
@@ -25,12 +29,15 @@ void SequentialExecutor::run_batch(std::span<const Task> tasks) {
 
 namespace {
 
-// A run_batch() call in progress: workers and the caller claim its tasks one by one.
+// A run_batch() call in progress: the caller and the workers that join it claim its tasks one
+// by one, without a lock.
 struct Batch {
   std::span<const Task> tasks;
-  std::size_t next = 0;  // the next unclaimed task
-  std::size_t done = 0;
-  std::exception_ptr first_error;
+  std::size_t helpers_wanted = 0;       // under the pool's mutex: workers that may still join
+  std::atomic<std::size_t> next{0};     // the next unclaimed task
+  std::atomic<std::size_t> helping{0};  // workers that joined and have not left
+  std::atomic<bool> caller_waits{false};
+  std::exception_ptr first_error;       // under the pool's mutex
 };
 
 // A submitted task; ties in priority go first in, first out.
@@ -44,6 +51,11 @@ bool runs_later(const Queued& a, const Queued& b) {
   return a.order > b.order;
 }
 
+// How long an idle worker keeps looking for work before it sleeps: a worker woken through the
+// kernel costs several microseconds (two context switches), more than many batches' work, and
+// rounds come back to back.
+constexpr auto kSpinBeforeSleep = std::chrono::microseconds(50);
+
 }  // namespace
 
 struct ThreadPoolExecutor::State {
@@ -51,26 +63,55 @@ struct ThreadPoolExecutor::State {
   std::condition_variable work_ready;
   std::condition_variable batch_done;
   std::vector<Queued> queue;     // a max-heap by (priority, first in)
-  std::vector<Batch*> batches;   // batches with unclaimed tasks, oldest first
+  std::vector<Batch*> batches;   // batches that want helpers, oldest first
   std::uint64_t submitted = 0;
-  std::size_t idle_workers = 0;
+  std::size_t sleeping = 0;      // workers waiting on work_ready
+  std::atomic<std::uint64_t> published{0};  // raised with each batch or task made available
+  std::atomic<std::size_t> waiting{0};      // queue.size(), for has_waiting_tasks()
   bool stopping = false;
   std::vector<std::thread> workers;
 
-  // Claims and runs one task of the oldest open batch; the lock is held on entry and exit.
-  void run_one_of(Batch& batch, std::unique_lock<std::mutex>& lock) {
-    const Task& task = batch.tasks[batch.next++];
-    if (batch.next == batch.tasks.size()) batches.erase(batches.begin());
+  // Claims and runs tasks of `batch` until none is left; returns the first error.
+  static std::exception_ptr run_tasks_of(Batch& batch) {
+    std::exception_ptr first;
+    for (;;) {
+      const std::size_t i = batch.next.fetch_add(1, std::memory_order_relaxed);
+      if (i >= batch.tasks.size()) return first;
+      try {
+        batch.tasks[i].owner->run_task(batch.tasks[i].slot);
+      } catch (...) {
+        if (!first) first = std::current_exception();
+      }
+    }
+  }
+
+  void help(Batch& batch, std::unique_lock<std::mutex>& lock) {
+    if (--batch.helpers_wanted == 0) std::erase(batches, &batch);
+    batch.helping.fetch_add(1, std::memory_order_seq_cst);
     lock.unlock();
-    std::exception_ptr error;
-    try {
-      task.owner->run_task(task.slot);
-    } catch (...) {
-      error = std::current_exception();
+    std::exception_ptr error = run_tasks_of(batch);
+    if (error) {
+      std::lock_guard guard(mutex);
+      if (!batch.first_error) batch.first_error = error;
+    }
+    // the caller may return (and the batch go) as soon as the count reaches zero
+    const bool wake = batch.helping.fetch_sub(1, std::memory_order_seq_cst) == 1 &&
+                      batch.caller_waits.load(std::memory_order_seq_cst);
+    if (wake) {
+      std::lock_guard guard(mutex);
+      batch_done.notify_all();
     }
     lock.lock();
-    if (error && !batch.first_error) batch.first_error = error;
-    if (++batch.done == batch.tasks.size()) batch_done.notify_all();
+  }
+
+  // Looks for work without the lock for a while; true when some may have been published.
+  bool spin_for_work(std::uint64_t seen) {
+    const auto until = std::chrono::steady_clock::now() + kSpinBeforeSleep;
+    for (int i = 0;; ++i) {
+      if (published.load(std::memory_order_acquire) != seen) return true;
+      detail::cpu_relax();
+      if (i % 64 == 63 && std::chrono::steady_clock::now() > until) return false;
+    }
   }
 
   void work() {
@@ -78,13 +119,14 @@ struct ThreadPoolExecutor::State {
     for (;;) {
       // batch tasks first: a caller is blocked on them
       if (!batches.empty()) {
-        run_one_of(*batches.front(), lock);
+        help(*batches.front(), lock);
         continue;
       }
       if (!queue.empty()) {
         std::pop_heap(queue.begin(), queue.end(), runs_later);
         const Task task = queue.back().task;
         queue.pop_back();
+        waiting.store(queue.size(), std::memory_order_relaxed);
         lock.unlock();
         try {
           task.owner->run_task(task.slot);
@@ -95,10 +137,21 @@ struct ThreadPoolExecutor::State {
         continue;
       }
       if (stopping) return;
-      ++idle_workers;
+      const std::uint64_t seen = published.load(std::memory_order_acquire);
+      lock.unlock();
+      const bool maybe = spin_for_work(seen);
+      lock.lock();
+      if (maybe || !batches.empty() || !queue.empty() || stopping) continue;
+      ++sleeping;
       work_ready.wait(lock);
-      --idle_workers;
+      --sleeping;
     }
+  }
+
+  // Under the lock: something new for the workers; wakes up to n sleeping ones.
+  void publish_locked(std::size_t n) {
+    published.fetch_add(1, std::memory_order_release);
+    for (std::size_t i = 0; i < n && i < sleeping; ++i) work_ready.notify_one();
   }
 };
 
@@ -112,6 +165,7 @@ ThreadPoolExecutor::~ThreadPoolExecutor() {
   {
     std::lock_guard lock(state_->mutex);
     state_->stopping = true;
+    state_->publish_locked(state_->workers.size());
   }
   state_->work_ready.notify_all();
   for (std::thread& t : state_->workers) t.join();
@@ -123,35 +177,48 @@ void ThreadPoolExecutor::run_batch(std::span<const Task> tasks) {
   if (tasks.empty()) return;
   Batch batch;
   batch.tasks = tasks;
-  std::unique_lock lock(state_->mutex);
-  state_->batches.push_back(&batch);
-  // the caller takes one task itself: wake only as many workers as there are others (a wake-up
-  // that finds nothing to do costs two context switches, and most rounds are one task)
-  const std::size_t helpers = std::min(state_->idle_workers, tasks.size() - 1);
-  for (std::size_t i = 0; i < helpers; ++i) state_->work_ready.notify_one();
-  // the caller works too, so a batch finishes even when every worker is busy elsewhere
-  while (batch.next < batch.tasks.size()) {
-    if (state_->batches.front() == &batch) {
-      state_->run_one_of(batch, lock);
-    } else {
-      // an older batch is open: help it first, ours comes next
-      state_->run_one_of(*state_->batches.front(), lock);
-    }
+  // the caller is one of the worker_count() threads that run a batch
+  const std::size_t helpers = std::min(state_->workers.size(), tasks.size()) - 1;
+  batch.helpers_wanted = helpers;
+  if (helpers > 0) {
+    std::lock_guard lock(state_->mutex);
+    state_->batches.push_back(&batch);
+    state_->publish_locked(helpers);
   }
-  state_->batch_done.wait(lock, [&] { return batch.done == batch.tasks.size(); });
-  lock.unlock();
-  if (batch.first_error) std::rethrow_exception(batch.first_error);
+  std::exception_ptr error = State::run_tasks_of(batch);
+  if (helpers > 0) {
+    {
+      std::lock_guard lock(state_->mutex);
+      std::erase(state_->batches, &batch);  // no worker joins from now on
+    }
+    // the helpers are finishing their last tasks: usually a moment, so spin first
+    const auto until = std::chrono::steady_clock::now() + kSpinBeforeSleep;
+    for (int i = 0; batch.helping.load(std::memory_order_seq_cst) > 0; ++i) {
+      detail::cpu_relax();
+      if (i % 64 == 63 && std::chrono::steady_clock::now() > until) {
+        std::unique_lock lock(state_->mutex);
+        batch.caller_waits.store(true, std::memory_order_seq_cst);
+        state_->batch_done.wait(lock, [&] { return batch.helping.load(std::memory_order_seq_cst) == 0; });
+        break;
+      }
+    }
+    // a helper's error was stored before it left (its fetch_sub, which the loads above saw)
+    if (!error) error = batch.first_error;
+  }
+  if (error) std::rethrow_exception(error);
 }
 
 bool ThreadPoolExecutor::submit(const Task& task) {
-  {
-    std::lock_guard lock(state_->mutex);
-    state_->queue.push_back(Queued{task, state_->submitted++});
-    std::push_heap(state_->queue.begin(), state_->queue.end(), runs_later);
-    if (state_->idle_workers == 0) return true;  // a busy worker picks it up; no wake-up needed
-  }
-  state_->work_ready.notify_one();
+  std::lock_guard lock(state_->mutex);
+  state_->queue.push_back(Queued{task, state_->submitted++});
+  std::push_heap(state_->queue.begin(), state_->queue.end(), runs_later);
+  state_->waiting.store(state_->queue.size(), std::memory_order_relaxed);
+  state_->publish_locked(1);  // a spinning worker picks it up without a wake-up
   return true;
+}
+
+bool ThreadPoolExecutor::has_waiting_tasks() const {
+  return state_->waiting.load(std::memory_order_relaxed) > 0;
 }
 
 }  // namespace cranium

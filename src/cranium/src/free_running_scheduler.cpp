@@ -6,8 +6,13 @@
 // ((queued + running) processors over drains), runs them one after another outside the lock,
 // then, in one critical section, commits what they posted, ends their invocations and takes
 // the next ones. An invocation thus costs a fraction of a lock acquisition and no executor
-// traffic. After kDrainBatch invocations or kDrainSlice a drain re-submits itself, so that
-// other workspaces sharing the executor get their turn by priority.
+// traffic. After kDrainBatch invocations or kDrainSlice a drain re-submits itself when other
+// tasks wait on the executor, so that other workspaces sharing it get their turn by priority.
+//
+// A second drain pays only when invocations take long enough: with short ones the work is
+// mostly the critical section, which drains take in turn, and each turn moves the
+// workspace's data to the other core's cache. The drains keep an average of an invocation's
+// time, and more than one runs at once only while it is at least kParallelInvocationNs.
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
@@ -56,6 +61,7 @@ class FreeRunningScheduler final : public Scheduler {
   static constexpr int kDrainBatch = 64;
   static constexpr std::chrono::milliseconds kDrainSlice{1};
   static constexpr std::size_t kMaxTake = 8;
+  static constexpr double kParallelInvocationNs = 1000.0;
 
   struct Runnable {
     double activation;
@@ -86,6 +92,9 @@ class FreeRunningScheduler final : public Scheduler {
   void commit_outbox(ProcessorSlot& p);
   void make_runnable_locked(ProcessorSlot& p, double activation, Effects& fx);
   const Runnable* first_runnable_locked();  // the next processor to run, if any
+  std::size_t drain_limit_locked() const {
+    return invocation_ns_ >= kParallelInvocationNs ? max_drains_ : 1;
+  }
   void run_drain();
 
   WorkspaceCore& ws_;
@@ -96,6 +105,7 @@ class FreeRunningScheduler final : public Scheduler {
   std::size_t running_ = 0;  // processors taken by drains, not yet finished
   std::size_t drains_ = 0;   // drain tasks submitted or running
   const std::size_t max_drains_;
+  double invocation_ns_ = kParallelInvocationNs;  // a moving average, from the drains' batches
   std::condition_variable idle_;  // drains_ reached 0
 };
 
@@ -136,7 +146,7 @@ void FreeRunningScheduler::make_runnable_locked(ProcessorSlot& p, double activat
   QueueState& q = queue_state_[p.index];
   q.activation = activation;
   runnable_.push(Runnable{activation, order_++, p.index, ++q.ticket});
-  if (drains_ < max_drains_) {
+  if (drains_ < drain_limit_locked()) {
     ++drains_;
     fx.tasks.push_back(Task{this, 0, activation});
   }
@@ -152,7 +162,8 @@ const FreeRunningScheduler::Runnable* FreeRunningScheduler::first_runnable_locke
 
 void FreeRunningScheduler::run_drain() {
   using Clock = std::chrono::steady_clock;
-  const Clock::time_point started = Clock::now();
+  Clock::time_point started = Clock::now();
+  Clock::time_point batch_ended = started;
   Effects fx;  // what the critical sections leave to do outside the lock
   std::vector<ProcessorSlot*> batch;  // the processors taken, in the order they run
   batch.reserve(kMaxTake);
@@ -178,20 +189,24 @@ void FreeRunningScheduler::run_drain() {
       lock_soon(lock);
       continue;
     }
-    if (invocations >= kDrainBatch ||
-        (invocations >= next_time_check && Clock::now() - started > kDrainSlice)) {
-      // let other work on the executor have its turn; this drain stays counted
-      fx.tasks.push_back(Task{this, 0, next->activation});
-      lock.unlock();
-      ws_.flush(fx);
-      return;
+    if (invocations >= kDrainBatch || (invocations >= next_time_check && batch_ended - started > kDrainSlice)) {
+      if (ws_.executor_.has_waiting_tasks()) {
+        // let other work on the executor have its turn; this drain stays counted
+        fx.tasks.push_back(Task{this, 0, next->activation});
+        lock.unlock();
+        ws_.flush(fx);
+        return;
+      }
+      invocations = 0;  // nothing else waits: carry on
+      next_time_check = 8;
+      started = batch_ended;
     }
     if (invocations >= next_time_check) next_time_check = invocations + 8;
 
     // the highest queued processors, up to this drain's share of the work in hand (what is
     // queued and what the other drains are running)
-    const std::size_t share =
-        std::clamp<std::size_t>((queued_ + running_ + max_drains_ - 1) / max_drains_, 1, kMaxTake);
+    const std::size_t drains = std::min(drain_limit_locked(), max_drains_);
+    const std::size_t share = std::clamp<std::size_t>((queued_ + running_ + drains - 1) / drains, 1, kMaxTake);
     while (next != nullptr && batch.size() < share) {
       ProcessorSlot& p = *ws_.processors_[next->slot];
       --queued_;
@@ -209,6 +224,7 @@ void FreeRunningScheduler::run_drain() {
     lock.unlock();
 
     ws_.flush(fx);
+    const Clock::time_point batch_started = Clock::now();
     for (ProcessorSlot* p : batch) {
       try {
         p->processor->process(*p, p->inputs);
@@ -218,7 +234,11 @@ void FreeRunningScheduler::run_drain() {
       p->inputs.clear();
       ++invocations;
     }
+    batch_ended = Clock::now();
+    const double ns = std::chrono::duration<double, std::nano>(batch_ended - batch_started).count() /
+                      static_cast<double>(batch.size());
     lock_soon(lock);
+    invocation_ns_ += (ns - invocation_ns_) / 8.0;
   }
   // fx is empty and nothing is running: the workspace may be destroyed once drains_ is 0
   if (--drains_ == 0) idle_.notify_all();

@@ -48,7 +48,9 @@ ItemRef ItemStore::insert(ItemPtr item, std::uint32_t type_index, double base, d
   s.expiry_fifo = expiry_fifo_.join(Expiring{item->expires_ms, s.sequence, slot, s.generation}, expiry_heap_);
   no_expiry_before_ = std::min(no_expiry_before_, item->expires_ms);
   s.item = std::move(item);
+  s.in_top = false;
   ++size_;
+  if (competes_[type_index]) top_insert(slot);
   sweep_if_needed();
   return {slot, s.generation};
 }
@@ -61,6 +63,7 @@ ItemPtr ItemStore::erase(std::uint32_t slot) {
   });
   if (s.activation_fifo) --activation_fifo_.live;
   if (s.expiry_fifo) --expiry_fifo_.live;
+  if (competes_[s.type_index]) top_erase(slot);
   ++s.generation;  // the heaps' entries for it are stale from now on
   --size_;
   free_.push_back(slot);
@@ -95,6 +98,51 @@ std::optional<std::uint32_t> ItemStore::find_expired(TimeMs now) {
     return std::nullopt;
   }
   return slot;
+}
+
+void ItemStore::top_insert(std::uint32_t slot) {
+  StoredItem& s = slots_[slot];
+  const std::size_t outside = competing_ - top_.size();  // before this one
+  ++competing_;
+  if (!top_valid_) return;
+  const Best b{s.key, s.sequence, slot};
+  // it joins when it beats the last, or when the set holds every competing item and has room
+  const bool joins = top_.empty() ? outside == 0 : b < top_.back() || (outside == 0 && top_.size() < kTop);
+  if (!joins) return;
+  top_.insert(std::upper_bound(top_.begin(), top_.end(), b), b);
+  s.in_top = true;
+  if (top_.size() > kTop) {
+    slots_[top_.back().slot].in_top = false;
+    top_.pop_back();
+  }
+}
+
+void ItemStore::top_erase(std::uint32_t slot) {
+  StoredItem& s = slots_[slot];
+  --competing_;
+  if (!s.in_top) return;
+  s.in_top = false;
+  top_.erase(std::find_if(top_.begin(), top_.end(), [&](const Best& b) { return b.slot == slot; }));
+}
+
+void ItemStore::scan_best(std::size_t k, std::vector<Best>& out) const {
+  // k is small, so the best k so far are kept sorted in a short vector that is rarely touched
+  out.clear();
+  for (std::uint32_t slot = 0; slot < used_; ++slot) {
+    const StoredItem& s = slots_[slot];
+    if (!s.item || !competes_[s.type_index]) continue;
+    const Best b{s.key, s.sequence, slot};
+    if (out.size() == k && !(b < out.back())) continue;
+    if (out.size() == k) out.pop_back();
+    out.insert(std::upper_bound(out.begin(), out.end(), b), b);
+  }
+}
+
+void ItemStore::rebuild_top() {
+  for (const Best& b : top_) slots_[b.slot].in_top = false;
+  scan_best(kTop, top_);
+  for (const Best& b : top_) slots_[b.slot].in_top = true;
+  top_valid_ = true;
 }
 
 void ItemStore::sweep(std::size_t bound) {

@@ -10,6 +10,12 @@
 // is a FIFO of the items that arrived in order (not before the last such one), which is the
 // commit order read by a cursor that passes the others, and a LazyHeap of the others. So an
 // insert touches neither order in the common case, and an erase only the commit orders.
+//
+// The competition asks each cycle for the highest keys among the competing types. The store
+// keeps the best kTop of them as items come and go (a newcomer enters when it beats the last;
+// one that leaves is taken out), and scans every item only when the set can no longer answer
+// (more left it than remain, or a context command changed every key): at most one scan per
+// competition, as before, and in steady state none.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -46,6 +52,7 @@ struct StoredItem {
   std::uint32_t all_position = 0;
   std::uint32_t type_position = 0;
   bool won = false;              // has won the competition at least once
+  bool in_top = false;           // in the store's set of best competing items
   bool activation_fifo = false;  // in the activation order's FIFO (else in its heap)
   bool expiry_fifo = false;      // in the expiry order's FIFO (else in its heap)
 };
@@ -58,7 +65,8 @@ struct ItemRef {
 
 class ItemStore {
  public:
-  explicit ItemStore(std::size_t type_count) : by_type_(type_count) {}
+  // competes[t]: whether items of type t take part in the competition
+  explicit ItemStore(std::vector<bool> competes) : by_type_(competes.size()), competes_(std::move(competes)) {}
 
   // Makes the slots of a workspace of this capacity up front (it holds one more item for a
   // moment before evicting), so that slots are never moved and a commit, under the
@@ -112,6 +120,23 @@ class ItemStore {
     });
     activation_fifo_.clear();
     all_.skip_all(kActivationCursor);
+    for (const Best& b : top_) slots_[b.slot].in_top = false;  // every key has changed
+    top_.clear();
+    top_valid_ = false;
+  }
+
+  // f(slot) for the k competing items with the highest keys (ties: the oldest first), best
+  // first; fewer when fewer compete.
+  template <class F>
+  void best(std::size_t k, F&& f) {
+    if (k == 0) return;
+    if (k > kTop) {
+      scan_best(k, wide_);
+      for (const Best& b : wide_) f(b.slot);
+      return;
+    }
+    if (!top_valid_ || (top_.size() < k && competing_ > top_.size())) rebuild_top();
+    for (std::size_t i = 0; i < k && i < top_.size(); ++i) f(top_[i].slot);
   }
 
   template <class F>
@@ -121,13 +146,6 @@ class ItemStore {
   template <class F>
   void newest_first_of_type(std::uint32_t type_index, F&& f) const {
     by_type_[type_index].newest_first(f);
-  }
-  // f(slot) for each live slot, in slot order (the cheapest walk, for scans).
-  template <class F>
-  void each(F&& f) const {
-    for (std::uint32_t i = 0; i < used_; ++i) {
-      if (slots_[i].item) f(i);
-    }
   }
 
  private:
@@ -193,6 +211,22 @@ class ItemStore {
   void sweep(std::size_t bound);
   std::optional<std::uint32_t> find_expired(TimeMs now);
 
+  // the best competing items
+  static constexpr std::size_t kTop = 64;
+  struct Best {
+    double key;
+    std::uint64_t sequence;
+    std::uint32_t slot;
+    bool operator<(const Best& o) const {  // comes first
+      return key > o.key || (key == o.key && sequence < o.sequence);
+    }
+  };
+  void top_insert(std::uint32_t slot);
+  void top_erase(std::uint32_t slot);
+  // the best k competing items, best first, into `out` (one pass over the slots)
+  void scan_best(std::size_t k, std::vector<Best>& out) const;
+  void rebuild_top();
+
   std::vector<StoredItem> slots_;  // made up front, see reserve_for_capacity()
   std::vector<Place> places_;      // by slot
   std::uint32_t used_ = 0;         // slots at and past it have never held an item
@@ -205,6 +239,13 @@ class ItemStore {
   Fifo<Expiring> expiry_fifo_;
   LazyHeap<Expiring> expiry_heap_;
   TimeMs no_expiry_before_ = 0;  // a lower bound of the live items' expiry times
+  const std::vector<bool> competes_;  // by type index
+  std::size_t competing_ = 0;         // live items of competing types
+  // while valid, the best top_.size() competing items (best first): every other one comes
+  // after top_.back()
+  std::vector<Best> top_;
+  bool top_valid_ = true;
+  std::vector<Best> wide_;  // scan_best's answer for k > kTop
 };
 
 }  // namespace cranium::detail

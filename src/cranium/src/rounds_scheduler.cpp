@@ -2,7 +2,15 @@
 // then runs rounds (every ready processor once, on the executor) until none is ready or
 // max_rounds_per_cycle is reached. A round's posts are committed at its end, in registration
 // order then post order, so the outcome does not depend on the executor or its workers.
+//
+// A round whose work is small runs on the calling thread: handing tasks to another core
+// costs a wake-up (microseconds when the worker sleeps) and moves the tasks' data between
+// caches, more than a few short invocations take. The scheduler keeps an average of the
+// time an invocation takes and runs a round on the executor's workers when the round's
+// expected work reaches kParallelRoundNs.
 #include <algorithm>
+#include <chrono>
+#include <span>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -36,9 +44,14 @@ class RoundsScheduler final : public Scheduler {
     inbox_.push_back(std::move(e));
   }
 
+  static constexpr double kParallelRoundNs = 20000.0;
+  // Runs the round's tasks, on the executor's workers when that pays.
+  void run_round(std::span<const Task> tasks);
+
   WorkspaceCore& ws_;
   std::vector<Entry> inbox_;          // in the order received
   std::vector<std::uint32_t> ready_;  // processors to run in the next round
+  double invocation_ns_ = 0.0;        // a moving average of an invocation's time
 };
 
 std::unique_ptr<Scheduler> make_rounds_scheduler(WorkspaceCore& ws) {
@@ -95,7 +108,7 @@ int RoundsScheduler::run_cycle_locked(std::unique_lock<std::mutex>& lock, Effect
     lock.unlock();
     std::exception_ptr executor_error;
     try {
-      ws_.executor_.run_batch(tasks);
+      run_round(tasks);
     } catch (...) {
       executor_error = std::current_exception();  // run_task does not throw; an executor might
     }
@@ -122,6 +135,23 @@ int RoundsScheduler::run_cycle_locked(std::unique_lock<std::mutex>& lock, Effect
     if (error) break;
   }
   return rounds;
+}
+
+void RoundsScheduler::run_round(std::span<const Task> tasks) {
+  using Clock = std::chrono::steady_clock;
+  const std::size_t threads = std::min(ws_.executor_.worker_count(), tasks.size());
+  const auto n = static_cast<double>(tasks.size());
+  const bool parallel = threads > 1 && invocation_ns_ * n >= kParallelRoundNs;
+  const Clock::time_point start = Clock::now();
+  if (parallel) {
+    ws_.executor_.run_batch(tasks);
+  } else {
+    for (const Task& task : tasks) run_task(task.slot);
+  }
+  // in parallel, the threads' time over the tasks (an upper bound: it counts waiting)
+  const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count() *
+                    (parallel ? static_cast<double>(threads) : 1.0) / n;
+  invocation_ns_ += (ns - invocation_ns_) / 4.0;
 }
 
 void RoundsScheduler::run_task(std::uint32_t slot) {

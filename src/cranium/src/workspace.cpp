@@ -87,7 +87,11 @@ WorkspaceCore::WorkspaceCore(Description d)
       executor_(*d.executor),
       types_(std::move(d.types)),
       params_(d.params),
-      store_(types_.size()),
+      store_([&] {
+        std::vector<bool> competes;
+        for (const TypeInfo& t : types_) competes.push_back(t.competes);
+        return competes;
+      }()),
       trace_(d.sink, d.trace_events, name_, clock_) {
   store_.reserve_for_capacity(params_.capacity);
   for (std::uint32_t i = 0; i < types_.size(); ++i) type_lookup_.emplace(types_[i].type, i);

@@ -16,20 +16,13 @@ std::vector<ItemView> WorkspaceCore::compete_locked(TimeMs now, Effects& fx) {
   std::vector<std::uint32_t> winner_slots;
   const std::size_t k = params_.winners_per_cycle;
   if (k > 0 && store_.size() > 0) {
-    // the order of keys is the order of activations, so no activation is computed here; k is
-    // small, so the best k so far are kept sorted in a short vector that is rarely touched
-    const auto before = [](const Candidate& a, const Candidate& b) {
-      return a.key > b.key || (a.key == b.key && a.sequence < b.sequence);
-    };
+    // the order of keys is the order of activations, so no activation is computed here; the
+    // store keeps the best competing items as they come and go
     std::vector<Candidate>& best = best_candidates_;
     best.clear();
-    store_.each([&](std::uint32_t slot) {
+    store_.best(k, [&](std::uint32_t slot) {
       const StoredItem& s = store_.at(slot);
-      if (!types_[s.type_index].competes) return;
-      const Candidate c{s.key, s.sequence, slot};
-      if (best.size() == k && !before(c, best.back())) return;
-      if (best.size() == k) best.pop_back();
-      best.insert(std::upper_bound(best.begin(), best.end(), c, before), c);
+      best.push_back(Candidate{s.key, s.sequence, slot});
     });
     for (const Candidate& c : best) {
       const StoredItem& s = store_.at(c.slot);

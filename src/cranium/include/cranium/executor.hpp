@@ -2,7 +2,9 @@
 // Executors run the workspaces' processor invocations. The same processors run on either:
 //  - SequentialExecutor: the caller's thread, in a fixed order. With the workspace's clock
 //    driven by the caller (virtual time) the same inputs give the same trace, always.
-//  - ThreadPoolExecutor: N worker threads, highest activation first.
+//  - ThreadPoolExecutor: N worker threads, highest activation first. A batch (rounds) runs on
+//    N threads at most, the caller's among them, so N is the number of cores it uses in
+//    either scheduling: with N = 1 a batch runs on the caller alone.
 // One executor can serve several workspaces (e.g. the physical and mission workspaces).
 #include <cstddef>
 #include <cstdint>
@@ -41,6 +43,8 @@ class Executor {
   // Free-running scheduling: queue one task; workers take the highest priority first.
   // Returns false when the executor cannot run tasks on its own (SequentialExecutor).
   virtual bool submit(const Task& task) = 0;
+  // Whether submitted tasks wait for a worker: a long-running task makes way only then.
+  virtual bool has_waiting_tasks() const { return false; }
 };
 
 class SequentialExecutor final : public Executor {
@@ -57,6 +61,7 @@ class ThreadPoolExecutor final : public Executor {
   std::size_t worker_count() const override;
   void run_batch(std::span<const Task> tasks) override;
   bool submit(const Task& task) override;
+  bool has_waiting_tasks() const override;
 
  private:
   struct State;
