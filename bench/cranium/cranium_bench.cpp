@@ -100,8 +100,10 @@ std::unique_ptr<Executor> executor_for(std::size_t workers) {
 void throughput(int repeats, int hops, const Options& options, Figures& figures) {
   std::printf("\n(a) invocations per second: trivial relays in 16 rings (10 with 10 relays), a token per ring, %d hops each\n", hops);
   std::printf("    (d) baseline: mutex + condition-variable queue of std::function, same workload\n");
-  std::printf("%10s %8s %13s | %14s %14s %14s | %14s %7s\n", "processors", "workers", "mode",
-              "invocations/s", "deliveries/s", "items/invoc.", "baseline/s", "ratio");
+  std::printf("    cpu ns/inv.: the process's CPU time per invocation (steady under load with 1 worker; with 2 it\n"
+              "    counts idle workers' spinning too)\n");
+  std::printf("%10s %8s %13s | %14s %14s %11s %11s | %14s %7s\n", "processors", "workers", "mode",
+              "invocations/s", "deliveries/s", "items/inv.", "cpu ns/inv.", "baseline/s", "ratio");
   for (const std::size_t processors : {10u, 1000u, 10000u}) {
     if (options.processors != 0 && processors != options.processors) continue;
     // the worker counts of one mode are run in turn in each repeat, so that a change in the
@@ -111,7 +113,7 @@ void throughput(int repeats, int hops, const Options& options, Figures& figures)
       spec.processors = processors;
       spec.hops = mode_hops;
       const std::size_t n = worker_counts.size();
-      std::vector<std::vector<double>> inv(n), del(n), base(n);
+      std::vector<std::vector<double>> inv(n), del(n), base(n), cpu(n);
       for (int r = 0; r < repeats; ++r) {
         for (std::size_t w = 0; w < n; ++w) {
           if (options.engine) {
@@ -119,6 +121,7 @@ void throughput(int repeats, int hops, const Options& options, Figures& figures)
             const RingResult res = run_ring(spec, mode, *executor);
             inv[w].push_back(res.invocations_per_s());
             del[w].push_back(static_cast<double>(res.delivered) / res.seconds);
+            cpu[w].push_back(res.cpu_seconds * 1e9 / static_cast<double>(res.invocations));
           }
           if (mode == Scheduling::free_running && options.baseline) {
             base[w].push_back(run_baseline_ring(spec, worker_counts[w]));
@@ -126,11 +129,11 @@ void throughput(int repeats, int hops, const Options& options, Figures& figures)
         }
       }
       for (std::size_t w = 0; w < n; ++w) {
-        if (inv[w].empty()) inv[w] = del[w] = {0.0};
+        if (inv[w].empty()) inv[w] = del[w] = cpu[w] = {0.0};
         const std::string workers = worker_counts[w] == 0 ? "seq" : std::to_string(worker_counts[w]);
         const char* name = mode == Scheduling::free_running ? "free_running" : "rounds";
-        std::printf("%10zu %8s %13s | %14.0f %14.0f %14.2f |", processors, workers.c_str(), name,
-                    median(inv[w]), median(del[w]), median(del[w]) / median(inv[w]));
+        std::printf("%10zu %8s %13s | %14.0f %14.0f %11.2f %11.0f |", processors, workers.c_str(), name,
+                    median(inv[w]), median(del[w]), median(del[w]) / median(inv[w]), median(cpu[w]));
         if (mode == Scheduling::free_running) {
           const double baseline = base[w].empty() ? 0.0 : median(base[w]);
           std::printf(" %14.0f %7.2f", baseline, baseline > 0 ? median(del[w]) / baseline : 0.0);

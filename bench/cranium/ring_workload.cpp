@@ -2,12 +2,19 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <ctime>
 #include <memory>
 
 namespace cranium::bench {
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 double median(std::vector<double> v) {
@@ -76,6 +83,7 @@ RingResult run_ring(const RingSpec& spec, Scheduling scheduling, Executor& execu
   }
   auto ws = b.build();
 
+  const double cpu_start = process_cpu_seconds();
   const Clock::time_point start = Clock::now();
   for (std::size_t ring = 0; ring < starts.size(); ++ring) {
     ws->post(starts[ring], std::make_shared<const Token>(spec.hops, Clock::now(), 1.0 + static_cast<double>(ring)));
@@ -88,6 +96,7 @@ RingResult run_ring(const RingSpec& spec, Scheduling scheduling, Executor& execu
   }
   RingResult r;
   r.seconds = seconds_since(start);
+  r.cpu_seconds = process_cpu_seconds() - cpu_start;
   const WorkspaceStats stats = ws->stats();
   r.invocations = stats.invocations;
   r.delivered = stats.delivered;

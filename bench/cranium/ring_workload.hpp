@@ -21,6 +21,7 @@ namespace cranium::bench {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start);
+double process_cpu_seconds();
 double median(std::vector<double> v);
 
 struct Token : Payload {
@@ -92,6 +93,7 @@ struct RingSpec {
 
 struct RingResult {
   double seconds = 0;
+  double cpu_seconds = 0;  // the process's CPU time over the run (every thread's; spinning too)
   std::uint64_t invocations = 0;
   std::uint64_t delivered = 0;
   std::vector<double> latencies_us;

@@ -9,13 +9,19 @@
 // the episode's options; the recorder's stage medians (render, read-back, overlays, encode).
 // The replay has no map inset or text (the runner's overlay needs its agent), so the overlay
 // figure is a lower bound.
+//
+// episode_bench --workers 1,2 [runs] [duration_s]: instead, the default scenario without video
+// with each of those CRANIUM worker counts in turn, `runs` times (default 5); each run's wall
+// seconds, the medians, and whether the traces are the same for every count.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <span>
+#include <sstream>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -71,9 +77,76 @@ render::FrameState frame_of(const robots::Simulation& sim, double sonar_max_rang
   return f;
 }
 
+std::string read_file(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The default episode without video with each worker count in turn, `runs` times.
+int compare_workers(const std::vector<int>& workers, int runs, const std::string& duration) {
+  const std::filesystem::path out = std::filesystem::temp_directory_path() / ("episode_bench_" + std::to_string(getpid()));
+  experiments::Scenario scenario = experiments::load_scenario(experiments::default_scenario_path());
+  experiments::set_parameter(scenario, "run.duration_s", duration, "episode_bench");
+  experiments::set_parameter(scenario, "video.enabled", "false", "episode_bench");
+  std::printf("episode_bench: %s, model %s, %s, %.0f s simulated, no video, CRANIUM workers", scenario.world_file.filename().c_str(),
+              scenario.model.c_str(), experiments::to_string(scenario.mode), scenario.duration_s);
+  for (const int w : workers) std::printf(" %d", w);
+  std::printf(" in turn, %d runs each\n", runs);
+  std::vector<std::vector<double>> wall(workers.size());
+  std::string first_trace;
+  bool same_traces = true;
+  for (int i = 0; i < runs; ++i) {
+    std::printf("  run %d:", i + 1);
+    for (std::size_t w = 0; w < workers.size(); ++w) {
+      experiments::Scenario s = scenario;
+      experiments::set_parameter(s, "cranium.workers", std::to_string(workers[w]), "episode_bench");
+      const std::filesystem::path dir = out / ("w" + std::to_string(workers[w]) + "_" + std::to_string(i));
+      const Run r = run(s, dir);
+      wall[w].push_back(r.wall_s);
+      std::printf("  %d workers %6.2f s (%s)", workers[w], r.wall_s, r.result.metrics.status.c_str());
+      const std::string trace = read_file(dir / "trace.jsonl");
+      if (first_trace.empty()) first_trace = trace;
+      else same_traces = same_traces && trace == first_trace;
+      std::filesystem::remove_all(dir);
+    }
+    std::printf("\n");
+    std::fflush(stdout);
+  }
+  std::printf("median wall s:");
+  for (std::size_t w = 0; w < workers.size(); ++w) std::printf("  %d workers %.2f", workers[w], median(wall[w]));
+  std::printf("\ntrace.jsonl the same for every worker count and run: %s\n", same_traces ? "yes" : "NO");
+  std::error_code ignored;
+  std::filesystem::remove_all(out, ignored);
+  return same_traces ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--workers") {
+    std::vector<int> workers;
+    if (argc > 2) {
+      std::string list = argv[2];
+      for (std::size_t at = 0; at <= list.size();) {
+        const std::size_t comma = std::min(list.find(',', at), list.size());
+        const int w = std::atoi(list.substr(at, comma - at).c_str());
+        if (w < 1 || w > 64) {
+          workers.clear();
+          break;
+        }
+        workers.push_back(w);
+        at = comma + 1;
+      }
+    }
+    const int runs = argc > 3 ? std::atoi(argv[3]) : 5;
+    if (workers.empty() || runs < 1) {
+      std::fprintf(stderr, "usage: episode_bench --workers N[,N...] (each 1 to 64) [runs >= 1] [duration_s]\n");
+      return 2;
+    }
+    return compare_workers(workers, runs, argc > 4 ? argv[4] : "300");
+  }
   const int runs = argc > 1 ? std::atoi(argv[1]) : 3;
   const std::string duration = argc > 2 ? argv[2] : "60";
   if (runs < 0) {  // 0: only the per-frame cost

@@ -8,6 +8,7 @@
 #include <condition_variable>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <thread>
 
@@ -149,6 +150,55 @@ TEST(RoundsScheduling, TheTraceIsTheSameWithOneTwoAndEightPoolWorkers) {
     EXPECT_EQ(run_rounds_scenario(pool), expected) << workers << " workers";
     EXPECT_EQ(run_rounds_scenario(pool), expected) << workers << " workers, again";
   }
+}
+
+// A ring of relays that each work for `work` per invocation, 12 tokens in flight, 10 cycles.
+// Returns the trace; the threads that ran invocations go into `threads`.
+std::string run_working_rounds(Executor& executor, std::chrono::microseconds work,
+                               std::set<std::thread::id>& threads) {
+  constexpr std::size_t kRelays = 12;
+  const DynamicTypes types(kRelays);
+  AgentClock clock;
+  MemoryTraceSink sink;
+  std::mutex mutex;
+  WorkspaceBuilder b("physical", clock, executor);
+  b.set_trace(&sink);
+  for (std::size_t i = 0; i < kRelays; ++i) {
+    b.accept_external(types[i]);
+    b.add(processor("relay_" + std::to_string(i), {.inputs = {types[i]}, .outputs = {types[(i + 1) % kRelays]}},
+                    [&, i](ProcessorContext& ctx, std::span<const ItemView> in) {
+                      const auto until = std::chrono::steady_clock::now() + work;
+                      while (std::chrono::steady_clock::now() < until) {
+                      }
+                      {
+                        std::lock_guard lock(mutex);
+                        threads.insert(std::this_thread::get_id());
+                      }
+                      for (const ItemView& v : in) {
+                        ctx.post(types[(i + 1) % kRelays], std::make_shared<const Ping>(static_cast<const Ping&>(*v->payload).n + 1), {});
+                      }
+                    }));
+  }
+  auto ws = b.build();
+  for (std::size_t i = 0; i < kRelays; ++i) ws->post(types[i], std::make_shared<const Ping>(static_cast<int>(100 * i)));
+  for (int cycle = 0; cycle < 10; ++cycle) {
+    clock.advance_by(10);
+    ws->run_cycle();
+  }
+  return sink.joined();
+}
+
+TEST(RoundsScheduling, RoundsWorthSharingRunOnEveryWorkerWithTheSameTrace) {
+  std::set<std::thread::id> sequential_threads;
+  SequentialExecutor sequential;
+  const std::string expected = run_working_rounds(sequential, 50us, sequential_threads);
+  EXPECT_EQ(sequential_threads.size(), 1u);
+  ThreadPoolExecutor pool(2);
+  std::set<std::thread::id> threads;
+  EXPECT_EQ(run_working_rounds(pool, 50us, threads), expected);
+  // 12 invocations of 50 us a round: the caller and a worker share the rounds
+  EXPECT_TRUE(threads.contains(std::this_thread::get_id()));
+  EXPECT_GE(threads.size(), 2u);
 }
 
 TEST(RoundsScheduling, AnErrorPropagatesAfterTheRoundsOtherTasksOnAPool) {

@@ -1,5 +1,5 @@
 // Whole episodes through the public API (label "episode"): the folder's files, lockstep
-// determinism (repeated runs, 1 and 2 CRANIUM workers, video on and off), and the ways an
+// determinism (repeated runs, 1, 2 and 4 CRANIUM workers, video on and off), and the ways an
 // episode can end (model error, interruption, divergence).
 #include <algorithm>
 #include <atomic>
@@ -154,21 +154,26 @@ TEST(LockstepEpisode, WritesEveryOutputAndNoTemporaryFile) {
 
 TEST(LockstepEpisode, IsAPureFunctionOfTheScenarioWhateverTheWorkerCount) {
   testing::TempDir dir;
-  run_short(dir / "first");
+  run_short(dir / "first");  // 1 worker, the default
   run_short(dir / "again");
-  run_short(dir / "two_workers", [](Scenario& s) { set_parameter(s, "cranium.workers", "2", "test"); });
+  for (const char* workers : {"2", "4"}) {
+    run_short(dir / workers, [&](Scenario& s) { set_parameter(s, "cranium.workers", workers, "test"); });
+  }
   const std::string trace = testing::read_file(dir / "first/trace.jsonl");
   EXPECT_EQ(trace, testing::read_file(dir / "again/trace.jsonl"));
-  EXPECT_EQ(trace, testing::read_file(dir / "two_workers/trace.jsonl"));
   EXPECT_EQ(comparable_metrics(dir / "first"), comparable_metrics(dir / "again"));
   EXPECT_EQ(testing::read_file(dir / "first/coverage.csv"), testing::read_file(dir / "again/coverage.csv"));
-  EXPECT_EQ(testing::read_file(dir / "first/coverage.csv"), testing::read_file(dir / "two_workers/coverage.csv"));
-  nlohmann::json two = metrics_of(dir / "two_workers");
-  EXPECT_EQ(two["workers"], 2);
-  two["workers"] = 1;
-  two.erase("wall_time_s");
-  two.erase("video");
-  EXPECT_EQ(two.dump(1), comparable_metrics(dir / "first"));
+  for (const int workers : {2, 4}) {
+    const std::filesystem::path run = dir / std::to_string(workers);
+    EXPECT_EQ(trace, testing::read_file(run / "trace.jsonl")) << workers << " workers";
+    EXPECT_EQ(testing::read_file(dir / "first/coverage.csv"), testing::read_file(run / "coverage.csv")) << workers;
+    nlohmann::json m = metrics_of(run);
+    EXPECT_EQ(m["workers"], workers);
+    m["workers"] = 1;
+    m.erase("wall_time_s");
+    m.erase("video");
+    EXPECT_EQ(m.dump(1), comparable_metrics(dir / "first")) << workers << " workers";
+  }
 }
 
 TEST(LockstepEpisode, VideoOnOrOffChangesNoMetricAndNoTraceLine) {

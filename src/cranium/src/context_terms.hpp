@@ -10,9 +10,9 @@
 
 namespace cranium::detail {
 
-inline double euclidean_distance(const Referent& a, const Referent& b) {
+inline double squared_distance(const Referent& a, const Referent& b) {
   const double dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
-  return std::sqrt(dx * dx + dy * dy + dz * dz);
+  return dx * dx + dy * dy + dz * dz;
 }
 
 // The angle between the directions of a and b seen from the origin, in [0, pi]; empty when
@@ -51,13 +51,21 @@ std::optional<double> weighted_distance(std::span<const Referent> referents,
 
   if (w.location > 0.0 && target.primary()) {
     // the smallest distance from the target's primary referent to any of the item's
+    // (euclidean: the root of the smallest square, the same number as the smallest root, as
+    // the square root is correctly rounded and never decreasing)
     const Referent& t = *target.primary();
     std::optional<double> best;
-    for (const Referent& r : referents) {
-      const std::optional<double> d = command.metric == LocationMetric::euclidean
-                                          ? std::optional<double>(euclidean_distance(r, t))
-                                          : bearing_distance(r, t);
-      if (d && (!best || *d < *best)) best = d;
+    if (command.metric == LocationMetric::euclidean) {
+      for (const Referent& r : referents) {
+        const double d2 = squared_distance(r, t);
+        if (!best || d2 < *best) best = d2;
+      }
+      if (best) best = std::sqrt(*best);
+    } else {
+      for (const Referent& r : referents) {
+        const std::optional<double> d = bearing_distance(r, t);
+        if (d && (!best || *d < *best)) best = d;
+      }
     }
     if (best) {
       sum += w.location * *best * *best;

@@ -29,7 +29,7 @@ ItemRef ItemStore::insert(ItemPtr item, std::uint32_t type_index, double base, d
   Place& place = places_[slot];
   const auto referents = item->index.referents();
   place.count = static_cast<std::uint8_t>(referents.size());
-  std::copy(referents.begin(), referents.end(), place.referents.begin());
+  std::copy_n(referents.begin(), std::min(referents.size(), Place::kInline), place.referents.begin());
   place.time = item->index.time().value_or(item->created_ms);
 
   StoredItem& s = slots_[slot];

@@ -30,31 +30,35 @@
 namespace cranium::detail {
 
 // The part of an item's index that a context command reads first, copied next to the other
-// items' so that a recompute does not chase a pointer per item.
-struct Place {
-  std::array<Referent, ContextIndex::kMaxReferents> referents{};
-  std::uint8_t count = 0;
+// items' so that a recompute does not chase a pointer per item: one cache line, with room for
+// two referents (an item with more is read from its index).
+struct alignas(64) Place {
+  static constexpr std::size_t kInline = 2;
   TimeMs time = 0;
-  std::span<const Referent> span() const { return {referents.data(), count}; }
+  std::uint8_t count = 0;
+  std::array<Referent, kInline> referents{};
 };
 
-struct StoredItem {
+// A recompute reads and writes only the first cache line of a slot (a recompute of many items
+// is bound by memory traffic).
+struct alignas(64) StoredItem {
   ItemPtr item;                  // empty when the slot is free
   double salience = 0.0;         // the item's, kept here for recomputes
   double base = 0.0;             // activation at age 0 under the context in force
   double growth = 1.0;           // see activation.hpp
   double key = 0.0;              // base * growth: the order of activations at any instant
-  TimeMs created_ms = 0;         // the item's, kept here so that reads need not follow item
-  TimeMs expires_ms = 0;
   std::uint64_t sequence = 0;
-  std::uint32_t type_index = 0;
   std::uint32_t generation = 0;  // changes when the slot is freed, so stale references miss
-  std::uint32_t all_position = 0;
-  std::uint32_t type_position = 0;
   bool won = false;              // has won the competition at least once
   bool in_top = false;           // in the store's set of best competing items
   bool activation_fifo = false;  // in the activation order's FIFO (else in its heap)
   bool expiry_fifo = false;      // in the expiry order's FIFO (else in its heap)
+  // the second line
+  TimeMs created_ms = 0;         // the item's, kept here so that reads need not follow item
+  TimeMs expires_ms = 0;
+  std::uint32_t type_index = 0;
+  std::uint32_t all_position = 0;
+  std::uint32_t type_position = 0;
 };
 
 // A reference that stays safe after its item is gone (get() then returns nullptr).
@@ -71,7 +75,7 @@ class ItemStore {
   // Makes the slots of a workspace of this capacity up front (it holds one more item for a
   // moment before evicting), so that slots are never moved and a commit, under the
   // workspace's lock, never waits for fresh memory (a page fault there stalls every worker).
-  // Slots cost sizeof(StoredItem) + sizeof(Place), about 200 bytes each. Past kMaxReserved
+  // Slots cost sizeof(StoredItem) + sizeof(Place), 192 bytes each. Past kMaxReserved
   // items the store grows as it goes. Scans stop at the highest slot ever used.
   void reserve_for_capacity(std::size_t capacity);
   static constexpr std::size_t kMaxReserved = std::size_t{1} << 17;
@@ -102,8 +106,8 @@ class ItemStore {
     return find_expired(now);
   }
 
-  // set(StoredItem&, const Place&) gives every item a new base and growth; then the items
-  // are re-ordered by activation.
+  // set(StoredItem&, std::span<const Referent>, TimeMs index_time) gives every item a new base
+  // and growth; then the items are re-ordered by activation.
   template <class Set>
   void rekey(Set&& set) {
     // every item goes to the heap; the FIFO starts again empty
@@ -112,7 +116,11 @@ class ItemStore {
       for (std::uint32_t slot = 0; slot < used_; ++slot) {
         StoredItem& s = slots_[slot];
         if (!s.item) continue;
-        set(s, places_[slot]);
+        const Place& place = places_[slot];
+        const std::span<const Referent> referents =
+            place.count <= Place::kInline ? std::span<const Referent>(place.referents.data(), place.count)
+                                          : s.item->index.referents();
+        set(s, referents, place.time);
         s.key = s.base * s.growth;
         s.activation_fifo = false;
         ranked.push_back({s.key, s.sequence, slot, s.generation});
@@ -244,7 +252,7 @@ class ItemStore {
   // while valid, the best top_.size() competing items (best first): every other one comes
   // after top_.back()
   std::vector<Best> top_;
-  bool top_valid_ = true;
+  bool top_valid_ = false;  // kept only once the competition has asked
   std::vector<Best> wide_;  // scan_best's answer for k > kTop
 };
 

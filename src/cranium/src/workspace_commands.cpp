@@ -107,10 +107,10 @@ void WorkspaceCore::rekey_locked(bool relevance_changed, bool growth_changed) {
   const double neutral = params_.neutral_relevance;
   const double decay = params_.decay_rate_per_s;
   if (growth_changed) growth_memo_valid_ = false;  // it used the old rate or epoch
-  store_.rekey([&](StoredItem& s, const Place& place) {
+  store_.rekey([&](StoredItem& s, std::span<const Referent> referents, TimeMs index_time) {
     if (relevance_changed) {
       // only a command with dimension weights reads the item itself
-      const double r = relevance(place.span(), place.time,
+      const double r = relevance(referents, index_time,
                                  [&](Dimension d) { return s.item->index.get(d); }, context_, neutral);
       s.base = base_activation(s.salience, r, weight);
     }
