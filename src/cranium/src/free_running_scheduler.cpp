@@ -12,7 +12,8 @@
 // A second drain pays only when invocations take long enough: with short ones the work is
 // mostly the critical section, which drains take in turn, and each turn moves the
 // workspace's data to the other core's cache. The drains keep an average of an invocation's
-// time, and more than one runs at once only while it is at least kParallelInvocationNs.
+// time; more than one runs at once only while it is at least kParallelInvocationNs, and a
+// drain beyond that number stops at the end of its batch.
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
@@ -179,6 +180,15 @@ void FreeRunningScheduler::run_drain() {
       for (ProcessorSlot* p : batch) ws_.finish_locked(*p, std::exchange(p->error, nullptr), now, fx);
       running_ -= batch.size();
       batch.clear();
+    }
+    if (drains_ > drain_limit_locked()) {
+      // invocations have become short: one drain fewer (another one is counted, so this is
+      // not the last; it leaves with nothing left to do outside the lock)
+      if (fx.empty()) break;
+      lock.unlock();
+      ws_.flush(fx);
+      lock_soon(lock);
+      continue;
     }
     const Runnable* next = ws_.closing_ ? nullptr : first_runnable_locked();
     if (next == nullptr) {

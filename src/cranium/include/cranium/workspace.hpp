@@ -18,17 +18,22 @@
 // and a processor below processor_threshold is not scheduled. Items expire after their ttl;
 // past capacity the lowest-activation item is evicted first.
 //
-// Scheduling:
+// Scheduling (each policy is a type of its own in src/: rounds_scheduler.cpp,
+// free_running_scheduler.cpp):
 //  - rounds: posts from outside wait in an inbox; run_cycle() commits them, then runs rounds
-//    (every ready processor once, on the executor, in parallel if it has workers) until no
-//    processor is ready or max_rounds_per_cycle is reached. What processors post in a round
+//    (every ready processor once, on the executor's worker_count() threads, the caller's
+//    among them) until no processor is ready or max_rounds_per_cycle is reached. A round whose
+//    expected work is small (under 20 us, from the invocations' average time) runs on the
+//    caller's thread alone, as sharing it would cost more. What processors post in a round
 //    is committed at the round's end in a fixed order (by processor registration order, then
 //    by sequence), so the result does not depend on the executor or its worker count.
 //  - free_running: outside posts are committed at once, a processor's when its invocation
 //    ends (or as it reads the workspace); processors are queued as their input arrives,
 //    highest activation first, and run on the executor (a ThreadPoolExecutor): at most one
-//    task per worker, each taking up to 8 queued processors at a time (its share) and
-//    re-submitting itself with the top queued priority after 64 invocations or 1 ms.
+//    task per worker, each taking up to 8 queued processors at a time (its share); after 64
+//    invocations or 1 ms a task makes way (re-submits itself with the top queued priority) if
+//    other tasks wait. More than one task runs only while invocations average 1 us or more
+//    (shorter ones are mostly the commit, which tasks take in turn).
 //    run_cycle() then only expires, evicts and runs the competition.
 // Each run_cycle() ends with the competition: the top winners_per_cycle items (of the
 // competing types) above item_threshold win and become explicit content: winner listeners
