@@ -36,7 +36,7 @@ struct Batch {
   std::size_t helpers_wanted = 0;       // under the pool's mutex: workers that may still join
   std::atomic<std::size_t> next{0};     // the next unclaimed task
   std::atomic<std::size_t> helping{0};  // workers that joined and have not left
-  std::atomic<bool> caller_waits{false};
+  bool caller_waits = false;            // under the pool's mutex
   std::exception_ptr first_error;       // under the pool's mutex
 };
 
@@ -87,21 +87,16 @@ struct ThreadPoolExecutor::State {
 
   void help(Batch& batch, std::unique_lock<std::mutex>& lock) {
     if (--batch.helpers_wanted == 0) std::erase(batches, &batch);
-    batch.helping.fetch_add(1, std::memory_order_seq_cst);
+    batch.helping.fetch_add(1, std::memory_order_relaxed);  // under the mutex, as the caller's erase
     lock.unlock();
     std::exception_ptr error = run_tasks_of(batch);
-    if (error) {
-      std::lock_guard guard(mutex);
-      if (!batch.first_error) batch.first_error = error;
-    }
-    // the caller may return (and the batch go) as soon as the count reaches zero
-    const bool wake = batch.helping.fetch_sub(1, std::memory_order_seq_cst) == 1 &&
-                      batch.caller_waits.load(std::memory_order_seq_cst);
-    if (wake) {
-      std::lock_guard guard(mutex);
-      batch_done.notify_all();
-    }
     lock.lock();
+    if (error && !batch.first_error) batch.first_error = error;
+    const bool caller_waits = batch.caller_waits;
+    // the caller may return (and the batch go) as soon as the count reaches zero: the batch
+    // is not touched after it
+    batch.helping.fetch_sub(1, std::memory_order_release);
+    if (caller_waits) batch_done.notify_all();
   }
 
   // Looks for work without the lock for a while; true when some may have been published.
@@ -193,16 +188,17 @@ void ThreadPoolExecutor::run_batch(std::span<const Task> tasks) {
     }
     // the helpers are finishing their last tasks: usually a moment, so spin first
     const auto until = std::chrono::steady_clock::now() + kSpinBeforeSleep;
-    for (int i = 0; batch.helping.load(std::memory_order_seq_cst) > 0; ++i) {
+    for (int i = 0; batch.helping.load(std::memory_order_acquire) > 0; ++i) {
       detail::cpu_relax();
       if (i % 64 == 63 && std::chrono::steady_clock::now() > until) {
+        // a helper leaves under the mutex, so it sees caller_waits or has left before
         std::unique_lock lock(state_->mutex);
-        batch.caller_waits.store(true, std::memory_order_seq_cst);
-        state_->batch_done.wait(lock, [&] { return batch.helping.load(std::memory_order_seq_cst) == 0; });
+        batch.caller_waits = true;
+        state_->batch_done.wait(lock, [&] { return batch.helping.load(std::memory_order_acquire) == 0; });
         break;
       }
     }
-    // a helper's error was stored before it left (its fetch_sub, which the loads above saw)
+    // a helper's error was stored before it left (its release, which the loads above saw)
     if (!error) error = batch.first_error;
   }
   if (error) std::rethrow_exception(error);
