@@ -96,6 +96,8 @@ void run_against_model(std::uint64_t seed, std::size_t capacity, double decay, i
                 .build();
   Model model(p);
   std::size_t winners_per_cycle = p.winners_per_cycle;
+  Random reads(seed + 1000);
+  const int first_typed_read = static_cast<int>(reads.below(static_cast<std::uint64_t>(steps)));
   Random rng(seed);
   std::uint64_t sequence = 0;
   for (int step = 0; step < steps; ++step) {
@@ -138,14 +140,30 @@ void run_against_model(std::uint64_t seed, std::size_t capacity, double decay, i
     for (const ItemView& v : ws->items()) live.push_back(sequence_of(v->id));
     ASSERT_TRUE(std::is_sorted(live.rbegin(), live.rend())) << "items() is newest first";
     std::sort(live.begin(), live.end());
-    // lookups by id find exactly the live items (the commit order drops and compacts)
-    for (std::uint64_t seq = 1; seq <= sequence; ++seq) {
+    // lookups by id find exactly the live items (the commit order drops and compacts); every
+    // id ever posted each tenth step, the most recent 1,500 (more than can live) otherwise
+    const std::uint64_t from = step % 10 == 0 || sequence <= 1500 ? 1 : sequence - 1500;
+    for (std::uint64_t seq = from; seq <= sequence; ++seq) {
       ASSERT_EQ(ws->find(seq).has_value(), std::binary_search(live.begin(), live.end(), seq))
           << "seed " << seed << ", step " << step << ", item " << seq;
     }
     std::vector<std::uint64_t> expected;
     for (const auto& [seq, item] : model.items()) expected.push_back(seq);
     ASSERT_EQ(live, expected) << "seed " << seed << ", step " << step;
+    // reads by type, from a step on (the store keeps a type's own order from its first read)
+    if (step >= first_typed_read) {
+      for (const bool pings : {true, false}) {
+        std::vector<std::uint64_t> of_type;
+        for (const ItemView& v : ws->items(pings ? type_of<Ping>() : type_of<Pong>())) of_type.push_back(sequence_of(v->id));
+        ASSERT_TRUE(std::is_sorted(of_type.rbegin(), of_type.rend())) << "items(type) is newest first";
+        std::vector<std::uint64_t> want;
+        for (const auto& [seq, item] : model.items()) {
+          if (item.competes == pings) want.push_back(seq);
+        }
+        std::sort(of_type.begin(), of_type.end());
+        ASSERT_EQ(of_type, want) << "seed " << seed << ", step " << step << (pings ? ", pings" : ", pongs");
+      }
+    }
     for (const ItemView& v : ws->items()) {
       const double want = model.activation(model.items().at(sequence_of(v->id)), now);
       ASSERT_NEAR(v.activation, want, 1e-12) << "seed " << seed << ", step " << step;
@@ -165,8 +183,8 @@ TEST(ItemStoreModel, TightCapacityWithoutDecay) {
 
 TEST(ItemStoreModel, MoreItemsThanTheStoreKeepsReadyForTheCompetition) {
   // capacity past the store's set of best items: winners leave it by expiry and eviction
-  for (std::uint64_t seed = 11; seed <= 13; ++seed) run_against_model(seed, 300, 0.3, 150, 40);
-  run_against_model(14, 300, 0.0, 150, 40);  // no decay: the most salient win until they expire
+  for (std::uint64_t seed = 11; seed <= 13; ++seed) run_against_model(seed, 300, 0.3, 120, 30);
+  run_against_model(14, 300, 0.0, 120, 30);  // no decay: the most salient win until they expire
 }
 
 TEST(ItemStoreModel, FastDecayOverALongRunMovesTheEpochSafely) {

@@ -43,7 +43,7 @@ ItemRef ItemStore::insert(ItemPtr item, std::uint32_t type_index, double base, d
   s.type_index = type_index;
   s.won = false;
   s.all_position = all_.append(s.sequence, slot);
-  s.type_position = by_type_[type_index].append(s.sequence, slot);
+  if (type_kept_[type_index]) s.type_position = by_type_[type_index].append(s.sequence, slot);
   s.activation_fifo = activation_fifo_.join(Ranked{s.key, s.sequence, slot, s.generation}, activation_heap_);
   s.expiry_fifo = expiry_fifo_.join(Expiring{item->expires_ms, s.sequence, slot, s.generation}, expiry_heap_);
   no_expiry_before_ = std::min(no_expiry_before_, item->expires_ms);
@@ -58,9 +58,11 @@ ItemRef ItemStore::insert(ItemPtr item, std::uint32_t type_index, double base, d
 ItemPtr ItemStore::erase(std::uint32_t slot) {
   StoredItem& s = slots_[slot];
   all_.erase(s.all_position, [&](std::uint32_t moved, std::uint32_t to) { slots_[moved].all_position = to; });
-  by_type_[s.type_index].erase(s.type_position, [&](std::uint32_t moved, std::uint32_t to) {
-    slots_[moved].type_position = to;
-  });
+  if (type_kept_[s.type_index]) {
+    by_type_[s.type_index].erase(s.type_position, [&](std::uint32_t moved, std::uint32_t to) {
+      slots_[moved].type_position = to;
+    });
+  }
   if (s.activation_fifo) --activation_fifo_.live;
   if (s.expiry_fifo) --expiry_fifo_.live;
   if (competes_[s.type_index]) top_erase(slot);
@@ -143,6 +145,16 @@ void ItemStore::rebuild_top() {
   scan_best(kTop, top_);
   for (const Best& b : top_) slots_[b.slot].in_top = true;
   top_valid_ = true;
+}
+
+void ItemStore::keep_type(std::uint32_t type_index) {
+  CommitOrder& order = by_type_[type_index];
+  all_.oldest_first([&](std::uint32_t slot) {
+    StoredItem& s = slots_[slot];
+    if (s.type_index == type_index) s.type_position = order.append(s.sequence, slot);
+    return true;
+  });
+  type_kept_[type_index] = 1;
 }
 
 void ItemStore::sweep(std::size_t bound) {

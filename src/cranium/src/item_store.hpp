@@ -58,7 +58,7 @@ struct alignas(64) StoredItem {
   TimeMs expires_ms = 0;
   std::uint32_t type_index = 0;
   std::uint32_t all_position = 0;
-  std::uint32_t type_position = 0;
+  std::uint32_t type_position = 0;  // in its type's commit order, if that is kept
 };
 
 // A reference that stays safe after its item is gone (get() then returns nullptr).
@@ -70,7 +70,8 @@ struct ItemRef {
 class ItemStore {
  public:
   // competes[t]: whether items of type t take part in the competition
-  explicit ItemStore(std::vector<bool> competes) : by_type_(competes.size()), competes_(std::move(competes)) {}
+  explicit ItemStore(std::vector<bool> competes)
+      : by_type_(competes.size()), type_kept_(competes.size(), 0), competes_(std::move(competes)) {}
 
   // Makes the slots of a workspace of this capacity up front (it holds one more item for a
   // moment before evicting), so that slots are never moved and a commit, under the
@@ -151,8 +152,12 @@ class ItemStore {
   void newest_first(F&& f) const { all_.newest_first(f); }
   template <class F>
   void oldest_first(F&& f) const { all_.oldest_first(f); }
+  // A type's own commit order is kept from the first read of the type on (most types of a busy
+  // workspace are never read by type: keeping their orders would cost every commit and every
+  // drop a visit to one more list). Logically const: the caller holds the workspace's lock.
   template <class F>
   void newest_first_of_type(std::uint32_t type_index, F&& f) const {
+    if (!type_kept_[type_index]) const_cast<ItemStore*>(this)->keep_type(type_index);
     by_type_[type_index].newest_first(f);
   }
 
@@ -234,6 +239,7 @@ class ItemStore {
   // the best k competing items, best first, into `out` (one pass over the slots)
   void scan_best(std::size_t k, std::vector<Best>& out) const;
   void rebuild_top();
+  void keep_type(std::uint32_t type_index);
 
   std::vector<StoredItem> slots_;  // made up front, see reserve_for_capacity()
   std::vector<Place> places_;      // by slot
@@ -241,7 +247,8 @@ class ItemStore {
   std::vector<std::uint32_t> free_;
   std::size_t size_ = 0;
   CommitOrder all_;
-  std::vector<CommitOrder> by_type_;
+  std::vector<CommitOrder> by_type_;      // of the kept types
+  std::vector<std::uint8_t> type_kept_;  // by type index
   Fifo<Ranked> activation_fifo_;
   LazyHeap<Ranked> activation_heap_;
   Fifo<Expiring> expiry_fifo_;
