@@ -7,8 +7,10 @@
 // costs a wake-up (microseconds when the worker sleeps) and moves the tasks' data between
 // caches, more than a few short invocations take. The scheduler keeps an average of the
 // time an invocation takes and runs a round on the executor's workers when the round's
-// expected work reaches kParallelRoundNs.
+// expected work reaches kParallelRoundNs. (A round on the caller alone is timed whole; a
+// shared one task by task, as its wall time would count the workers' wake-up.)
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <span>
 #include <utility>
@@ -52,6 +54,10 @@ class RoundsScheduler final : public Scheduler {
   std::vector<Entry> inbox_;          // in the order received
   std::vector<std::uint32_t> ready_;  // processors to run in the next round
   double invocation_ns_ = 0.0;        // a moving average of an invocation's time
+  // a shared round: its tasks time themselves (set before the executor has the tasks, read
+  // after it has finished them)
+  bool timing_ = false;
+  std::atomic<std::int64_t> timed_ns_{0};
 };
 
 std::unique_ptr<Scheduler> make_rounds_scheduler(WorkspaceCore& ws) {
@@ -141,25 +147,36 @@ void RoundsScheduler::run_round(std::span<const Task> tasks) {
   using Clock = std::chrono::steady_clock;
   const std::size_t threads = std::min(ws_.executor_.worker_count(), tasks.size());
   const auto n = static_cast<double>(tasks.size());
-  const bool parallel = threads > 1 && invocation_ns_ * n >= kParallelRoundNs;
-  const Clock::time_point start = Clock::now();
-  if (parallel) {
+  double ns = 0.0;
+  if (threads > 1 && invocation_ns_ * n >= kParallelRoundNs) {
+    timing_ = true;
+    timed_ns_.store(0, std::memory_order_relaxed);
+    struct EndTiming {
+      bool& flag;
+      ~EndTiming() { flag = false; }
+    } end_timing{timing_};
     ws_.executor_.run_batch(tasks);
+    ns = static_cast<double>(timed_ns_.load(std::memory_order_relaxed)) / n;
   } else {
+    const Clock::time_point start = Clock::now();
     for (const Task& task : tasks) run_task(task.slot);
+    ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count() / n;
   }
-  // in parallel, the threads' time over the tasks (an upper bound: it counts waiting)
-  const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count() *
-                    (parallel ? static_cast<double>(threads) : 1.0) / n;
   invocation_ns_ += (ns - invocation_ns_) / 4.0;
 }
 
 void RoundsScheduler::run_task(std::uint32_t slot) {
+  using Clock = std::chrono::steady_clock;
   ProcessorSlot& p = *ws_.processors_[slot];
+  const Clock::time_point start = timing_ ? Clock::now() : Clock::time_point{};
   try {
     p.processor->process(p, p.inputs);
   } catch (...) {
     p.error = std::current_exception();
+  }
+  if (timing_) {
+    timed_ns_.fetch_add(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start).count(),
+                        std::memory_order_relaxed);
   }
 }
 
