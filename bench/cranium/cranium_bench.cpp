@@ -11,8 +11,8 @@
 // and, when every part ran, the targets with what was measured against each.
 // The workload is in ring_workload.hpp.
 //
-// Usage: cranium_bench [--quick] [--only a|b|c|e] [--processors N] [--workers N]
-//                      [--side engine|baseline] [--work-us W]
+// Usage: cranium_bench [--quick] [--only a|b|c|e] [--processors 10|1000|10000] [--workers N]
+//                      [--side engine|baseline] [--work-us 2|10|50]
 //   --only runs one part ((a) includes (d)); --processors restricts (a) and (e), --workers
 //   restricts (a) to one free-running configuration and --work-us (e) to one work size (for
 //   profiling: perf stat -e instructions cranium_bench --only a ...).
@@ -321,15 +321,20 @@ int main(int argc, char** argv) {
                (std::strcmp(argv[i + 1], "engine") == 0 || std::strcmp(argv[i + 1], "baseline") == 0)) {
       options.engine = std::strcmp(argv[++i], "engine") == 0;
       options.baseline = !options.engine;
-    } else if ((arg == "--processors" || arg == "--workers") && has_value &&
-               std::strtoul(argv[i + 1], nullptr, 10) > 0) {
-      (arg == "--processors" ? options.processors : options.workers) = std::strtoul(argv[++i], nullptr, 10);
-    } else if (arg == "--work-us" && has_value && std::strtod(argv[i + 1], nullptr) > 0) {
+    } else if (arg == "--processors" && has_value &&
+               (std::strcmp(argv[i + 1], "10") == 0 || std::strcmp(argv[i + 1], "1000") == 0 ||
+                std::strcmp(argv[i + 1], "10000") == 0)) {
+      options.processors = std::strtoul(argv[++i], nullptr, 10);
+    } else if (arg == "--workers" && has_value && std::strtoul(argv[i + 1], nullptr, 10) > 0) {
+      options.workers = std::strtoul(argv[++i], nullptr, 10);
+    } else if (arg == "--work-us" && has_value &&
+               (std::strcmp(argv[i + 1], "2") == 0 || std::strcmp(argv[i + 1], "10") == 0 ||
+                std::strcmp(argv[i + 1], "50") == 0)) {
       options.work_us = std::strtod(argv[++i], nullptr);
     } else {
       std::fprintf(stderr,
                    "cranium_bench: unexpected argument '%s'; expected --quick, --only a|b|c|e, "
-                   "--processors N, --workers N, --side engine|baseline or --work-us W\n",
+                   "--processors 10|1000|10000, --workers N, --side engine|baseline or --work-us 2|10|50\n",
                    arg.c_str());
       return 2;
     }

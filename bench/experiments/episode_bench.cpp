@@ -124,7 +124,18 @@ int compare_workers(const std::vector<int>& workers, int runs, const std::string
 
 }  // namespace
 
+int bench_main(int argc, char** argv);
+
 int main(int argc, char** argv) {
+  try {
+    return bench_main(argc, argv);
+  } catch (const experiments::ScenarioError& e) {
+    std::fprintf(stderr, "%s\n", e.what());  // a bad duration: one line, exit 2
+    return 2;
+  }
+}
+
+int bench_main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "--workers") {
     std::vector<int> workers;
     if (argc > 2) {
