@@ -3,14 +3,17 @@
 // max_rounds_per_cycle is reached. A round's posts are committed at its end, in registration
 // order then post order, so the outcome does not depend on the executor or its workers.
 //
-// A round whose work is small runs on the calling thread: handing tasks to another core
-// costs a wake-up (microseconds when the worker sleeps) and moves the tasks' data between
-// caches, more than a few short invocations take. The scheduler keeps an average of the
-// time an invocation takes and runs a round on the executor's workers when the round's
-// expected work reaches kParallelRoundNs. (A round on the caller alone is timed whole; a
-// shared one task by task, as its wall time would count the workers' wake-up.)
+// A round runs on the executor's workers only when that is expected to save kParallelGainNs:
+// handing tasks to another core costs a wake-up (tens of microseconds when the worker
+// sleeps) and moves the tasks' data between caches, more than a few short invocations take,
+// and a round takes at least as long as its longest invocation. The expectation comes from
+// each processor's average invocation time, timed in shared rounds and in every
+// kTimedEvery-th round (timing every invocation would cost a short one a fifth of its time).
+// Shared rounds are watched too: when they have stopped saving time (their invocations' time
+// less their wall time, on average: a worker descheduled by a busy machine holds up the round
+// it took a task of), only every kProbeEvery-th round that qualifies is shared, to see whether
+// sharing pays again.
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <span>
 #include <utility>
@@ -23,7 +26,8 @@ namespace cranium::detail {
 
 class RoundsScheduler final : public Scheduler {
  public:
-  explicit RoundsScheduler(WorkspaceCore& ws) : ws_(ws) {}
+  explicit RoundsScheduler(WorkspaceCore& ws)
+      : ws_(ws), processor_ns_(ws.processors_.size(), -1.0), timed_ns_(ws.processors_.size(), 0.0) {}
 
   void submit(Submission s) override { keep(Entry(std::in_place_type<Submission>, std::move(s))); }
   void command(const ContextCommand& c) override { keep(Entry(c)); }
@@ -46,18 +50,25 @@ class RoundsScheduler final : public Scheduler {
     inbox_.push_back(std::move(e));
   }
 
-  static constexpr double kParallelRoundNs = 20000.0;
+  static constexpr double kParallelGainNs = 20000.0;
+  static constexpr std::uint32_t kTimedEvery = 8;
+  static constexpr std::uint32_t kProbeEvery = 16;
   // Runs the round's tasks, on the executor's workers when that pays.
   void run_round(std::span<const Task> tasks);
 
   WorkspaceCore& ws_;
   std::vector<Entry> inbox_;          // in the order received
   std::vector<std::uint32_t> ready_;  // processors to run in the next round
-  double invocation_ns_ = 0.0;        // a moving average of an invocation's time
-  // a shared round: its tasks time themselves (set before the executor has the tasks, read
-  // after it has finished them)
+  // by processor: a moving average of its invocation's time (< 0: never timed)
+  std::vector<double> processor_ns_;
+  double invocation_ns_ = 0.0;  // over every processor's timed invocations, for the others
+  std::uint32_t rounds_run_ = 0;
+  double saving_ns_ = 0.0;       // a moving average over shared rounds of the time they saved
+  std::uint32_t qualified_ = 0;  // rounds that qualified while sharing did not save
+  // a timed round: each task writes its own entry of timed_ns_ (timing_ is set before the
+  // executor has the tasks and read back after it has finished them)
   bool timing_ = false;
-  std::atomic<std::int64_t> timed_ns_{0};
+  std::vector<double> timed_ns_;
 };
 
 std::unique_ptr<Scheduler> make_rounds_scheduler(WorkspaceCore& ws) {
@@ -144,25 +155,43 @@ int RoundsScheduler::run_cycle_locked(std::unique_lock<std::mutex>& lock, Effect
 }
 
 void RoundsScheduler::run_round(std::span<const Task> tasks) {
-  using Clock = std::chrono::steady_clock;
+  // the round's expected time on the caller alone and shared (no shorter than its longest
+  // invocation)
   const std::size_t threads = std::min(ws_.executor_.worker_count(), tasks.size());
-  const auto n = static_cast<double>(tasks.size());
-  double ns = 0.0;
-  if (threads > 1 && invocation_ns_ * n >= kParallelRoundNs) {
-    timing_ = true;
-    timed_ns_.store(0, std::memory_order_relaxed);
-    struct EndTiming {
-      bool& flag;
-      ~EndTiming() { flag = false; }
-    } end_timing{timing_};
-    ws_.executor_.run_batch(tasks);
-    ns = static_cast<double>(timed_ns_.load(std::memory_order_relaxed)) / n;
-  } else {
-    const Clock::time_point start = Clock::now();
-    for (const Task& task : tasks) run_task(task.slot);
-    ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count() / n;
+  double total = 0.0, longest = 0.0;
+  for (const Task& task : tasks) {
+    const double ns = processor_ns_[task.slot] >= 0.0 ? processor_ns_[task.slot] : invocation_ns_;
+    total += ns;
+    longest = std::max(longest, ns);
   }
-  invocation_ns_ += (ns - invocation_ns_) / 4.0;
+  const bool parallel = threads > 1 &&
+                        total - std::max(longest, total / static_cast<double>(threads)) >= kParallelGainNs &&
+                        (saving_ns_ >= 0.0 || qualified_++ % kProbeEvery == 0);
+  timing_ = parallel || rounds_run_++ % kTimedEvery == 0;
+  struct EndTiming {
+    bool& flag;
+    ~EndTiming() { flag = false; }
+  } end_timing{timing_};
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  if (parallel) {
+    ws_.executor_.run_batch(tasks);
+  } else {
+    for (const Task& task : tasks) run_task(task.slot);
+  }
+  if (!timing_) return;
+  if (parallel) {
+    double work = 0.0;
+    for (const Task& task : tasks) work += timed_ns_[task.slot];
+    const double wall = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
+    saving_ns_ += (work - wall - saving_ns_) / 4.0;
+  }
+  for (const Task& task : tasks) {
+    const double ns = timed_ns_[task.slot];
+    double& average = processor_ns_[task.slot];
+    average = average < 0.0 ? ns : average + (ns - average) / 4.0;
+    invocation_ns_ += (ns - invocation_ns_) / 16.0;
+  }
 }
 
 void RoundsScheduler::run_task(std::uint32_t slot) {
@@ -174,10 +203,7 @@ void RoundsScheduler::run_task(std::uint32_t slot) {
   } catch (...) {
     p.error = std::current_exception();
   }
-  if (timing_) {
-    timed_ns_.fetch_add(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start).count(),
-                        std::memory_order_relaxed);
-  }
+  if (timing_) timed_ns_[slot] = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
 }
 
 }  // namespace cranium::detail
