@@ -2,10 +2,10 @@
 // The workspace's implementation, shared by the workspace_*.cpp files (Workspace::Impl is a
 // thin subclass of WorkspaceCore): what every scheduling policy shares. The policy itself is a
 // Scheduler (scheduler.hpp) with its own queues and state. Description (fixed at build) and
-// state (under `mutex`) are kept apart. Methods named *_locked expect the caller to hold the lock; work that must run
-// without it (submitting tasks, forwarding over links, releasing items) is collected in an
-// Effects and carried out by flush() after the lock is released, so that a workspace never
-// holds its own lock while it takes another's.
+// state (under `mutex`) are kept apart. Methods named *_locked expect the caller to hold the
+// lock; work that must run without it (submitting tasks, forwarding over links, releasing
+// items) is collected in an Effects and carried out by flush() after the lock is released, so
+// that a workspace never holds its own lock while it takes another's.
 #include <atomic>
 #include <condition_variable>
 #include <cstddef>
