@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -211,7 +212,59 @@ TEST_F(TraceFormatTest, EveryLineHasTimeWorkspaceAndEvent) {
     ASSERT_EQ(j["ws"], "physical") << j;
     seen.insert(j["ev"].get<std::string>());
   }
-  EXPECT_EQ(seen, (std::set<std::string>{"post", "evict", "context", "activation", "win", "expire"}));
+  EXPECT_EQ(seen, (std::set<std::string>{"post", "evict", "context", "activation", "win", "expire", "competition"}));
+}
+
+TEST_F(TraceFormatTest, CompetitionLineListsEachTypesBestCandidatesTheWinnersContextAndThreshold) {
+  WorkspaceParams p;
+  p.winners_per_cycle = 2;
+  p.item_threshold = 0.3;
+  auto ws = builder().set_trace(&sink).set_params(p).accept_external<Ping>().accept_external<Pong>().build();
+  for (const double s : {0.2, 0.9, 0.6}) ws->post(Ping(1), with_salience(s));
+  PostOptions near = located(1, 2);
+  near.salience = 0.4;
+  ws->post(Pong(1), near);
+  ws->command(focus_on(1, 2));
+  clock.advance_to(250);  // the activations have decayed when the competition runs
+  ws->run_cycle();
+
+  const auto records = events(sink, "competition");
+  ASSERT_EQ(records.size(), 1u);
+  const json& r = records[0];
+  EXPECT_EQ(r["t"], 250);
+  EXPECT_DOUBLE_EQ(r["threshold"].get<double>(), 0.3);
+  EXPECT_EQ(r["j"], json::parse("[[1,2,0]]"));
+  const auto rounded = [](double a) { return std::round(a * 1e4) / 1e4; };
+  const auto activation = [&](const json& id) { return rounded(ws->find(id.get<ItemId>())->activation); };
+  // every type that competed, with how many items and its best two, highest first
+  ASSERT_EQ(r["candidates"].size(), 2u);
+  const json& pings = r["candidates"]["ping"];
+  EXPECT_EQ(pings["n"], 3);
+  ASSERT_EQ(pings["best"].size(), 2u);
+  EXPECT_EQ(sequence_of(pings["best"][0][0].get<ItemId>()), 2u);  // salience 0.9
+  EXPECT_EQ(sequence_of(pings["best"][1][0].get<ItemId>()), 3u);  // salience 0.6
+  for (const json& c : pings["best"]) EXPECT_DOUBLE_EQ(c[1].get<double>(), activation(c[0]));
+  const json& pongs = r["candidates"]["pong"];
+  EXPECT_EQ(pongs["n"], 1);
+  ASSERT_EQ(pongs["best"].size(), 1u);
+  EXPECT_DOUBLE_EQ(pongs["best"][0][1].get<double>(), activation(pongs["best"][0][0]));
+  EXPECT_GT(pongs["best"][0][1].get<double>(), pings["best"][1][1].get<double>());  // the focus lifts it
+  // the winners are the win line's, in rank order
+  const auto wins = events(sink, "win");
+  ASSERT_EQ(wins.size(), 1u);
+  ASSERT_EQ(r["winners"].size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) EXPECT_EQ(r["winners"][i], wins[0]["winners"][i][0]);
+}
+
+TEST_F(TraceFormatTest, CompetitionLineIsWrittenEveryCycleEvenWithNothingToCompete) {
+  auto ws = builder().set_trace(&sink).accept_external<Ping>().build();
+  ws->run_cycle();
+  ws->run_cycle();
+  const auto records = events(sink, "competition");
+  ASSERT_EQ(records.size(), 2u);
+  EXPECT_EQ(records[0]["j"], json::array());
+  EXPECT_EQ(records[0]["winners"], json::array());
+  EXPECT_EQ(records[0]["candidates"], json::object());
 }
 
 TEST_F(TraceFormatTest, TheFilterIsHonoured) {

@@ -1,5 +1,7 @@
 #include "trace_writer.hpp"
 
+#include <cmath>
+
 namespace cranium::detail {
 
 namespace {
@@ -48,13 +50,19 @@ void TraceWriter::end() {
   sink_->write_line(out_.str());
 }
 
-void TraceWriter::index(const ContextIndex& index, bool time_unless_line_time) {
+void TraceWriter::referents(const ContextIndex* index) {
   out_.key("j").begin_array();
-  for (const Referent& r : index.referents()) {
-    const double xyz[3] = {r.x, r.y, r.z};
-    out_.values(xyz);
+  if (index) {
+    for (const Referent& r : index->referents()) {
+      const double xyz[3] = {r.x, r.y, r.z};
+      out_.values(xyz);
+    }
   }
   out_.end_array();
+}
+
+void TraceWriter::index(const ContextIndex& index, bool time_unless_line_time) {
+  referents(&index);
   if (const auto t = index.time(); t && !(time_unless_line_time && *t == line_time_)) {
     out_.field("time", static_cast<std::int64_t>(*t));
   }
@@ -173,6 +181,30 @@ void TraceWriter::error(std::string_view processor, std::string_view what) {
   begin("error");
   out_.field("proc", processor);
   out_.field("what", what);
+  end();
+}
+
+void TraceWriter::competition(double threshold, const std::optional<ContextCommand>& context,
+                              std::span<const ItemView> winners, std::span<const CompetingType> types) {
+  // 4 decimals are what a reader compares; the full digits would double the record's size
+  const auto rounded = [](double a) { return std::round(a * 1e4) / 1e4; };
+  begin("competition");
+  out_.field("threshold", threshold);
+  referents(context ? &context->target : nullptr);
+  out_.key("winners").begin_array();
+  for (const ItemView& w : winners) out_.value(static_cast<std::uint64_t>(w->id));
+  out_.end_array();
+  out_.key("candidates").begin_object();
+  for (const CompetingType& t : types) {
+    out_.key(t.type).begin_object();
+    out_.field("n", static_cast<std::uint64_t>(t.count));
+    out_.key("best").begin_array();
+    for (const auto& [id, activation] : t.best) {
+      out_.begin_array().value(static_cast<std::uint64_t>(id)).value(rounded(activation)).end_array();
+    }
+    out_.end_array().end_object();
+  }
+  out_.end_object();
   end();
 }
 

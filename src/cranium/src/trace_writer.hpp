@@ -3,6 +3,7 @@
 // ask wants(event) first, so that with no sink, or with the event filtered out, no line is
 // formatted at all. Not thread-safe: the workspace holds its lock around every call.
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -15,6 +16,14 @@
 #include "cranium/workspace.hpp"
 
 namespace cranium::detail {
+
+// One competing type in a competition record: its name, how many items of it competed, and
+// its best ones with their activations, highest first.
+struct CompetingType {
+  std::string_view type;
+  std::size_t count = 0;
+  std::span<const std::pair<ItemId, double>> best;
+};
 
 class TraceWriter {
  public:
@@ -34,10 +43,13 @@ class TraceWriter {
   void expire(const ContentItem& item);
   void forward(const ContentItem& item, std::string_view target, LinkPolicy policy);
   void error(std::string_view processor, std::string_view what);
+  void competition(double threshold, const std::optional<ContextCommand>& context,
+                   std::span<const ItemView> winners, std::span<const CompetingType> types);
 
  private:
   JsonWriter& begin(std::string_view event);
   void end();
+  void referents(const ContextIndex* index);  // "j": [[x,y,z], ...], empty without an index
   // "j", "time" and "dims" fields; "time" is left out when asked and equal to the line's "t"
   void index(const ContextIndex& index, bool time_unless_line_time);
 

@@ -15,6 +15,15 @@ std::vector<ItemView> WorkspaceCore::compete_locked(TimeMs now, Effects& fx) {
   std::vector<ItemView> winners;
   std::vector<std::uint32_t> winner_slots;
   const std::size_t k = params_.winners_per_cycle;
+  const bool record = trace_.wants(kTraceCompetition);
+  std::vector<TypeCandidates>& by_type = best_by_type_;  // kept to reuse its storage
+  if (record) {
+    by_type.resize(types_.size());
+    for (TypeCandidates& t : by_type) {
+      t.best.clear();
+      t.count = 0;
+    }
+  }
   if (k > 0 && store_.size() > 0) {
     // the order of keys is the order of activations, so no activation is computed here; k is
     // small, so the best k so far are kept sorted in a short vector that is rarely touched
@@ -23,13 +32,21 @@ std::vector<ItemView> WorkspaceCore::compete_locked(TimeMs now, Effects& fx) {
     };
     std::vector<Candidate>& best = best_candidates_;
     best.clear();
+    // the competition record: the best k of each competing type too, and how many there were
+    const auto keep_best = [&](std::vector<Candidate>& list, const Candidate& c) {
+      if (list.size() == k && !before(c, list.back())) return;
+      if (list.size() == k) list.pop_back();
+      list.insert(std::upper_bound(list.begin(), list.end(), c, before), c);
+    };
     store_.each([&](std::uint32_t slot) {
       const StoredItem& s = store_.at(slot);
       if (!types_[s.type_index].competes) return;
       const Candidate c{s.key, s.sequence, slot};
-      if (best.size() == k && !before(c, best.back())) return;
-      if (best.size() == k) best.pop_back();
-      best.insert(std::upper_bound(best.begin(), best.end(), c, before), c);
+      if (record) {
+        ++by_type[s.type_index].count;
+        keep_best(by_type[s.type_index].best, c);
+      }
+      keep_best(best, c);
     });
     for (const Candidate& c : best) {
       const StoredItem& s = store_.at(c.slot);
@@ -48,6 +65,8 @@ std::vector<ItemView> WorkspaceCore::compete_locked(TimeMs now, Effects& fx) {
     for (const std::uint32_t link : types_[s.type_index].winner_links) forward_locked(link, s, fx);
   }
 
+  if (record) trace_competition_locked(now, winners);
+
   std::vector<ItemId> ids;
   for (const ItemView& w : winners) ids.push_back(w->id);
   std::sort(ids.begin(), ids.end());
@@ -56,6 +75,25 @@ std::vector<ItemView> WorkspaceCore::compete_locked(TimeMs now, Effects& fx) {
     last_winners_ = std::move(ids);
   }
   return winners;
+}
+
+void WorkspaceCore::trace_competition_locked(TimeMs now, std::span<const ItemView> winners) {
+  std::vector<CompetingType> types;
+  std::vector<std::pair<ItemId, double>> best;  // every type's, one after another
+  for (std::uint32_t t = 0; t < best_by_type_.size(); ++t) {
+    for (const Candidate& c : best_by_type_[t].best) {
+      const StoredItem& s = store_.at(c.slot);
+      best.emplace_back(s.item->id, activation_locked(s, now));
+    }
+  }
+  std::size_t first = 0;
+  for (std::uint32_t t = 0; t < best_by_type_.size(); ++t) {
+    const TypeCandidates& c = best_by_type_[t];
+    if (c.count == 0) continue;
+    types.push_back({types_[t].type->name, c.count, std::span(best).subspan(first, c.best.size())});
+    first += c.best.size();
+  }
+  trace_.competition(params_.item_threshold, context_, winners, types);
 }
 
 void WorkspaceCore::forward_locked(std::uint32_t link, const StoredItem& s, Effects& fx) {

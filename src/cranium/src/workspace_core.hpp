@@ -250,6 +250,7 @@ class WorkspaceCore : public TaskOwner {
   // competition and links (workspace_competition.cpp)
   std::vector<ItemView> compete_locked(TimeMs now, Effects& fx);
   void forward_locked(std::uint32_t link, const StoredItem& s, Effects& fx);
+  void trace_competition_locked(TimeMs now, std::span<const ItemView> winners);
   void add_source(WorkspaceCore& source);
 
   // the memory of this workspace's items; declared first, so that it is closed last, after
@@ -315,6 +316,11 @@ class WorkspaceCore : public TaskOwner {
     std::uint32_t slot;
   };
   std::vector<Candidate> best_candidates_;  // compete_locked's, kept to reuse its storage
+  struct TypeCandidates {
+    std::vector<Candidate> best;  // the competition record's best k of one type
+    std::size_t count = 0;
+  };
+  std::vector<TypeCandidates> best_by_type_;  // indexed like types_, when the record is traced
 };
 
 // Throws std::invalid_argument naming the workspace and the first parameter out of range.

@@ -36,6 +36,14 @@
 //               in the target, has "by":"link:<this workspace>" and "from":[id]
 //                                                                         (kTraceForward)
 //   error       a processor threw: "proc", "what" the exception's message (kTraceError)
+//   competition one line per cycle: the competition for explicit content  (kTraceCompetition)
+//               "threshold" the item threshold, "j" the referents of the context command in
+//               force ([] when there is none), "winners" the winners' ids in rank order,
+//               "candidates" {type: {"n": how many of that type competed, "best": [[id,
+//               activation], ...] its best winners_per_cycle, highest first}} for each type
+//               that had candidates, in the workspace's type order. Activations here are as
+//               the competition saw them (after context modulation and decay), rounded to 4
+//               decimals.
 //
 // Numbers are in their shortest round-trip form (NaN and infinities as null), ids are
 // unsigned 64-bit integers (the workspace id is in the top 16 bits), strings are escaped as
@@ -62,6 +70,7 @@ enum TraceEvent : std::uint32_t {
   kTraceDrop = 1u << 5,        // evictions and expiries
   kTraceForward = 1u << 6,     // items sent over links
   kTraceError = 1u << 7,       // exceptions thrown by processors
+  kTraceCompetition = 1u << 8, // one line per cycle: candidates, winners, context, threshold
   kTraceAll = 0xffffffffu,
 };
 
