@@ -65,6 +65,7 @@ set(CERA_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 find_package(Threads REQUIRED)
 
 add_subdirectory(src/cranium)
+add_subdirectory(src/tracing)
 add_subdirectory(src/cera)
 add_subdirectory(src/robots)
 add_subdirectory(render)

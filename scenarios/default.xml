@@ -54,8 +54,10 @@
     <video enabled="true" width="640" height="480" fps="30"/>
                                                   width, height: even; fps: frames per simulated
                                                     second
-    <trace level="standard"/>                     none, commands (wins, commands, errors),
-                                                    standard (all but activation dumps) or full
+    <trace level="standard" format="jsonl.zst"/>  level: none, commands (wins, commands, errors),
+                                                    standard (all but activation dumps) or full;
+                                                    format: jsonl.zst (zstd frames) or jsonl
+                                                    (plain), each with trace.index.json
     <events>                                      SCRIPTED EVENTS, any number, each at at_s
                                                     (REQUIRED; simulated seconds, whole ms), run
                                                     before the physics step at that time senses;

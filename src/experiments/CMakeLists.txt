@@ -11,7 +11,7 @@ target_include_directories(experiments
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(experiments
-  PUBLIC cera robots cranium
+  PUBLIC cera robots cranium tracing
   PRIVATE render tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)
 # episodes record through render's video module, which render loads at run time: build it too
 add_dependencies(experiments render_video_module)

@@ -220,7 +220,7 @@ TEST_F(TraceFormatTest, CompetitionLineListsEachTypesBestCandidatesTheWinnersCon
   p.winners_per_cycle = 2;
   p.item_threshold = 0.3;
   auto ws = builder().set_trace(&sink).set_params(p).accept_external<Ping>().accept_external<Pong>().build();
-  for (const double s : {0.2, 0.9, 0.6}) ws->post(Ping(1), with_salience(s));
+  for (const double s : {0.2, 0.9, 0.6, 0.7}) ws->post(Ping(1), with_salience(s));
   PostOptions near = located(1, 2);
   near.salience = 0.4;
   ws->post(Pong(1), near);
@@ -236,13 +236,14 @@ TEST_F(TraceFormatTest, CompetitionLineListsEachTypesBestCandidatesTheWinnersCon
   EXPECT_EQ(r["j"], json::parse("[[1,2,0]]"));
   const auto rounded = [](double a) { return std::round(a * 1e4) / 1e4; };
   const auto activation = [&](const json& id) { return rounded(ws->find(id.get<ItemId>())->activation); };
-  // every type that competed, with how many items and its best two, highest first
+  // every type that competed, with how many items and its best three, highest first
   ASSERT_EQ(r["candidates"].size(), 2u);
   const json& pings = r["candidates"]["ping"];
-  EXPECT_EQ(pings["n"], 3);
-  ASSERT_EQ(pings["best"].size(), 2u);
+  EXPECT_EQ(pings["n"], 4);
+  ASSERT_EQ(pings["best"].size(), 3u);
   EXPECT_EQ(sequence_of(pings["best"][0][0].get<ItemId>()), 2u);  // salience 0.9
-  EXPECT_EQ(sequence_of(pings["best"][1][0].get<ItemId>()), 3u);  // salience 0.6
+  EXPECT_EQ(sequence_of(pings["best"][1][0].get<ItemId>()), 4u);  // 0.7
+  EXPECT_EQ(sequence_of(pings["best"][2][0].get<ItemId>()), 3u);  // 0.6
   for (const json& c : pings["best"]) EXPECT_DOUBLE_EQ(c[1].get<double>(), activation(c[0]));
   const json& pongs = r["candidates"]["pong"];
   EXPECT_EQ(pongs["n"], 1);
@@ -254,6 +255,21 @@ TEST_F(TraceFormatTest, CompetitionLineListsEachTypesBestCandidatesTheWinnersCon
   ASSERT_EQ(wins.size(), 1u);
   ASSERT_EQ(r["winners"].size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) EXPECT_EQ(r["winners"][i], wins[0]["winners"][i][0]);
+}
+
+TEST_F(TraceFormatTest, CompetitionLineListsMoreThanThreeOfATypeWhenMoreOfThemWon) {
+  WorkspaceParams p;
+  p.winners_per_cycle = 5;
+  auto ws = builder().set_trace(&sink).set_params(p).accept_external<Ping>().build();
+  for (const double s : {0.2, 0.9, 0.6, 0.7, 0.3, 0.4}) ws->post(Ping(1), with_salience(s));
+  ws->run_cycle();
+  const auto records = events(sink, "competition");
+  ASSERT_EQ(records.size(), 1u);
+  const json& pings = records[0]["candidates"]["ping"];
+  EXPECT_EQ(pings["n"], 6);
+  ASSERT_EQ(pings["best"].size(), 5u);
+  ASSERT_EQ(records[0]["winners"].size(), 5u);
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(pings["best"][i][0], records[0]["winners"][i]);
 }
 
 TEST_F(TraceFormatTest, CompetitionLineIsWrittenEveryCycleEvenWithNothingToCompete) {

@@ -11,6 +11,12 @@
 
 namespace cranium::detail {
 
+namespace {
+// The competition record lists each type's best three, more only to reach every winner of the
+// type: the best winners_per_cycle of every type made the record the trace's largest part.
+constexpr std::size_t kListedPerType = 3;
+}  // namespace
+
 std::vector<ItemView> WorkspaceCore::compete_locked(TimeMs now, Effects& fx) {
   std::vector<ItemView> winners;
   std::vector<std::uint32_t> winner_slots;
@@ -33,20 +39,21 @@ std::vector<ItemView> WorkspaceCore::compete_locked(TimeMs now, Effects& fx) {
     std::vector<Candidate>& best = best_candidates_;
     best.clear();
     // the competition record: the best k of each competing type too, and how many there were
-    const auto keep_best = [&](std::vector<Candidate>& list, const Candidate& c) {
-      if (list.size() == k && !before(c, list.back())) return;
-      if (list.size() == k) list.pop_back();
+    const auto keep_best = [&](std::vector<Candidate>& list, std::size_t n, const Candidate& c) {
+      if (list.size() == n && !before(c, list.back())) return;
+      if (list.size() == n) list.pop_back();
       list.insert(std::upper_bound(list.begin(), list.end(), c, before), c);
     };
+    const std::size_t per_type = std::max(k, kListedPerType);
     store_.each([&](std::uint32_t slot) {
       const StoredItem& s = store_.at(slot);
       if (!types_[s.type_index].competes) return;
       const Candidate c{s.key, s.sequence, slot};
       if (record) {
         ++by_type[s.type_index].count;
-        keep_best(by_type[s.type_index].best, c);
+        keep_best(by_type[s.type_index].best, per_type, c);
       }
-      keep_best(best, c);
+      keep_best(best, k, c);
     });
     for (const Candidate& c : best) {
       const StoredItem& s = store_.at(c.slot);
@@ -80,18 +87,21 @@ std::vector<ItemView> WorkspaceCore::compete_locked(TimeMs now, Effects& fx) {
 void WorkspaceCore::trace_competition_locked(TimeMs now, std::span<const ItemView> winners) {
   std::vector<CompetingType> types;
   std::vector<std::pair<ItemId, double>> best;  // every type's, one after another
+  std::vector<std::size_t> listed(best_by_type_.size(), 0);
   for (std::uint32_t t = 0; t < best_by_type_.size(); ++t) {
-    for (const Candidate& c : best_by_type_[t].best) {
-      const StoredItem& s = store_.at(c.slot);
+    const TypeCandidates& c = best_by_type_[t];
+    const auto won = std::count_if(winners.begin(), winners.end(), [&](const ItemView& w) { return w->type == types_[t].type; });
+    listed[t] = std::min(c.best.size(), std::max(kListedPerType, static_cast<std::size_t>(won)));
+    for (std::size_t i = 0; i < listed[t]; ++i) {
+      const StoredItem& s = store_.at(c.best[i].slot);
       best.emplace_back(s.item->id, activation_locked(s, now));
     }
   }
   std::size_t first = 0;
   for (std::uint32_t t = 0; t < best_by_type_.size(); ++t) {
-    const TypeCandidates& c = best_by_type_[t];
-    if (c.count == 0) continue;
-    types.push_back({types_[t].type->name, c.count, std::span(best).subspan(first, c.best.size())});
-    first += c.best.size();
+    if (best_by_type_[t].count == 0) continue;
+    types.push_back({types_[t].type->name, best_by_type_[t].count, std::span(best).subspan(first, listed[t])});
+    first += listed[t];
   }
   trace_.competition(params_.item_threshold, context_, winners, types);
 }

@@ -39,6 +39,7 @@ struct ParameterFlag {
 constexpr ParameterFlag kParameterFlags[] = {
     {"--seed", "run.seed", false},       {"--duration", "run.duration_s", true}, {"--model", "model.name", false},
     {"--mode", "run.mode", true},        {"--workers", "cranium.workers", true}, {"--trace", "trace.level", true},
+    {"--trace-format", "trace.format", true},
 };
 
 std::string help_text() {

@@ -33,8 +33,8 @@ using Clock = std::chrono::steady_clock;
 constexpr TimeMs kCoveragePeriodMs = 1000;  // coverage.csv: one row per simulated second
 constexpr TimeMs kPathPeriodMs = 100;       // the robot's believed path, for map.png and the video
 
-const char* const kOutputs[] = {"metrics.json", "scenario.xml", "trace.jsonl", "coverage.csv",
-                                "map.png",      "coverage.png", "video.mp4"};
+const char* const kOutputs[] = {"metrics.json", "scenario.xml", "trace.jsonl", "trace.jsonl.zst", "trace.index.json",
+                                "coverage.csv", "map.png",      "coverage.png", "video.mp4"};
 
 // Clears what an earlier episode left in the folder, metrics.json first, so that no reader
 // takes the old files for this episode's.
@@ -80,7 +80,7 @@ class Episode {
         started_(started),
         sim_(setup.world, *s_.start, s_.robot, s_.noise, s_.seed),
         loop_(sim_, loop_config(s_, setup.steps_per_cycle)),
-        trace_(temporary_path(dir_ / "trace.jsonl"), s_.trace != TraceLevel::none, s_.expectations),
+        trace_(dir_, s_.trace, s_.trace_format, s_.expectations),
         coverage_(setup.ground_truth, *s_.start),
         video_(setup.world, s_, dir_ / "video.mp4"),
         last_pose_(*s_.start),
@@ -122,6 +122,7 @@ class Episode {
     step_start_ms_ = v.time_ms;
     path_length_m_ += std::hypot(v.pose.x - last_pose_.x, v.pose.y - last_pose_.y);
     last_pose_ = v.pose;
+    trace_.ground_truth(v.time_ms, v.pose);
     video_.on_step(v);
   }
 
@@ -170,6 +171,7 @@ class Episode {
       const double t = static_cast<double>(now) / 1000.0;
       if (samples_.empty() || samples_.back().time_s < t) samples_.push_back({t, latest_coverage_});
       next_coverage_ms_ = (now / kCoveragePeriodMs + 1) * kCoveragePeriodMs;
+      trace_.map(now, snapshot.map);
     }
     if (overlay_due) {
       video_.set_overlay(detail::map_overlay(snapshot, view_grid(snapshot), path_),
@@ -266,12 +268,7 @@ class Episode {
     } else if (agent_) {
       m.counts = latest_counts_;
     }
-    if (agent_alive) {
-      trace_.close();
-    } else {
-      trace_.flush();  // the hung thread may still write: the file stays open
-    }
-    commit_file(dir_ / "trace.jsonl");
+    trace_.commit(agent_alive);  // else the hung thread may still write: the file stays open
     write_coverage_csv();
     write_images(m.coverage_final);
     m.video = video_.finish();

@@ -1,11 +1,30 @@
 #include "episode_trace.hpp"
 
-#include <fstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
+#include "cranium/json_writer.hpp"
+#include "experiments/output_files.hpp"
+
 namespace experiments::detail {
+
+namespace {
+
+constexpr TimeMs kGroundTruthPeriodMs = 100;
+constexpr TimeMs kMapPeriodMs = 2000;
+
+tracing::TraceFileOptions file_options(TraceFormat format) {
+  tracing::TraceFileOptions o;
+  o.compression = format == TraceFormat::jsonl ? tracing::Compression::none : tracing::Compression::zstd;
+  return o;
+}
+
+char cell_code(const cera::OccupancyGrid& g, cera::GridCell c) {
+  return g.is_occupied(c) ? 'o' : g.is_free(c) ? 'f' : 'u';
+}
+
+}  // namespace
 
 std::uint32_t trace_events(TraceLevel level) {
   switch (level) {
@@ -17,13 +36,54 @@ std::uint32_t trace_events(TraceLevel level) {
   return cranium::kTraceAll;
 }
 
-EpisodeTrace::EpisodeTrace(const std::filesystem::path& file, bool record, const std::vector<Expectation>& expectations)
-    : posts_(expectations) {
-  std::ofstream empty(file, std::ios::trunc);  // the file sink appends
-  if (!empty) throw std::runtime_error(file.string() + ": cannot write the trace");
-  empty.close();
-  if (record) file_ = std::make_unique<cranium::JsonLinesFileSink>(file.string());
+std::string_view trace_file_name(TraceFormat format) {
+  return format == TraceFormat::jsonl ? tracing::kPlainTraceName : tracing::kCompressedTraceName;
 }
+
+std::optional<MapCells> map_cells(const cera::OccupancyGrid& g) {
+  int lo_x = g.width(), lo_y = g.height(), hi_x = -1, hi_y = -1;
+  for (int y = 0; y < g.height(); ++y) {
+    for (int x = 0; x < g.width(); ++x) {
+      if (g.is_unknown({x, y})) continue;
+      lo_x = std::min(lo_x, x), hi_x = std::max(hi_x, x);
+      lo_y = std::min(lo_y, y), hi_y = std::max(hi_y, y);
+    }
+  }
+  if (hi_x < 0) return std::nullopt;
+  MapCells m;
+  m.resolution = g.resolution();
+  m.origin_x = g.origin().x() + lo_x * g.resolution();
+  m.origin_y = g.origin().y() + lo_y * g.resolution();
+  m.width = hi_x - lo_x + 1;
+  m.height = hi_y - lo_y + 1;
+  char run_code = 0;
+  std::size_t run = 0;
+  const auto end_run = [&] {
+    if (run > 0) m.runs += std::to_string(run) + run_code;
+  };
+  for (int y = lo_y; y <= hi_y; ++y) {
+    for (int x = lo_x; x <= hi_x; ++x) {
+      const char c = cell_code(g, {x, y});
+      if (c != run_code) {
+        end_run();
+        run_code = c;
+        run = 0;
+      }
+      ++run;
+    }
+  }
+  end_run();
+  return m;
+}
+
+EpisodeTrace::EpisodeTrace(const std::filesystem::path& dir, TraceLevel level, TraceFormat format,
+                           const std::vector<Expectation>& expectations)
+    : dir_(dir),
+      name_(trace_file_name(format)),
+      record_(level != TraceLevel::none),
+      episode_lines_(level == TraceLevel::standard || level == TraceLevel::full),
+      file_(temporary_path(dir / name_), name_, file_options(format)),
+      posts_(expectations) {}
 
 void EpisodeTrace::write_line(std::string_view line) {
   // every line starts {"t":..,"ws":"..","ev":"..": look no further than the first few fields
@@ -40,16 +100,41 @@ void EpisodeTrace::write_line(std::string_view line) {
     }
   }
   posts_.observe(line);
-  if (file_) file_->write_line(line);
+  if (record_) file_.write_line(line);
 }
 
-void EpisodeTrace::flush() {
-  if (file_) file_->flush();
+void EpisodeTrace::flush() { file_.flush(); }
+
+void EpisodeTrace::commit(bool close) {
+  const tracing::TraceIndex index = close ? file_.close() : file_.seal();
+  commit_file(dir_ / name_);
+  write_file_atomically(dir_ / tracing::kIndexName, tracing::to_json(index));
 }
 
-void EpisodeTrace::close() {
-  if (file_) file_->flush();
-  file_.reset();
+void EpisodeTrace::ground_truth(TimeMs t, const robots::Pose2D& pose) {
+  if (!episode_lines_ || t < next_ground_truth_ms_) return;
+  next_ground_truth_ms_ = (t / kGroundTruthPeriodMs + 1) * kGroundTruthPeriodMs;
+  cranium::JsonWriter w;
+  const double xyt[3] = {pose.x, pose.y, pose.theta};
+  w.begin_object().field("t", t).field("ws", "episode").field("ev", "ground_truth");
+  w.key("pose").values(xyt);
+  w.end_object();
+  write_line(w.str());
+}
+
+void EpisodeTrace::map(TimeMs t, const std::shared_ptr<const cera::OccupancyGrid>& grid) {
+  if (!episode_lines_ || !grid || grid == last_map_ || t < next_map_ms_) return;
+  last_map_ = grid;
+  next_map_ms_ = (t / kMapPeriodMs + 1) * kMapPeriodMs;
+  const std::optional<MapCells> m = map_cells(*grid);
+  if (!m) return;
+  cranium::JsonWriter w;
+  const double origin[2] = {m->origin_x, m->origin_y};
+  w.begin_object().field("t", t).field("ws", "episode").field("ev", "map");
+  w.key("origin").values(origin);
+  w.field("resolution", m->resolution).field("width", m->width).field("height", m->height).field("cells", m->runs);
+  w.end_object();
+  write_line(w.str());
 }
 
 std::optional<std::string> EpisodeTrace::first_processor_error() const {

@@ -1,8 +1,16 @@
 #pragma once
-// The sink the agent writes its trace to: trace.jsonl (under its temporary name) unless the
-// scenario's trace level is none, and a watch for processor errors. In free-running scheduling
-// a processor's exception stays on its worker thread (CRANIUM counts it and traces an "error"
-// line); this is where the runner learns of it and ends the episode as a model error.
+// The sink the agent writes its trace to, and the episode's own lines in it. The trace goes to
+// trace.jsonl.zst (or, with trace.format jsonl, trace.jsonl) under its temporary name, in
+// frames indexed by trace.index.json (src/tracing); commit() puts both in place. At the standard
+// level and above the episode adds, in workspace "episode":
+//   {"t":..,"ws":"episode","ev":"ground_truth","pose":[x,y,theta]}       every 100 ms simulated
+//   {"t":..,"ws":"episode","ev":"map","origin":[x,y],"resolution":r,"width":w,"height":h,
+//    "cells":"<runs>"}                                                   every 2 s when it changed
+// (the robot's own map cropped to its known cells, rows from the origin up; runs of "<n>u"
+// unknown, "<n>f" free, "<n>o" occupied cells). The sink also watches for processor errors: in
+// free-running scheduling a processor's exception stays on its worker thread (CRANIUM counts it
+// and traces an "error" line); this is where the runner learns of it and ends the episode as a
+// model error.
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -11,23 +19,44 @@
 #include <string>
 #include <vector>
 
+#include "cera/occupancy_grid.hpp"
 #include "cranium/trace.hpp"
 #include "episode_expectations.hpp"
 #include "experiments/scenario.hpp"
+#include "robots/pose.hpp"
+#include "tracing/trace_file_writer.hpp"
 
 namespace experiments::detail {
 
 // The workspace events each trace level asks for (errors always, for the watch).
 std::uint32_t trace_events(TraceLevel level);
 
+// The trace file's name in an episode folder.
+std::string_view trace_file_name(TraceFormat format);
+
+// The map line's "cells" (see above) of `grid`, cropped to its known cells; nullopt if none is.
+struct MapCells {
+  double origin_x = 0.0, origin_y = 0.0, resolution = 0.0;
+  int width = 0, height = 0;
+  std::string runs;
+};
+std::optional<MapCells> map_cells(const cera::OccupancyGrid& grid);
+
 class EpisodeTrace final : public cranium::TraceSink {
  public:
-  // Creates `file` (empty); the lines go into it when `record`. The post expectations among
-  // `expectations` watch the lines as they pass.
-  EpisodeTrace(const std::filesystem::path& file, bool record, const std::vector<Expectation>& expectations = {});
+  // Creates the trace file (empty) in `dir` under its temporary name; the lines go into it
+  // unless the level is none. The post expectations among `expectations` watch the lines.
+  EpisodeTrace(const std::filesystem::path& dir, TraceLevel level, TraceFormat format,
+               const std::vector<Expectation>& expectations = {});
   void write_line(std::string_view json_object) override;
   void flush() override;
-  void close();                                  // flushes and closes the file
+  // Every line so far into the file, then the file and its index under their final names.
+  // `close`: close the file; false when a hung thread may still write (later lines are dropped).
+  void commit(bool close);
+
+  // The episode's own lines (above); each is called from one thread only.
+  void ground_truth(TimeMs t, const robots::Pose2D& pose);  // the physics thread
+  void map(TimeMs t, const std::shared_ptr<const cera::OccupancyGrid>& grid);  // the CERA thread
 
   // "<processor> in <workspace>: <what>" of the first error line, if any. Thread-safe.
   std::optional<std::string> first_processor_error() const;
@@ -35,10 +64,17 @@ class EpisodeTrace final : public cranium::TraceSink {
   std::vector<std::optional<TimeMs>> first_posts() const { return posts_.first_matches(); }
 
  private:
-  std::unique_ptr<cranium::JsonLinesFileSink> file_;
+  std::filesystem::path dir_;
+  std::string name_;
+  bool record_;
+  bool episode_lines_;
+  tracing::TraceFileWriter file_;
   PostWatch posts_;
   mutable std::mutex mutex_;
   std::optional<std::string> error_;
+  TimeMs next_ground_truth_ms_ = 0;
+  TimeMs next_map_ms_ = 0;
+  std::shared_ptr<const cera::OccupancyGrid> last_map_;
 };
 
 }  // namespace experiments::detail

@@ -213,6 +213,8 @@ std::vector<Parameter> make_parameters() {
   p.push_back(choice<TraceLevel>("trace", "level", {"none", "commands", "standard", "full"},
                                  {TraceLevel::none, TraceLevel::commands, TraceLevel::standard, TraceLevel::full},
                                  [](Scenario& s) -> TraceLevel& { return s.trace; }));
+  p.push_back(choice<TraceFormat>("trace", "format", {"jsonl.zst", "jsonl"}, {TraceFormat::jsonl_zst, TraceFormat::jsonl},
+                                  [](Scenario& s) -> TraceFormat& { return s.trace_format; }));
   return p;
 }
 

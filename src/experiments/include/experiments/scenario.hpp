@@ -36,9 +36,13 @@ class ScenarioError : public std::runtime_error {
 
 enum class WorldFormat { mjcf, map_yaml };
 
-// Which workspace events trace.jsonl gets.
+// How the trace is stored: trace.jsonl.zst (zstd frames) or plain trace.jsonl; either has
+// trace.index.json beside it.
+enum class TraceFormat { jsonl_zst, jsonl };
+
+// Which workspace events the trace gets.
 enum class TraceLevel {
-  none,      // no trace (an empty trace.jsonl)
+  none,      // no trace (an empty trace file)
   commands,  // wins, context and parameter commands, processor errors, the core layer's lines
   standard,  // everything but the per-command activation dumps
   full,      // everything
@@ -129,6 +133,7 @@ struct Scenario {
 
   VideoSettings video;
   TraceLevel trace = TraceLevel::standard;
+  TraceFormat trace_format = TraceFormat::jsonl_zst;
 
   std::vector<ScriptedEvent> events;             // in file order (events at one time run so)
   std::vector<Expectation> expectations;

@@ -1,0 +1,80 @@
+#pragma once
+// Reads an episode's trace through its index (trace_index.hpp): a frame at a time, so that a
+// question about t = 250 s of a 300 s episode decompresses a frame or two, not the file.
+//
+//   tracing::TraceReader trace(episode_dir);              // throws TraceError
+//   trace.scan(250000, 252000, [](std::string_view line, const LineHead& h) { ...; return true; });
+//   std::optional<std::string> post = trace.find_post(id);
+//
+// Not thread-safe (decompressed frames are cached); use one reader per thread.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <list>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+
+#include "tracing/line_head.hpp"
+#include "tracing/trace_index.hpp"
+
+namespace tracing {
+
+// Bad or missing trace files: a one-line message naming the file and what was expected.
+class TraceError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Return false to stop.
+using LineVisitor = std::function<bool(std::string_view line, const LineHead& head)>;
+
+class TraceReader {
+ public:
+  // The trace of an episode folder: DIR/trace.index.json and the file it names. Throws
+  // TraceError if the index is missing or malformed, or the trace file is missing or not the
+  // size the index gives (a truncated file).
+  explicit TraceReader(const std::filesystem::path& dir);
+
+  const TraceIndex& index() const { return index_; }
+  const std::filesystem::path& trace_path() const { return trace_path_; }
+
+  // Frame i's lines, newline-terminated, checked against the index (TraceError if not).
+  std::shared_ptr<const std::string> frame(std::size_t i) const;
+
+  struct Position {
+    std::size_t frame = 0;
+    std::size_t offset = 0;  // into frame(frame)
+    friend bool operator==(const Position&, const Position&) = default;
+  };
+  // The first line, in file order, whose time is at or after t; nullopt if none is.
+  std::optional<Position> seek(TimeMs t) const;
+  // fn(line, head) for each line from `from` on, in file order, until fn returns false.
+  void scan_from(Position from, const LineVisitor& fn) const;
+  // fn(line, head) for each line whose time is in [t0, t1], in file order.
+  void scan(TimeMs t0, TimeMs t1, const LineVisitor& fn) const;
+  // The post line of item `id`, if the trace has it.
+  std::optional<std::string> find_post(std::uint64_t id) const;
+
+ private:
+  struct Cached {
+    std::shared_ptr<const std::string> text;
+    std::shared_ptr<const std::unordered_map<std::uint64_t, std::size_t>> posts;  // id -> offset
+  };
+  const Cached& cached(std::size_t i) const;
+  const std::unordered_map<std::uint64_t, std::size_t>& posts_of(std::size_t i) const;
+
+  std::filesystem::path index_path_;
+  std::filesystem::path trace_path_;
+  TraceIndex index_;
+  mutable std::unordered_map<std::size_t, Cached> cache_;
+  mutable std::list<std::size_t> recent_;  // most recently used first
+};
+
+// The "type" field of a post, evict, expire or forward line (the item's type); empty if none.
+std::string_view item_type(std::string_view line, const LineHead& head);
+
+}  // namespace tracing
