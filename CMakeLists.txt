@@ -66,6 +66,7 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(src/cranium)
 add_subdirectory(src/tracing)
+add_subdirectory(src/mcap)
 add_subdirectory(src/cera)
 add_subdirectory(src/robots)
 add_subdirectory(render)

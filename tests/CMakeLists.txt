@@ -5,7 +5,7 @@ include(${CERA_SOURCE_DIR}/cmake/CeraTesting.cmake)
 add_subdirectory(support)
 
 # One folder per module, mirroring src/ (and render/).
-foreach(module cranium cera robots render experiments)
+foreach(module cranium tracing cera robots render experiments)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt")
     add_subdirectory(${module})
   endif()

@@ -12,7 +12,7 @@ target_include_directories(experiments
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(experiments
   PUBLIC cera robots cranium tracing
-  PRIVATE render tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)
+  PRIVATE render mcap_writer tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)
 # episodes record through render's video module, which render loads at run time: build it too
 add_dependencies(experiments render_video_module)
 # the built-in scenarios (scenarios/default.xml is what `cera run` runs without a file)

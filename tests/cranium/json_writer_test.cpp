@@ -95,6 +95,22 @@ TEST(JsonWriter, ValuesWritesAnArrayOfNumbers) {
   EXPECT_EQ(w.str(), "[1.5,-0,2]");
 }
 
+TEST(JsonWriter, DecimalRoundsToItsPlacesAndDropsTrailingZeros) {
+  JsonWriter w;
+  w.begin_array().decimal(0.62915, 4).decimal(0.5, 4).decimal(1.0, 4).decimal(-0.00004, 4).decimal(-2.34567, 2)
+      .decimal(0.0001, 4).decimal(12.3456789, 0).decimal(std::nan(""), 4).end_array();
+  EXPECT_EQ(w.str(), "[0.6292,0.5,1,0,-2.35,0.0001,12,null]");
+  EXPECT_THROW(w.decimal(1.0, 10), std::invalid_argument);
+}
+
+TEST(JsonWriter, DecimalParsesToTheValueRoundedToItsPlaces) {
+  for (const double d : {0.123456, 0.99995, 0.73351, 0.05}) {
+    JsonWriter w;
+    w.decimal(d, 4);
+    EXPECT_EQ(std::stod(w.str()), std::round(d * 1e4) / 1e4) << w.str();
+  }
+}
+
 TEST(JsonWriter, ClearAndTakeStartAfresh) {
   JsonWriter w;
   w.begin_object().field("a", 1).end_object();

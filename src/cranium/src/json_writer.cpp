@@ -1,5 +1,7 @@
 #include "cranium/json_writer.hpp"
 
+#include <stdexcept>
+
 #include <charconv>
 #include <cmath>
 
@@ -103,6 +105,34 @@ JsonWriter& JsonWriter::value(double d) {
   comma();
   if (std::isfinite(d)) append_number(out_, d);
   else out_ += "null";  // JSON has no NaN or infinity
+  need_comma_ = true;
+  return *this;
+}
+
+JsonWriter& JsonWriter::decimal(double d, int places) {
+  static constexpr std::int64_t kPowers[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000, 1000000000};
+  if (places < 0 || places > 9) throw std::invalid_argument("JsonWriter::decimal: places must be 0..9");
+  const std::int64_t scale = kPowers[places];
+  if (!std::isfinite(d) || std::fabs(d) >= 9e18 / static_cast<double>(scale)) return value(d);
+  comma();
+  std::int64_t n = std::llround(d * static_cast<double>(scale));
+  if (n < 0) {
+    out_ += '-';
+    n = -n;
+  }
+  append_number(out_, n / scale);
+  std::int64_t fraction = n % scale;
+  if (fraction != 0) {
+    int digits = places;
+    while (fraction % 10 == 0) {
+      fraction /= 10;
+      --digits;
+    }
+    char buf[10];
+    for (int i = digits - 1; i >= 0; --i, fraction /= 10) buf[i] = static_cast<char>('0' + fraction % 10);
+    out_ += '.';
+    out_.append(buf, static_cast<std::size_t>(digits));
+  }
   need_comma_ = true;
   return *this;
 }

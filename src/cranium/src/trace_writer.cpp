@@ -1,7 +1,5 @@
 #include "trace_writer.hpp"
 
-#include <cmath>
-
 namespace cranium::detail {
 
 namespace {
@@ -186,8 +184,6 @@ void TraceWriter::error(std::string_view processor, std::string_view what) {
 
 void TraceWriter::competition(double threshold, const std::optional<ContextCommand>& context,
                               std::span<const ItemView> winners, std::span<const CompetingType> types) {
-  // 4 decimals are what a reader compares; the full digits would double the record's size
-  const auto rounded = [](double a) { return std::round(a * 1e4) / 1e4; };
   begin("competition");
   out_.field("threshold", threshold);
   referents(context ? &context->target : nullptr);
@@ -200,7 +196,8 @@ void TraceWriter::competition(double threshold, const std::optional<ContextComma
     out_.field("n", static_cast<std::uint64_t>(t.count));
     out_.key("best").begin_array();
     for (const auto& [id, activation] : t.best) {
-      out_.begin_array().value(static_cast<std::uint64_t>(id)).value(rounded(activation)).end_array();
+      // 4 decimals: what a reader compares, at half the size of every digit
+      out_.begin_array().value(static_cast<std::uint64_t>(id)).decimal(activation, 4).end_array();
     }
     out_.end_array().end_object();
   }

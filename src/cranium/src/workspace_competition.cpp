@@ -38,7 +38,7 @@ std::vector<ItemView> WorkspaceCore::compete_locked(TimeMs now, Effects& fx) {
     };
     std::vector<Candidate>& best = best_candidates_;
     best.clear();
-    // the competition record: the best k of each competing type too, and how many there were
+    // with the competition record, the best of each competing type, and how many there were
     const auto keep_best = [&](std::vector<Candidate>& list, std::size_t n, const Candidate& c) {
       if (list.size() == n && !before(c, list.back())) return;
       if (list.size() == n) list.pop_back();
@@ -49,12 +49,17 @@ std::vector<ItemView> WorkspaceCore::compete_locked(TimeMs now, Effects& fx) {
       const StoredItem& s = store_.at(slot);
       if (!types_[s.type_index].competes) return;
       const Candidate c{s.key, s.sequence, slot};
-      if (record) {
-        ++by_type[s.type_index].count;
-        keep_best(by_type[s.type_index].best, per_type, c);
-      }
-      keep_best(best, k, c);
+      if (!record) return keep_best(best, k, c);
+      TypeCandidates& t = by_type[s.type_index];
+      ++t.count;
+      if (t.best.size() < per_type || before(c, t.best.back())) keep_best(t.best, per_type, c);
     });
+    // the best k overall are among the best per_type >= k of each type
+    if (record) {
+      for (const TypeCandidates& t : by_type) {
+        for (const Candidate& c : t.best) keep_best(best, k, c);
+      }
+    }
     for (const Candidate& c : best) {
       const StoredItem& s = store_.at(c.slot);
       const double a = activation_locked(s, now);

@@ -9,6 +9,7 @@
 #include "experiments/episode.hpp"
 #include "experiments/sweep.hpp"
 #include "sweep_command.hpp"
+#include "trace_commands.hpp"
 #include "scenario_values.hpp"
 
 namespace experiments {
@@ -27,6 +28,8 @@ const char* const kUsage =
     "       cera compare [SCENARIO] [--models A,B,...] [--seeds LIST] [--out DIR] [-j N]\n"
     "                [--duration S] [--mode M] [--workers N] [--trace LEVEL] [--no-video]\n"
     "                [--set PATH=VALUE]...\n"
+    "       cera trace DIR --at T | --why ID | --type TYPE [--from T0] [--to T1]\n"
+    "       cera export DIR --mcap OUT.mcap\n"
     "       cera models\n"
     "       cera help\n";
 
@@ -46,7 +49,7 @@ std::string help_text() {
   std::string text = kUsage;
   text +=
       "\n"
-      "cera run: runs one episode and writes its folder (scenario.xml, trace.jsonl, coverage.csv,\n"
+      "cera run: runs one episode and writes its folder (scenario.xml, trace.jsonl.zst and trace.index.json, coverage.csv,\n"
       "map.png, coverage.png, video.mp4, metrics.json last). SCENARIO is a file or the name of a\n"
       "built-in scenario (" + builtin_scenarios_dir().string() + "/NAME.xml); default: default.xml.\n"
       "Flags override the scenario; --set PATH=VALUE sets any parameter by its path:\n";
@@ -61,6 +64,11 @@ std::string help_text() {
           "--models null,curiosity,frontier --seeds 1-10, DIR results/compare-<scenario name>/); prints\n"
           "the Markdown table (also compare.md in DIR).\n"
           "Exit codes of sweep and compare: 0 every episode complete, 2 bad input, 3 otherwise.\n"
+          "cera trace: questions an episode's trace through its index: --at T (seconds) the competition\n"
+          "nearest T in each workspace (candidates, activations, winners); --why ID the provenance tree of\n"
+          "item ID down to raw sensor items; --type TYPE the lines of that event or item type (JSON lines),\n"
+          "between --from T0 and --to T1. cera export: the trace as an MCAP file (Foxglove, Lichtblick).\n"
+          "Exit codes of trace and export: 0, 2 bad input (a missing or truncated trace or index).\n"
           "cera models: lists the cognitive models.\n";
   return text;
 }
@@ -91,7 +99,7 @@ void crash_if_asked(const Scenario& scenario) {
 
 CommandLine parse_command_line(const std::vector<std::string>& args) {
   CommandLine c;
-  if (args.empty()) throw UsageError("no command given (expected run, sweep, compare, models or help)");
+  if (args.empty()) throw UsageError("no command given (expected run, sweep, compare, trace, export, models or help)");
   const std::string& command = args[0];
   if (command == "help" || command == "--help" || command == "-h") return c;
   if (command == "models") {
@@ -106,7 +114,7 @@ CommandLine parse_command_line(const std::vector<std::string>& args) {
   } else if (command == "compare") {
     c.command = CommandLine::Command::compare;
   } else {
-    throw UsageError("unknown command '" + command + "' (expected run, sweep, compare, models or help)");
+    throw UsageError("unknown command '" + command + "' (expected run, sweep, compare, trace, export, models or help)");
   }
   const bool run = c.command == CommandLine::Command::run;
   const bool sweep = c.command == CommandLine::Command::sweep;
@@ -250,6 +258,10 @@ Scenario scenario_for(const CommandLine& command, const cera::ModelRegistry& mod
 }
 
 int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, const std::atomic<bool>* stop) {
+  if (!args.empty() && (args[0] == "trace" || args[0] == "export")) {  // their own arguments
+    const std::vector<std::string> rest(args.begin() + 1, args.end());
+    return args[0] == "trace" ? detail::run_trace_command(rest, out, err) : detail::run_export_command(rest, out, err);
+  }
   CommandLine command;
   try {
     command = parse_command_line(args);

@@ -33,6 +33,9 @@ class JsonWriter {
   JsonWriter& value(bool b);
   JsonWriter& null();
   JsonWriter& values(std::span<const double> ds);  // an array of numbers
+  // d rounded to `places` decimals (0..9), trailing zeros dropped: 0.62915 -> 0.6292 at 4.
+  // Cheaper than value(d) where fewer digits are all a reader needs.
+  JsonWriter& decimal(double d, int places);
 
   template <class T>
   JsonWriter& field(std::string_view k, const T& v) { key(k); return value(v); }
