@@ -234,16 +234,15 @@ TEST_F(TraceFormatTest, CompetitionLineListsEachTypesBestCandidatesTheWinnersCon
   EXPECT_EQ(r["t"], 250);
   EXPECT_DOUBLE_EQ(r["threshold"].get<double>(), 0.3);
   EXPECT_EQ(r["j"], json::parse("[[1,2,0]]"));
-  const auto rounded = [](double a) { return std::round(a * 1e4) / 1e4; };
+  const auto rounded = [](double a) { return std::round(a * 1e3) / 1e3; };
   const auto activation = [&](const json& id) { return rounded(ws->find(id.get<ItemId>())->activation); };
-  // every type that competed, with how many items and its best three, highest first
+  // every type that competed, with how many items and its best two, highest first
   ASSERT_EQ(r["candidates"].size(), 2u);
   const json& pings = r["candidates"]["ping"];
   EXPECT_EQ(pings["n"], 4);
-  ASSERT_EQ(pings["best"].size(), 3u);
+  ASSERT_EQ(pings["best"].size(), 2u);
   EXPECT_EQ(sequence_of(pings["best"][0][0].get<ItemId>()), 2u);  // salience 0.9
   EXPECT_EQ(sequence_of(pings["best"][1][0].get<ItemId>()), 4u);  // 0.7
-  EXPECT_EQ(sequence_of(pings["best"][2][0].get<ItemId>()), 3u);  // 0.6
   for (const json& c : pings["best"]) EXPECT_DOUBLE_EQ(c[1].get<double>(), activation(c[0]));
   const json& pongs = r["candidates"]["pong"];
   EXPECT_EQ(pongs["n"], 1);
@@ -257,7 +256,7 @@ TEST_F(TraceFormatTest, CompetitionLineListsEachTypesBestCandidatesTheWinnersCon
   for (std::size_t i = 0; i < 2; ++i) EXPECT_EQ(r["winners"][i], wins[0]["winners"][i][0]);
 }
 
-TEST_F(TraceFormatTest, CompetitionLineListsMoreThanThreeOfATypeWhenMoreOfThemWon) {
+TEST_F(TraceFormatTest, CompetitionLineListsMoreThanTwoOfATypeWhenMoreOfThemWon) {
   WorkspaceParams p;
   p.winners_per_cycle = 5;
   auto ws = builder().set_trace(&sink).set_params(p).accept_external<Ping>().build();

@@ -27,16 +27,16 @@ EpisodeResult run_in(const std::filesystem::path& dir, const Scenario& s) {
   return run_episode(s, o);
 }
 
-std::vector<std::string> lines_of(const std::filesystem::path& file) {
+std::vector<std::string> lines_of(const std::filesystem::path& dir) {  // the trace's
   std::vector<std::string> lines;
-  std::istringstream in(testing::read_file(file));
+  std::istringstream in(testing::read_trace(dir));
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   return lines;
 }
 
 std::vector<std::string> scripted_lines(const std::filesystem::path& dir) {
   std::vector<std::string> out;
-  for (const std::string& line : lines_of(dir / "trace.jsonl")) {
+  for (const std::string& line : lines_of(dir)) {
     if (line.find("\"ev\":\"scripted\"") != std::string::npos) out.push_back(line);
   }
   return out;
@@ -85,7 +85,7 @@ struct Echoes {
 };
 Echoes echoes_of(const std::filesystem::path& dir, int transducer, TimeMs from, TimeMs to) {
   Echoes out;
-  for (const std::string& line : lines_of(dir / "trace.jsonl")) {
+  for (const std::string& line : lines_of(dir)) {
     if (line.find("\"type\":\"raw_sonar_echo\"") == std::string::npos) continue;
     const nlohmann::json j = nlohmann::json::parse(line);
     if (j["data"]["transducer"] != transducer || j["t"] < from || j["t"] >= to) continue;
@@ -112,8 +112,8 @@ TEST(EpisodeEvents, AModelParameterChangeLeavesTheEpisodeAsItWasBeforeIt) {
   testing::TempDir dir;
   run_in(dir / "plain", office_with(""));
   run_in(dir / "changed", office_with("    <set at_s=\"1.5\" path=\"model.params.curiosity_gain\" value=\"3\"/>\n"));
-  const std::vector<std::string> plain = lines_of(dir / "plain/trace.jsonl");
-  const std::vector<std::string> changed = lines_of(dir / "changed/trace.jsonl");
+  const std::vector<std::string> plain = lines_of(dir / "plain");
+  const std::vector<std::string> changed = lines_of(dir / "changed");
   const auto before = [](const std::string& line) { return nlohmann::json::parse(line)["t"].get<TimeMs>() < 1500; };
   std::vector<std::string> plain_before, changed_before;
   std::copy_if(plain.begin(), plain.end(), std::back_inserter(plain_before), before);
@@ -130,9 +130,9 @@ TEST(EpisodeEvents, AScriptedEpisodeIsAPureFunctionOfTheScenarioWhateverTheWorke
   run_in(dir / "again", s);
   set_parameter(s, "cranium.workers", "2", "test");
   run_in(dir / "two_workers", s);
-  const std::string trace = testing::read_file(dir / "first/trace.jsonl");
-  EXPECT_EQ(trace, testing::read_file(dir / "again/trace.jsonl"));
-  EXPECT_EQ(trace, testing::read_file(dir / "two_workers/trace.jsonl"));
+  const std::string trace = testing::read_trace(dir / "first");
+  EXPECT_EQ(trace, testing::read_trace(dir / "again"));
+  EXPECT_EQ(trace, testing::read_trace(dir / "two_workers"));
   EXPECT_EQ(testing::read_file(dir / "first/coverage.csv"), testing::read_file(dir / "two_workers/coverage.csv"));
 }
 

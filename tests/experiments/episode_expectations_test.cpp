@@ -81,7 +81,7 @@ TEST(EpisodeExpectations, AFailingOneEndsTheEpisodeAsFailedExpectationsAndSaysBy
   EXPECT_LT(x[2]["margin"].get<double>(), 0.0);
   EXPECT_NEAR(x[2]["measured"].get<double>() - 0.99, x[2]["margin"].get<double>(), 1e-12);
   // the rest of the folder is written as for any episode
-  EXPECT_TRUE(std::filesystem::exists(dir / "trace.jsonl"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "trace.jsonl.zst"));
   EXPECT_TRUE(std::filesystem::exists(dir / "coverage.csv"));
 }
 

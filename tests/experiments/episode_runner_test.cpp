@@ -68,7 +68,7 @@ TEST(LockstepEpisode, WritesEveryOutputAndNoTemporaryFile) {
   EXPECT_EQ(r.status, EpisodeStatus::completed);
   EXPECT_EQ(r.out_dir, dir.path());
   EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"coverage.csv", "coverage.png", "map.png", "metrics.json",
-                                                            "scenario.xml", "trace.jsonl"}));
+                                                            "scenario.xml", "trace.index.json", "trace.jsonl.zst"}));
   EXPECT_TRUE(is_png(dir / "map.png"));
   EXPECT_TRUE(is_png(dir / "coverage.png"));
 
@@ -128,7 +128,7 @@ TEST(LockstepEpisode, WritesEveryOutputAndNoTemporaryFile) {
   EXPECT_GT(rows.back().second, rows.front().second);
 
   // trace.jsonl: one JSON object per line, from all three layers, within the episode
-  std::istringstream trace(testing::read_file(dir / "trace.jsonl"));
+  std::istringstream trace(testing::read_trace(dir.path()));
   std::size_t lines = 0;
   std::int64_t last_t = 0;
   std::set<std::string> workspaces;
@@ -157,9 +157,9 @@ TEST(LockstepEpisode, IsAPureFunctionOfTheScenarioWhateverTheWorkerCount) {
   run_short(dir / "first");
   run_short(dir / "again");
   run_short(dir / "two_workers", [](Scenario& s) { set_parameter(s, "cranium.workers", "2", "test"); });
-  const std::string trace = testing::read_file(dir / "first/trace.jsonl");
-  EXPECT_EQ(trace, testing::read_file(dir / "again/trace.jsonl"));
-  EXPECT_EQ(trace, testing::read_file(dir / "two_workers/trace.jsonl"));
+  const std::string trace = testing::read_trace(dir / "first");
+  EXPECT_EQ(trace, testing::read_trace(dir / "again"));
+  EXPECT_EQ(trace, testing::read_trace(dir / "two_workers"));
   EXPECT_EQ(comparable_metrics(dir / "first"), comparable_metrics(dir / "again"));
   EXPECT_EQ(testing::read_file(dir / "first/coverage.csv"), testing::read_file(dir / "again/coverage.csv"));
   EXPECT_EQ(testing::read_file(dir / "first/coverage.csv"), testing::read_file(dir / "two_workers/coverage.csv"));
@@ -176,9 +176,9 @@ TEST(LockstepEpisode, VideoOnOrOffChangesNoMetricAndNoTraceLine) {
   run_short(dir / "without");
   run_short(dir / "with", [](Scenario& s) { set_parameter(s, "video.enabled", "true", "test"); });
   EXPECT_EQ(comparable_metrics(dir / "without"), comparable_metrics(dir / "with"));
-  EXPECT_EQ(testing::read_file(dir / "without/trace.jsonl"), testing::read_file(dir / "with/trace.jsonl"));
+  EXPECT_EQ(testing::read_trace(dir / "without"), testing::read_trace(dir / "with"));
   EXPECT_EQ(files_in(dir / "with"), (std::vector<std::string>{"coverage.csv", "coverage.png", "map.png", "metrics.json",
-                                                             "scenario.xml", "trace.jsonl", "video.mp4"}));
+                                                             "scenario.xml", "trace.index.json", "trace.jsonl.zst", "video.mp4"}));
   EXPECT_GT(std::filesystem::file_size(dir / "with/video.mp4"), 1000u);
   const nlohmann::json v = metrics_of(dir / "with");
   EXPECT_EQ(v["video"]["enabled"], true);
@@ -206,7 +206,7 @@ TEST(FreeRunningEpisode, FastModeRunsCeraBesideThePhysicsOnAThreadPool) {
   EXPECT_LE(r.metrics.cycles, 300u);  // at most one per frame; CERA skips frames it is too slow for
   EXPECT_GT(r.metrics.counts->physical.posted, 0u);
   EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"coverage.csv", "coverage.png", "map.png", "metrics.json",
-                                                            "scenario.xml", "trace.jsonl"}));
+                                                            "scenario.xml", "trace.index.json", "trace.jsonl.zst"}));
 }
 
 TEST(FreeRunningEpisode, RealtimeModeIsPacedByTheWallClock) {
@@ -257,7 +257,7 @@ TEST(EpisodeRunner, AThrowingModelEndsTheEpisodeAsAModelErrorWithItsMessage) {
   EXPECT_EQ(m["message"], "the model gave up");
   EXPECT_LT(m["sim_time_s"].get<double>(), 1.0);  // the 5th core step is at 0.4 s
   EXPECT_TRUE(std::filesystem::exists(dir / "map.png"));
-  EXPECT_TRUE(std::filesystem::exists(dir / "trace.jsonl"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "trace.jsonl.zst"));
 }
 
 TEST(EpisodeRunner, AStopRequestInterruptsTheEpisodeAndKeepsTheDataSoFar) {
@@ -293,7 +293,7 @@ TEST(EpisodeRunner, DivergingPhysicsEndsTheEpisodeAsDiverged) {
   EXPECT_NE(m["message"].get<std::string>().find("mjWARN_BADQVEL"), std::string::npos) << m["message"];
   EXPECT_EQ(m["sim_time_s"], 0.5);
   // the trace up to that point is kept: the last cycle before the bad step is in it
-  const std::string trace = testing::read_file(dir / "trace.jsonl");
+  const std::string trace = testing::read_trace(dir.path());
   EXPECT_NE(trace.find("{\"t\":490,"), std::string::npos);
   EXPECT_EQ(trace.find("{\"t\":510,"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(dir / "coverage.csv"));

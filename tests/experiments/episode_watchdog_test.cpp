@@ -60,12 +60,12 @@ TEST(EpisodeWatchdog, AHungModelEndsTheProcessAsModelHungWithTheDataSoFarWritten
   EXPECT_EQ(m["sim_time_s"], 0.49);  // the last cycle that finished
   EXPECT_EQ(m["cycles"], 50);
   EXPECT_FALSE(m["counts"].is_null());  // as sampled at t = 0
-  const std::string trace = testing::read_file(dir / "trace.jsonl");
+  const std::string trace = testing::read_trace(dir.path());
   EXPECT_NE(trace.find("{\"t\":490,"), std::string::npos);
   EXPECT_EQ(testing::read_file(dir / "coverage.csv").rfind("time_s,coverage\n0,", 0), 0u);
   EXPECT_TRUE(std::filesystem::exists(dir / "map.png"));
   EXPECT_FALSE(std::filesystem::exists(dir / "metrics.tmp.json"));
-  EXPECT_FALSE(std::filesystem::exists(dir / "trace.tmp.jsonl"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "trace.tmp.jsonl.zst"));
 }
 
 TEST(EpisodeWatchdog, ASlowModelWithinTheTimeoutIsLeftAlone) {

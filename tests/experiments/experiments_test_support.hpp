@@ -16,6 +16,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <zstd.h>
 
 #include "experiments/scenario.hpp"
 
@@ -55,6 +56,27 @@ inline std::string read_file(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// An episode folder's trace, every line, as `zstdcat trace.jsonl.zst` prints it (frame after
+// frame, without the index), or trace.jsonl as it is when that is what the folder has.
+inline std::string read_trace(const std::filesystem::path& dir) {
+  if (!std::filesystem::exists(dir / "trace.jsonl.zst")) return read_file(dir / "trace.jsonl");
+  const std::string in = read_file(dir / "trace.jsonl.zst");
+  ZSTD_DStream* d = ZSTD_createDStream();
+  std::string out, buf(ZSTD_DStreamOutSize(), '\0');
+  ZSTD_inBuffer input{in.data(), in.size(), 0};
+  while (input.pos < input.size) {
+    ZSTD_outBuffer output{buf.data(), buf.size(), 0};
+    const std::size_t r = ZSTD_decompressStream(d, &output, &input);
+    if (ZSTD_isError(r)) {
+      ADD_FAILURE() << dir << "/trace.jsonl.zst: " << ZSTD_getErrorName(r);
+      break;
+    }
+    out.append(buf.data(), output.pos);
+  }
+  ZSTD_freeDStream(d);
+  return out;
 }
 
 inline void write_file(const std::filesystem::path& path, const std::string& text) {

@@ -196,8 +196,9 @@ void TraceWriter::competition(double threshold, const std::optional<ContextComma
     out_.field("n", static_cast<std::uint64_t>(t.count));
     out_.key("best").begin_array();
     for (const auto& [id, activation] : t.best) {
-      // 4 decimals: what a reader compares, at half the size of every digit
-      out_.begin_array().value(static_cast<std::uint64_t>(id)).decimal(activation, 4).end_array();
+      // 3 decimals: what a reader compares; every further digit is new each cycle and costs
+      // a tenth of the record's compressed size
+      out_.begin_array().value(static_cast<std::uint64_t>(id)).decimal(activation, 3).end_array();
     }
     out_.end_array().end_object();
   }

@@ -12,9 +12,10 @@
 namespace cranium::detail {
 
 namespace {
-// The competition record lists each type's best three, more only to reach every winner of the
-// type: the best winners_per_cycle of every type made the record the trace's largest part.
-constexpr std::size_t kListedPerType = 3;
+// The competition record lists each type's best two, more only to reach every winner of the
+// type: the best winners_per_cycle of every type made the record a sixth of the compressed
+// trace (the activations, new digits every cycle, are most of its compressed bytes).
+constexpr std::size_t kListedPerType = 2;
 }  // namespace
 
 std::vector<ItemView> WorkspaceCore::compete_locked(TimeMs now, Effects& fx) {

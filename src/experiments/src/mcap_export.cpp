@@ -108,8 +108,9 @@ std::string map_bytes(const std::string& runs, std::size_t cells, TimeMs t) {
       n = n * 10 + static_cast<std::size_t>(c - '0');
       continue;
     }
-    const char value = c == 'f' ? 0 : c == 'o' ? 100 : c == 'u' ? static_cast<char>(255) : -1;
-    if (value == -1 || n == 0) throw std::invalid_argument("the map line at t = " + std::to_string(t) + " ms: expected runs like 12u3f1o");
+    const bool known = c == 'f' || c == 'o' || c == 'u';
+    const auto value = static_cast<char>(c == 'f' ? 0 : c == 'o' ? 100 : 255);
+    if (!known || n == 0) throw std::invalid_argument("the map line at t = " + std::to_string(t) + " ms: expected runs like 12u3f1o");
     out.append(n, value);
     n = 0;
   }
@@ -287,7 +288,7 @@ std::map<std::string, std::uint64_t> export_mcap(const std::filesystem::path& ep
   const std::filesystem::path temp = temporary_path(out);
   std::map<std::string, std::uint64_t> counts;
   try {
-    mcap::Writer writer(temp);
+    mcap::Writer writer(temp, "cera-cranium", 256u << 10);  // chunks a reader can seek among
     Exporter exporter(writer);
     if (!trace.index().frames.empty()) {
       trace.scan_from({0, 0}, [&](std::string_view line, const LineHead& h) {

@@ -40,9 +40,9 @@
 //               "threshold" the item threshold, "j" the referents of the context command in
 //               force ([] when there is none), "winners" the winners' ids in rank order,
 //               "candidates" {type: {"n": how many of that type competed, "best": [[id,
-//               activation], ...] its best three (more if more of them won), highest first}}
+//               activation], ...] its best two (more if more of them won), highest first}}
 //               for each type that had candidates, in the workspace's type order. Activations here are as
-//               the competition saw them (after context modulation and decay), rounded to 4
+//               the competition saw them (after context modulation and decay), rounded to 3
 //               decimals.
 //
 // Numbers are in their shortest round-trip form (NaN and infinities as null), ids are
