@@ -2,6 +2,8 @@
 # run whole episodes also carry "episode" (ctest -L episode) and "threaded"; "episode" comes
 # first because, through gtest_discover_tests, only a test's first label survives for now.
 find_package(nlohmann_json 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)  # read_trace() decompresses traces
 
 cera_add_gtest(NAME experiments_test
   SOURCES
@@ -16,7 +18,7 @@ cera_add_gtest(NAME experiments_test
     scenario_reader_test.cpp
     scenario_test.cpp
     scenario_writer_test.cpp
-  LIBS experiments nlohmann_json::nlohmann_json
+  LIBS experiments PkgConfig::ZSTD nlohmann_json::nlohmann_json
   LABELS experiments)
 
 cera_add_gtest(NAME experiments_episode_test
@@ -26,12 +28,13 @@ cera_add_gtest(NAME experiments_episode_test
     episode_runner_test.cpp
     episode_watchdog_test.cpp
     regression_scenarios_test.cpp
-  LIBS experiments nlohmann_json::nlohmann_json
+    trace_commands_test.cpp
+  LIBS experiments PkgConfig::ZSTD nlohmann_json::nlohmann_json
   LABELS episode experiments threaded)
 
 cera_add_gtest(NAME experiments_program_test
   SOURCES main_test.cpp
-  LIBS experiments nlohmann_json::nlohmann_json
+  LIBS experiments PkgConfig::ZSTD nlohmann_json::nlohmann_json
   LABELS episode experiments)
 target_compile_definitions(experiments_program_test PRIVATE CERA_BINARY="$<TARGET_FILE:cera_cli>")
 add_dependencies(experiments_program_test cera_cli)

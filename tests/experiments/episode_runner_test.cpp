@@ -15,6 +15,7 @@
 #include "experiments/episode.hpp"
 #include "experiments/output_files.hpp"
 #include "experiments_test_support.hpp"
+#include "tracing/trace_reader.hpp"
 
 namespace experiments {
 namespace {
@@ -127,7 +128,8 @@ TEST(LockstepEpisode, WritesEveryOutputAndNoTemporaryFile) {
   EXPECT_EQ(rows.back().second, coverage);
   EXPECT_GT(rows.back().second, rows.front().second);
 
-  // trace.jsonl: one JSON object per line, from all three layers, within the episode
+  // the trace: one JSON object per line, from all three layers and the episode's own lines
+  // (ground truth, map), within the episode
   std::istringstream trace(testing::read_trace(dir.path()));
   std::size_t lines = 0;
   std::int64_t last_t = 0;
@@ -140,7 +142,7 @@ TEST(LockstepEpisode, WritesEveryOutputAndNoTemporaryFile) {
     ++lines;
   }
   EXPECT_GT(lines, 1000u);
-  EXPECT_EQ(workspaces, (std::set<std::string>{"core", "mission", "physical"}));
+  EXPECT_EQ(workspaces, (std::set<std::string>{"core", "episode", "mission", "physical"}));
   EXPECT_LE(last_t, static_cast<std::int64_t>(kEpisodeSeconds * 1000));
 
   // scenario.xml: resolved, and it reads back to itself
@@ -169,6 +171,34 @@ TEST(LockstepEpisode, IsAPureFunctionOfTheScenarioWhateverTheWorkerCount) {
   two.erase("wall_time_s");
   two.erase("video");
   EXPECT_EQ(two.dump(1), comparable_metrics(dir / "first"));
+}
+
+TEST(LockstepEpisode, TheCompressedTraceDecompressesToThePlainTraceOfTheSameEpisode) {
+  testing::TempDir dir;
+  const auto run = [&](const std::string& name, const std::string& format) {
+    Scenario s = short_office(4);
+    set_parameter(s, "trace.format", format, "test");
+    EpisodeOptions o;
+    o.out_dir = dir / name;
+    ASSERT_EQ(run_episode(s, o).status, EpisodeStatus::completed);
+  };
+  run("zst", "jsonl.zst");
+  run("plain", "jsonl");
+  const std::string plain = testing::read_file(dir / "plain/trace.jsonl");
+  ASSERT_GT(plain.size(), 100000u);
+  EXPECT_EQ(testing::read_trace(dir / "zst"), plain);
+  EXPECT_LT(std::filesystem::file_size(dir / "zst/trace.jsonl.zst"), plain.size() / 5);
+  EXPECT_EQ(files_in(dir / "plain"), (std::vector<std::string>{"coverage.csv", "coverage.png", "map.png", "metrics.json",
+                                                              "scenario.xml", "trace.index.json", "trace.jsonl"}));
+  // the same frames over the same lines; only where they are in the file differs
+  const tracing::TraceReader zst(dir / "zst"), raw(dir / "plain");
+  ASSERT_EQ(zst.index().frames.size(), raw.index().frames.size());
+  EXPECT_GE(zst.index().frames.size(), 2u);
+  for (std::size_t i = 0; i < zst.index().frames.size(); ++i) {
+    EXPECT_EQ(zst.index().frames[i].t_first, raw.index().frames[i].t_first);
+    EXPECT_EQ(zst.index().frames[i].lines, raw.index().frames[i].lines);
+    EXPECT_EQ(*zst.frame(i), *raw.frame(i));
+  }
 }
 
 TEST(LockstepEpisode, VideoOnOrOffChangesNoMetricAndNoTraceLine) {

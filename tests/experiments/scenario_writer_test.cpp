@@ -19,7 +19,7 @@ TEST(ScenarioWriter, WritesEveryDefault) {
         "<model name=\"curiosity\" period_ms=\"100\"/>", "<cranium workers=\"1\"/>",
         "<run duration_s=\"300\" mode=\"lockstep\" seed=\"1\" cycle_period_ms=\"10\" realtime_factor=\"1\" "
         "watchdog_ms=\"10000\"/>",
-        "<video enabled=\"true\" width=\"640\" height=\"480\" fps=\"30\"/>", "<trace level=\"standard\"/>"}) {
+        "<video enabled=\"true\" width=\"640\" height=\"480\" fps=\"30\"/>", "<trace level=\"standard\" format=\"jsonl.zst\"/>"}) {
     EXPECT_NE(xml.find(expected), std::string::npos) << expected << "\n" << xml;
   }
   EXPECT_NE(xml.find("<world mjcf=\"" + s.world_file.string() + "\"/>"), std::string::npos) << xml;
