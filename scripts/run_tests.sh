@@ -37,6 +37,8 @@ export LSAN_OPTIONS="suppressions=$supp/lsan.supp"
 export TSAN_OPTIONS="suppressions=$supp/tsan.supp:second_deadlock_stack=1"
 
 stage setup bash "$root/scripts/setup.sh"
+# the MCAP test's reader (tests/mcap/package-lock.json), from the npm registry
+stage "npm (tests/mcap)" npm ci --prefix "$root/tests/mcap" --no-audit --no-fund --loglevel=error
 if [[ " $stages " == *" program "* ]]; then
   stage "build program" env BUILD_TARGETS="cera_cli cera_benchmarks" bash "$root/scripts/build.sh" "$root/build"
   stage "regression" ctest --test-dir "$root/build" --output-on-failure -j "$jobs" -L regression

@@ -8,6 +8,8 @@ packages=(
   libosmesa6-dev libeigen3-dev libopencv-dev libpng-dev libtinyxml2-dev
   libgtest-dev nlohmann-json3-dev
   ffmpeg
+  libzstd-dev zstd zlib1g-dev  # the compressed trace, zstdcat; MCAP export (zstd chunks, CRC32)
+  nodejs npm                # the MCAP test's independent reader (tests/mcap, npm package @mcap/core)
   clang libclang-rt-14-dev  # the fuzz targets (libFuzzer)
   lld                       # the linker the build uses where installed
 )

@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
   const double wall_s = wall();
 
   std::error_code size_error;
-  const auto trace_bytes = std::filesystem::file_size(out / "trace.jsonl", size_error);
+  const auto trace_bytes = std::filesystem::file_size(out / "trace.jsonl.zst", size_error);
   std::printf("status %s, %.1f simulated s in %.1f wall s (%.1fx real time), %llu cycles, trace %.1f MiB\n",
               result.metrics.status.c_str(), result.metrics.sim_time_s, wall_s, result.metrics.sim_time_s / wall_s,
               static_cast<unsigned long long>(result.metrics.cycles),

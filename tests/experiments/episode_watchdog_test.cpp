@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "experiments/episode.hpp"
+#include "experiments/output_files.hpp"
 #include "experiments_test_support.hpp"
 
 namespace experiments {
@@ -65,7 +66,8 @@ TEST(EpisodeWatchdog, AHungModelEndsTheProcessAsModelHungWithTheDataSoFarWritten
   EXPECT_EQ(testing::read_file(dir / "coverage.csv").rfind("time_s,coverage\n0,", 0), 0u);
   EXPECT_TRUE(std::filesystem::exists(dir / "map.png"));
   EXPECT_FALSE(std::filesystem::exists(dir / "metrics.tmp.json"));
-  EXPECT_FALSE(std::filesystem::exists(dir / "trace.tmp.jsonl.zst"));
+  EXPECT_FALSE(std::filesystem::exists(temporary_path(dir / "trace.jsonl.zst")));
+  EXPECT_TRUE(std::filesystem::exists(dir / "trace.index.json"));
 }
 
 TEST(EpisodeWatchdog, ASlowModelWithinTheTimeoutIsLeftAlone) {

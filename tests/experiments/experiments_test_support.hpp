@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 #include <zstd.h>
 
+#include "experiments/cli.hpp"
 #include "experiments/scenario.hpp"
 
 namespace experiments::testing {
@@ -77,6 +78,21 @@ inline std::string read_trace(const std::filesystem::path& dir) {
   }
   ZSTD_freeDStream(d);
   return out;
+}
+
+// The cera program's run_cli() in this process, its exit code and what it printed.
+struct CliRun {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+inline CliRun run_cli_captured(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  CliRun r;
+  r.code = run_cli(args, out, err);
+  r.out = out.str();
+  r.err = err.str();
+  return r;
 }
 
 inline void write_file(const std::filesystem::path& path, const std::string& text) {

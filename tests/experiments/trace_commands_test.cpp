@@ -13,19 +13,8 @@
 namespace experiments {
 namespace {
 
-struct CliRun {
-  int code = 0;
-  std::string out, err;
-};
-
-CliRun cera(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  CliRun r;
-  r.code = run_cli(args, out, err);
-  r.out = out.str();
-  r.err = err.str();
-  return r;
-}
+using testing::CliRun;
+CliRun cera(const std::vector<std::string>& args) { return testing::run_cli_captured(args); }
 
 std::vector<nlohmann::json> trace_lines(const std::filesystem::path& dir) {
   std::vector<nlohmann::json> lines;

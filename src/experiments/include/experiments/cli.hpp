@@ -9,6 +9,8 @@
 //   cera compare [SCENARIO] [--models A,B,...] [--seeds LIST] [--out DIR] [-j N]
 //                [--duration S] [--mode M] [--workers N] [--trace LEVEL] [--no-video]
 //                [--set PATH=VALUE]...
+//   cera trace DIR --at T | --why ID | --type TYPE [--from T0] [--to T1]
+//   cera export DIR --mcap OUT.mcap
 //   cera models
 //   cera help
 //

@@ -3,7 +3,8 @@
 // scenario's cognitive model, metrics against ground truth, and the episode folder:
 //
 //   scenario.xml   the resolved scenario (every default filled in; reruns the episode alone)
-//   trace.jsonl    the workspaces' trace (and the core layer's lines)
+//   trace.jsonl.zst the workspaces' trace (and the core layer's and the episode's lines),
+//                  or trace.jsonl (trace.format jsonl); trace.index.json beside it
 //   coverage.csv   time_s,coverage: one row per simulated second, and one at the end
 //   map.png        the robot's own map with its path (render module)
 //   coverage.png   coverage against time (render module)
