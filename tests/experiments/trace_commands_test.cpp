@@ -160,7 +160,8 @@ TEST(TraceCommandsBadInput, BadArgumentsAreUsageErrors) {
   for (const std::vector<std::string>& args : {std::vector<std::string>{"trace"}, {"trace", "d"}, {"trace", "d", "--at", "x"},
                                                {"trace", "d", "--at", "1", "--why", "2"}, {"trace", "d", "--why", "-3"},
                                                {"trace", "d", "--from", "1"}, {"trace", "d", "--type"}, {"export", "d"},
-                                               {"export", "--mcap", "x"}, {"trace", "d", "e", "--at", "1"}}) {
+                                               {"export", "--mcap", "x"}, {"trace", "d", "e", "--at", "1"},
+                                               {"trace", "d", "--type", "win", "--from", "2", "--to", "1"}}) {
     const CliRun r = cera(args);
     EXPECT_EQ(r.code, 2) << args.size();
     EXPECT_TRUE(r.err.starts_with("cera: ")) << r.err;

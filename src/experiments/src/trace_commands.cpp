@@ -73,6 +73,7 @@ TraceQuery parse_trace(const std::vector<std::string>& args) {
   if (q.dir.empty()) throw Usage("trace: expected an episode folder");
   if (q.at.has_value() + q.why.has_value() + q.type.has_value() != 1) throw Usage("trace: expected one of --at, --why, --type");
   if ((q.from || q.to) && !q.type) throw Usage("trace: --from and --to go with --type");
+  if (q.from && q.to && *q.from > *q.to) throw Usage("trace: --from must not be after --to");
   return q;
 }
 
