@@ -15,6 +15,7 @@
 #include "experiments/episode.hpp"
 #include "experiments/output_files.hpp"
 #include "experiments_test_support.hpp"
+#include "tracing/trace_reader.hpp"
 
 namespace experiments {
 namespace {
@@ -68,7 +69,7 @@ TEST(LockstepEpisode, WritesEveryOutputAndNoTemporaryFile) {
   EXPECT_EQ(r.status, EpisodeStatus::completed);
   EXPECT_EQ(r.out_dir, dir.path());
   EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"coverage.csv", "coverage.png", "map.png", "metrics.json",
-                                                            "scenario.xml", "trace.jsonl"}));
+                                                            "scenario.xml", "trace.index.json", "trace.jsonl.zst"}));
   EXPECT_TRUE(is_png(dir / "map.png"));
   EXPECT_TRUE(is_png(dir / "coverage.png"));
 
@@ -127,8 +128,9 @@ TEST(LockstepEpisode, WritesEveryOutputAndNoTemporaryFile) {
   EXPECT_EQ(rows.back().second, coverage);
   EXPECT_GT(rows.back().second, rows.front().second);
 
-  // trace.jsonl: one JSON object per line, from all three layers, within the episode
-  std::istringstream trace(testing::read_file(dir / "trace.jsonl"));
+  // the trace: one JSON object per line, from all three layers and the episode's own lines
+  // (ground truth, map), within the episode
+  std::istringstream trace(testing::read_trace(dir.path()));
   std::size_t lines = 0;
   std::int64_t last_t = 0;
   std::set<std::string> workspaces;
@@ -140,7 +142,7 @@ TEST(LockstepEpisode, WritesEveryOutputAndNoTemporaryFile) {
     ++lines;
   }
   EXPECT_GT(lines, 1000u);
-  EXPECT_EQ(workspaces, (std::set<std::string>{"core", "mission", "physical"}));
+  EXPECT_EQ(workspaces, (std::set<std::string>{"core", "episode", "mission", "physical"}));
   EXPECT_LE(last_t, static_cast<std::int64_t>(kEpisodeSeconds * 1000));
 
   // scenario.xml: resolved, and it reads back to itself
@@ -159,13 +161,13 @@ TEST(LockstepEpisode, IsAPureFunctionOfTheScenarioWhateverTheWorkerCount) {
   for (const char* workers : {"2", "4"}) {
     run_short(dir / workers, [&](Scenario& s) { set_parameter(s, "cranium.workers", workers, "test"); });
   }
-  const std::string trace = testing::read_file(dir / "first/trace.jsonl");
-  EXPECT_EQ(trace, testing::read_file(dir / "again/trace.jsonl"));
+  const std::string trace = testing::read_trace(dir / "first");
+  EXPECT_EQ(trace, testing::read_trace(dir / "again"));
   EXPECT_EQ(comparable_metrics(dir / "first"), comparable_metrics(dir / "again"));
   EXPECT_EQ(testing::read_file(dir / "first/coverage.csv"), testing::read_file(dir / "again/coverage.csv"));
   for (const int workers : {2, 4}) {
     const std::filesystem::path run = dir / std::to_string(workers);
-    EXPECT_EQ(trace, testing::read_file(run / "trace.jsonl")) << workers << " workers";
+    EXPECT_EQ(trace, testing::read_trace(run)) << workers << " workers";
     EXPECT_EQ(testing::read_file(dir / "first/coverage.csv"), testing::read_file(run / "coverage.csv")) << workers;
     nlohmann::json m = metrics_of(run);
     EXPECT_EQ(m["workers"], workers);
@@ -176,14 +178,42 @@ TEST(LockstepEpisode, IsAPureFunctionOfTheScenarioWhateverTheWorkerCount) {
   }
 }
 
+TEST(LockstepEpisode, TheCompressedTraceDecompressesToThePlainTraceOfTheSameEpisode) {
+  testing::TempDir dir;
+  const auto run = [&](const std::string& name, const std::string& format) {
+    Scenario s = short_office(4);
+    set_parameter(s, "trace.format", format, "test");
+    EpisodeOptions o;
+    o.out_dir = dir / name;
+    ASSERT_EQ(run_episode(s, o).status, EpisodeStatus::completed);
+  };
+  run("zst", "jsonl.zst");
+  run("plain", "jsonl");
+  const std::string plain = testing::read_file(dir / "plain/trace.jsonl");
+  ASSERT_GT(plain.size(), 100000u);
+  EXPECT_EQ(testing::read_trace(dir / "zst"), plain);
+  EXPECT_LT(std::filesystem::file_size(dir / "zst/trace.jsonl.zst"), plain.size() / 5);
+  EXPECT_EQ(files_in(dir / "plain"), (std::vector<std::string>{"coverage.csv", "coverage.png", "map.png", "metrics.json",
+                                                              "scenario.xml", "trace.index.json", "trace.jsonl"}));
+  // the same frames over the same lines; only where they are in the file differs
+  const tracing::TraceReader zst(dir / "zst"), raw(dir / "plain");
+  ASSERT_EQ(zst.index().frames.size(), raw.index().frames.size());
+  EXPECT_GE(zst.index().frames.size(), 2u);
+  for (std::size_t i = 0; i < zst.index().frames.size(); ++i) {
+    EXPECT_EQ(zst.index().frames[i].t_first, raw.index().frames[i].t_first);
+    EXPECT_EQ(zst.index().frames[i].lines, raw.index().frames[i].lines);
+    EXPECT_EQ(*zst.frame(i), *raw.frame(i));
+  }
+}
+
 TEST(LockstepEpisode, VideoOnOrOffChangesNoMetricAndNoTraceLine) {
   testing::TempDir dir;
   run_short(dir / "without");
   run_short(dir / "with", [](Scenario& s) { set_parameter(s, "video.enabled", "true", "test"); });
   EXPECT_EQ(comparable_metrics(dir / "without"), comparable_metrics(dir / "with"));
-  EXPECT_EQ(testing::read_file(dir / "without/trace.jsonl"), testing::read_file(dir / "with/trace.jsonl"));
+  EXPECT_EQ(testing::read_trace(dir / "without"), testing::read_trace(dir / "with"));
   EXPECT_EQ(files_in(dir / "with"), (std::vector<std::string>{"coverage.csv", "coverage.png", "map.png", "metrics.json",
-                                                             "scenario.xml", "trace.jsonl", "video.mp4"}));
+                                                             "scenario.xml", "trace.index.json", "trace.jsonl.zst", "video.mp4"}));
   EXPECT_GT(std::filesystem::file_size(dir / "with/video.mp4"), 1000u);
   const nlohmann::json v = metrics_of(dir / "with");
   EXPECT_EQ(v["video"]["enabled"], true);
@@ -211,7 +241,7 @@ TEST(FreeRunningEpisode, FastModeRunsCeraBesideThePhysicsOnAThreadPool) {
   EXPECT_LE(r.metrics.cycles, 300u);  // at most one per frame; CERA skips frames it is too slow for
   EXPECT_GT(r.metrics.counts->physical.posted, 0u);
   EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"coverage.csv", "coverage.png", "map.png", "metrics.json",
-                                                            "scenario.xml", "trace.jsonl"}));
+                                                            "scenario.xml", "trace.index.json", "trace.jsonl.zst"}));
 }
 
 TEST(FreeRunningEpisode, RealtimeModeIsPacedByTheWallClock) {
@@ -262,7 +292,7 @@ TEST(EpisodeRunner, AThrowingModelEndsTheEpisodeAsAModelErrorWithItsMessage) {
   EXPECT_EQ(m["message"], "the model gave up");
   EXPECT_LT(m["sim_time_s"].get<double>(), 1.0);  // the 5th core step is at 0.4 s
   EXPECT_TRUE(std::filesystem::exists(dir / "map.png"));
-  EXPECT_TRUE(std::filesystem::exists(dir / "trace.jsonl"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "trace.jsonl.zst"));
 }
 
 TEST(EpisodeRunner, AStopRequestInterruptsTheEpisodeAndKeepsTheDataSoFar) {
@@ -298,7 +328,7 @@ TEST(EpisodeRunner, DivergingPhysicsEndsTheEpisodeAsDiverged) {
   EXPECT_NE(m["message"].get<std::string>().find("mjWARN_BADQVEL"), std::string::npos) << m["message"];
   EXPECT_EQ(m["sim_time_s"], 0.5);
   // the trace up to that point is kept: the last cycle before the bad step is in it
-  const std::string trace = testing::read_file(dir / "trace.jsonl");
+  const std::string trace = testing::read_trace(dir.path());
   EXPECT_NE(trace.find("{\"t\":490,"), std::string::npos);
   EXPECT_EQ(trace.find("{\"t\":510,"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(dir / "coverage.csv"));

@@ -16,7 +16,9 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <zstd.h>
 
+#include "experiments/cli.hpp"
 #include "experiments/scenario.hpp"
 
 namespace experiments::testing {
@@ -55,6 +57,42 @@ inline std::string read_file(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// An episode folder's trace, every line, as `zstdcat trace.jsonl.zst` prints it (frame after
+// frame, without the index), or trace.jsonl as it is when that is what the folder has.
+inline std::string read_trace(const std::filesystem::path& dir) {
+  if (!std::filesystem::exists(dir / "trace.jsonl.zst")) return read_file(dir / "trace.jsonl");
+  const std::string in = read_file(dir / "trace.jsonl.zst");
+  ZSTD_DStream* d = ZSTD_createDStream();
+  std::string out, buf(ZSTD_DStreamOutSize(), '\0');
+  ZSTD_inBuffer input{in.data(), in.size(), 0};
+  while (input.pos < input.size) {
+    ZSTD_outBuffer output{buf.data(), buf.size(), 0};
+    const std::size_t r = ZSTD_decompressStream(d, &output, &input);
+    if (ZSTD_isError(r)) {
+      ADD_FAILURE() << dir << "/trace.jsonl.zst: " << ZSTD_getErrorName(r);
+      break;
+    }
+    out.append(buf.data(), output.pos);
+  }
+  ZSTD_freeDStream(d);
+  return out;
+}
+
+// The cera program's run_cli() in this process, its exit code and what it printed.
+struct CliRun {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+inline CliRun run_cli_captured(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  CliRun r;
+  r.code = run_cli(args, out, err);
+  r.out = out.str();
+  r.err = err.str();
+  return r;
 }
 
 inline void write_file(const std::filesystem::path& path, const std::string& text) {
