@@ -9,10 +9,16 @@ packages=(
   libgtest-dev nlohmann-json3-dev
   ffmpeg
   libzstd-dev zstd zlib1g-dev  # the compressed trace, zstdcat; MCAP export (zstd chunks, CRC32)
-  nodejs npm                # the MCAP test's independent reader (tests/mcap, npm package @mcap/core)
   clang libclang-rt-14-dev  # the fuzz targets (libFuzzer)
   lld                       # the linker the build uses where installed
 )
+
+# The MCAP test's independent reader (tests/mcap, npm package @mcap/core) needs node and npm. A
+# machine may already have them from elsewhere (NodeSource's nodejs carries its own npm, and
+# Debian's npm cannot be installed beside it), so Debian's are installed only when either is missing.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  packages+=(nodejs npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
