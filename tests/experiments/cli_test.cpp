@@ -22,20 +22,8 @@ std::string usage_error(const std::vector<std::string>& args) {
   return "";
 }
 
-struct CliRun {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-CliRun run(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  CliRun r;
-  r.code = run_cli(args, out, err);
-  r.out = out.str();
-  r.err = err.str();
-  return r;
-}
+using testing::CliRun;
+CliRun run(const std::vector<std::string>& args) { return testing::run_cli_captured(args); }
 
 TEST(CommandLine, RunWithoutAScenarioUsesTheDefaultOne) {
   const CommandLine c = parse_command_line({"run"});
@@ -75,8 +63,8 @@ TEST(CommandLine, ABuiltInScenarioCanBeNamed) {
 }
 
 TEST(CommandLine, BadUsageIsAOneLineError) {
-  EXPECT_EQ(usage_error({}), "no command given (expected run, sweep, compare, models or help)");
-  EXPECT_EQ(usage_error({"fly"}), "unknown command 'fly' (expected run, sweep, compare, models or help)");
+  EXPECT_EQ(usage_error({}), "no command given (expected run, sweep, compare, trace, export, models or help)");
+  EXPECT_EQ(usage_error({"fly"}), "unknown command 'fly' (expected run, sweep, compare, trace, export, models or help)");
   EXPECT_EQ(usage_error({"run", "--seed"}), "--seed: expected a value");
   EXPECT_EQ(usage_error({"run", "--speed", "3"}), "run: unknown option '--speed'");
   EXPECT_EQ(usage_error({"run", "a.xml", "b.xml"}), "run: more than one scenario given ('a.xml', 'b.xml')");

@@ -1,5 +1,5 @@
 // Whole episodes through the public API (label "episode"): the folder's files, lockstep
-// determinism (repeated runs, 1 and 2 CRANIUM workers, video on and off), and the ways an
+// determinism (repeated runs, 1, 2 and 4 CRANIUM workers, video on and off), and the ways an
 // episode can end (model error, interruption, divergence).
 #include <algorithm>
 #include <chrono>
@@ -17,6 +17,7 @@
 #include "experiments/episode.hpp"
 #include "experiments/output_files.hpp"
 #include "experiments_test_support.hpp"
+#include "tracing/trace_reader.hpp"
 
 namespace experiments {
 namespace {
@@ -70,7 +71,7 @@ TEST(LockstepEpisode, WritesEveryOutputAndNoTemporaryFile) {
   EXPECT_EQ(r.status, EpisodeStatus::completed);
   EXPECT_EQ(r.out_dir, dir.path());
   EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{".cera-episode", "coverage.csv", "coverage.png", "map.png", "metrics.json",
-                                                            "scenario.xml", "trace.jsonl"}));
+                                                            "scenario.xml", "trace.index.json", "trace.jsonl.zst"}));
   EXPECT_TRUE(is_png(dir / "map.png"));
   EXPECT_TRUE(is_png(dir / "coverage.png"));
 
@@ -129,8 +130,9 @@ TEST(LockstepEpisode, WritesEveryOutputAndNoTemporaryFile) {
   EXPECT_EQ(rows.back().second, coverage);
   EXPECT_GT(rows.back().second, rows.front().second);
 
-  // trace.jsonl: one JSON object per line, from all three layers, within the episode
-  std::istringstream trace(testing::read_file(dir / "trace.jsonl"));
+  // the trace: one JSON object per line, from all three layers and the episode's own lines
+  // (ground truth, map), within the episode
+  std::istringstream trace(testing::read_trace(dir.path()));
   std::size_t lines = 0;
   std::int64_t last_t = 0;
   std::set<std::string> workspaces;
@@ -142,7 +144,7 @@ TEST(LockstepEpisode, WritesEveryOutputAndNoTemporaryFile) {
     ++lines;
   }
   EXPECT_GT(lines, 1000u);
-  EXPECT_EQ(workspaces, (std::set<std::string>{"core", "mission", "physical"}));
+  EXPECT_EQ(workspaces, (std::set<std::string>{"core", "episode", "mission", "physical"}));
   EXPECT_LE(last_t, static_cast<std::int64_t>(kEpisodeSeconds * 1000));
 
   // scenario.xml: resolved, and it reads back to itself
@@ -156,21 +158,54 @@ TEST(LockstepEpisode, WritesEveryOutputAndNoTemporaryFile) {
 
 TEST(LockstepEpisode, IsAPureFunctionOfTheScenarioWhateverTheWorkerCount) {
   testing::TempDir dir;
-  run_short(dir / "first");
+  run_short(dir / "first");  // 1 worker, the default
   run_short(dir / "again");
-  run_short(dir / "two_workers", [](Scenario& s) { set_parameter(s, "cranium.workers", "2", "test"); });
-  const std::string trace = testing::read_file(dir / "first/trace.jsonl");
-  EXPECT_EQ(trace, testing::read_file(dir / "again/trace.jsonl"));
-  EXPECT_EQ(trace, testing::read_file(dir / "two_workers/trace.jsonl"));
+  for (const char* workers : {"2", "4"}) {
+    run_short(dir / workers, [&](Scenario& s) { set_parameter(s, "cranium.workers", workers, "test"); });
+  }
+  const std::string trace = testing::read_trace(dir / "first");
+  EXPECT_EQ(trace, testing::read_trace(dir / "again"));
   EXPECT_EQ(comparable_metrics(dir / "first"), comparable_metrics(dir / "again"));
   EXPECT_EQ(testing::read_file(dir / "first/coverage.csv"), testing::read_file(dir / "again/coverage.csv"));
-  EXPECT_EQ(testing::read_file(dir / "first/coverage.csv"), testing::read_file(dir / "two_workers/coverage.csv"));
-  nlohmann::json two = metrics_of(dir / "two_workers");
-  EXPECT_EQ(two["workers"], 2);
-  two["workers"] = 1;
-  two.erase("wall_time_s");
-  two.erase("video");
-  EXPECT_EQ(two.dump(1), comparable_metrics(dir / "first"));
+  for (const int workers : {2, 4}) {
+    const std::filesystem::path run = dir / std::to_string(workers);
+    EXPECT_EQ(trace, testing::read_trace(run)) << workers << " workers";
+    EXPECT_EQ(testing::read_file(dir / "first/coverage.csv"), testing::read_file(run / "coverage.csv")) << workers;
+    nlohmann::json m = metrics_of(run);
+    EXPECT_EQ(m["workers"], workers);
+    m["workers"] = 1;
+    m.erase("wall_time_s");
+    m.erase("video");
+    EXPECT_EQ(m.dump(1), comparable_metrics(dir / "first")) << workers << " workers";
+  }
+}
+
+TEST(LockstepEpisode, TheCompressedTraceDecompressesToThePlainTraceOfTheSameEpisode) {
+  testing::TempDir dir;
+  const auto run = [&](const std::string& name, const std::string& format) {
+    Scenario s = short_office(4);
+    set_parameter(s, "trace.format", format, "test");
+    EpisodeOptions o;
+    o.out_dir = dir / name;
+    ASSERT_EQ(run_episode(s, o).status, EpisodeStatus::completed);
+  };
+  run("zst", "jsonl.zst");
+  run("plain", "jsonl");
+  const std::string plain = testing::read_file(dir / "plain/trace.jsonl");
+  ASSERT_GT(plain.size(), 100000u);
+  EXPECT_EQ(testing::read_trace(dir / "zst"), plain);
+  EXPECT_LT(std::filesystem::file_size(dir / "zst/trace.jsonl.zst"), plain.size() / 5);
+  EXPECT_EQ(files_in(dir / "plain"), (std::vector<std::string>{".cera-episode", "coverage.csv", "coverage.png", "map.png", "metrics.json",
+                                                              "scenario.xml", "trace.index.json", "trace.jsonl"}));
+  // the same frames over the same lines; only where they are in the file differs
+  const tracing::TraceReader zst(dir / "zst"), raw(dir / "plain");
+  ASSERT_EQ(zst.index().frames.size(), raw.index().frames.size());
+  EXPECT_GE(zst.index().frames.size(), 2u);
+  for (std::size_t i = 0; i < zst.index().frames.size(); ++i) {
+    EXPECT_EQ(zst.index().frames[i].t_first, raw.index().frames[i].t_first);
+    EXPECT_EQ(zst.index().frames[i].lines, raw.index().frames[i].lines);
+    EXPECT_EQ(*zst.frame(i), *raw.frame(i));
+  }
 }
 
 TEST(LockstepEpisode, VideoOnOrOffChangesNoMetricAndNoTraceLine) {
@@ -178,9 +213,9 @@ TEST(LockstepEpisode, VideoOnOrOffChangesNoMetricAndNoTraceLine) {
   run_short(dir / "without");
   run_short(dir / "with", [](Scenario& s) { set_parameter(s, "video.enabled", "true", "test"); });
   EXPECT_EQ(comparable_metrics(dir / "without"), comparable_metrics(dir / "with"));
-  EXPECT_EQ(testing::read_file(dir / "without/trace.jsonl"), testing::read_file(dir / "with/trace.jsonl"));
+  EXPECT_EQ(testing::read_trace(dir / "without"), testing::read_trace(dir / "with"));
   EXPECT_EQ(files_in(dir / "with"), (std::vector<std::string>{".cera-episode", "coverage.csv", "coverage.png", "map.png", "metrics.json",
-                                                             "scenario.xml", "trace.jsonl", "video.mp4"}));
+                                                             "scenario.xml", "trace.index.json", "trace.jsonl.zst", "video.mp4"}));
   EXPECT_GT(std::filesystem::file_size(dir / "with/video.mp4"), 1000u);
   const nlohmann::json v = metrics_of(dir / "with");
   EXPECT_EQ(v["video"]["enabled"], true);
@@ -209,7 +244,7 @@ TEST(FreeRunningEpisode, FastModeRunsCeraBesideThePhysicsOnAThreadPool) {
   EXPECT_EQ(r.metrics.cycles_due, 300u);  // one frame every 10 ms of 3 s
   EXPECT_GT(r.metrics.counts->physical.posted, 0u);
   EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{".cera-episode", "coverage.csv", "coverage.png", "map.png", "metrics.json",
-                                                            "scenario.xml", "trace.jsonl"}));
+                                                            "scenario.xml", "trace.index.json", "trace.jsonl.zst"}));
 }
 
 // With 2 workers fast mode ran 111 of 500 cycles and said nothing. The cycles due are in
@@ -302,7 +337,7 @@ TEST(EpisodeRunner, AThrowingModelEndsTheEpisodeAsAModelErrorWithItsMessage) {
   EXPECT_EQ(m["message"], "the model gave up");
   EXPECT_LT(m["sim_time_s"].get<double>(), 1.0);  // the 5th core step is at 0.4 s
   EXPECT_TRUE(std::filesystem::exists(dir / "map.png"));
-  EXPECT_TRUE(std::filesystem::exists(dir / "trace.jsonl"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "trace.jsonl.zst"));
 }
 
 TEST(EpisodeRunner, AStopRequestInterruptsTheEpisodeAndKeepsTheDataSoFar) {
@@ -338,7 +373,7 @@ TEST(EpisodeRunner, DivergingPhysicsEndsTheEpisodeAsDiverged) {
   EXPECT_NE(m["message"].get<std::string>().find("mjWARN_BADQVEL"), std::string::npos) << m["message"];
   EXPECT_EQ(m["sim_time_s"], 0.5);
   // the trace up to that point is kept: the last cycle before the bad step is in it
-  const std::string trace = testing::read_file(dir / "trace.jsonl");
+  const std::string trace = testing::read_trace(dir.path());
   EXPECT_NE(trace.find("{\"t\":490,"), std::string::npos);
   EXPECT_EQ(trace.find("{\"t\":510,"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(dir / "coverage.csv"));

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "experiments/episode.hpp"
+#include "experiments/output_files.hpp"
 #include "experiments_test_support.hpp"
 
 namespace experiments {
@@ -87,17 +88,18 @@ TEST(EpisodeWatchdog, AHungModelEndsTheProcessAsModelHungWithTheDataSoFarWritten
   EXPECT_EQ(m["sim_time_s"], 0.49);  // the last cycle that finished
   EXPECT_EQ(m["cycles"], 50);
   EXPECT_FALSE(m["counts"].is_null());  // as sampled at t = 0
-  const std::string trace = testing::read_file(dir / "trace.jsonl");
+  const std::string trace = testing::read_trace(dir.path());
   EXPECT_NE(trace.find("{\"t\":490,"), std::string::npos);
   EXPECT_EQ(testing::read_file(dir / "coverage.csv").rfind("time_s,coverage\n0,", 0), 0u);
   EXPECT_TRUE(std::filesystem::exists(dir / "map.png"));
   EXPECT_FALSE(std::filesystem::exists(dir / "metrics.tmp.json"));
-  EXPECT_FALSE(std::filesystem::exists(dir / "trace.tmp.jsonl"));
+  EXPECT_FALSE(std::filesystem::exists(temporary_path(dir / "trace.jsonl.zst")));
+  EXPECT_TRUE(std::filesystem::exists(dir / "trace.index.json"));
 }
 
 // The first core step hangs: nothing was sampled yet (no coverage, no counts), and the folder is
 // still written whole. Before the fix the watchdog's save read the last of no coverage samples
-// and crashed (SIGSEGV), leaving scenario.xml and an empty trace.tmp.jsonl.
+// and crashed (SIGSEGV), leaving scenario.xml and an empty temporary trace.
 TEST(EpisodeWatchdog, AModelHungInItsFirstStepStillEndsAsModelHung) {
   GTEST_FLAG_SET(death_test_style, "fast");
   const Stalling stalling;
@@ -114,10 +116,10 @@ TEST(EpisodeWatchdog, AModelHungInItsFirstStepStillEndsAsModelHung) {
   EXPECT_EQ(m["cycles"], 0);
   EXPECT_TRUE(m["counts"].is_null());
   EXPECT_EQ(testing::read_file(dir / "coverage.csv"), "time_s,coverage\n0,0\n");  // nothing mapped at t = 0
-  for (const char* name : {"trace.jsonl", "map.png", "coverage.png", "scenario.xml"}) {
+  for (const char* name : {"trace.jsonl.zst", "trace.index.json", "map.png", "coverage.png", "scenario.xml"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / name)) << name;
   }
-  EXPECT_FALSE(std::filesystem::exists(dir / "trace.tmp.jsonl"));
+  EXPECT_FALSE(std::filesystem::exists(temporary_path(dir / "trace.jsonl.zst")));
 }
 
 TEST(EpisodeWatchdog, ASlowModelWithinTheTimeoutIsLeftAlone) {

@@ -1,7 +1,7 @@
 // Outputs that cannot be written, as users meet them (a full disk, a file-size limit): no file
 // reaches its final name unless it was written whole, no temporary file is left behind, and the
 // status is io_error in metrics.json where there is room for it and on stderr in any case. Before
-// the fix a 1 MB tmpfs as --out got a truncated trace.jsonl and a video.mp4 without its moov box
+// the fix a 1 MB tmpfs as --out got a truncated trace and a video.mp4 without its moov box
 // under their final names, an error naming another file, .tmp files, and exit 3 with no status.
 #include <sys/mount.h>
 #include <unistd.h>
@@ -49,11 +49,12 @@ TEST(OutputErrors, ATracePastTheFileSizeLimitEndsTheEpisodeAsIoError) {
   const nlohmann::json m = nlohmann::json::parse(testing::read_file(ep / "metrics.json"));
   EXPECT_EQ(m["status"], "io_error");
   const std::string message = m["message"];
-  EXPECT_EQ(message.rfind((ep / "trace.jsonl").string() + ": cannot write the file: File too large (the episode stopped at t = ", 0), 0u)
+  EXPECT_EQ(message.rfind((ep / "trace.jsonl.zst").string() + ": cannot write the trace (File too large) (the episode stopped at t = ", 0), 0u)
       << message;
   EXPECT_LT(m["sim_time_s"].get<double>(), 20.0);  // it stopped: nothing more could be kept
   EXPECT_EQ(testing::read_file(p.err), "cera: io_error: " + message + "\n");
-  EXPECT_FALSE(std::filesystem::exists(ep / "trace.jsonl"));
+  EXPECT_FALSE(std::filesystem::exists(ep / "trace.jsonl.zst"));
+  EXPECT_FALSE(std::filesystem::exists(ep / "trace.index.json"));
   for (const char* kept : {"coverage.csv", "map.png", "coverage.png", "scenario.xml"}) EXPECT_TRUE(std::filesystem::exists(ep / kept)) << kept;
   expect_no_partial_file(ep);
 }
@@ -94,11 +95,12 @@ TEST(OutputErrors, AFullDiskLeavesOnlyCompleteFilesAndSaysSo) {
   const std::string err = testing::read_file(p.err);
   EXPECT_EQ(code, 3) << err;
   EXPECT_EQ(err.rfind("cera: io_error: ", 0), 0u) << err;
-  EXPECT_EQ(err.find('\n'), err.size() - 1) << err;  // one line
+  EXPECT_EQ(err.find("\ncera: io_error"), std::string::npos) << err;  // said once (a dropped video may add a line of its own)
   if (std::filesystem::exists(ep / "metrics.json")) {
     EXPECT_EQ(nlohmann::json::parse(testing::read_file(ep / "metrics.json"))["status"], "io_error");
   }
-  EXPECT_FALSE(std::filesystem::exists(ep / "trace.jsonl"));  // it is what filled the disk
+  EXPECT_FALSE(std::filesystem::exists(ep / "trace.jsonl.zst"));  // it is what filled the disk
+  EXPECT_FALSE(std::filesystem::exists(ep / "trace.index.json"));
   // its temporary file removed, the rest may fit again: a video there must be whole
   if (std::filesystem::exists(ep / "video.mp4") && std::filesystem::exists("/usr/bin/ffprobe")) {
     const std::string probe = "/usr/bin/ffprobe -v error -show_entries format=duration -of csv=p=0 " + (ep / "video.mp4").string();

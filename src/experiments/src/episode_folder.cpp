@@ -116,8 +116,9 @@ void write_marker(int fd, const std::filesystem::path& dir) {
 }  // namespace
 
 const std::vector<std::string>& episode_outputs() {
-  static const std::vector<std::string> names = {"metrics.json", "scenario.xml", "trace.jsonl", "coverage.csv",
-                                                 "map.png",      "coverage.png", "video.mp4"};
+  static const std::vector<std::string> names = {"metrics.json", "scenario.xml", "trace.jsonl", "trace.jsonl.zst",
+                                                 "trace.index.json", "coverage.csv", "map.png", "coverage.png",
+                                                 "video.mp4"};
   return names;
 }
 

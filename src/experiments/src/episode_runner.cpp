@@ -79,7 +79,7 @@ class Episode {
         steps_per_cycle_(static_cast<std::uint64_t>(setup.steps_per_cycle)),
         sim_(setup.world, *s_.start, s_.robot, s_.noise, s_.seed),
         loop_(sim_, loop_config(s_, setup.steps_per_cycle)),
-        trace_(temporary_path(dir_ / "trace.jsonl"), s_.trace != TraceLevel::none, s_.expectations, dir_ / "trace.jsonl"),
+        trace_(dir_, s_.trace, s_.trace_format, s_.expectations),
         coverage_(setup.ground_truth, *s_.start),
         video_(setup.world, s_, dir_ / "video.mp4"),
         last_pose_(*s_.start),
@@ -119,6 +119,7 @@ class Episode {
     step_start_ms_ = v.time_ms;
     path_length_m_ += std::hypot(v.pose.x - last_pose_.x, v.pose.y - last_pose_.y);
     last_pose_ = v.pose;
+    trace_.ground_truth(v.time_ms, v.pose);
     video_.on_step(v);
   }
 
@@ -171,6 +172,7 @@ class Episode {
       const double t = static_cast<double>(now) / 1000.0;
       if (samples_.empty() || samples_.back().time_s < t) samples_.push_back({t, latest_coverage_});
       next_coverage_ms_ = (now / kCoveragePeriodMs + 1) * kCoveragePeriodMs;
+      trace_.map(now, snapshot.map);
     }
     if (overlay_due) {
       video_.set_overlay(detail::map_overlay(snapshot, view_grid(snapshot), path_),
@@ -291,18 +293,11 @@ class Episode {
     } else if (agent_) {
       m.counts = latest_counts_;
     }
-    if (agent_alive) {
-      trace_.close();
-    } else {
-      trace_.flush();  // the hung thread may still write: the file stays open
-    }
+    trace_.commit(agent_alive);  // else the hung thread may still write: the file stays open
     if (const std::optional<std::string> trace_error = trace_.io_error()) {
       io_error_ = *trace_error + (io_stopped_at_ms_ ? " (the episode stopped at t = " +
                                                           detail::format_number(*io_stopped_at_ms_ / 1000.0) + " s)"
                                                     : "");
-      discard_file(dir_ / "trace.jsonl");
-    } else {
-      write_output(dir_ / "trace.jsonl", [&] { commit_file(dir_ / "trace.jsonl"); });
     }
     write_output(dir_ / "coverage.csv", [&] { write_coverage_csv(); });
     write_output(dir_ / "map.png", [&] { write_map_png(m.coverage_final); });
