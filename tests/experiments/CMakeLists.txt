@@ -31,6 +31,9 @@ cera_add_gtest(NAME experiments_episode_test
     trace_commands_test.cpp
   LIBS experiments PkgConfig::ZSTD nlohmann_json::nlohmann_json
   LABELS episode experiments threaded)
+# CycleWatchdog's hand-over with the CERA thread is tested on the class itself: no episode can
+# place a cycle's end between the watchdog's decision and its handler on purpose.
+target_include_directories(experiments_episode_test PRIVATE ${CERA_SOURCE_DIR}/src/experiments/src)
 
 cera_add_gtest(NAME experiments_program_test
   SOURCES

@@ -1,6 +1,7 @@
 // The watchdog on CERA cycles (label "episode"): a cognitive model that hangs ends the episode
 // as model_hung, the process exits with code 3, and the folder holds what the episode had at
-// its last finished cycle. A model that is merely slow, within the timeout, is left alone.
+// its last finished cycle. A model that is merely slow, within the timeout, is left alone. The
+// CycleWatchdog tests check its hand-over with the CERA thread directly.
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -8,12 +9,15 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <future>
+#include <memory>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 
+#include "episode_watchdog.hpp"
 #include "experiments/episode.hpp"
 #include "experiments/output_files.hpp"
 #include "experiments_test_support.hpp"
@@ -77,14 +81,15 @@ struct Stalling {
 TEST(EpisodeWatchdog, AHungModelEndsTheProcessAsModelHungWithTheDataSoFarWritten) {
   GTEST_FLAG_SET(death_test_style, "fast");  // the child shares the parent's folder name
   const Stalling stalling;
-  const Scenario s = stalling.scenario("hang_at=\"6\"", "300");  // the 6th core step is at t = 0.5 s
+  // the 6th core step is at t = 0.5 s; 1 s is well past a first cycle under TSan on a busy machine
+  const Scenario s = stalling.scenario("hang_at=\"6\"", "1000");
   testing::TempDir dir;
   EpisodeOptions o;
   stalling.into(o, dir.path());
   EXPECT_EXIT(run_episode(s, o), ::testing::ExitedWithCode(exit_code(EpisodeStatus::model_hung)), "");
   const nlohmann::json m = nlohmann::json::parse(testing::read_file(dir / "metrics.json"));
   EXPECT_EQ(m["status"], "model_hung");
-  EXPECT_EQ(m["message"], "a CERA cycle at t = 0.5 s ran for more than 300 ms (the watchdog's run.watchdog_ms)");
+  EXPECT_EQ(m["message"], "a CERA cycle at t = 0.5 s ran for more than 1000 ms (the watchdog's run.watchdog_ms)");
   EXPECT_EQ(m["sim_time_s"], 0.49);  // the last cycle that finished
   EXPECT_EQ(m["cycles"], 50);
   EXPECT_FALSE(m["counts"].is_null());  // as sampled at t = 0
@@ -171,6 +176,52 @@ TEST(EpisodeWatchdog, AStoppedProcessIsNoHungModel) {
   const nlohmann::json m = nlohmann::json::parse(testing::read_file(dir / "metrics.json"));
   EXPECT_EQ(WEXITSTATUS(status), 0) << m["message"];
   EXPECT_EQ(m["status"], "completed");
+}
+
+// A cycle that ends just after the watchdog decided it hung, while on_hang is about to save the
+// episode as of the cycle before. Before the fix the CERA thread ran on (the loop stopped, the
+// runner took its final snapshot and pushed coverage samples) beside on_hang's save, which read
+// them: under TSan on a busy machine, where a slow first cycle trips a 300 ms watchdog,
+// AHungModel... crashed at samples_.back() in finish. Now the cycle's end waits for the handler.
+TEST(CycleWatchdog, ACycleThatEndsAfterTheWatchdogFiredIsHeldUntilTheHandlerIsDone) {
+  std::promise<cranium::TimeMs> fired;
+  std::future<cranium::TimeMs> fired_at = fired.get_future();
+  std::promise<void> done;
+  std::shared_future<void> handler_done = done.get_future().share();
+  auto watchdog = std::make_unique<detail::CycleWatchdog>(std::chrono::milliseconds(40), [&](cranium::TimeMs at) {
+    fired.set_value(at);
+    handler_done.wait();  // as on_hang saving the episode (then it ends the process)
+  });
+  watchdog->cycle_started(70);
+  ASSERT_EQ(fired_at.wait_for(std::chrono::seconds(10)), std::future_status::ready);
+  EXPECT_EQ(fired_at.get(), 70);
+  std::atomic<bool> ended{false};
+  std::thread cera([&ended, w = watchdog.get()] {
+    w->cycle_ended();  // the cycle was slow, not hung: it ends now
+    ended = true;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_FALSE(ended.load()) << "the CERA thread ran on while on_hang was saving the episode";
+  done.set_value();
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_FALSE(ended.load());  // on_hang ends the process; nothing of the agent may run meanwhile
+  watchdog.reset();            // a watchdog that ends lets it go
+  cera.join();
+  EXPECT_TRUE(ended.load());
+}
+
+TEST(CycleWatchdog, CyclesWithinTheTimeoutEndAtOnceAndNeverFire) {
+  std::atomic<int> fired{0};
+  detail::CycleWatchdog watchdog(std::chrono::milliseconds(200), [&](cranium::TimeMs) { ++fired; });
+  for (int i = 0; i < 20; ++i) {
+    watchdog.cycle_started(i * 10);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const auto before = std::chrono::steady_clock::now();
+    watchdog.cycle_ended();
+    EXPECT_LT(std::chrono::steady_clock::now() - before, std::chrono::milliseconds(50));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // no cycle runs: nothing to time
+  EXPECT_EQ(fired.load(), 0);
 }
 
 TEST(EpisodeWatchdog, ZeroTurnsItOff) {

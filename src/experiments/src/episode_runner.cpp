@@ -138,8 +138,8 @@ class Episode {
     } catch (...) {
       model_error_ = "an exception that is not a std::exception";
     }
-    const std::lock_guard lock(cera_state_);  // the watchdog may be saving the episode
-    watchdog_.cycle_ended();
+    watchdog_.cycle_ended();  // does not return if the watchdog has fired on this cycle meanwhile
+    const std::lock_guard lock(cera_state_);
     if (!model_error_) model_error_ = trace_.first_processor_error();
     if (model_error_) return end();
     if (trace_.failed()) {  // the disk is full: the rest could not be kept either

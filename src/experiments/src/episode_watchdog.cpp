@@ -21,6 +21,8 @@ CycleWatchdog::~CycleWatchdog() {
   }
   changed_.notify_all();
   if (thread_.joinable()) thread_.join();
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [&] { return held_ == 0; });  // a held cycle_ended() still uses the lock
 }
 
 // The CERA thread only notes that a cycle began and when: no wake-up per cycle (thousands a
@@ -37,7 +39,13 @@ void CycleWatchdog::cycle_started(cranium::TimeMs now) {
 
 void CycleWatchdog::cycle_ended() {
   if (!thread_.joinable()) return;
-  std::lock_guard lock(mutex_);
+  std::unique_lock lock(mutex_);
+  if (fired_) {  // on_hang has the episode now
+    ++held_;
+    changed_.wait(lock, [&] { return quit_; });
+    --held_;
+    changed_.notify_all();
+  }
   in_cycle_ = false;
 }
 
@@ -62,6 +70,7 @@ void CycleWatchdog::watch() {
     last_wake = now;
     if (in_cycle_ && cycle_ == watched && seen - watched_from >= timeout_) {
       const cranium::TimeMs at = cycle_ms_;
+      fired_ = true;  // decided under the lock that cycle_ended() takes: the cycle is held from here
       lock.unlock();
       on_hang_(at);
       return;

@@ -12,6 +12,11 @@
 // lock) or spins leaves the watchdog's thread running, ticking, and ends as model_hung after
 // the timeout (and at most a tick more). Under a load that keeps the watchdog's thread from
 // running for more than two ticks it errs the same way: later, never sooner.
+//
+// The watchdog's decision and the cycle's end are one hand-over, under the watchdog's lock:
+// once on_hang has been called for a cycle, that cycle's cycle_ended() does not return (until
+// the watchdog is destroyed), so a cycle that ends just after the timeout cannot run on beside
+// the on_hang that is saving the episode as of the cycle before it.
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -34,6 +39,8 @@ class CycleWatchdog {
   CycleWatchdog& operator=(const CycleWatchdog&) = delete;
 
   void cycle_started(cranium::TimeMs now);  // the CERA thread, around each cycle
+  // Blocks, once on_hang has been called for this cycle, until the watchdog is destroyed (on_hang
+  // is expected to end the process first). Call it holding no lock that on_hang takes.
   void cycle_ended();
 
   // The interval between wake-ups, and the most of one interval that counts.
@@ -49,6 +56,8 @@ class CycleWatchdog {
   std::condition_variable changed_;
   bool quit_ = false;                    // the only change the watch is woken for
   bool in_cycle_ = false;
+  bool fired_ = false;                   // on_hang was called for the running cycle
+  int held_ = 0;                         // cycle_ended() calls waiting for the end
   std::uint64_t cycle_ = 0;              // cycles started so far
   cranium::TimeMs cycle_ms_ = 0;         // the running (or last) cycle's simulated time
   Clock::time_point cycle_started_;      // and when it began
