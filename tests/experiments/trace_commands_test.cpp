@@ -1,5 +1,7 @@
 // `cera trace` and `cera export` on a real episode: the reflex scenario, shortened, in which the
 // robot is pushed into a wall at t = 2 s and the bump reflex answers.
+#include <sys/stat.h>
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -8,6 +10,7 @@
 #include "experiments/cli.hpp"
 #include "experiments/episode.hpp"
 #include "experiments_test_support.hpp"
+#include "tracing/trace_index.hpp"
 #include "tracing/trace_reader.hpp"
 
 namespace experiments {
@@ -154,6 +157,34 @@ TEST(TraceCommandsBadInput, ATruncatedTraceIsOneLineAndExitCode2) {
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(r.err.starts_with("cera: " + (dir / "trace.index.json").string() + ": cannot open")) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+// An index or a trace that is a device, a FIFO or a folder is refused before it is opened: an
+// index that was /dev/zero filled 21 GB before the kernel killed cera, a FIFO blocked it for ever.
+TEST(TraceCommandsBadInput, ADeviceFifoOrFolderAsIndexOrTraceIsOneLineAndExitCode2) {
+  testing::TempDir dir;
+  const auto refused = [&](const std::filesystem::path& file, const std::string& kind) {
+    const CliRun r = cera({"trace", dir.path().string(), "--at", "1"});
+    EXPECT_EQ(r.code, 2) << kind;
+    EXPECT_TRUE(r.err.starts_with("cera: " + file.string() + ": is " + kind + ", not a file (")) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  };
+  const std::filesystem::path index = dir / "trace.index.json";
+  std::filesystem::create_symlink("/dev/null", index);
+  refused(index, "a device");
+  std::filesystem::remove(index);
+  ASSERT_EQ(::mkfifo(index.c_str(), 0600), 0);
+  refused(index, "a FIFO");
+  std::filesystem::remove(index);
+  std::filesystem::create_directory(index);
+  refused(index, "a folder");
+  std::filesystem::remove(index);
+
+  tracing::TraceIndex empty;  // an index of no frames, naming a trace that is /dev/zero
+  empty.trace = "trace.jsonl.zst";
+  testing::write_file(index, tracing::to_json(empty));
+  std::filesystem::create_symlink("/dev/zero", dir / "trace.jsonl.zst");
+  refused(dir / "trace.jsonl.zst", "a device");
 }
 
 TEST(TraceCommandsBadInput, BadArgumentsAreUsageErrors) {

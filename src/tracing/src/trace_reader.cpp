@@ -12,9 +12,33 @@ namespace {
 
 constexpr std::size_t kCachedFrames = 8;
 
+// An index holds a few hundred bytes a frame (a frame spans 2 s): 64 MiB is days of episode.
+constexpr std::uintmax_t kMaxIndexBytes = std::uintmax_t{64} << 20;
+
+// The size of `path` if it is a regular file; a device (/dev/zero), a FIFO or a folder would
+// never end, block the reader, or say nothing useful, and is refused before it is opened.
+std::uintmax_t regular_file_size(const std::filesystem::path& path, const std::string& what) {
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st)) throw TraceError(path.string() + ": cannot open (" + what + ")");
+  if (!std::filesystem::is_regular_file(st)) {
+    const char* kind = std::filesystem::is_directory(st) ? "a folder" : std::filesystem::is_fifo(st) ? "a FIFO" : "a device";
+    throw TraceError(path.string() + ": is " + kind + ", not a file (" + what + ")");
+  }
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw TraceError(path.string() + ": cannot open (" + ec.message() + ")");
+  return size;
+}
+
 std::string read_text(const std::filesystem::path& path) {
+  const std::string what = "the trace's index; `cera run` writes it beside the trace";
+  const std::uintmax_t size = regular_file_size(path, what);
+  if (size > kMaxIndexBytes) {
+    throw TraceError(path.string() + ": is " + std::to_string(size) + " bytes, more than the " +
+                     std::to_string(kMaxIndexBytes) + " allowed (" + what + ")");
+  }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw TraceError(path.string() + ": cannot open (the trace's index; `cera run` writes it beside the trace)");
+  if (!in) throw TraceError(path.string() + ": cannot open (" + what + ")");
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
@@ -46,9 +70,7 @@ TraceReader::TraceReader(const std::filesystem::path& dir) : index_path_(dir / k
     throw TraceError(index_path_.string() + ": " + e.what());
   }
   trace_path_ = dir / index_.trace;
-  std::error_code ec;
-  const std::uintmax_t size = std::filesystem::file_size(trace_path_, ec);
-  if (ec) throw TraceError(trace_path_.string() + ": cannot open (" + ec.message() + "); its index " + index_path_.string() + " names it");
+  const std::uintmax_t size = regular_file_size(trace_path_, "the trace its index " + index_path_.string() + " names");
   if (size < index_.bytes()) {
     throw TraceError(trace_path_.string() + ": truncated: " + std::to_string(size) + " bytes, its index expects " +
                      std::to_string(index_.bytes()));
