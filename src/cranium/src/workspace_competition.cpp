@@ -53,13 +53,14 @@ std::vector<ItemView> WorkspaceCore::compete_locked(TimeMs now, Effects& fx) {
         list.insert(std::upper_bound(list.begin(), list.end(), c, before), c);
       };
       const std::size_t per_type = std::max(k, kListedPerType);
-      store_.each([&](std::uint32_t slot) {
+      store_.oldest_first([&](std::uint32_t slot) {
         const StoredItem& s = store_.at(slot);
-        if (!types_[s.type_index].competes) return;
+        if (!types_[s.type_index].competes) return true;
         const Candidate c{s.key, s.sequence, slot};
         TypeCandidates& t = by_type[s.type_index];
         ++t.count;
         if (t.best.size() < per_type || before(c, t.best.back())) keep_best(t.best, per_type, c);
+        return true;
       });
       // the best k overall are among the best per_type >= k of each type
       for (const TypeCandidates& t : by_type) {
