@@ -134,14 +134,6 @@ class ItemStore {
     top_valid_ = false;
   }
 
-  // f(slot) for every item, in slot order (a scan: the competition record's, when it records).
-  template <class F>
-  void each(F&& f) const {
-    for (std::uint32_t slot = 0; slot < used_; ++slot) {
-      if (slots_[slot].item) f(slot);
-    }
-  }
-
   // f(slot) for the k competing items with the highest keys (ties: the oldest first), best
   // first; fewer when fewer compete.
   template <class F>
