@@ -10,6 +10,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 # layer builds and tests on its own. `cera` is the whole architecture.
 function(cera_add_part target folder)
   file(GLOB_RECURSE part_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  list(FILTER part_sources EXCLUDE REGEX "/core/models/")  # the cognitive models: below
   if(NOT part_sources)
     return()
   endif()
@@ -22,4 +23,12 @@ endfunction()
 cera_add_part(cera_content content cera_services cranium Eigen3::Eigen)  # payload types
 cera_add_part(cera_physical physical cera_content)                      # physical layer
 cera_add_part(cera_mission mission cera_content)                        # mission-specific layer
-cera_add_part(cera core cera_physical cera_mission)                     # core layer and agent
+cera_add_part(cera_core core cera_physical cera_mission)                # core layer and agent
+# The built-in cognitive models, one file each (a new file joins without editing this list).
+# Each registers itself at start-up and nothing refers to it, so the linker would drop every
+# model file from a static library: `cera` links the models' library whole into each program.
+file(GLOB model_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/models/*.cpp)
+add_library(cera_models STATIC ${model_sources})
+target_link_libraries(cera_models PUBLIC cera_core)
+add_library(cera INTERFACE)
+target_link_libraries(cera INTERFACE cera_core "$<LINK_LIBRARY:WHOLE_ARCHIVE,cera_models>")

@@ -85,7 +85,7 @@ TEST(Cli, BadFlagValuesExitWithCodeTwoNamingTheFlag) {
   EXPECT_EQ(r.err, "--seed: run.seed: expected a non-negative integer below 2^64, got 'minus-one'\n");
   const CliRun m = run({"run", "--model", "hal"});
   EXPECT_EQ(m.code, 2);
-  EXPECT_EQ(m.err, "--model: model.name: unknown cognitive model 'hal' (known: curiosity, frontier, null, random)\n");
+  EXPECT_EQ(m.err, "--model: model.name: unknown cognitive model 'hal' (known: " + testing::known_models() + ")\n");
 }
 
 TEST(Cli, BadScenarioFilesExitWithCodeTwoNamingFileAndLine) {

@@ -29,6 +29,12 @@ inline std::filesystem::path source_dir() { return CERA_SOURCE_DIR; }
 inline std::filesystem::path world_file(const std::string& name) {
   return source_dir() / "models/mjcf/worlds" / (name + ".xml");
 }
+// The built-in models' names as an unknown model's message lists them: "curiosity, frontier, ...".
+inline std::string known_models() {
+  std::string known;
+  for (const cera::ModelInfo* m : cera::ModelRegistry::builtin().list()) known += (known.empty() ? "" : ", ") + m->name;
+  return known;
+}
 
 class TempDir {
  public:

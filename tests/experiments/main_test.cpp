@@ -4,6 +4,8 @@
 #include <sys/stat.h>
 
 #include <chrono>
+#include <set>
+#include <sstream>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -53,6 +55,27 @@ TEST(CeraProgram, ACompletedEpisodeExitsZeroAndSaysWhereItsFolderIs) {
   EXPECT_EQ(out.rfind("completed: short (office, curiosity, seed 1, lockstep): coverage ", 0), 0u) << out;
   EXPECT_NE(out.find("-> " + (dir / "ep").string() + "\n"), std::string::npos) << out;
   EXPECT_EQ(metrics_of(dir / "ep")["status"], "completed");
+}
+
+// The program links the models' library as the test programs do (whole: each model file only
+// registers itself); this proves the linked program lost none of them.
+TEST(CeraProgram, ModelsListsTheModelOfEveryModelFile) {
+  testing::TempDir dir;
+  const Process p = start({"models"}, dir.path());
+  ASSERT_EQ(p.wait(), 0) << testing::read_file(p.err);
+  std::istringstream lines(testing::read_file(p.out));
+  std::set<std::string> listed;
+  for (std::string line; std::getline(lines, line);) listed.insert(line.substr(0, line.find(' ')));
+  std::set<std::string> files, registered;
+  for (const auto& entry : std::filesystem::directory_iterator(testing::source_dir() / "src/cera/core/models"))
+    if (entry.path().extension() == ".cpp") files.insert(entry.path().filename().string());
+  std::set<std::string> registered_from;
+  for (const cera::ModelInfo* m : cera::ModelRegistry::builtin().list()) {
+    registered.insert(m->name);
+    registered_from.insert(std::filesystem::path(m->source_file).filename().string());
+  }
+  EXPECT_EQ(registered_from, files);  // this test program's registry has every file's model ...
+  EXPECT_EQ(listed, registered);      // ... and so has the program
 }
 
 TEST(CeraProgram, WithoutOutItWritesUnderResultsInTheCurrentFolder) {

@@ -244,7 +244,7 @@ TEST(ScenarioReader, OtherMalformedValuesSayWhatWasExpected) {
 
 TEST(ScenarioReader, UnknownModelNameListsTheKnownOnes) {
   EXPECT_EQ(error_of("<scenario>\n  <world mjcf=\"../models/mjcf/worlds/office.xml\"/>\n\n  <model name=\"hal9000\"/>\n</scenario>"),
-            "test.xml:4: model.name: unknown cognitive model 'hal9000' (known: curiosity, frontier, null, random)");
+            "test.xml:4: model.name: unknown cognitive model 'hal9000' (known: " + testing::known_models() + ")");
 }
 
 TEST(ScenarioReader, AWorldPathTheSystemRefusesIsAnErrorOnItsLine) {

@@ -57,7 +57,7 @@ TEST(Scenario, BadValuesAndUnknownPathsNameTheOrigin) {
   EXPECT_EQ(scenario_error([&] { set_parameter(s, "run.speed", "1", "--set run.speed"); }),
             "--set run.speed: unknown parameter 'run.speed' (cera run --help lists the parameter paths)");
   EXPECT_EQ(scenario_error([&] { set_parameter(s, "model.name", "hal", "--model"); }),
-            "--model: model.name: unknown cognitive model 'hal' (known: curiosity, frontier, null, random)");
+            "--model: model.name: unknown cognitive model 'hal' (known: " + testing::known_models() + ")");
   EXPECT_EQ(scenario_error([&] { set_parameter(s, "model.params.a.b", "1", "--set model.params.a.b"); }),
             "--set model.params.a.b: model.params.a.b: expected a parameter name of letters, digits, '_' or '-', got 'a.b'");
   // a failed setting leaves the scenario as it was

@@ -1,37 +1,27 @@
-// The built-in cognitive models. Adding a model: one class in one file under models/ that
-// defines `std::unique_ptr<CognitiveModel> make_<name>_model(ModelContext&)`, plus one line in
-// CERA_BUILTIN_MODELS below.
+// The cognitive-model registry. The built-in models register themselves from their own files
+// (src/cera/core/models/, a RegisterModel each) while the program starts.
 #include <algorithm>
 #include <stdexcept>
 
 #include "cera/cognitive_model.hpp"
 
-#define CERA_BUILTIN_MODELS(X)                                                                  \
-  X(null, "no modulation: the robot runs on reflexes and mission behaviors alone")             \
-  X(curiosity, "rule-based emotions (curiosity, fear, boredom) direct attention (paper 3.2)")  \
-  X(random, "random attention: a random nearby focus every few seconds")                       \
-  X(frontier, "not a consciousness model: classical nearest-frontier exploration (Yamauchi 1997)")
-
 namespace cera {
 
-#define CERA_DECLARE_MODEL(name, description) std::unique_ptr<CognitiveModel> make_##name##_model(ModelContext&);
-CERA_BUILTIN_MODELS(CERA_DECLARE_MODEL)
-#undef CERA_DECLARE_MODEL
-
-const ModelRegistry& ModelRegistry::builtin() {
-  static const ModelRegistry registry = [] {
-    ModelRegistry r;
-#define CERA_ADD_MODEL(name, description) r.add(#name, description, make_##name##_model);
-    CERA_BUILTIN_MODELS(CERA_ADD_MODEL)
-#undef CERA_ADD_MODEL
-    return r;
-  }();
+// Built on first use, so a model file's registration finds it whatever the order in which the
+// linker placed the files' static initializers.
+ModelRegistry& ModelRegistry::builtin_for_registration() {
+  static ModelRegistry registry;
   return registry;
 }
 
-void ModelRegistry::add(std::string name, std::string description, ModelFactory factory) {
-  if (find(name)) throw std::invalid_argument("cognitive model '" + name + "' is registered twice");
-  models_.push_back({std::move(name), std::move(description), std::move(factory)});
+const ModelRegistry& ModelRegistry::builtin() { return builtin_for_registration(); }
+
+void ModelRegistry::add(std::string name, std::string description, ModelFactory factory, std::string source_file) {
+  if (const ModelInfo* first = find(name)) {
+    const std::string where = source_file.empty() ? "" : " (" + first->source_file + " and " + source_file + ")";
+    throw std::invalid_argument("cognitive model '" + name + "' is registered twice" + where);
+  }
+  models_.push_back({std::move(name), std::move(description), std::move(factory), std::move(source_file)});
 }
 
 const ModelInfo* ModelRegistry::find(std::string_view name) const {

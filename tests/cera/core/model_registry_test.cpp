@@ -1,9 +1,12 @@
 // The cognitive-model registry (src/cera/core/model_registry.cpp) and the model parameters
-// (model_params.cpp): models found by name, unknown names and parameters rejected with
-// messages that say what is known.
+// (model_params.cpp): every model file's self-registration reaching the program, models found
+// by name, unknown names and parameters rejected with messages that say what is known.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <memory>
+#include <set>
 #include <stdexcept>
 #include <string>
 
@@ -21,17 +24,32 @@ std::string error_of(const ModelRegistry& registry, const std::string& name, Mod
   return "";
 }
 
-TEST(ModelRegistry, BuiltinListsTheFourModelsByName) {
-  const std::vector<const ModelInfo*> models = ModelRegistry::builtin().list();
-  std::vector<std::string> names;
-  for (const ModelInfo* m : models) {
-    names.push_back(m->name);
+// The proof that no registration is lost at link time (the models' static library is linked
+// whole): every file under src/cera/core/models/ registered a model in this test program.
+TEST(ModelRegistry, EveryModelFileRegistersItsModel) {
+  std::set<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(CERA_SOURCE_DIR) /
+                                                               "src/cera/core/models")) {
+    if (entry.path().extension() == ".cpp") files.insert(entry.path().filename().string());
+  }
+  ASSERT_FALSE(files.empty());
+  std::set<std::string> registered_from;
+  for (const ModelInfo* m : ModelRegistry::builtin().list()) {
+    registered_from.insert(std::filesystem::path(m->source_file).filename().string());
     EXPECT_FALSE(m->description.empty()) << m->name;
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"curiosity", "frontier", "null", "random"}));
+  EXPECT_EQ(registered_from, files);
+}
+
+TEST(ModelRegistry, ListIsSortedByName) {
+  std::vector<std::string> names;
+  for (const ModelInfo* m : ModelRegistry::builtin().list()) names.push_back(m->name);
+  ASSERT_GE(names.size(), 2u);
+  EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
 }
 
 TEST(ModelRegistry, EveryBuiltinModelIsCreatedWithItsDefaults) {
+  ASSERT_FALSE(ModelRegistry::builtin().list().empty());
   for (const ModelInfo* m : ModelRegistry::builtin().list()) {
     ModelParams params;
     EXPECT_NE(ModelRegistry::builtin().create(m->name, params, cranium::Random(1)), nullptr) << m->name;
@@ -39,8 +57,9 @@ TEST(ModelRegistry, EveryBuiltinModelIsCreatedWithItsDefaults) {
 }
 
 TEST(ModelRegistry, UnknownModelIsNamedWithTheKnownOnes) {
-  const std::string message = error_of(ModelRegistry::builtin(), "curiousity");
-  EXPECT_EQ(message, "unknown cognitive model 'curiousity' (known: curiosity, frontier, null, random)");
+  std::string known;
+  for (const ModelInfo* m : ModelRegistry::builtin().list()) known += (known.empty() ? "" : ", ") + m->name;
+  EXPECT_EQ(error_of(ModelRegistry::builtin(), "curiousity"), "unknown cognitive model 'curiousity' (known: " + known + ")");
 }
 
 TEST(ModelRegistry, UnknownParameterIsRejectedByName) {
@@ -77,12 +96,22 @@ TEST(ModelRegistry, ANewModelIsOneClassAndOneRegistration) {
   const std::unique_ptr<CognitiveModel> model = registry.create("fixed", params, cranium::Random(1));
   EXPECT_EQ(model->state(), (std::vector<std::pair<std::string, double>>{{"gain", 2.0}}));
   EXPECT_EQ(error_of(registry, "missing"), "unknown cognitive model 'missing' (known: fixed)");
+  registry.add<Fixed>("another", "a second test model");
+  EXPECT_EQ(error_of(registry, "missing"), "unknown cognitive model 'missing' (known: another, fixed)");
 }
 
-TEST(ModelRegistry, RegisteringANameTwiceIsAnError) {
+TEST(ModelRegistry, RegisteringANameTwiceIsAnErrorNamingBothFiles) {
   ModelRegistry registry;
   registry.add<Fixed>("fixed", "first");
   EXPECT_THROW(registry.add<Fixed>("fixed", "second"), std::invalid_argument);
+  const auto factory = [](ModelContext& ctx) { return std::make_unique<Fixed>(ctx); };
+  registry.add("twin", "first", factory, "models/a_model.cpp");
+  try {
+    registry.add("twin", "second", factory, "models/b_model.cpp");
+    ADD_FAILURE() << "a second 'twin' was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "cognitive model 'twin' is registered twice (models/a_model.cpp and models/b_model.cpp)");
+  }
 }
 
 TEST(ModelParams, RecordsWhatTheModelRunsWith) {

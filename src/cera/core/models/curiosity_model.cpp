@@ -16,7 +16,7 @@
 #include "cera/cognitive_model.hpp"
 #include "cera/percepts.hpp"
 
-namespace cera {
+namespace cera::curiosity_model {
 namespace {
 
 struct Candidate {
@@ -200,6 +200,7 @@ class CuriosityModel final : public CognitiveModel {
 
 }  // namespace
 
-std::unique_ptr<CognitiveModel> make_curiosity_model(ModelContext& ctx) { return std::make_unique<CuriosityModel>(ctx); }
+const RegisterModel<CuriosityModel> registered{
+    "curiosity", "rule-based emotions (curiosity, fear, boredom) direct attention (paper 3.2)"};
 
-}  // namespace cera
+}  // namespace cera::curiosity_model

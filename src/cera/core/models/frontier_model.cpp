@@ -9,7 +9,7 @@
 #include "cera/cognitive_model.hpp"
 #include "cera/occupancy_grid.hpp"
 
-namespace cera {
+namespace cera::frontier_model {
 namespace {
 
 class FrontierModel final : public CognitiveModel {
@@ -159,6 +159,7 @@ class FrontierModel final : public CognitiveModel {
 
 }  // namespace
 
-std::unique_ptr<CognitiveModel> make_frontier_model(ModelContext& ctx) { return std::make_unique<FrontierModel>(ctx); }
+const RegisterModel<FrontierModel> registered{
+    "frontier", "not a consciousness model: classical nearest-frontier exploration (Yamauchi 1997)"};
 
-}  // namespace cera
+}  // namespace cera::frontier_model

@@ -2,7 +2,7 @@
 // and on the mission layer's own behaviors (which then follow the most active novelty).
 #include "cera/cognitive_model.hpp"
 
-namespace cera {
+namespace cera::null_model {
 namespace {
 
 class NullModel final : public CognitiveModel {
@@ -13,6 +13,7 @@ class NullModel final : public CognitiveModel {
 
 }  // namespace
 
-std::unique_ptr<CognitiveModel> make_null_model(ModelContext& ctx) { return std::make_unique<NullModel>(ctx); }
+const RegisterModel<NullModel> registered{
+    "null", "no modulation: the robot runs on reflexes and mission behaviors alone"};
 
-}  // namespace cera
+}  // namespace cera::null_model

@@ -2,7 +2,7 @@
 // random place around the robot. A control condition: any model worth studying should beat it.
 #include "cera/cognitive_model.hpp"
 
-namespace cera {
+namespace cera::random_model {
 namespace {
 
 class RandomModel final : public CognitiveModel {
@@ -39,6 +39,7 @@ class RandomModel final : public CognitiveModel {
 
 }  // namespace
 
-std::unique_ptr<CognitiveModel> make_random_model(ModelContext& ctx) { return std::make_unique<RandomModel>(ctx); }
+const RegisterModel<RandomModel> registered{
+    "random", "random attention: a random nearby focus every few seconds"};
 
-}  // namespace cera
+}  // namespace cera::random_model

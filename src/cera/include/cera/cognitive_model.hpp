@@ -7,11 +7,13 @@
 // answers with context commands (a contextual J-index: where attention points) and workspace
 // parameter commands. Agent, mission and environment stay fixed; only the model changes.
 //
-// A new model is one class in one file plus one registration line in models/model_registry.cpp.
+// A new model is one file under src/cera/core/models/ holding its class, in a namespace of its
+// own, and its registration: `const RegisterModel<MyModel> registered{"name", "description"};`.
 #include <functional>
 #include <map>
 #include <memory>
 #include <optional>
+#include <source_location>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -91,14 +93,16 @@ struct ModelInfo {
   std::string name;
   std::string description;
   ModelFactory factory;
+  std::string source_file;                      // where a built-in model registered itself
 };
 
 class ModelRegistry {
  public:
-  // The registry with every built-in model (see models/model_registry.cpp).
+  // The registry with every built-in model: those whose files registered themselves.
   static const ModelRegistry& builtin();
 
-  void add(std::string name, std::string description, ModelFactory factory);
+  // Throws std::invalid_argument for a name already registered (naming both files).
+  void add(std::string name, std::string description, ModelFactory factory, std::string source_file = {});
   template <class Model>
   void add(std::string name, std::string description) {
     add(std::move(name), std::move(description),
@@ -113,7 +117,27 @@ class ModelRegistry {
                                          cranium::Random random) const;
 
  private:
+  template <class Model>
+  friend class RegisterModel;
+  static ModelRegistry& builtin_for_registration();
+
   std::vector<ModelInfo> models_;
+};
+
+// A built-in model's registration, at namespace scope in the model's own file:
+//   const RegisterModel<WanderlustModel> registered{"wanderlust", "attends to the first novelty"};
+// It runs while the program starts. The models' library is linked whole into every program
+// (src/cera/CMakeLists.txt), since nothing else refers to a model file and a static library's
+// unreferenced files are otherwise dropped by the linker.
+template <class Model>
+class RegisterModel {
+ public:
+  RegisterModel(std::string name, std::string description,
+                std::source_location where = std::source_location::current()) {
+    ModelRegistry::builtin_for_registration().add(
+        std::move(name), std::move(description), [](ModelContext& ctx) { return std::make_unique<Model>(ctx); },
+        where.file_name());
+  }
 };
 
 }  // namespace cera
