@@ -71,6 +71,17 @@ add_subdirectory(src/cera)
 add_subdirectory(src/robots)
 add_subdirectory(render)
 add_subdirectory(src/experiments)
+# The Python package `cera` (python/). Not in ThreadSanitizer trees: TSan's runtime cannot be
+# loaded into Debian's uninstrumented python3 (ASan's can, preloaded: tests/python).
+if(CERA_SANITIZER STREQUAL "thread")
+  set(cera_python_default OFF)
+else()
+  set(cera_python_default ON)
+endif()
+option(CERA_BUILD_PYTHON "Build the Python package cera (pybind11, /usr/bin/python3)" ${cera_python_default})
+if(CERA_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 option(CERA_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(CERA_BUILD_BENCH "Build the benchmarks in bench/" ON)

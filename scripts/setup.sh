@@ -12,6 +12,7 @@ packages=(
   clang libclang-rt-14-dev  # the fuzz targets (libFuzzer)
   lld                       # the linker the build uses where installed
   slurm-wlm munge           # the Slurm test (label slurm) starts a one-node cluster
+  pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest  # the Python package, its tests
 )
 
 # The MCAP test's independent reader (tests/mcap, npm package @mcap/core) needs node and npm. A

@@ -19,3 +19,7 @@ endif()
 # the README's Slurm job array on a one-node cluster started here (label slurm; skipped, with the
 # reason, where the daemons cannot start)
 add_subdirectory(slurm)
+# the Python package's pytest suites (label python)
+if(TARGET cera_python)
+  add_subdirectory(python)
+endif()

@@ -1,0 +1,28 @@
+# The Python package `cera` (python/cera/) and its extension cera._cera (pybind11), built against
+# Debian's /usr/bin/python3 whatever python3 comes first on PATH. The package is assembled in
+# <build>/python/cera, so `PYTHONPATH=<build>/python` imports it from a build tree.
+set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the cera package is built for")
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.10 CONFIG REQUIRED)
+
+# The extension is a shared object: every static library it links must be position-independent.
+set_target_properties(cranium tracing mcap_writer cera_content cera_physical cera_mission cera_core cera_models
+                      robots experiments PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+set(CERA_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/cera)
+pybind11_add_module(cera_python MODULE src/cera_module.cpp)
+target_link_libraries(cera_python PRIVATE experiments)
+set_target_properties(cera_python PROPERTIES OUTPUT_NAME _cera LIBRARY_OUTPUT_DIRECTORY ${CERA_PYTHON_PACKAGE_DIR})
+
+# the package's Python files beside the extension (copied at build time: an edit needs a build)
+file(GLOB cera_python_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cera/*.py)
+set(cera_python_copies)
+foreach(file ${cera_python_files})
+  get_filename_component(name ${file} NAME)
+  add_custom_command(OUTPUT ${CERA_PYTHON_PACKAGE_DIR}/${name}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${file} ${CERA_PYTHON_PACKAGE_DIR}/${name}
+    DEPENDS ${file})
+  list(APPEND cera_python_copies ${CERA_PYTHON_PACKAGE_DIR}/${name})
+endforeach()
+add_custom_target(cera_python_files ALL DEPENDS ${cera_python_copies})
+add_dependencies(cera_python cera_python_files)

@@ -1,0 +1,19 @@
+# The Python package's pytest suites (label python): one CTest test per file, run by the Python
+# the package is built for, importing the package from this build tree.
+# CERA_BINARY: the program, for tests that compare cera.run with `cera run`
+set(python_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "CERA_BINARY=$<TARGET_FILE:cera_cli>")
+if(CERA_SANITIZER STREQUAL "address")
+  # The extension is instrumented, python3 is not: ASan's runtime must be loaded first. Python's
+  # own allocations are still live at its exit, which LeakSanitizer would report as leaks.
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                  OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+  list(APPEND python_env "LD_PRELOAD=${asan_runtime}" "ASAN_OPTIONS=detect_leaks=0")
+endif()
+file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
+foreach(file ${python_tests})
+  get_filename_component(name ${file} NAME_WE)
+  add_test(NAME python.${name}
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(python.${name} PROPERTIES LABELS python TIMEOUT 300 ENVIRONMENT "${python_env}")
+endforeach()
