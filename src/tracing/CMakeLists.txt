@@ -7,6 +7,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_library(tracing
   src/competition.cpp
+  src/item_post.cpp
   src/line_head.cpp
   src/provenance.cpp
   src/trace_file_writer.cpp

@@ -3,13 +3,11 @@
 #include <cstdio>
 #include <unordered_set>
 
-#include <nlohmann/json.hpp>
+#include "tracing/item_post.hpp"
 
 namespace tracing {
 
 namespace {
-
-using nlohmann::json;
 
 struct Builder {
   const TraceReader& trace;
@@ -41,23 +39,15 @@ struct Builder {
 
   // The node's fields from its post line, and its sources' ids into `from`.
   void fill(ProvenanceNode& n, std::vector<std::uint64_t>* from) {
-    const std::optional<std::string> line = trace.find_post(n.id);
-    n.found = line.has_value();
-    if (!line) return;
-    try {
-      const json j = json::parse(*line);
-      n.t = j.at("t").get<TimeMs>();
-      n.workspace = j.at("ws").get<std::string>();
-      n.type = j.at("type").get<std::string>();
-      n.by = j.at("by").get<std::string>();
-      n.activation = j.at("activation").is_number() ? j.at("activation").get<double>() : 0.0;
-      if (from) {
-        for (const json& f : j.at("from")) from->push_back(f.get<std::uint64_t>());
-      }
-    } catch (const json::exception& e) {
-      throw TraceError(trace.trace_path().string() + ": the post of item " + std::to_string(n.id) +
-                       ": expected the documented fields (" + e.what() + ")");
-    }
+    std::optional<ItemPost> post = read_post(trace, n.id);
+    n.found = post.has_value();
+    if (!post) return;
+    n.t = post->t;
+    n.workspace = std::move(post->workspace);
+    n.type = std::move(post->type);
+    n.by = std::move(post->by);
+    n.activation = post->activation;
+    if (from) *from = std::move(post->from);
   }
 };
 

@@ -1,0 +1,34 @@
+#pragma once
+// An item's post line (cranium/trace.hpp, "ev":"post") read into its fields: what tools show of
+// an item (its type, producer, activation at commit, signal, referents) and its provenance ids.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "tracing/trace_reader.hpp"
+
+namespace tracing {
+
+struct ItemPost {
+  std::uint64_t id = 0;
+  TimeMs t = 0;
+  std::string workspace;
+  std::string type;
+  std::string by;                              // the producer
+  double activation = 0.0;                     // at commit (0 when the trace has null)
+  std::string signal;                          // "match", "mismatch", "novelty"; empty: none
+  std::vector<std::uint64_t> from;             // the sources' ids
+  std::vector<std::array<double, 3>> j;        // the referents
+};
+
+// nullopt when `line` is not a post line; TraceError ("the post of item ID at t = T ms: expected
+// ...") when it is one but lacks a documented field.
+std::optional<ItemPost> parse_post(std::string_view line);
+
+// The post of item `id` (TraceReader::find_post), parsed; TraceError names the trace file.
+std::optional<ItemPost> read_post(const TraceReader& trace, std::uint64_t id);
+
+}  // namespace tracing
