@@ -8,6 +8,7 @@
 
 #include "experiments/episode.hpp"
 #include "experiments/sweep.hpp"
+#include "report_command.hpp"
 #include "sweep_command.hpp"
 #include "trace_commands.hpp"
 #include "scenario_values.hpp"
@@ -22,7 +23,7 @@ constexpr int kFailed = 3;
 const char* const kUsage =
     "usage: cera run [SCENARIO] [--out DIR] [--seed N] [--duration S] [--model NAME]\n"
     "                [--mode lockstep|fast|realtime] [--workers N] [--trace LEVEL] [--no-video]\n"
-    "                [--set PATH=VALUE]...\n"
+    "                [--no-report] [--set PATH=VALUE]...\n"
     "       cera sweep SWEEP.xml [--out DIR] [-j N] [--shard K/N] [--resume]\n"
     "       cera sweep --merge DIR\n"
     "       cera compare [SCENARIO] [--models A,B,...] [--seeds LIST] [--out DIR] [-j N]\n"
@@ -30,6 +31,7 @@ const char* const kUsage =
     "                [--set PATH=VALUE]...\n"
     "       cera trace DIR --at T | --why ID | --type TYPE [--from T0] [--to T1]\n"
     "       cera export DIR --mcap OUT.mcap\n"
+    "       cera report DIR\n"
     "       cera models\n"
     "       cera help\n";
 
@@ -50,7 +52,7 @@ std::string help_text() {
   text +=
       "\n"
       "cera run: runs one episode and writes its folder (scenario.xml, trace.jsonl.zst and trace.index.json, coverage.csv,\n"
-      "map.png, coverage.png, video.mp4, metrics.json last). SCENARIO is a file or the name of a\n"
+      "map.png, coverage.png, video.mp4, report.html unless --no-report, metrics.json last). SCENARIO is a file or the name of a\n"
       "built-in scenario (" + builtin_scenarios_dir().string() + "/NAME.xml); default: default.xml.\n"
       "Flags override the scenario; --set PATH=VALUE sets any parameter by its path:\n";
   for (const std::string& path : parameter_paths()) text += "  " + path + "\n";
@@ -69,6 +71,11 @@ std::string help_text() {
           "item ID down to raw sensor items; --type TYPE the lines of that event or item type (JSON lines),\n"
           "between --from T0 and --to T1. cera export: the trace as an MCAP file (Foxglove, Lichtblick).\n"
           "Exit codes of trace and export: 0, 2 bad input (a missing or truncated trace or index).\n"
+          "cera report: writes DIR/report.html, a page that opens from the file system: for an episode, its\n"
+          "video with a timeline of the mind (coverage, model state, attention, behaviors, bumps and reflexes,\n"
+          "signals, context commands), each workspace's competition, the explicit content, the model's output\n"
+          "and provenance trees; for a sweep or comparison folder, its tables, plots and links to each episode's\n"
+          "report. Episodes, sweeps and comparisons write it themselves. Exit codes: 0, 2 bad input, 3 unwritable.\n"
           "cera models: lists the cognitive models.\n";
   return text;
 }
@@ -99,7 +106,7 @@ void crash_if_asked(const Scenario& scenario) {
 
 CommandLine parse_command_line(const std::vector<std::string>& args) {
   CommandLine c;
-  if (args.empty()) throw UsageError("no command given (expected run, sweep, compare, trace, export, models or help)");
+  if (args.empty()) throw UsageError("no command given (expected run, sweep, compare, trace, export, report, models or help)");
   const std::string& command = args[0];
   if (command == "help" || command == "--help" || command == "-h") return c;
   if (command == "models") {
@@ -114,7 +121,7 @@ CommandLine parse_command_line(const std::vector<std::string>& args) {
   } else if (command == "compare") {
     c.command = CommandLine::Command::compare;
   } else {
-    throw UsageError("unknown command '" + command + "' (expected run, sweep, compare, trace, export, models or help)");
+    throw UsageError("unknown command '" + command + "' (expected run, sweep, compare, trace, export, report, models or help)");
   }
   const bool run = c.command == CommandLine::Command::run;
   const bool sweep = c.command == CommandLine::Command::sweep;
@@ -196,6 +203,12 @@ CommandLine parse_command_line(const std::vector<std::string>& args) {
       }
       continue;
     }
+    if (flag == "--no-report") {
+      if (!run) throw unknown();
+      if (inline_value) throw UsageError("--no-report takes no value");
+      c.report = false;
+      continue;
+    }
     if (flag == "--no-video") {
       if (sweep) throw unknown();
       if (inline_value) throw UsageError("--no-video takes no value");
@@ -258,8 +271,9 @@ Scenario scenario_for(const CommandLine& command, const cera::ModelRegistry& mod
 }
 
 int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, const std::atomic<bool>* stop) {
-  if (!args.empty() && (args[0] == "trace" || args[0] == "export")) {  // their own arguments
+  if (!args.empty() && (args[0] == "trace" || args[0] == "export" || args[0] == "report")) {  // their own arguments
     const std::vector<std::string> rest(args.begin() + 1, args.end());
+    if (args[0] == "report") return detail::run_report_command(rest, out, err);
     return args[0] == "trace" ? detail::run_trace_command(rest, out, err) : detail::run_export_command(rest, out, err);
   }
   CommandLine command;
@@ -291,6 +305,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     EpisodeOptions options;
     options.out_dir = command.out_dir ? *command.out_dir : default_out_dir(scenario);
     options.stop = stop;
+    options.write_report = command.report;
     const EpisodeResult r = run_episode(scenario, options);
     const EpisodeMetrics& m = r.metrics;
     out << m.status << ": " << m.scenario << " (" << m.world << ", " << m.model << ", seed " << m.seed << ", " << m.mode

@@ -13,6 +13,7 @@
 #include "cera/agent.hpp"
 #include "episode_events.hpp"
 #include "episode_expectations.hpp"
+#include "episode_report.hpp"
 #include "episode_setup.hpp"
 #include "episode_trace.hpp"
 #include "episode_video.hpp"
@@ -34,7 +35,7 @@ constexpr TimeMs kCoveragePeriodMs = 1000;  // coverage.csv: one row per simulat
 constexpr TimeMs kPathPeriodMs = 100;       // the robot's believed path, for map.png and the video
 
 const char* const kOutputs[] = {"metrics.json", "scenario.xml", "trace.jsonl", "trace.jsonl.zst", "trace.index.json",
-                                "coverage.csv", "map.png",      "coverage.png", "video.mp4"};
+                                "coverage.csv", "map.png",      "coverage.png", "video.mp4", "report.html"};
 
 // Clears what an earlier episode left in the folder, metrics.json first, so that no reader
 // takes the old files for this episode's.
@@ -285,6 +286,8 @@ class Episode {
         m.message += " (" + failed + ")";
       }
     }
+    m.wall_time_s = std::chrono::duration<double>(Clock::now() - started_).count();
+    if (options_.write_report) detail::write_report_of_episode(dir_, m);  // shows the wall time so far
     m.wall_time_s = std::chrono::duration<double>(Clock::now() - started_).count();
     write_file_atomically(dir_ / "metrics.json", to_json(m));  // last: the folder is complete
     return out;

@@ -26,6 +26,8 @@ std::string last_line(const std::string& text) {
   return text.substr(begin == std::string::npos ? 0 : begin + 1, end - (begin == std::string::npos ? 0 : begin + 1) + 1);
 }
 
+}  // namespace
+
 std::vector<CoveragePoint> read_coverage(const std::filesystem::path& file) {
   std::vector<CoveragePoint> points;
   std::ifstream in(file);
@@ -42,8 +44,6 @@ std::vector<CoveragePoint> read_coverage(const std::filesystem::path& file) {
   }
   return points;
 }
-
-}  // namespace
 
 bool is_complete_status(const std::string& status) { return status == "completed" || status == "failed_expectations"; }
 

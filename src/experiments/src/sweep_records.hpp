@@ -22,6 +22,9 @@ struct CoveragePoint {
   double coverage = 0.0;
 };
 
+// coverage.csv's rows; a torn file gives the rows before the tear, a missing one none.
+std::vector<CoveragePoint> read_coverage(const std::filesystem::path& file);
+
 struct EpisodeRecord {
   std::string status;       // metrics.json's, else exit.json's (exit_status), else missing
   std::string message;

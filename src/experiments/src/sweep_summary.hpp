@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "experiments/report.hpp"
 #include "experiments/sweep.hpp"
 #include "sweep_records.hpp"
 
@@ -27,8 +28,8 @@ struct SweepResults {
 // Reads dir/sweep.xml and every episode's folder. Throws ScenarioError without sweep.xml.
 SweepResults read_results(const std::filesystem::path& dir);
 
-// summary.csv, aggregate.csv and the plots into `dir` (sweep_merge.cpp).
-void write_results(const SweepResults& results, const std::filesystem::path& dir);
+// summary.csv, aggregate.csv, the plots and report.html into `dir` (sweep_merge.cpp).
+ReportFile write_results(const SweepResults& results, const std::filesystem::path& dir);
 
 std::string summary_csv(const SweepResults& results);
 std::string aggregate_csv(const SweepResults& results);

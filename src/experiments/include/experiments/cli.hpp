@@ -3,7 +3,7 @@
 //
 //   cera run [SCENARIO] [--out DIR] [--seed N] [--duration S] [--model NAME]
 //            [--mode lockstep|fast|realtime] [--workers N] [--trace LEVEL] [--no-video]
-//            [--set PATH=VALUE]...
+//            [--no-report] [--set PATH=VALUE]...
 //   cera sweep SWEEP.xml [--out DIR] [-j N] [--shard K/N] [--resume]
 //   cera sweep --merge DIR
 //   cera compare [SCENARIO] [--models A,B,...] [--seeds LIST] [--out DIR] [-j N]
@@ -11,6 +11,7 @@
 //                [--set PATH=VALUE]...
 //   cera trace DIR --at T | --why ID | --type TYPE [--from T0] [--to T1]
 //   cera export DIR --mcap OUT.mcap
+//   cera report DIR
 //   cera models
 //   cera help
 //
@@ -58,6 +59,7 @@ struct CommandLine {
   std::optional<std::string> scenario;             // run, compare: a file or a built-in name
   std::optional<std::filesystem::path> out_dir;    // run, sweep, compare: --out
   std::vector<ParameterOverride> overrides;        // run, compare: in the order given
+  bool report = true;                              // run: write report.html (--no-report)
 
   std::optional<std::filesystem::path> sweep_file; // sweep
   std::optional<std::filesystem::path> merge_dir;  // sweep --merge

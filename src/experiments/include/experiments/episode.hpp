@@ -9,6 +9,7 @@
 //   map.png        the robot's own map with its path (render module)
 //   coverage.png   coverage against time (render module)
 //   video.mp4      unless the scenario disables video (render module)
+//   report.html    the episode report, when EpisodeOptions::write_report (report.hpp)
 //   metrics.json   written last: its presence means the folder is complete (metrics.hpp)
 //
 // Each file is written under a temporary name and renamed when complete (output_files.hpp).
@@ -55,6 +56,9 @@ struct EpisodeOptions {
   // Called once the physics loop exists, before it runs: schedule events on it (fault
   // injection, scripted disturbances, tests).
   std::function<void(robots::PhysicsLoop&)> before_run;
+  // Write report.html (experiments/report.hpp) before metrics.json; a report that fails is a
+  // warning in metrics.json, never the episode's failure. `cera run` does unless --no-report.
+  bool write_report = false;
 };
 
 struct EpisodeResult {

@@ -1,0 +1,480 @@
+#include "report_data.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include <tinyxml2.h>
+
+#include "sweep_records.hpp"
+#include "tracing/competition.hpp"
+#include "tracing/item_post.hpp"
+#include "tracing/trace_reader.hpp"
+
+namespace experiments::detail {
+
+namespace {
+
+using nlohmann::json;
+using tracing::LineHead;
+using tracing::TimeMs;
+
+constexpr TimeMs kPeriodMs = 100;
+constexpr int kLocalBits = 48;                       // cranium: the workspace id is above these
+constexpr std::uint64_t kLocalMask = (std::uint64_t{1} << kLocalBits) - 1;
+constexpr std::uint64_t kExactInJavaScript = std::uint64_t{1} << 53;
+
+double rounded(double v, double per_unit) { return std::round(v * per_unit) / per_unit; }
+
+// The value as "%.4g" shows it: the page prints it with the same four digits.
+double significant4(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return std::strtod(buf, nullptr);
+}
+
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A string field's value in a line, found by its key (the first occurrence: the documented
+// fields come before any payload); empty if absent.
+std::string_view string_field(std::string_view line, std::string_view key) {
+  const std::string pattern = "\"" + std::string(key) + "\":\"";
+  const std::size_t at = line.find(pattern);
+  if (at == std::string_view::npos) return {};
+  const std::size_t begin = at + pattern.size();
+  const std::size_t end = line.find('"', begin);
+  return end == std::string_view::npos ? std::string_view() : line.substr(begin, end - begin);
+}
+
+class Strings {
+ public:
+  int of(std::string_view s) {
+    const auto it = index_.find(std::string(s));
+    if (it != index_.end()) return it->second;
+    list_.emplace_back(s);
+    return index_[list_.back()] = static_cast<int>(list_.size() - 1);
+  }
+  json to_json() const { return list_; }
+
+ private:
+  std::vector<std::string> list_;
+  std::unordered_map<std::string, int> index_;
+};
+
+// The line kept for each tick: the nearest (or the latest at or before it), as text until the end.
+struct Kept {
+  TimeMs t = 0;
+  std::string line;
+  bool set = false;
+};
+
+class Extractor {
+ public:
+  Extractor(const tracing::TraceReader& trace, TimeMs end_ms)
+      : trace_(trace), end_ms_(end_ms), ticks_(static_cast<std::size_t>(end_ms / kPeriodMs) + 1), poses_(ticks_) {}
+
+  void line(std::string_view text, const LineHead& h) {
+    if (h.id) workspace_base(h.ws, *h.id);
+    if (h.ev == "post") return post(text, h);
+    if (h.ev == "competition") return competition(text, h);
+    if (h.ws == "core") return core(text, h);
+    if (h.ev == "context") return context(text, h);
+    if (h.ev == "params") return params(text, h);
+    if (h.ws == "episode" && h.ev == "map") return map(text, h);
+  }
+
+  json finish() {
+    json out;
+    out["end_ms"] = end_ms_;
+    out["period_ms"] = kPeriodMs;
+    out["ticks"] = ticks_;
+    out["pose"] = pose_series();
+    out["state_names"] = state_names_;
+    for (json& s : state_) s.get_ref<json::array_t&>().resize(state_names_.size() + 1);  // names seen later
+    out["state"] = std::move(state_);
+    out["attention"] = std::move(attention_);
+    out["params"] = std::move(params_);
+    out["context"] = std::move(context_);
+    for (const auto& [id, open] : open_simple_) behaviors_.push_back({open.first, end_ms_, "simple", open.second, "running"});
+    for (const auto& [id, open] : open_mission_) behaviors_.push_back({open.first, end_ms_, "mission", open.second, "running"});
+    out["behaviors"] = std::move(behaviors_);
+    out["bumps"] = std::move(bumps_);
+    out["reflexes"] = std::move(reflexes_);
+    out["signals"] = {{"mismatch", signal_counts("mismatch")}, {"novelty", signal_counts("novelty")}};
+    out["maps"] = std::move(maps_);
+    std::vector<std::uint64_t> winners;
+    out["competitions"] = competition_series(winners);
+    out["explicit_content"] = "mission";
+    bool complete = true;
+    out["items"] = items(winners, complete);
+    out["items_complete"] = complete;
+    json bases = json::object();
+    for (const auto& [ws, base] : bases_) bases[ws] = base;
+    out["workspaces"] = std::move(bases);
+    out["strings"] = strings_.to_json();
+    return out;
+  }
+
+ private:
+  static json parse(std::string_view text, const LineHead& h) {
+    json j = json::parse(text, nullptr, false);
+    if (j.is_discarded()) throw std::invalid_argument("a " + std::string(h.ev) + " line at t = " + std::to_string(h.t) + " ms: expected JSON");
+    return j;
+  }
+
+  void workspace_base(std::string_view ws, std::uint64_t id) {
+    if (bases_.find(ws) == bases_.end()) bases_.emplace(std::string(ws), id & ~kLocalMask);
+  }
+
+  std::size_t tick_at_or_after(TimeMs t) const {
+    return static_cast<std::size_t>(std::max<TimeMs>(0, (t + kPeriodMs - 1) / kPeriodMs));
+  }
+
+  void post(std::string_view text, const LineHead& h) {
+    const std::string_view type = tracing::item_type(text, h);
+    const std::string_view by = string_field(text, "by");
+    if (by.starts_with("link:")) return;  // a copy: the original tells it
+    if (const std::string_view signal = string_field(text, "signal"); signal == "mismatch" || signal == "novelty") {
+      std::vector<int>& counts = signals_[std::string(signal)];
+      const auto second = static_cast<std::size_t>(std::max<TimeMs>(0, h.t / 1000));
+      if (counts.size() <= second) counts.resize(second + 1, 0);
+      ++counts[second];
+    }
+    if (type == "body_state") {
+      const std::size_t k = tick_at_or_after(h.t);
+      if (k < poses_.size() && (!poses_[k].set || h.t >= poses_[k].t)) poses_[k] = {h.t, std::string(text), true};
+    } else if (type == "raw_bumper_contact") {
+      const json d = parse(text, h).at("data");
+      if (d.at("pressed").get<bool>()) bumps_.push_back({h.t, d.at("panel")});
+    } else if (type == "simple_behavior" && h.ws == "physical") {
+      const json d = parse(text, h).at("data");
+      const std::string priority = d.at("priority").get<std::string>();
+      if (priority != "mission") reflexes_.push_back({h.t, d.at("kind"), priority});
+    } else if (type == "behavior_status" && h.ws == "physical") {
+      const json d = parse(text, h).at("data");
+      behavior_change(open_simple_, "simple", d.at("behavior").get<std::uint64_t>(), d.at("kind").get<std::string>(),
+                      d.at("outcome").get<std::string>(), h.t);
+    } else if (type == "mission_behavior") {
+      const json d = parse(text, h).at("data");
+      mission_labels_[*h.id] = d.at("kind").get<std::string>() + (d.value("from_attention", false) ? " (attention)" : " (novelty)");
+    } else if (type == "mission_status") {
+      const json d = parse(text, h).at("data");
+      const std::uint64_t behavior = d.at("mission_behavior").get<std::uint64_t>();
+      const auto label = mission_labels_.find(behavior);
+      behavior_change(open_mission_, "mission", behavior, label == mission_labels_.end() ? "mission behavior" : label->second,
+                      d.at("outcome").get<std::string>(), h.t);
+    }
+  }
+
+  // A behavior's band opens when it starts and closes at its first other outcome.
+  void behavior_change(std::map<std::uint64_t, std::pair<TimeMs, std::string>>& open, const char* layer,
+                       std::uint64_t behavior, const std::string& label, const std::string& outcome, TimeMs t) {
+    const auto it = open.find(behavior);
+    if (outcome == "started") {
+      if (it == open.end()) open.emplace(behavior, std::pair(t, label));
+      return;
+    }
+    if (it == open.end()) return;
+    behaviors_.push_back({it->second.first, t, layer, it->second.second, outcome});
+    open.erase(it);
+  }
+
+  void competition(std::string_view text, const LineHead& h) {
+    std::vector<Kept>& kept = competitions_[std::string(h.ws)];
+    if (kept.empty()) kept.resize(ticks_);
+    const TimeMs below = h.t / kPeriodMs;
+    for (TimeMs k = below; k <= below + 1; ++k) {
+      if (k < 0 || static_cast<std::size_t>(k) >= ticks_) continue;
+      const TimeMs d = std::llabs(h.t - k * kPeriodMs);
+      if (d * 2 > kPeriodMs) continue;
+      Kept& slot = kept[static_cast<std::size_t>(k)];
+      const TimeMs ds = std::llabs(slot.t - k * kPeriodMs);
+      if (!slot.set || d < ds || (d == ds && h.t < slot.t)) slot = {h.t, std::string(text), true};
+    }
+  }
+
+  void core(std::string_view text, const LineHead& h) {
+    const json j = parse(text, h);
+    if (const auto s = j.find("state"); s != j.end() && s->is_object()) {
+      json row = json::array({h.t});
+      row.get_ref<json::array_t&>().resize(state_names_.size() + 1);
+      for (const auto& [name, value] : s->items()) {
+        auto at = std::find(state_names_.begin(), state_names_.end(), name);
+        if (at == state_names_.end()) {
+          state_names_.push_back(name);
+          row.push_back(nullptr);
+          at = state_names_.end() - 1;
+        }
+        row[static_cast<std::size_t>(at - state_names_.begin()) + 1] = value.is_number() ? json(rounded(value.get<double>(), 1000)) : json();
+      }
+      state_.push_back(std::move(row));
+    }
+    if (h.ev != "attention") return;
+    const json& target = j.at("target");
+    attention_.push_back({h.t, rounded(target.at(0).get<double>(), 100), rounded(target.at(1).get<double>(), 100),
+                          strings_.of(j.value("reason", "")), nullptr, nullptr});
+    pending_kernel_ = attention_.size() - 1;
+  }
+
+  // The mission workspace's context command after an attention line gives its kernel.
+  void context(std::string_view text, const LineHead& h) {
+    context_.push_back({h.t, h.ws});
+    if (h.ws != "mission" || !pending_kernel_) return;
+    const json j = parse(text, h);
+    json& a = attention_[*pending_kernel_];
+    a[4] = j.value("kernel", "");
+    a[5] = j.value("scale", json());
+    pending_kernel_.reset();
+  }
+
+  void params(std::string_view text, const LineHead& h) {
+    json j = parse(text, h);
+    for (const char* key : {"t", "ws", "ev"}) j.erase(key);
+    params_.push_back({h.t, h.ws, std::move(j)});
+  }
+
+  void map(std::string_view text, const LineHead& h) {
+    const json j = parse(text, h);
+    maps_.push_back({h.t, j.at("origin").at(0), j.at("origin").at(1), j.at("resolution"), j.at("width"), j.at("height"),
+                     j.at("cells")});
+  }
+
+  json pose_series() const {
+    json out = json::array();
+    std::array<double, 3> last{0.0, 0.0, 0.0};
+    std::optional<std::size_t> first;
+    for (std::size_t k = 0; k < poses_.size() && !first; ++k) first = poses_[k].set ? std::optional(k) : std::nullopt;
+    if (first) last = pose_of(poses_[*first]);  // before the first body state: where it was then
+    for (const Kept& p : poses_) {
+      if (p.set) last = pose_of(p);
+      out.push_back(rounded(last[0], 100));
+      out.push_back(rounded(last[1], 100));
+      out.push_back(rounded(last[2], 100));
+    }
+    return out;
+  }
+
+  static std::array<double, 3> pose_of(const Kept& k) {
+    const json j = json::parse(k.line);
+    const json& pose = j.at("data").at("pose");
+    return {pose.at(0).get<double>(), pose.at(1).get<double>(), pose.at(2).get<double>()};
+  }
+
+  json signal_counts(const std::string& signal) const {
+    const auto it = signals_.find(signal);
+    std::vector<int> counts = it == signals_.end() ? std::vector<int>() : it->second;
+    counts.resize(static_cast<std::size_t>(end_ms_ / 1000) + 1, 0);
+    return counts;
+  }
+
+  // An id as the page reads it inside a record of workspace `base`.
+  json compact(std::uint64_t id, std::uint64_t base) const {
+    if ((id & ~kLocalMask) == base && base != 0) return id & kLocalMask;
+    if (id >= kExactInJavaScript) throw std::runtime_error("item id " + std::to_string(id) + ": too large for the report's JavaScript numbers");
+    return std::to_string(id);
+  }
+
+  std::uint64_t base_of(const std::string& ws) const {
+    const auto it = bases_.find(ws);
+    return it == bases_.end() ? 0 : it->second;
+  }
+
+  json competition_series(std::vector<std::uint64_t>& winners) {
+    json out = json::object();
+    for (auto& [ws, kept] : competitions_) {
+      const std::uint64_t base = base_of(ws);
+      json records = json::array();
+      for (Kept& k : kept) {
+        if (!k.set) {
+          records.push_back(nullptr);
+          continue;
+        }
+        const tracing::Competition c = *tracing::parse_competition(k.line);
+        json w = json::array();
+        for (const std::uint64_t id : c.winners) {
+          w.push_back(compact(id, base));
+          winners.push_back(id);
+        }
+        json types = json::array();
+        for (const tracing::CompetingType& t : c.candidates) {
+          json best = json::array();
+          for (const tracing::Candidate& b : t.best) {
+            best.push_back(compact(b.id, base));
+            best.push_back(b.activation);
+          }
+          types.push_back({strings_.of(t.type), t.count, std::move(best)});
+        }
+        json context = json::array();
+        for (const auto& r : c.context) context.push_back({rounded(r[0], 100), rounded(r[1], 100)});
+        records.push_back({c.t, c.threshold, std::move(w), std::move(types), std::move(context)});
+        k.line.clear();
+        k.line.shrink_to_fit();
+      }
+      out[ws] = std::move(records);
+    }
+    return out;
+  }
+
+  // The winners' posts and, transitively, their sources' (provenance.hpp's walk, every branch).
+  json items(const std::vector<std::uint64_t>& roots, bool& complete) {
+    json out = json::object();
+    std::unordered_set<std::uint64_t> seen;
+    std::deque<std::uint64_t> queue;
+    for (const std::uint64_t id : roots) {
+      if (seen.insert(id).second) queue.push_back(id);
+    }
+    std::size_t stored = 0;
+    while (!queue.empty()) {
+      const std::uint64_t id = queue.front();
+      queue.pop_front();
+      if (stored >= kMaxReportItems) {
+        complete = false;
+        break;
+      }
+      const std::optional<tracing::ItemPost> p = tracing::read_post(trace_, id);
+      if (!p) continue;  // the page says so, as `cera trace --why` does
+      const std::uint64_t base = id & ~kLocalMask;
+      json from = json::array();
+      for (const std::uint64_t f : p->from) {
+        from.push_back(compact(f, base));
+        if (seen.insert(f).second) queue.push_back(f);
+      }
+      json j = p->j.empty() ? json() : json::array({rounded(p->j[0][0], 100), rounded(p->j[0][1], 100)});
+      json signal = p->signal.empty() ? json() : json(strings_.of(p->signal));
+      if (base_of(p->workspace) != base) bases_.emplace(p->workspace, base);
+      out[p->workspace][std::to_string(id & kLocalMask)] = {p->t, strings_.of(p->type), strings_.of(p->by),
+                                                             significant4(p->activation), std::move(from), std::move(signal),
+                                                             std::move(j)};
+      ++stored;
+    }
+    return out;
+  }
+
+  const tracing::TraceReader& trace_;
+  TimeMs end_ms_;
+  std::size_t ticks_;
+  Strings strings_;
+  std::map<std::string, std::uint64_t, std::less<>> bases_;
+  std::vector<Kept> poses_;
+  std::map<std::string, std::vector<Kept>> competitions_;
+  std::vector<std::string> state_names_;
+  json state_ = json::array();
+  json attention_ = json::array();
+  std::optional<std::size_t> pending_kernel_;
+  json params_ = json::array();
+  json context_ = json::array();
+  json behaviors_ = json::array();
+  std::map<std::uint64_t, std::pair<TimeMs, std::string>> open_simple_, open_mission_;
+  std::unordered_map<std::uint64_t, std::string> mission_labels_;
+  json bumps_ = json::array();
+  json reflexes_ = json::array();
+  std::map<std::string, std::vector<int>> signals_;
+  json maps_ = json::array();
+};
+
+json trace_summary(const std::filesystem::path& dir) {
+  const tracing::TraceReader trace(dir);
+  TimeMs end = 0;
+  for (const tracing::FrameInfo& f : trace.index().frames) end = std::max(end, f.t_max);
+  Extractor extractor(trace, end);
+  if (!trace.index().frames.empty()) {
+    trace.scan_from({0, 0}, [&](std::string_view line, const LineHead& h) {
+      try {
+        extractor.line(line, h);
+      } catch (const json::exception& e) {
+        throw tracing::TraceError(trace.trace_path().string() + ": a " + std::string(h.ev) + " line at t = " +
+                                  std::to_string(h.t) + " ms: expected the documented fields (" + e.what() + ")");
+      } catch (const std::invalid_argument& e) {
+        throw tracing::TraceError(trace.trace_path().string() + ": " + e.what());
+      }
+      return true;
+    });
+  }
+  try {
+    return extractor.finish();
+  } catch (const json::exception& e) {
+    throw tracing::TraceError(trace.trace_path().string() + ": expected the documented fields (" + e.what() + ")");
+  } catch (const tracing::TraceError& e) {
+    throw tracing::TraceError(trace.trace_path().string() + ": " + e.what());
+  }
+}
+
+json coverage_rows(const std::filesystem::path& file) {
+  json rows = json::array();
+  for (const CoveragePoint& p : read_coverage(file)) rows.push_back({p.time_s, rounded(p.coverage, 10000)});
+  return rows;
+}
+
+void flatten(const tinyxml2::XMLElement& e, const std::string& path, json& rows) {
+  const std::string name = e.Name();
+  const bool list = name == "events" || name == "expectations";
+  for (const tinyxml2::XMLElement* c = e.FirstChildElement(); c; c = c->NextSiblingElement()) {
+    const std::string child = path.empty() ? c->Name() : path + "." + c->Name();
+    if (list) {
+      std::string attributes;
+      for (const tinyxml2::XMLAttribute* a = c->FirstAttribute(); a; a = a->Next()) {
+        attributes += (attributes.empty() ? "" : " ") + std::string(a->Name()) + "=" + a->Value();
+      }
+      rows.push_back({child, attributes});
+      continue;
+    }
+    for (const tinyxml2::XMLAttribute* a = c->FirstAttribute(); a; a = a->Next()) rows.push_back({child + "." + a->Name(), a->Value()});
+    flatten(*c, child, rows);
+  }
+}
+
+}  // namespace
+
+json scenario_rows(const std::filesystem::path& scenario_xml) {
+  json rows = json::array();
+  const std::string text = read_text(scenario_xml);
+  if (text.empty()) return rows;
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS || !doc.RootElement()) {
+    throw std::invalid_argument(scenario_xml.string() + ":" + std::to_string(doc.ErrorLineNum()) + ": expected the scenario's XML");
+  }
+  const tinyxml2::XMLElement& root = *doc.RootElement();
+  for (const tinyxml2::XMLAttribute* a = root.FirstAttribute(); a; a = a->Next()) rows.push_back({std::string("scenario.") + a->Name(), a->Value()});
+  flatten(root, "", rows);
+  return rows;
+}
+
+json episode_report_data(const std::filesystem::path& dir, const std::string& metrics) {
+  json data;
+  data["format"] = "cera-episode-report";
+  data["version"] = 1;
+  data["title"] = std::filesystem::absolute(dir).lexically_normal().filename().string();
+  if (data["title"].get<std::string>().empty()) data["title"] = std::filesystem::absolute(dir).lexically_normal().parent_path().filename().string();
+  data["metrics"] = json::parse(metrics, nullptr, false);
+  if (data["metrics"].is_discarded() || !data["metrics"].is_object()) {
+    throw std::invalid_argument((dir / "metrics.json").string() + ": expected the JSON object `cera run` writes");
+  }
+  data["scenario"] = scenario_rows(dir / "scenario.xml");
+  double fps = 30.0;
+  for (const json& row : data["scenario"]) {
+    if (row[0] == "video.fps") fps = std::strtod(row[1].get<std::string>().c_str(), nullptr);
+  }
+  data["fps"] = fps > 0 ? fps : 30.0;
+  data["video"] = std::filesystem::exists(dir / "video.mp4") ? json("video.mp4") : json();
+  data["coverage"] = coverage_rows(dir / "coverage.csv");
+  data["trace"] = std::filesystem::exists(dir / std::string(tracing::kIndexName)) ? trace_summary(dir) : json();
+  return data;
+}
+
+}  // namespace experiments::detail

@@ -1,0 +1,51 @@
+#pragma once
+// What the episode report (report.html) shows, extracted from an episode folder: the settings,
+// the metrics, coverage.csv and a summary of the trace sampled every 100 ms of simulated time,
+// small enough to sit inside the page (the trace itself is hundreds of MB). Its JSON:
+//
+//   {"format":"cera-episode-report","version":1,"title":..,"video":"video.mp4"|null,"fps":30,
+//    "scenario":[[path,value],..],"metrics":{metrics.json},"coverage":[[t_s,fraction],..],
+//    "trace":null|{..}}
+//
+// "trace" (null without one: trace level none): times are ms of simulated time, ids compact: an
+// id below 2^48 is the local part of an item of the workspace the record belongs to (its full id
+// is that workspace's base, the top 16 bits, plus it), a larger one is a full id.
+//   "end_ms", "period_ms" (100), "ticks" (end_ms / period_ms + 1),
+//   "workspaces": {name: base id}, "strings": [..] (types, producers, reasons: by index),
+//   "pose": [x, y, theta, ..] the believed pose (newest body_state at or before each tick),
+//   "state_names": [..], "state": [[t, value per name], ..] (the core layer's state lines),
+//   "attention": [[t, x, y, reason, kernel, scale], ..] (the model's context commands, with the
+//                mission workspace's kernel), "params": [[t, ws, {field: value}], ..],
+//   "context": [[t, ws], ..] (context command lines: marks),
+//   "behaviors": [[t0, t1, layer, label, outcome], ..] (layer "simple" or "mission"),
+//   "bumps": [[t, panel], ..] (presses), "reflexes": [[t, kind, priority], ..],
+//   "signals": {"mismatch": [count per second], "novelty": [..]} (original posts, not copies),
+//   "maps": [[t, origin_x, origin_y, resolution, width, height, runs], ..] (the episode's map lines),
+//   "competitions": {ws: [record|null per tick]}: the competition nearest each tick (ties: the
+//                earlier), [t, threshold, [winner..], [[type, n, [id, activation, ..]], ..],
+//                [[jx, jy], ..]] (types by string index), null where no record is nearer this
+//                tick than the next's,
+//   "explicit_content": "mission" (the workspace whose winners reach the core layer),
+//   "items": {ws: {local id: [t, type, by, activation (4 significant digits), [from..],
+//                signal, [jx, jy]]}}: every winner shown and all of its sources, so that the
+//                page prints a provenance tree as `cera trace --why` does; "items_complete"
+//                false if the limit (kMaxReportItems) cut that short.
+#include <cstddef>
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace experiments::detail {
+
+inline constexpr std::size_t kMaxReportItems = 200000;
+
+// `metrics` is the episode's metrics.json text. Throws tracing::TraceError for a trace that is
+// there but unreadable, std::invalid_argument naming the file for bad metrics or scenario.xml.
+nlohmann::json episode_report_data(const std::filesystem::path& dir, const std::string& metrics);
+
+// The resolved scenario.xml as [path, value] rows: "robot.sonar.max_range_m", and one row per
+// event or expectation ("events.set", "at_s=20 path=... value=..."). Empty without the file.
+nlohmann::json scenario_rows(const std::filesystem::path& scenario_xml);
+
+}  // namespace experiments::detail
