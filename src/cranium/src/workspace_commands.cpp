@@ -60,17 +60,7 @@ void WorkspaceCore::command(const ContextCommand& command) {
     throw std::invalid_argument("workspace '" + name_ +
                                 "': context command target has a NaN or infinite value");
   }
-  if (scheduling_ == Scheduling::rounds) {
-    std::lock_guard lock(mutex_);
-    inbox_.emplace_back(command);
-    return;
-  }
-  Effects fx;
-  {
-    std::lock_guard lock(mutex_);
-    apply_locked(command, clock_.now(), fx);
-  }
-  flush(fx);
+  scheduler_->command(command);
 }
 
 void WorkspaceCore::command(const ParameterCommand& command) {
@@ -78,17 +68,8 @@ void WorkspaceCore::command(const ParameterCommand& command) {
     // every constraint is on one field, so checking against the current values is enough
     std::lock_guard lock(mutex_);
     check_params(with_command(params_, command), name_);
-    if (scheduling_ == Scheduling::rounds) {
-      inbox_.emplace_back(command);
-      return;
-    }
   }
-  Effects fx;
-  {
-    std::lock_guard lock(mutex_);
-    apply_locked(command, clock_.now(), fx);
-  }
-  flush(fx);
+  scheduler_->command(command);
 }
 
 void WorkspaceCore::apply_locked(const ContextCommand& command, TimeMs now, Effects& fx) {
@@ -126,28 +107,15 @@ void WorkspaceCore::rekey_locked(bool relevance_changed, bool growth_changed) {
   const double neutral = params_.neutral_relevance;
   const double decay = params_.decay_rate_per_s;
   if (growth_changed) growth_memo_valid_ = false;  // it used the old rate or epoch
-  store_.rekey([&](StoredItem& s, const Place& place) {
+  store_.rekey([&](StoredItem& s, std::span<const Referent> referents, TimeMs index_time) {
     if (relevance_changed) {
       // only a command with dimension weights reads the item itself
-      const double r = relevance(place.span(), place.time,
+      const double r = relevance(referents, index_time,
                                  [&](Dimension d) { return s.item->index.get(d); }, context_, neutral);
       s.base = base_activation(s.salience, r, weight);
     }
     if (growth_changed) s.growth = growth_since(epoch_, s.created_ms, decay);
   });
-}
-
-void WorkspaceCore::apply_inbox_locked(std::vector<InboxEntry>& inbox, TimeMs now, Effects& fx) {
-  for (InboxEntry& entry : inbox) {
-    if (auto* s = std::get_if<Submission>(&entry)) {
-      expire_locked(now, fx);
-      commit_locked(*s, now, fx);
-    } else if (const auto* c = std::get_if<ContextCommand>(&entry)) {
-      apply_locked(*c, now, fx);
-    } else {
-      apply_locked(std::get<ParameterCommand>(entry), now, fx);
-    }
-  }
 }
 
 }  // namespace cranium::detail

@@ -32,31 +32,36 @@ std::vector<ItemView> WorkspaceCore::compete_locked(TimeMs now, Effects& fx) {
     }
   }
   if (k > 0 && store_.size() > 0) {
-    // the order of keys is the order of activations, so no activation is computed here; k is
-    // small, so the best k so far are kept sorted in a short vector that is rarely touched
-    const auto before = [](const Candidate& a, const Candidate& b) {
-      return a.key > b.key || (a.key == b.key && a.sequence < b.sequence);
-    };
+    // the order of keys is the order of activations, so no activation is computed here; the
+    // store keeps the best competing items as they come and go
     std::vector<Candidate>& best = best_candidates_;
     best.clear();
-    // with the competition record, the best of each competing type, and how many there were
-    const auto keep_best = [&](std::vector<Candidate>& list, std::size_t n, const Candidate& c) {
-      if (list.size() == n && !before(c, list.back())) return;
-      if (list.size() == n) list.pop_back();
-      list.insert(std::upper_bound(list.begin(), list.end(), c, before), c);
-    };
-    const std::size_t per_type = std::max(k, kListedPerType);
-    store_.each([&](std::uint32_t slot) {
-      const StoredItem& s = store_.at(slot);
-      if (!types_[s.type_index].competes) return;
-      const Candidate c{s.key, s.sequence, slot};
-      if (!record) return keep_best(best, k, c);
-      TypeCandidates& t = by_type[s.type_index];
-      ++t.count;
-      if (t.best.size() < per_type || before(c, t.best.back())) keep_best(t.best, per_type, c);
-    });
-    // the best k overall are among the best per_type >= k of each type
-    if (record) {
+    if (!record) {
+      store_.best(k, [&](std::uint32_t slot) {
+        const StoredItem& s = store_.at(slot);
+        best.push_back(Candidate{s.key, s.sequence, slot});
+      });
+    } else {
+      // the competition record: the best of each competing type, and how many there were
+      // (a scan of every item, which only a recording competition pays)
+      const auto before = [](const Candidate& a, const Candidate& b) {
+        return a.key > b.key || (a.key == b.key && a.sequence < b.sequence);
+      };
+      const auto keep_best = [&](std::vector<Candidate>& list, std::size_t n, const Candidate& c) {
+        if (list.size() == n && !before(c, list.back())) return;
+        if (list.size() == n) list.pop_back();
+        list.insert(std::upper_bound(list.begin(), list.end(), c, before), c);
+      };
+      const std::size_t per_type = std::max(k, kListedPerType);
+      store_.each([&](std::uint32_t slot) {
+        const StoredItem& s = store_.at(slot);
+        if (!types_[s.type_index].competes) return;
+        const Candidate c{s.key, s.sequence, slot};
+        TypeCandidates& t = by_type[s.type_index];
+        ++t.count;
+        if (t.best.size() < per_type || before(c, t.best.back())) keep_best(t.best, per_type, c);
+      });
+      // the best k overall are among the best per_type >= k of each type
       for (const TypeCandidates& t : by_type) {
         for (const Candidate& c : t.best) keep_best(best, k, c);
       }
