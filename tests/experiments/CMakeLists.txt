@@ -28,6 +28,7 @@ cera_add_gtest(NAME experiments_episode_test
     episode_runner_test.cpp
     episode_watchdog_test.cpp
     regression_scenarios_test.cpp
+    report_command_test.cpp
     trace_commands_test.cpp
   LIBS experiments PkgConfig::ZSTD nlohmann_json::nlohmann_json
   LABELS episode experiments threaded)

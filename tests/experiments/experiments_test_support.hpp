@@ -16,6 +16,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <zstd.h>
 
 #include "experiments/cli.hpp"
@@ -57,6 +58,19 @@ inline std::string read_file(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// The data inside a report page (report.html's <script type="application/json" id="report-data">).
+inline nlohmann::json report_page_data(const std::filesystem::path& page) {
+  const std::string html = read_file(page);
+  const std::string open = "<script type=\"application/json\" id=\"report-data\">";
+  const std::size_t begin = html.find(open);
+  if (begin == std::string::npos) {
+    ADD_FAILURE() << page << ": no report data";
+    return nlohmann::json();
+  }
+  const std::size_t end = html.find("</script>", begin);
+  return nlohmann::json::parse(html.substr(begin + open.size(), end - begin - open.size()));
 }
 
 // An episode folder's trace, every line, as `zstdcat trace.jsonl.zst` prints it (frame after

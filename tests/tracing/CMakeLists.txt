@@ -7,6 +7,7 @@ find_package(nlohmann_json 3 REQUIRED)
 cera_add_gtest(NAME tracing_tests
   SOURCES
     competition_test.cpp
+    item_post_test.cpp
     line_head_test.cpp
     provenance_test.cpp
     trace_file_writer_test.cpp

@@ -20,16 +20,47 @@ const BASE = T ? T.workspaces : {};
 function fullId(compact, ws) {
   return typeof compact === "string" ? compact : String(BASE[ws] + compact);
 }
-const ITEMS = new Map();  // full id -> {t, ws, type, by, activation, from: [full ids], signal, j}
+// The items of the provenance trees, column by column per workspace (report_data.hpp), and
+// itemOf(id) to look one up: {t, ws, type, by, activation, from: [full ids], signal, j} or null.
+const LOCAL = 2 ** 48;
+const TABLES = new Map();  // base -> {ws, ids, t, kind, activation, first (into from), from, content}
 if (T) {
-  for (const [ws, table] of Object.entries(T.items)) {
-    for (const [local, e] of Object.entries(table)) {
-      ITEMS.set(String(BASE[ws] + Number(local)), {
-        t: e[0], ws, type: S(e[1]), by: S(e[2]), activation: e[3],
-        from: e[4].map((c) => fullId(c, ws)), signal: e[5] === null ? "" : S(e[5]), j: e[6],
-      });
+  for (const [ws, c] of Object.entries(T.items)) {
+    const n = c.id.length;
+    const table = { ws, ids: new Float64Array(n), t: new Float64Array(n), kind: c.kind, activation: c.activation,
+                    first: new Uint32Array(n + 1), from: c.from, content: c.content };
+    let id = BASE[ws], t = 0, at = 0;
+    for (let i = 0; i < n; ++i) {
+      id += c.id[i]; t += c.t[i];
+      table.ids[i] = id; table.t[i] = t;
+      table.first[i] = at; at += c.sources[i];
+    }
+    table.first[n] = at;
+    TABLES.set(BASE[ws], table);
+  }
+}
+function itemOf(id) {
+  const n = Number(id);
+  const table = TABLES.get(Math.floor(n / LOCAL) * LOCAL);
+  if (!table) return null;
+  let lo = 0, hi = table.ids.length - 1;
+  while (lo <= hi) {
+    const mid = (lo + hi) >> 1;
+    if (table.ids[mid] < n) lo = mid + 1;
+    else if (table.ids[mid] > n) hi = mid - 1;
+    else {
+      const from = [];
+      for (let k = table.first[mid]; k < table.first[mid + 1]; ++k) {
+        const f = table.from[k];
+        from.push(typeof f === "string" ? f : String(n - f));
+      }
+      const [type, by] = T.kinds[table.kind[mid]];
+      const content = table.content[String(n - Math.floor(n / LOCAL) * LOCAL)];
+      return { t: table.t[mid], ws: table.ws, type: S(type), by: S(by), activation: table.activation[mid], from,
+               signal: content && content[0] !== null ? S(content[0]) : "", j: content ? content[1] : null };
     }
   }
+  return null;
 }
 
 // --- lookups at a time ------------------------------------------------------------------
@@ -406,7 +437,7 @@ function drawMap(k, mission) {
   // the explicit content's referents
   if (mission) {
     for (const c of mission[2]) {
-      const item = ITEMS.get(fullId(c, T.explicit_content));
+      const item = itemOf(fullId(c, T.explicit_content));
       if (!item || !item.j) continue;
       ctx.fillStyle = item.signal === "novelty" ? COLORS[3] : item.signal === "mismatch" ? COLORS[4] : "#5b6b82";
       ctx.beginPath(); ctx.arc(X(item.j[0]), Y(item.j[1]), 3 * ratio, 0, 2 * Math.PI); ctx.fill();
@@ -477,7 +508,7 @@ function renderExplicit(k, mission) {
   table.append(el("tr", {}, ...["item", "type", "by", "signal", "activation", "referent"].map((h) => el("th", { text: h }))));
   for (const w of mission[2]) {
     const id = fullId(w, T.explicit_content);
-    const item = ITEMS.get(id);
+    const item = itemOf(id);
     table.append(el("tr", {},
       el("td", {}, itemChip(id, id, true, T.explicit_content)),
       el("td", { class: "mono", text: item ? item.type : "?" }), el("td", { class: "mono", text: item ? item.by : "" }),
@@ -530,7 +561,7 @@ function provenanceText(rootId) {
   const build = (id) => {
     const n = { id, found: false, repeated: false, sources: [], left: 0 };
     ++nodes;
-    const item = ITEMS.get(id);
+    const item = itemOf(id);
     if (item) Object.assign(n, { found: true, t: item.t, ws: item.ws, type: item.type, by: item.by, activation: item.activation });
     if (seen.has(id)) { n.repeated = true; return n; }
     seen.add(id);

@@ -30,6 +30,7 @@ using tracing::LineHead;
 using tracing::TimeMs;
 
 constexpr TimeMs kPeriodMs = 100;
+constexpr const char* kExplicitContent = "mission";  // the workspace whose winners reach the core layer
 constexpr int kLocalBits = 48;                       // cranium: the workspace id is above these
 constexpr std::uint64_t kLocalMask = (std::uint64_t{1} << kLocalBits) - 1;
 constexpr std::uint64_t kExactInJavaScript = std::uint64_t{1} << 53;
@@ -119,11 +120,13 @@ class Extractor {
     out["signals"] = {{"mismatch", signal_counts("mismatch")}, {"novelty", signal_counts("novelty")}};
     out["maps"] = std::move(maps_);
     std::vector<std::uint64_t> winners;
-    out["competitions"] = competition_series(winners);
-    out["explicit_content"] = "mission";
+    std::unordered_set<std::uint64_t> explicit_winners;
+    out["competitions"] = competition_series(winners, explicit_winners);
+    out["explicit_content"] = kExplicitContent;
     bool complete = true;
-    out["items"] = items(winners, complete);
+    out["items"] = items(winners, explicit_winners, complete);
     out["items_complete"] = complete;
+    out["kinds"] = std::move(kinds_);
     json bases = json::object();
     for (const auto& [ws, base] : bases_) bases[ws] = base;
     out["workspaces"] = std::move(bases);
@@ -295,9 +298,10 @@ class Extractor {
     return it == bases_.end() ? 0 : it->second;
   }
 
-  json competition_series(std::vector<std::uint64_t>& winners) {
+  json competition_series(std::vector<std::uint64_t>& winners, std::unordered_set<std::uint64_t>& explicit_winners) {
     json out = json::object();
     for (auto& [ws, kept] : competitions_) {
+      const bool explicit_content = ws == kExplicitContent;
       const std::uint64_t base = base_of(ws);
       json records = json::array();
       for (Kept& k : kept) {
@@ -310,13 +314,14 @@ class Extractor {
         for (const std::uint64_t id : c.winners) {
           w.push_back(compact(id, base));
           winners.push_back(id);
+          if (explicit_content) explicit_winners.insert(id);
         }
         json types = json::array();
         for (const tracing::CompetingType& t : c.candidates) {
           json best = json::array();
           for (const tracing::Candidate& b : t.best) {
             best.push_back(compact(b.id, base));
-            best.push_back(b.activation);
+            best.push_back(significant4(b.activation));
           }
           types.push_back({strings_.of(t.type), t.count, std::move(best)});
         }
@@ -331,9 +336,11 @@ class Extractor {
     return out;
   }
 
-  // The winners' posts and, transitively, their sources' (provenance.hpp's walk, every branch).
-  json items(const std::vector<std::uint64_t>& roots, bool& complete) {
-    json out = json::object();
+  // The winners' posts and, transitively, their sources' (provenance.hpp's walk, every branch),
+  // column by column per workspace in id order (report_data.hpp); the explicit content's
+  // winners also with their signal and referent.
+  json items(const std::vector<std::uint64_t>& roots, const std::unordered_set<std::uint64_t>& explicit_winners, bool& complete) {
+    std::map<std::string, std::map<std::uint64_t, tracing::ItemPost>> by_workspace;
     std::unordered_set<std::uint64_t> seen;
     std::deque<std::uint64_t> queue;
     for (const std::uint64_t id : roots) {
@@ -347,21 +354,49 @@ class Extractor {
         complete = false;
         break;
       }
-      const std::optional<tracing::ItemPost> p = tracing::read_post(trace_, id);
+      std::optional<tracing::ItemPost> p = tracing::read_post(trace_, id);
       if (!p) continue;  // the page says so, as `cera trace --why` does
-      const std::uint64_t base = id & ~kLocalMask;
-      json from = json::array();
       for (const std::uint64_t f : p->from) {
-        from.push_back(compact(f, base));
         if (seen.insert(f).second) queue.push_back(f);
       }
-      json j = p->j.empty() ? json() : json::array({rounded(p->j[0][0], 100), rounded(p->j[0][1], 100)});
-      json signal = p->signal.empty() ? json() : json(strings_.of(p->signal));
-      if (base_of(p->workspace) != base) bases_.emplace(p->workspace, base);
-      out[p->workspace][std::to_string(id & kLocalMask)] = {p->t, strings_.of(p->type), strings_.of(p->by),
-                                                             significant4(p->activation), std::move(from), std::move(signal),
-                                                             std::move(j)};
+      if (!bases_.contains(p->workspace)) bases_.emplace(p->workspace, id & ~kLocalMask);
+      by_workspace[p->workspace].emplace(id, std::move(*p));
       ++stored;
+    }
+    json out = json::object();
+    std::map<std::pair<int, int>, int> kinds;
+    for (auto& [ws, posts] : by_workspace) {
+      json ids = json::array(), times = json::array(), kind = json::array(), activation = json::array(), counts = json::array(),
+           from = json::array(), content = json::object();
+      std::uint64_t last_id = base_of(ws);
+      TimeMs last_t = 0;
+      for (const auto& [id, p] : posts) {
+        ids.push_back(id - last_id);
+        times.push_back(p.t - last_t);
+        last_id = id;
+        last_t = p.t;
+        const std::pair<int, int> k{strings_.of(p.type), strings_.of(p.by)};
+        const auto [at, added] = kinds.emplace(k, static_cast<int>(kinds.size()));
+        if (added) kinds_.push_back({k.first, k.second});
+        kind.push_back(at->second);
+        activation.push_back(significant4(p.activation));
+        counts.push_back(p.from.size());
+        for (const std::uint64_t f : p.from) {
+          // an older item of the same workspace as its distance below this one, else its full id
+          if ((f & ~kLocalMask) == (id & ~kLocalMask) && f < id) {
+            from.push_back(id - f);
+          } else {
+            if (f >= kExactInJavaScript) throw std::runtime_error("item id " + std::to_string(f) + ": too large for the report's JavaScript numbers");
+            from.push_back(std::to_string(f));
+          }
+        }
+        if (explicit_winners.contains(id)) {
+          json j = p.j.empty() ? json() : json::array({rounded(p.j[0][0], 100), rounded(p.j[0][1], 100)});
+          content[std::to_string(id & kLocalMask)] = {p.signal.empty() ? json() : json(strings_.of(p.signal)), std::move(j)};
+        }
+      }
+      out[ws] = {{"id", std::move(ids)}, {"t", std::move(times)}, {"kind", std::move(kind)}, {"activation", std::move(activation)},
+                 {"sources", std::move(counts)}, {"from", std::move(from)}, {"content", std::move(content)}};
     }
     return out;
   }
@@ -373,6 +408,7 @@ class Extractor {
   std::map<std::string, std::uint64_t, std::less<>> bases_;
   std::vector<Kept> poses_;
   std::map<std::string, std::vector<Kept>> competitions_;
+  json kinds_ = json::array();  // [type, producer] string indexes, by kind index
   std::vector<std::string> state_names_;
   json state_ = json::array();
   json attention_ = json::array();
@@ -388,6 +424,15 @@ class Extractor {
   json maps_ = json::array();
 };
 
+// Any of the trace's files: with one there, the others must be too (TraceReader says which is not).
+bool has_trace_files(const std::filesystem::path& dir) {
+  for (const char* name : {"trace.index.json", "trace.jsonl.zst", "trace.jsonl"}) {
+    if (std::filesystem::exists(dir / name)) return true;
+  }
+  return false;
+}
+
+// Throws TraceError when the trace is missing (the scenario traced it), truncated or has no index.
 json trace_summary(const std::filesystem::path& dir) {
   const tracing::TraceReader trace(dir);
   TimeMs end = 0;
@@ -473,7 +518,13 @@ json episode_report_data(const std::filesystem::path& dir, const std::string& me
   data["fps"] = fps > 0 ? fps : 30.0;
   data["video"] = std::filesystem::exists(dir / "video.mp4") ? json("video.mp4") : json();
   data["coverage"] = coverage_rows(dir / "coverage.csv");
-  data["trace"] = std::filesystem::exists(dir / std::string(tracing::kIndexName)) ? trace_summary(dir) : json();
+  std::string level;
+  for (const json& row : data["scenario"]) {
+    if (row[0] == "trace.level") level = row[1].get<std::string>();
+  }
+  // level none writes an empty trace: nothing to show; without scenario.xml, what is there
+  const bool traced = level.empty() ? has_trace_files(dir) : level != "none";
+  data["trace"] = traced ? trace_summary(dir) : json();
   return data;
 }
 

@@ -23,13 +23,20 @@
 //   "maps": [[t, origin_x, origin_y, resolution, width, height, runs], ..] (the episode's map lines),
 //   "competitions": {ws: [record|null per tick]}: the competition nearest each tick (ties: the
 //                earlier), [t, threshold, [winner..], [[type, n, [id, activation, ..]], ..],
-//                [[jx, jy], ..]] (types by string index), null where no record is nearer this
-//                tick than the next's,
+//                [[jx, jy], ..]] (types by string index, activations to 4 significant digits
+//                as `cera trace` prints them), null where no record is nearer this tick than the next's,
 //   "explicit_content": "mission" (the workspace whose winners reach the core layer),
-//   "items": {ws: {local id: [t, type, by, activation (4 significant digits), [from..],
-//                signal, [jx, jy]]}}: every winner shown and all of its sources, so that the
-//                page prints a provenance tree as `cera trace --why` does; "items_complete"
-//                false if the limit (kMaxReportItems) cut that short.
+//   "kinds": [[type, producer], ..] (string indexes),
+//   "items": {ws: {"id": [..], "t": [..], "kind": [..], "activation": [..], "sources": [..],
+//                "from": [..], "content": {local id: [signal|null, [jx, jy]|null]}}}: every winner
+//                shown and all of its sources, so that the page prints a provenance tree as
+//                `cera trace --why` does, in id order column by column: "id" and "t" as
+//                differences from the previous item's (the first from the workspace's base and
+//                0), "kind" an index into "kinds", "activation" to 4 significant digits,
+//                "sources" how many of "from" are the item's (in order): a number is an older item
+//                of the same workspace that many ids below it, a string a full id; "content" the
+//                signal and referent of the explicit content's winners. "items_complete" false if
+//                the limit (kMaxReportItems) cut the walk short.
 #include <cstddef>
 #include <filesystem>
 #include <string>

@@ -142,6 +142,50 @@ TEST(SweepMerge, WritesTheCoverageAndFinalCoveragePlots) {
   EXPECT_GT(std::filesystem::file_size(dir / "final_coverage_vs_model.name.png"), 1000u);
 }
 
+TEST(SweepMerge, ItsReportHasEachEpisodeWithItsStatusMessageAndLinkAndEachConditionsCI) {
+  testing::TempDir dir;
+  const Sweep s = write_sweep_folder(dir.path());
+  const std::vector<SweepEpisode> e = expand_grid(s);
+  write_episode(dir / e[0].folder, "completed", 0.2, 1.0);
+  testing::write_file(dir / e[0].folder / "report.html", "<!DOCTYPE html>");
+  write_episode(dir / e[1].folder, "completed", 0.4, 1.0);
+  write_episode(dir / e[2].folder, "interrupted", 0.1, 1.0);
+  std::filesystem::create_directories(dir / e[3].folder);
+  testing::write_file(dir / e[3].folder / "exit.json",
+                      R"json({"exit_code": 0, "signal": 11, "description": "killed by signal 11 (SIGSEGV)", "reason": ""})json");
+  write_episode(dir / e[4].folder, "completed", 0.5, 1.0);
+  write_episode(dir / e[5].folder, "completed", 0.7, 1.0);
+
+  merge_sweep(dir.path());
+  const nlohmann::json d = testing::report_page_data(dir / "report.html");
+  EXPECT_EQ(d["format"], "cera-sweep-report");
+  ASSERT_EQ(d["episodes"].size(), 6u);
+  EXPECT_EQ(d["episodes"][0]["folder"], e[0].folder);
+  EXPECT_TRUE(d["episodes"][0]["report"].get<bool>());
+  EXPECT_FALSE(d["episodes"][1]["report"].get<bool>());
+  EXPECT_EQ(d["episodes"][2]["status"], "interrupted");
+  EXPECT_EQ(d["episodes"][2]["message"], "stop requested, at t = 1.5 s");
+  EXPECT_EQ(d["episodes"][3]["status"], "crashed");
+  EXPECT_EQ(d["episodes"][3]["message"], "killed by signal 11 (SIGSEGV)");
+  // each condition's statistics as aggregate.csv has them
+  const auto rows = read_csv(dir / "aggregate.csv");
+  const std::vector<std::string>& h = rows[0];
+  std::size_t coverage = 0;
+  while (d["columns"][coverage]["name"] != "coverage_final") ++coverage;
+  ASSERT_EQ(d["conditions"].size(), 2u);
+  for (std::size_t c = 0; c < 2; ++c) {
+    const nlohmann::json& m = d["conditions"][c]["metrics"][coverage];  // [n, mean, sd, ci_low, ci_high]
+    EXPECT_EQ(d["conditions"][c]["values"][0], rows[c + 1][0]);
+    EXPECT_EQ(std::to_string(m[0].get<int>()), rows[c + 1][column(h, "coverage_final_n")]);
+    EXPECT_NEAR(m[1].get<double>(), std::stod(rows[c + 1][column(h, "coverage_final_mean")]), 1e-9);
+    EXPECT_NEAR(m[3].get<double>(), std::stod(rows[c + 1][column(h, "coverage_final_ci95_low")]), 1e-9);
+    EXPECT_NEAR(m[4].get<double>(), std::stod(rows[c + 1][column(h, "coverage_final_ci95_high")]), 1e-9);
+  }
+  std::vector<std::string> plots = d["plots"].get<std::vector<std::string>>();
+  EXPECT_NE(std::find(plots.begin(), plots.end(), "coverage_vs_time.png"), plots.end());
+  for (const std::string& p : plots) EXPECT_TRUE(std::filesystem::exists(dir / p)) << p;
+}
+
 TEST(SweepMerge, AFolderWithoutASweepIsBadInput) {
   testing::TempDir dir;
   EXPECT_EQ(testing::scenario_error([&] { merge_sweep(dir.path()); }),
