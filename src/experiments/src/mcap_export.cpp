@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "experiments/output_files.hpp"
+#include "trace_scan.hpp"
 #include "mcap/mcap_writer.hpp"
 #include "tracing/trace_reader.hpp"
 
@@ -290,19 +291,7 @@ std::map<std::string, std::uint64_t> export_mcap(const std::filesystem::path& ep
   try {
     mcap::Writer writer(temp, "cera-cranium", 256u << 10);  // chunks a reader can seek among
     Exporter exporter(writer);
-    if (!trace.index().frames.empty()) {
-      trace.scan_from({0, 0}, [&](std::string_view line, const LineHead& h) {
-        try {
-          exporter.line(line, h);
-        } catch (const json::exception& e) {
-          throw tracing::TraceError(trace.trace_path().string() + ": a " + std::string(h.ev) + " line at t = " +
-                                    std::to_string(h.t) + " ms: expected the documented fields (" + e.what() + ")");
-        } catch (const std::invalid_argument& e) {
-          throw tracing::TraceError(trace.trace_path().string() + ": " + e.what());
-        }
-        return true;
-      });
-    }
+    detail::scan_whole_trace(trace, [&](std::string_view line, const LineHead& h) { exporter.line(line, h); });
     counts = exporter.finish();
     writer.close();
   } catch (...) {

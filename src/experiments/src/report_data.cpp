@@ -17,6 +17,7 @@
 #include <tinyxml2.h>
 
 #include "sweep_records.hpp"
+#include "trace_scan.hpp"
 #include "tracing/competition.hpp"
 #include "tracing/item_post.hpp"
 #include "tracing/trace_reader.hpp"
@@ -438,19 +439,7 @@ json trace_summary(const std::filesystem::path& dir) {
   TimeMs end = 0;
   for (const tracing::FrameInfo& f : trace.index().frames) end = std::max(end, f.t_max);
   Extractor extractor(trace, end);
-  if (!trace.index().frames.empty()) {
-    trace.scan_from({0, 0}, [&](std::string_view line, const LineHead& h) {
-      try {
-        extractor.line(line, h);
-      } catch (const json::exception& e) {
-        throw tracing::TraceError(trace.trace_path().string() + ": a " + std::string(h.ev) + " line at t = " +
-                                  std::to_string(h.t) + " ms: expected the documented fields (" + e.what() + ")");
-      } catch (const std::invalid_argument& e) {
-        throw tracing::TraceError(trace.trace_path().string() + ": " + e.what());
-      }
-      return true;
-    });
-  }
+  scan_whole_trace(trace, [&](std::string_view line, const LineHead& h) { extractor.line(line, h); });
   try {
     return extractor.finish();
   } catch (const json::exception& e) {

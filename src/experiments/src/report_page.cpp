@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "report_assets.hpp"
+#include "scenario_values.hpp"
 
 namespace experiments::detail {
 
@@ -46,23 +47,9 @@ std::string script_json(const nlohmann::json& data) {
   return out;
 }
 
-std::string html_escaped(std::string_view text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 std::string report_page(std::string_view page, std::string_view script, std::string_view data_json,
                         const std::string& title) {
-  const std::string escaped_title = html_escaped(title);
+  const std::string escaped_title = xml_escaped(title);  // &, <, >, " as HTML wants them too
   return expand(page, {{"title", escaped_title},
                        {"style", kReportStyle},
                        {"common", kReportCommonScript},

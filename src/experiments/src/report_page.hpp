@@ -17,7 +17,4 @@ std::string report_page(std::string_view page, std::string_view script, std::str
 // JSON for inside <script type="application/json">: "</" written "<\/".
 std::string script_json(const nlohmann::json& data);
 
-// Text for HTML: &, <, >, " escaped.
-std::string html_escaped(std::string_view text);
-
 }  // namespace experiments::detail
