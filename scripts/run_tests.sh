@@ -39,6 +39,8 @@ export TSAN_OPTIONS="suppressions=$supp/tsan.supp:second_deadlock_stack=1"
 stage setup bash "$root/scripts/setup.sh"
 # the MCAP test's reader (tests/mcap/package-lock.json), from the npm registry
 stage "npm (tests/mcap)" npm ci --prefix "$root/tests/mcap" --no-audit --no-fund --loglevel=error
+# the report pages' driver (tests/browser/package-lock.json: puppeteer-core, pointed at Debian's chromium)
+stage "npm (tests/browser)" npm ci --prefix "$root/tests/browser" --no-audit --no-fund --loglevel=error
 if [[ " $stages " == *" program "* ]]; then
   stage "build program" env BUILD_TARGETS="cera_cli cera_benchmarks" bash "$root/scripts/build.sh" "$root/build"
   stage "regression" ctest --test-dir "$root/build" --output-on-failure -j "$jobs" -L regression

@@ -11,6 +11,7 @@ packages=(
   libzstd-dev zstd zlib1g-dev  # the compressed trace, zstdcat; MCAP export (zstd chunks, CRC32)
   clang libclang-rt-14-dev  # the fuzz targets (libFuzzer)
   lld                       # the linker the build uses where installed
+  chromium                  # the report pages' tests (tests/browser, headless)
 )
 
 # The MCAP test's independent reader (tests/mcap, npm package @mcap/core) needs node and npm. A

@@ -181,8 +181,8 @@ try {
           `the provenance of ${winner} has a leaf that is not a raw item: ${ends.find((l) => !l.endsWith("(raw)"))}`);
     console.log(`provenance of ${winner}: ${tree.split("\n").length - 1} lines, ${raw.length} raw leaves`);
 
-    // the screenshot at t = 200 s, the page from its top
-    await page.evaluate(() => window.scrollTo(0, 0));
+    // the screenshot at t = 200 s: the video, the map, the timeline and the panels' tops
+    await page.evaluate(() => document.getElementById("stage").scrollIntoView({ block: "start" }));
     await settle(page);
     const png = await page.screenshot({ fullPage: false });
     writeFileSync(screenshot, png);
