@@ -41,6 +41,8 @@ TEST(CommandLine, FlagsOverrideTheScenarioInOrder) {
                                             "--trace", "commands", "--set", "noise.sonar.range_sd_m=0.03", "--set",
                                             "run.seed=8", "--out", "/tmp/x"});
   EXPECT_EQ(c.out_dir, std::filesystem::path("/tmp/x"));
+  EXPECT_TRUE(c.report);
+  EXPECT_FALSE(parse_command_line({"run", "--no-report"}).report);
   const Scenario s = scenario_for(c);
   EXPECT_EQ(s.seed, 8u);  // the later --set wins
   EXPECT_EQ(s.duration_s, 20.0);
@@ -62,13 +64,15 @@ TEST(CommandLine, ABuiltInScenarioCanBeNamed) {
 }
 
 TEST(CommandLine, BadUsageIsAOneLineError) {
-  EXPECT_EQ(usage_error({}), "no command given (expected run, sweep, compare, trace, export, models or help)");
-  EXPECT_EQ(usage_error({"fly"}), "unknown command 'fly' (expected run, sweep, compare, trace, export, models or help)");
+  EXPECT_EQ(usage_error({}), "no command given (expected run, sweep, compare, trace, export, report, models or help)");
+  EXPECT_EQ(usage_error({"fly"}), "unknown command 'fly' (expected run, sweep, compare, trace, export, report, models or help)");
   EXPECT_EQ(usage_error({"run", "--seed"}), "--seed: expected a value");
   EXPECT_EQ(usage_error({"run", "--speed", "3"}), "run: unknown option '--speed'");
   EXPECT_EQ(usage_error({"run", "a.xml", "b.xml"}), "run: more than one scenario given ('a.xml', 'b.xml')");
   EXPECT_EQ(usage_error({"run", "--set", "seed"}), "--set: expected PATH=VALUE, got 'seed'");
   EXPECT_EQ(usage_error({"run", "--no-video=1"}), "--no-video takes no value");
+  EXPECT_EQ(usage_error({"run", "--no-report=1"}), "--no-report takes no value");
+  EXPECT_EQ(usage_error({"compare", "--no-report"}), "compare: unknown option '--no-report'");
   EXPECT_EQ(usage_error({"models", "x"}), "models: unexpected argument 'x'");
 }
 

@@ -35,5 +35,14 @@ TEST(OutputFiles, FailuresNameTheFile) {
   EXPECT_THROW(commit_file(dir / "never_written.csv"), std::runtime_error);
 }
 
+TEST(OutputFiles, AFullDiskLeavesNeitherTheFileNorItsTornTemporary) {
+  testing::TempDir dir;
+  testing::write_file(dir / "m.json", "old\n");
+  std::filesystem::create_symlink("/dev/full", dir / "m.tmp.json");  // takes no byte: ENOSPC
+  EXPECT_THROW(write_file_atomically(dir / "m.json", std::string(100000, 'x')), std::runtime_error);
+  EXPECT_FALSE(std::filesystem::is_symlink(dir / "m.tmp.json"));
+  EXPECT_EQ(testing::read_file(dir / "m.json"), "old\n");  // the complete file it was to replace stays
+}
+
 }  // namespace
 }  // namespace experiments

@@ -268,6 +268,7 @@ TEST_F(EpisodeReport, AnUnwritablePageIsOneLineAndExitCode3) {
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_EQ(r.err, "cera: " + (full / "report.tmp.html").string() + ": cannot write the file\n");
   EXPECT_FALSE(std::filesystem::exists(full / "report.html"));
+  EXPECT_FALSE(std::filesystem::is_symlink(full / "report.tmp.html"));  // what was written is gone
 
   const std::filesystem::path taken = copy("taken");
   std::filesystem::remove(taken / "report.html");

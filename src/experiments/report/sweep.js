@@ -55,7 +55,7 @@ function episodesTable() {
     ...columns.map((i) => el("th", { text: D.columns[i].name })))));
   const body = el("tbody");
   for (const e of D.episodes) {
-    const link = e.report ? el("a", { href: encodeURI(e.folder) + "/report.html", class: "episode-link", text: e.folder })
+    const link = e.report ? el("a", { href: encodeURIComponent(e.folder) + "/report.html", class: "episode-link", text: e.folder })
                           : el("span", { title: "no report.html in this folder", text: e.folder + " (no report)" });
     const status = e.status === "completed" || e.status === "failed_expectations" ? "" : e.status === "interrupted" ? "interrupted" : e.status === "missing" ? "missing" : "failed";
     const row = el("tr", { class: status, "data-status": e.status }, cell(link, e.folder));
@@ -71,7 +71,7 @@ function episodesTable() {
 function plots() {
   const box = document.getElementById("plots");
   if (!D.plots.length) box.append(el("p", { class: "note", text: "no plots (no complete episode)" }));
-  for (const p of D.plots) box.append(el("figure", {}, el("img", { src: encodeURI(p), alt: p }), el("figcaption", { text: p })));
+  for (const p of D.plots) box.append(el("figure", {}, el("img", { src: encodeURIComponent(p), alt: p }), el("figcaption", { text: p })));
 }
 
 header();

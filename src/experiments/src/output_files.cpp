@@ -18,7 +18,11 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
     out.write(content.data(), static_cast<std::streamsize>(content.size()));
     out.close();
-    if (!out) throw std::runtime_error(temp.string() + ": cannot write the file");
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(temp, ec);  // a torn file, even under its temporary name, is not left
+      throw std::runtime_error(temp.string() + ": cannot write the file");
+    }
   }
   commit_file(path);
 }

@@ -232,6 +232,13 @@ TEST(CompareCommand, RunsEachModelOnTheSameScenarioAndPrintsTheTable) {
   for (const char* file : {"summary.csv", "aggregate.csv", "coverage_vs_time.png", "final_coverage_vs_model.name.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / "cmp" / file)) << file;
   }
+  // the comparison's report links each episode's own
+  const nlohmann::json report = testing::report_page_data(dir / "cmp/report.html");
+  ASSERT_EQ(report["episodes"].size(), 4u);
+  for (const nlohmann::json& e : report["episodes"]) {
+    EXPECT_TRUE(e["report"].get<bool>()) << e["folder"];
+    EXPECT_TRUE(std::filesystem::exists(dir / "cmp" / e["folder"].get<std::string>() / "report.html")) << e["folder"];
+  }
   EXPECT_EQ(run({"compare", scenario.string(), "--models", "null,nope", "--out", (dir / "bad").string()}, dir.path(), "bad"), 2);
   EXPECT_EQ(testing::read_file(dir / "bad.err").rfind("--models: model.name: ", 0), 0u) << testing::read_file(dir / "bad.err");
 }
