@@ -118,7 +118,7 @@ void write_marker(int fd, const std::filesystem::path& dir) {
 const std::vector<std::string>& episode_outputs() {
   static const std::vector<std::string> names = {"metrics.json", "scenario.xml", "trace.jsonl", "trace.jsonl.zst",
                                                  "trace.index.json", "coverage.csv", "map.png", "coverage.png",
-                                                 "video.mp4"};
+                                                 "video.mp4", "report.html"};
   return names;
 }
 

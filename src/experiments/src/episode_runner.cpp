@@ -15,6 +15,7 @@
 #include "episode_events.hpp"
 #include "episode_expectations.hpp"
 #include "episode_folder.hpp"
+#include "episode_report.hpp"
 #include "episode_setup.hpp"
 #include "episode_trace.hpp"
 #include "episode_video.hpp"
@@ -328,6 +329,8 @@ class Episode {
         m.message += " (" + failed + ")";
       }
     }
+    m.wall_time_s = std::chrono::duration<double>(Clock::now() - started_).count();
+    if (options_.write_report) detail::write_report_of_episode(dir_, m);  // shows the wall time so far
     m.wall_time_s = std::chrono::duration<double>(Clock::now() - started_).count();
     try {
       write_file_atomically(dir_ / "metrics.json", to_json(m));  // last: the folder is complete
