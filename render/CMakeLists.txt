@@ -25,6 +25,7 @@ add_library(render STATIC
   src/frame_validation.cpp
   src/image_files.cpp
   src/map_drawing.cpp
+  src/map_error_png.cpp
   src/map_png.cpp
   src/model_bindings.cpp
   src/recorder.cpp

@@ -16,9 +16,16 @@
     <world mjcf="FILE"/>                          REQUIRED, one of: world.mjcf (an MJCF world
     <world map="FILE"/>                             that includes the robot) or world.map (a ROS
                                                     map_server YAML floor plan)
-    <start x="" y="" theta=""/>                   start.x, start.y (REQUIRED if <start> is given;
-                                                    metres, world frame), start.theta (radians, 0).
-                                                    Without <start>: the world's default start.
+    <start x="" y="" theta="" random="false" clearance_m="0.5"/>
+                                                  start.x, start.y (metres, world frame),
+                                                    start.theta (radians): each one not given is
+                                                    the world's default start's (so theta alone
+                                                    turns the robot where it stands).
+                                                    start.random: draw x, y and theta uniformly
+                                                    from the free space reachable from that pose,
+                                                    at least start.clearance_m from every wall,
+                                                    with the episode's seeded generator; the
+                                                    episode's scenario.xml gives the pose drawn
     <robot>
       <sonar enabled="true" rays_per_cone="5" cone_aperture_deg="30" min_range_m="0.1"
              max_range_m="5" period_ms="40" specular_loss="false" max_incidence_deg="22.5"/>

@@ -8,6 +8,8 @@ cera_add_gtest(NAME experiments_test
     cli_test.cpp
     contact_episodes_test.cpp
     coverage_test.cpp
+    map_quality_test.cpp
+    mapping_honesty_test.cpp
     episode_setup_test.cpp
     metrics_json_test.cpp
     output_files_test.cpp

@@ -67,9 +67,10 @@ TEST(LockstepEpisode, WritesEveryOutputAndNoTemporaryFile) {
   const EpisodeResult r = run_short(dir.path());
   EXPECT_EQ(r.status, EpisodeStatus::completed);
   EXPECT_EQ(r.out_dir, dir.path());
-  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"coverage.csv", "coverage.png", "map.png", "metrics.json",
-                                                            "scenario.xml", "trace.jsonl"}));
+  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"coverage.csv", "coverage.png", "map.png", "map_error.png",
+                                                            "metrics.json", "scenario.xml", "trace.jsonl"}));
   EXPECT_TRUE(is_png(dir / "map.png"));
+  EXPECT_TRUE(is_png(dir / "map_error.png"));
   EXPECT_TRUE(is_png(dir / "coverage.png"));
 
   // metrics: present and sane
@@ -99,6 +100,15 @@ TEST(LockstepEpisode, WritesEveryOutputAndNoTemporaryFile) {
   if (!m["reflex_latency_ms"]["max"].is_null()) {
     EXPECT_LT(m["reflex_latency_ms"]["max"].get<double>(), 10.0);  // within a cycle
   }
+  // the map against the ground truth, and dead reckoning (no odometry noise here: small)
+  EXPECT_GT(m["map_accuracy"].get<double>(), 0.8);
+  EXPECT_LE(m["map_accuracy"].get<double>(), 1.0);
+  EXPECT_GE(m["map_false_free_m2"].get<double>(), 0.0);
+  EXPECT_LT(m["map_false_free_m2"].get<double>(), 1.0);
+  EXPECT_GE(m["map_false_occupied_m2"].get<double>(), 0.0);
+  EXPECT_LE(m["odometry_error_m"]["final"].get<double>(), m["odometry_error_m"]["max"].get<double>());
+  EXPECT_LT(m["odometry_error_m"]["max"].get<double>(), 0.2);
+  for (const char* k : {"p50", "p99", "max", "count"}) EXPECT_TRUE(m["avoidance_latency_ms"].contains(k)) << k;
   EXPECT_GT(m["counts"]["core_cycles"].get<int>(), 7.5 * kEpisodeSeconds);  // 10 per second
   EXPECT_GT(m["counts"]["physical"]["posted"].get<int>(), 1000);
   EXPECT_GT(m["counts"]["mission"]["posted"].get<int>(), 10);
@@ -171,13 +181,45 @@ TEST(LockstepEpisode, IsAPureFunctionOfTheScenarioWhateverTheWorkerCount) {
   EXPECT_EQ(two.dump(1), comparable_metrics(dir / "first"));
 }
 
+TEST(LockstepEpisode, ARandomStartIsDrawnFromTheSeedAndRecordedAndStaysAPureFunction) {
+  testing::TempDir dir;
+  const auto random_start = [](std::uint64_t seed, int workers) {
+    return [=](Scenario& s) {
+      set_parameter(s, "start.random", "true", "test");
+      set_parameter(s, "run.seed", std::to_string(seed), "test");
+      set_parameter(s, "cranium.workers", std::to_string(workers), "test");
+    };
+  };
+  run_short(dir / "seed1", random_start(1, 1));
+  run_short(dir / "seed1_again", random_start(1, 2));
+  run_short(dir / "seed2", random_start(2, 1));
+  const Scenario one = load_scenario(dir / "seed1/scenario.xml");
+  const Scenario again = load_scenario(dir / "seed1_again/scenario.xml");
+  const Scenario two = load_scenario(dir / "seed2/scenario.xml");
+  ASSERT_TRUE(one.start && again.start && two.start);
+  EXPECT_FALSE(one.start_settings.random);  // scenario.xml gives the pose drawn: it reruns as it ran
+  EXPECT_NE(testing::read_file(dir / "seed1/scenario.xml").find("drawn at random"), std::string::npos);
+  EXPECT_EQ(one.start->x, again.start->x);
+  EXPECT_EQ(one.start->y, again.start->y);
+  EXPECT_EQ(one.start->theta, again.start->theta);
+  EXPECT_TRUE(one.start->x != two.start->x || one.start->y != two.start->y);
+  EXPECT_NE(one.start->theta, two.start->theta);
+  const std::string trace = testing::read_file(dir / "seed1/trace.jsonl");
+  EXPECT_EQ(trace, testing::read_file(dir / "seed1_again/trace.jsonl"));  // 1 and 2 workers
+  EXPECT_NE(trace, testing::read_file(dir / "seed2/trace.jsonl"));
+  // the drawn pose is in the office's free space, clear of the walls
+  const nlohmann::json m = metrics_of(dir / "seed2");
+  EXPECT_EQ(m["status"], "completed");
+  EXPECT_GT(m["reachable_area_m2"].get<double>(), 50.0);
+}
+
 TEST(LockstepEpisode, VideoOnOrOffChangesNoMetricAndNoTraceLine) {
   testing::TempDir dir;
   run_short(dir / "without");
   run_short(dir / "with", [](Scenario& s) { set_parameter(s, "video.enabled", "true", "test"); });
   EXPECT_EQ(comparable_metrics(dir / "without"), comparable_metrics(dir / "with"));
   EXPECT_EQ(testing::read_file(dir / "without/trace.jsonl"), testing::read_file(dir / "with/trace.jsonl"));
-  EXPECT_EQ(files_in(dir / "with"), (std::vector<std::string>{"coverage.csv", "coverage.png", "map.png", "metrics.json",
+  EXPECT_EQ(files_in(dir / "with"), (std::vector<std::string>{"coverage.csv", "coverage.png", "map.png", "map_error.png", "metrics.json",
                                                              "scenario.xml", "trace.jsonl", "video.mp4"}));
   EXPECT_GT(std::filesystem::file_size(dir / "with/video.mp4"), 1000u);
   const nlohmann::json v = metrics_of(dir / "with");
@@ -205,7 +247,7 @@ TEST(FreeRunningEpisode, FastModeRunsCeraBesideThePhysicsOnAThreadPool) {
   EXPECT_GT(r.metrics.cycles, 0u);
   EXPECT_LE(r.metrics.cycles, 300u);  // at most one per frame; CERA skips frames it is too slow for
   EXPECT_GT(r.metrics.counts->physical.posted, 0u);
-  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"coverage.csv", "coverage.png", "map.png", "metrics.json",
+  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"coverage.csv", "coverage.png", "map.png", "map_error.png", "metrics.json",
                                                             "scenario.xml", "trace.jsonl"}));
 }
 

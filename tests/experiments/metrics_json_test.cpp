@@ -26,12 +26,17 @@ EpisodeMetrics sample_metrics() {
   m.cycles = 2000;
   m.reachable_area_m2 = 80.25;
   m.coverage_final = 0.125;
+  m.map.false_free_m2 = 0.5;
+  m.map.false_occupied_m2 = 1.25;
+  m.map.accuracy = 0.96;
+  m.odometry_error_final_m = 0.2;
+  m.odometry_error_max_m = 0.3;
   m.time_to_coverage_s = {{0.5, 12.0}, {0.8, std::nullopt}};
   m.path_length_m = 4.5;
   m.bumper_events = 2;
   m.bump_max_duration_s = 0.25;
   m.reflex_latency = summarize_latencies({0.0, 2.0});
-  m.other_reflexes = 3;
+  m.avoidance_latency = {2, 3.0, 4.0, 4.0};
   cera::AgentCounts counts;
   counts.core_cycles = 200;
   counts.physical.posted = 1234;
@@ -50,9 +55,10 @@ TEST(MetricsJson, HoldsEveryFieldInOrder) {
   for (const auto& [key, value] : j.items()) keys.push_back(key);
   EXPECT_EQ(keys, (std::vector<std::string>{"status", "message", "scenario", "seed", "model", "world", "mode",
                                             "workers", "sim_time_s", "wall_time_s", "steps", "cycles",
-                                            "reachable_area_m2", "coverage_final", "time_to_coverage_s",
+                                            "reachable_area_m2", "coverage_final", "map_false_free_m2",
+                                            "map_false_occupied_m2", "map_accuracy", "odometry_error_m", "time_to_coverage_s",
                                             "path_length_m", "bumper_events", "bump_max_duration_s",
-                                            "reflex_latency_ms", "other_reflexes", "counts", "video", "video_error",
+                                            "reflex_latency_ms", "avoidance_latency_ms", "counts", "video", "video_error",
                                             "warnings", "expectations"}));
   EXPECT_EQ(j["status"], "completed");
   EXPECT_EQ(j["seed"], 7);
@@ -63,6 +69,13 @@ TEST(MetricsJson, HoldsEveryFieldInOrder) {
   EXPECT_EQ(j["reflex_latency_ms"]["p99"], 2.0);
   EXPECT_EQ(j["reflex_latency_ms"]["max"], 2.0);
   EXPECT_EQ(j["reflex_latency_ms"]["count"], 2);
+  EXPECT_EQ(j["avoidance_latency_ms"]["p99"], 4.0);
+  EXPECT_EQ(j["avoidance_latency_ms"]["count"], 2);
+  EXPECT_EQ(j["map_false_free_m2"], 0.5);
+  EXPECT_EQ(j["map_false_occupied_m2"], 1.25);
+  EXPECT_EQ(j["map_accuracy"], 0.96);
+  EXPECT_EQ(j["odometry_error_m"]["final"], 0.2);
+  EXPECT_EQ(j["odometry_error_m"]["max"], 0.3);
   EXPECT_EQ(j["counts"]["core_cycles"], 200);
   EXPECT_EQ(j["counts"]["physical"]["posted"], 1234);
   EXPECT_EQ(j["counts"]["mission"]["wins"], 56);

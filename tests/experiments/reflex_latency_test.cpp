@@ -30,17 +30,18 @@ TEST(SummarizeLatencies, NoDataHasNoPercentiles) {
   EXPECT_FALSE(s.max_ms.has_value());
 }
 
-TEST(ReflexLatencies, EachPressCountsOnceFromThePressToItsFirstCommand) {
+TEST(ReflexLatencies, EachStimulusCountsOnceFromItsTimeToItsFirstCommandBumpsAndAvoidancesApart) {
   const std::vector<robots::ReflexLatency> records{
       {100, 100, 100},  // press at 100, answered in the same step
       {100, 110, 112},  // a later command of the same evasive behavior: not a new latency
       {250, 250, 260},  // a sonar stimulus (avoidance): not a bumper press
+      {250, 260, 266},  // the same avoidance's next command
       {400, 400, 410},
   };
   const std::vector<TimeMs> presses{100, 400, 900};  // 900: never answered
   const ReflexLatencies l = reflex_latencies(records, presses);
   EXPECT_EQ(l.bump_ms, (std::vector<double>{0.0, 10.0}));
-  EXPECT_EQ(l.other_stimuli, 1u);
+  EXPECT_EQ(l.avoidance_ms, (std::vector<double>{10.0}));
 }
 
 TEST(ReflexLatencies, TheEarliestApplicationWinsWhateverTheRecordOrder) {

@@ -179,12 +179,6 @@ TEST(ScenarioReader, UnknownAttributeNamesTheLineOfTheAttribute) {
 }
 
 TEST(ScenarioReader, MissingRequiredAttributeNamesTheElementsLine) {
-  EXPECT_EQ(error_of("<scenario>\n"
-                     "  <world mjcf=\"../models/mjcf/worlds/office.xml\"/>\n"
-                     "\n"
-                     "  <start x=\"1\"/>\n"
-                     "</scenario>"),
-            "test.xml:4: <start> needs attribute 'y'");
   EXPECT_EQ(error_of("<scenario>\n  <world/>\n</scenario>"),
             "test.xml:2: <world> needs attribute 'mjcf' (an MJCF file) or 'map' (a map_server YAML)");
   EXPECT_EQ(error_of("<scenario>\n  <world mjcf=\"../models/mjcf/worlds/office.xml\"\n"

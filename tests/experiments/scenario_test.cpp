@@ -2,6 +2,7 @@
 // list of paths, and where settings came from.
 #include <gtest/gtest.h>
 
+#include "experiments/episode.hpp"
 #include "experiments_test_support.hpp"
 
 namespace experiments {
@@ -31,14 +32,41 @@ TEST(Scenario, SetParameterReachesNestedSettingsByPath) {
   EXPECT_EQ(s.where("model.params.fear_gain"), "--set model.params.fear_gain");
 }
 
-TEST(Scenario, SettingOneStartCoordinateGivesAStartAtZeroElsewhere) {
+TEST(Scenario, AStartCoordinateGivenAloneKeepsTheRestOfTheWorldsDefaultStart) {
   Scenario s = office_scenario();
   ASSERT_FALSE(s.start.has_value());
-  set_parameter(s, "start.y", "1.25", "--set start.y");
+  const Scenario as_is = resolve_scenario(s, cera::ModelRegistry::builtin());
+  ASSERT_TRUE(as_is.start.has_value());
+  set_parameter(s, "start.theta", "1", "--set start.theta");
+  EXPECT_FALSE(s.start.has_value());  // not the whole pose yet: the episode completes it
+  const Scenario turned = resolve_scenario(s, cera::ModelRegistry::builtin());
+  EXPECT_EQ(turned.start->x, as_is.start->x);
+  EXPECT_EQ(turned.start->y, as_is.start->y);
+  EXPECT_EQ(turned.start->theta, 1.0);
+  // all three make the whole pose; a coordinate set after it replaces its own
+  set_parameter(s, "start.x", "1", "test");
+  set_parameter(s, "start.y", "-2", "test");
   ASSERT_TRUE(s.start.has_value());
-  EXPECT_EQ(s.start->x, 0.0);
-  EXPECT_EQ(s.start->y, 1.25);
-  EXPECT_EQ(s.start->theta, 0.0);
+  set_parameter(s, "start.y", "2", "test");
+  ASSERT_TRUE(s.start.has_value());
+  EXPECT_EQ(s.start->x, 1.0);
+  EXPECT_EQ(s.start->y, 2.0);
+  EXPECT_EQ(s.start->theta, 1.0);
+}
+
+TEST(Scenario, ARandomStartWithNoRoomForTheRobotIsBadInputNamingItsOrigin) {
+  Scenario s = office_scenario();
+  set_parameter(s, "start.random", "true", "--random-start");
+  set_parameter(s, "start.clearance_m", "20", "--set start.clearance_m");
+  try {
+    resolve_scenario(s, cera::ModelRegistry::builtin());
+    FAIL() << "expected a ScenarioError";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--random-start: start.random: no free cell reachable from", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find("20 m from every wall"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(set_parameter(s, "start.clearance_m", "-1", "test"), ScenarioError);
+  EXPECT_THROW(set_parameter(s, "start.random", "maybe", "test"), ScenarioError);
 }
 
 TEST(Scenario, SettingTheWorldResolvesAgainstTheGivenFolderAndSwitchesFormat) {
@@ -75,7 +103,7 @@ TEST(Scenario, ParameterPathsListEverySettingOnce) {
   }
   // each one (but the model's own) can be set by its path, with the value the writer gives it
   const Scenario s = testing::parse("<scenario>\n  <world mjcf=\"../models/mjcf/worlds/office.xml\"/>\n"
-                                    "  <start x=\"0\" y=\"0\"/>\n</scenario>");
+                                    "  <start x=\"0\" y=\"0\" theta=\"0\"/>\n</scenario>");
   const std::string xml = to_xml(s);
   for (const std::string& path : paths) {
     if (path == "model.params.<name>" || path == "world.map") continue;

@@ -23,7 +23,8 @@ TEST(ScenarioWriter, WritesEveryDefault) {
     EXPECT_NE(xml.find(expected), std::string::npos) << expected << "\n" << xml;
   }
   EXPECT_NE(xml.find("<world mjcf=\"" + s.world_file.string() + "\"/>"), std::string::npos) << xml;
-  EXPECT_EQ(xml.find("<start"), std::string::npos);  // no start until the world gives one
+  // no start pose until the world gives one: only how it will be made
+  EXPECT_NE(xml.find("<start random=\"false\" clearance_m=\"0.5\"/>"), std::string::npos) << xml;
 }
 
 TEST(ScenarioWriter, ReadingTheWrittenScenarioGivesItBack) {
@@ -38,7 +39,10 @@ TEST(ScenarioWriter, ReadingTheWrittenScenarioGivesItBack) {
   const std::string xml = to_xml(s);
   const Scenario back = parse_scenario(xml, "back.xml", "/");
   EXPECT_EQ(to_xml(back), xml);
-  EXPECT_EQ(back.start->theta, -1.0471975511965976);
+  EXPECT_FALSE(back.start.has_value());  // x and theta given, y from the world's default start
+  EXPECT_EQ(back.start_settings.x, 0.5);
+  EXPECT_EQ(back.start_settings.theta, -1.0471975511965976);
+  EXPECT_FALSE(back.start_settings.y.has_value());
   EXPECT_EQ(back.model_params.at("fear_gain"), 0.30000000000000004);
   EXPECT_EQ(back.seed, 18446744073709551615ull);
   EXPECT_EQ(back.noise.sonar.dead, (std::vector<int>{2, 6}));

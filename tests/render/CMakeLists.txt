@@ -7,7 +7,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio)
 # checks that in its own process
 cera_add_gtest(NAME render_image_tests
   SOURCES sanitizer_suppressions.cpp test_world.cpp chase_camera_test.cpp coverage_png_test.cpp
-          frame_schedule_test.cpp loaded_libraries_test.cpp map_png_test.cpp png_file_test.cpp
+          frame_schedule_test.cpp loaded_libraries_test.cpp map_png_test.cpp map_error_png_test.cpp png_file_test.cpp
           video_module_test.cpp
   LIBS render cera_test_support opencv_core opencv_imgproc
   LABELS render)

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <mutex>
 
+#include "cera/frames.hpp"
 #include "core/layers.hpp"
 #include "cranium/json_writer.hpp"
 
@@ -22,15 +23,23 @@ std::vector<ItemView> by_age(const cranium::Workspace& ws, cranium::ItemType typ
   return items;
 }
 
+// A copy of a physical-layer item with its index in the odometry frame.
+ItemView in_odometry_frame(const ItemView& v) {
+  auto copy = std::make_shared<cranium::ContentItem>(*v.item);
+  copy->index = odometry_index(*v.item);
+  return ItemView{std::move(copy), v.activation};
+}
+
 std::optional<ItemView> newest(const cranium::Workspace& ws, cranium::ItemType type) {
   std::vector<ItemView> items = by_age(ws, type);
   if (items.empty()) return std::nullopt;
   return items.back();
 }
 
-cranium::ContextCommand context_command(const Attention& a, const Vec2& target) {
+template <class Frame>
+cranium::ContextCommand context_command(const Attention& a, const Point<Frame>& target) {
   cranium::ContextCommand c;
-  c.target.add_referent(to_referent(target));
+  c.target = index_at(target);
   c.weights.location = a.location_weight;
   c.weights.time = a.time_weight;
   c.kernel.shape = cranium::Kernel::Shape::inverse;
@@ -49,7 +58,7 @@ struct CeraAgent::Impl {
     else executor = std::make_unique<cranium::ThreadPoolExecutor>(static_cast<std::size_t>(config.workers));
 
     const detail::WorkspaceEnvironment env{clock, *executor, config.scheduling, trace, config.trace_events};
-    physical = detail::build_physical_workspace(config.physical, services, env,
+    physical = detail::build_physical_workspace(config.physical, config.mission.footprint, services, env,
                                                 [this](const MotorCommand& cmd) { store_motor_command(cmd); });
     mission = detail::build_mission_workspace(config.mission, env);
     detail::link_layers(*physical, *mission);
@@ -145,7 +154,9 @@ struct CeraAgent::Impl {
       if (v->signal == cranium::Signal::mismatch || v->signal == cranium::Signal::novelty) in.signals.push_back(v);
     }
     if (const std::optional<ItemView> b = newest(*mission, type_of<MissionBehavior>())) in.behaviors.push_back(*b);
-    if (const std::optional<ItemView> b = newest(*physical, type_of<SimpleBehavior>())) in.behaviors.push_back(*b);
+    if (const std::optional<ItemView> b = newest(*physical, type_of<SimpleBehavior>())) {
+      in.behaviors.push_back(in_odometry_frame(*b));  // the core layer's frame, as all of CoreInput
+    }
     for (const ItemView& v : by_age(*mission, type_of<MissionStatus>())) {
       if (v->id > last_goal_report) in.goal_reports.push_back(v);
     }
@@ -156,7 +167,7 @@ struct CeraAgent::Impl {
     ++counts.core_cycles;
     if (out.attention) {
       mission->command(context_command(*out.attention, out.attention->target));
-      physical->command(context_command(*out.attention, in.pose.from_parent(out.attention->target)));
+      physical->command(context_command(*out.attention, in.pose.to_robot(out.attention->target)));
       attention = out.attention;
       ++counts.context_commands;
     }

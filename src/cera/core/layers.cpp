@@ -1,5 +1,7 @@
 #include "core/layers.hpp"
 
+#include "cera/frames.hpp"
+
 namespace cera {
 
 cranium::WorkspaceParams PhysicalLayerConfig::default_workspace() {
@@ -25,6 +27,7 @@ namespace detail {
 using cranium::type_of;
 
 std::unique_ptr<cranium::Workspace> build_physical_workspace(const PhysicalLayerConfig& config,
+                                                             const RobotFootprint& footprint,
                                                              SensoryMotorServices& services,
                                                              const WorkspaceEnvironment& env,
                                                              MotorSink motor) {
@@ -39,9 +42,7 @@ std::unique_ptr<cranium::Workspace> build_physical_workspace(const PhysicalLayer
   b.accept_external<RawSonarEcho>("sensory_motor_services")
       .accept_external<RawBumperContact>("sensory_motor_services")
       .accept_external<RawOdometry>("sensory_motor_services")
-      .accept_external<SimpleBehavior>("mission")
-      .accept_external<NearestObstacle>("mission")
-      .accept_external<PossibleImpact>("mission");
+      .accept_external<SimpleBehavior>("mission");
   b.compete_over({type_of<BumperComplexPercept>(), type_of<ObstacleComplexPercept>(),
                   type_of<MismatchPercept>(), type_of<SimpleBehavior>()});
 
@@ -54,10 +55,14 @@ std::unique_ptr<cranium::Workspace> build_physical_workspace(const PhysicalLayer
   for (std::size_t i = 0; i < transducers.size(); ++i)
     b.add(std::make_unique<SonarPredictor>(transducers[i], static_cast<int>(i), config.sonar_predictor));
   b.add(std::make_unique<BumpReflex>(config.bump_reflex));
-  b.add(std::make_unique<AvoidanceReflex>(config.avoidance));
+  AvoidanceReflexConfig avoidance = config.avoidance;
+  avoidance.footprint = footprint;  // one body for both layers
+  b.add(std::make_unique<AvoidanceReflex>(avoidance));
   b.add(std::make_unique<ActionPlanner>(config.planner));
   b.add(std::make_unique<ActionPreprocessor>());
-  b.add(std::make_unique<ActionDispatcher>(config.dispatcher, services.motor.limits(), std::move(motor)));
+  ActionDispatcherConfig dispatcher = config.dispatcher;
+  dispatcher.footprint = footprint;
+  b.add(std::make_unique<ActionDispatcher>(dispatcher, services.motor.limits(), std::move(motor)));
   return b.build();
 }
 
@@ -91,12 +96,13 @@ std::unique_ptr<cranium::Workspace> build_mission_workspace(const MissionLayerCo
 }
 
 void link_layers(cranium::Workspace& physical, cranium::Workspace& mission) {
+  // Each workspace indexes content in its own frame (geometry.hpp): the links re-index.
   physical.link(mission,
                 {type_of<SonarScanPercept>(), type_of<ObstacleComplexPercept>(), type_of<BumperComplexPercept>(),
                  type_of<MismatchPercept>(), type_of<BodyState>(), type_of<BehaviorStatus>()},
-                cranium::LinkPolicy::every_item);
-  mission.link(physical, {type_of<SimpleBehavior>(), type_of<NearestObstacle>(), type_of<PossibleImpact>()},
-               cranium::LinkPolicy::every_item);
+                cranium::LinkPolicy::every_item, [](const cranium::ContentItem& item) { return odometry_index(item); });
+  mission.link(physical, {type_of<SimpleBehavior>()}, cranium::LinkPolicy::every_item,
+               [](const cranium::ContentItem& item) { return robot_index(item); });
 }
 
 }  // namespace detail

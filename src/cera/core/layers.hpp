@@ -17,7 +17,9 @@ struct WorkspaceEnvironment {
 constexpr std::uint16_t kPhysicalWorkspaceId = 1;
 constexpr std::uint16_t kMissionWorkspaceId = 2;
 
+// `footprint`: the robot's body (the mission layer's), for the reflex and the dispatcher.
 std::unique_ptr<cranium::Workspace> build_physical_workspace(const PhysicalLayerConfig& config,
+                                                             const RobotFootprint& footprint,
                                                              SensoryMotorServices& services,
                                                              const WorkspaceEnvironment& env,
                                                              MotorSink motor);
@@ -25,8 +27,7 @@ std::unique_ptr<cranium::Workspace> build_physical_workspace(const PhysicalLayer
 std::unique_ptr<cranium::Workspace> build_mission_workspace(const MissionLayerConfig& config,
                                                             const WorkspaceEnvironment& env);
 
-// Complex percepts, body state and behavior status go up; simple behaviors and the obstacle
-// monitors' percepts come down.
+// Complex percepts, body state and behavior status go up; simple behaviors come down.
 void link_layers(cranium::Workspace& physical, cranium::Workspace& mission);
 
 }  // namespace cera::detail

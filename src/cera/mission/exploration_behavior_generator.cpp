@@ -21,7 +21,7 @@ namespace {
 constexpr cranium::TimeMs kVisitedTargetMemoryMs = 30000;
 
 struct Candidate {
-  Vec2 target{0, 0};
+  OdometryPoint target;
   bool from_attention = false;
   std::optional<cranium::ItemId> novelty;
 };
@@ -30,13 +30,13 @@ struct Candidate {
 
 struct ExplorationBehaviorGenerator::State {
   struct Current {
-    Vec2 target{0, 0};
+    OdometryPoint target;
     bool from_attention = false;
     cranium::TimeMs posted_ms = 0;
     cranium::ItemId id = 0;  // known once the workspace has committed it
   };
   struct Finished {
-    Vec2 target{0, 0};
+    OdometryPoint target;
     cranium::TimeMs at_ms = 0;
   };
   std::optional<Current> current;    // empty: none alive
@@ -91,15 +91,17 @@ void ExplorationBehaviorGenerator::process(cranium::ProcessorContext& ctx, std::
   // The candidate target: the focus of attention, else the most active fresh novelty.
   // A focus where a behavior has just ended (reached, or failed to reach) says nothing new
   // until the model moves it: meanwhile the mission goes on with its own novelty.
-  const auto recently_ended = [&](const Vec2& target) {
+  const auto recently_ended = [&](const OdometryPoint& target) {
     return std::any_of(s.visited.begin(), s.visited.end(), [&](const State::Finished& f) {
       return (f.target - target).norm() <= config_.retarget_distance_m;
     });
   };
   std::optional<Candidate> candidate;
   const std::optional<cranium::ContextCommand> command = ctx.context();
-  if (command && command->target.primary() && !recently_ended(to_vec2(*command->target.primary()))) {
-    candidate = Candidate{to_vec2(*command->target.primary()), true, std::nullopt};
+  const std::optional<OdometryPoint> focus =
+      command && command->target.primary() ? std::optional(referent_in<OdometryFrame>(command->target)) : std::nullopt;
+  if (focus && !recently_ended(*focus)) {
+    candidate = Candidate{*focus, true, std::nullopt};
   } else {
     double best = -1.0;
     for (const cranium::ItemView& v : ctx.items<NoveltyPercept>()) {  // newest first: ties go to the newest
@@ -125,7 +127,8 @@ void ExplorationBehaviorGenerator::process(cranium::ProcessorContext& ctx, std::
   behavior.target = candidate->target;
   behavior.from_attention = candidate->from_attention;
   cranium::PostOptions options;
-  options.index.add_referent(to_referent(candidate->target)).set_time(now);
+  options.index = index_at(behavior.target);
+  options.index.set_time(now);
   if (candidate->novelty) options.provenance = {*candidate->novelty};
   ctx.post(behavior, std::move(options));
   s.current = State::Current{candidate->target, candidate->from_attention, now, 0};

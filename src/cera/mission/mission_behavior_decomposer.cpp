@@ -155,7 +155,7 @@ struct MissionBehaviorDecomposer::State {
   // The mission behavior in hand.
   struct Mission {
     cranium::ItemId id = 0;
-    Vec2 target{0, 0};
+    OdometryPoint target;
     bool planned = false;
     bool replan = false;
     int plans = 0;
@@ -186,14 +186,15 @@ struct MissionBehaviorDecomposer::State {
     return true;
   }
 
-  void report(cranium::ProcessorContext& ctx, cranium::ItemId id, const Vec2& target, BehaviorOutcome outcome) const {
+  void report(cranium::ProcessorContext& ctx, cranium::ItemId id, const OdometryPoint& target, BehaviorOutcome outcome) const {
     MissionStatus status;
     status.mission_behavior = id;
     status.outcome = outcome;
     status.target = target;
     status.known_area_m2 = known_area_m2;
     cranium::PostOptions options;
-    options.index.add_referent(to_referent(target)).set_time(ctx.now());
+    options.index = index_at(target);
+    options.index.set_time(ctx.now());
     options.provenance = {id};
     ctx.post(status, std::move(options));
   }
@@ -328,12 +329,15 @@ struct MissionBehaviorDecomposer::State {
     SimpleBehavior go;
     go.kind = SimpleBehaviorKind::go_to;
     go.priority = BehaviorPriority::mission;
-    go.target = waypoint;
+    go.target = OdometryPoint(waypoint);  // the map's cells are in the odometry frame
     go.speed = config.speed;
     go.mission_behavior = mission->id;
+    go.planned_from = *pose;
     cranium::PostOptions options;
-    // CI-index: the waypoint, in the robot frame at creation (the physical layer's convention).
-    options.index.add_referent(to_referent(pose->from_parent(waypoint))).set_time(ctx.now());
+    // CI-index: the waypoint, in the odometry frame here; the link down re-indexes it in the
+    // robot frame of planned_from (the physical workspace's).
+    options.index = index_at(go.target);
+    options.index.set_time(ctx.now());
     options.provenance = {mission->id};
     ctx.post(go, std::move(options));
     mission->sent = waypoint;

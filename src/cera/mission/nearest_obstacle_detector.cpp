@@ -3,7 +3,6 @@
 #include <limits>
 
 #include "cera/mission_layer.hpp"
-#include "mission/footprint.hpp"
 #include "mission/inputs.hpp"
 
 namespace cera {
@@ -15,7 +14,7 @@ constexpr double kReportDistanceM = 2.0;
 
 NearestObstacleDetector::NearestObstacleDetector(RobotFootprint footprint)
     : SpecializedProcessor("nearest_obstacle_detector"), footprint_(footprint) {
-  mission::check_footprint(footprint_, "NearestObstacleDetector");
+  check_footprint(footprint_, "NearestObstacleDetector");
 }
 
 cranium::Ports NearestObstacleDetector::ports() const {
@@ -31,8 +30,8 @@ void NearestObstacleDetector::process(cranium::ProcessorContext& ctx, std::span<
   std::optional<NearestObstacle> nearest;
   for (const SonarScanPercept::Reading& r : scan.readings) {
     if (!r.echo || !std::isfinite(r.range_m) || r.range_m <= 0.0) continue;
-    const Vec2 point = r.sensor_position + r.range_m * unit(r.sensor_heading);
-    const double distance = mission::footprint_distance(footprint_, point);
+    const RobotPoint point(r.sensor_position + r.range_m * unit(r.sensor_heading));
+    const double distance = footprint_distance(footprint_, point);
     if (distance > kReportDistanceM || (nearest && distance >= nearest->distance_m)) continue;
     NearestObstacle o;
     o.point = point;
@@ -44,7 +43,8 @@ void NearestObstacleDetector::process(cranium::ProcessorContext& ctx, std::span<
   if (!nearest) return;
 
   cranium::PostOptions options;
-  options.index.add_referent(to_referent(nearest->point)).set_time(mission::item_time(**newest));
+  options.index = index_at(scan.sensed_from.to_odometry(nearest->point));  // the mission workspace's frame
+  options.index.set_time(mission::item_time(**newest));
   options.provenance = {(*newest)->id};
   ctx.post(*nearest, std::move(options));
 }

@@ -150,7 +150,7 @@ std::optional<NoveltyCandidate> scan_direction(const OccupancyGrid& grid, const 
   const double path = reach_distance(grid, reach, *last_free);
   if (!std::isfinite(path)) return std::nullopt;
   NoveltyCandidate c;
-  c.percept.target = grid.center_of(*last_free);
+  c.percept.target = OdometryPoint(grid.center_of(*last_free));  // the map is in the odometry frame
   c.percept.path_distance_m = path;
   c.percept.unknown_cells = unknown;
   return c;
@@ -164,7 +164,7 @@ std::optional<NoveltyCandidate> frontier_candidate(const OccupancyGrid& grid, co
   if (unknown < static_cast<int>(std::max<std::size_t>(min_cells, 1))) return std::nullopt;
   NoveltyCandidate c;
   c.frontier = true;
-  c.percept.target = grid.center_of(at);
+  c.percept.target = OdometryPoint(grid.center_of(at));
   c.percept.path_distance_m = path;
   c.percept.unknown_cells = unknown;
   return c;
@@ -253,7 +253,7 @@ void NoveltyDetector::process(cranium::ProcessorContext& ctx, std::span<const cr
     }
   }
   for (NoveltyCandidate& c : candidates) {
-    c.percept.robot = robot;
+    c.percept.robot = OdometryPoint(robot);
     c.percept.bearing = std::atan2(c.percept.target.y() - robot.y(), c.percept.target.x() - robot.x());
     c.value = value_of(c.percept.path_distance_m, c.percept.unknown_cells);
   }
@@ -286,7 +286,8 @@ void NoveltyDetector::process(cranium::ProcessorContext& ctx, std::span<const cr
 
   for (const NoveltyCandidate& c : candidates) {
     cranium::PostOptions options;
-    options.index.add_referent(to_referent(c.percept.target)).set_time(ctx.now());
+    options.index = index_at(c.percept.target);
+    options.index.set_time(ctx.now());
     options.provenance = {(*item)->id};
     options.salience = kMinSalience + (1.0 - kMinSalience) * c.value;
     ctx.post(c.percept, std::move(options));

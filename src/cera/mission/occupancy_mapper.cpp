@@ -1,14 +1,20 @@
 // The occupancy mapper: Moravec-Elfes sonar cones into a log-odds grid in the odometry frame,
 // bumper contacts as certain obstacles, and a map mission percept snapshot every period.
+// Free space is evidence only where the sound went: before an echo's range arc, and never
+// behind a cell the map already holds occupied (standard ray-cast inverse sensor models;
+// Thrun, Burgard and Fox, Probabilistic Robotics, ch. 9). A reading without an echo says little
+// (open space, specular loss, an absorbing surface, a dead transducer): it clears at most
+// no_echo_free_range_m.
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "cera/frames.hpp"
 #include "cera/mission_layer.hpp"
-#include "mission/footprint.hpp"
 #include "mission/inputs.hpp"
 
 namespace cera {
@@ -31,6 +37,7 @@ void check_config(const OccupancyMapperConfig& c) {
   if (!(std::isfinite(c.occupied_log_odds) && c.occupied_log_odds > 0.0)) fail("occupied_log_odds must be positive");
   if (!positive(c.arc_thickness_m)) fail("arc_thickness_m must be positive");
   if (!positive(c.max_mapping_range_m)) fail("max_mapping_range_m must be positive");
+  if (!(std::isfinite(c.no_echo_free_range_m) && c.no_echo_free_range_m >= 0.0)) fail("no_echo_free_range_m must not be negative");
   if (c.publish_period_ms < 0) fail("publish_period_ms must not be negative");
   if (!(std::isfinite(c.snapshot_margin_m) && c.snapshot_margin_m >= 0.0)) fail("snapshot_margin_m must not be negative");
 }
@@ -86,6 +93,14 @@ struct MapperMemory {
   void integrate_reading(const Pose2& robot_pose, const SonarScanPercept::Reading& r);
   // The range arc's cells with their angular weights (scratch, reused between readings).
   std::vector<std::pair<GridCell, double>> arc;
+  // Along rays across a cone: where the first cell the map holds occupied begins (scratch).
+  struct Occluder {
+    double distance = kInf;
+    std::optional<GridCell> cell;
+  };
+  std::vector<Occluder> occluders;
+  void find_occluders(const Vec2& apex, double heading, double alpha, double until);
+  const Occluder& occluder_for(double off_axis, double alpha) const;
   void free_footprint(const Pose2& robot_pose);
   void mark_contact(const cranium::ContentItem& item);
   // The cells with evidence and the configured margin around them (the start cell if none).
@@ -145,7 +160,8 @@ void OccupancyMapper::process(cranium::ProcessorContext& ctx, std::span<const cr
   map.robot = s.robot;
   map.known_free_m2 = map.grid->known_free_area_m2();  // the same as the whole map's
   cranium::PostOptions options;
-  options.index.add_referent(to_referent(s.robot.position())).set_time(now);
+  options.index = index_at(OdometryPoint(s.robot.position()));
+  options.index.set_time(now);
   options.provenance = std::move(provenance);
   ctx.post(std::move(map), std::move(options));
 }
@@ -184,7 +200,7 @@ void MapperMemory::free_footprint(const Pose2& robot_pose) {
   for (int y = box.y0; y <= box.y1; ++y) {
     for (int x = box.x0; x <= box.x1; ++x) {
       const GridCell c{x, y};
-      if (!inside_footprint(f, robot_pose.from_parent(grid.center_of(c)))) continue;
+      if (!inside_footprint(f, robot_pose.to_robot(OdometryPoint(grid.center_of(c))))) continue;
       touched[at(c)] = 0;  // the robot stands here: whatever was touched has moved
       grid.add_evidence(c, static_cast<float>(config.free_log_odds));
     }
@@ -194,10 +210,12 @@ void MapperMemory::free_footprint(const Pose2& robot_pose) {
 void MapperMemory::mark_contact(const cranium::ContentItem& item) {
   const BumperComplexPercept& bump = item.as<BumperComplexPercept>();
   // The contact arc, robot frame: from the CJ-index's right to left j-referents (figure 13)
-  // at the bumper radius; without an index, the payload's angles at the outline.
+  // at the bumper radius; without an index, the payload's angles at the outline. (The link up
+  // re-indexed it in the odometry frame: back to the robot frame it was sensed in.)
   double right = bump.right_angle, left = bump.left_angle;
   double radius = bump.front ? config.footprint.front_m : config.footprint.rear_m;
-  const auto refs = item.index.referents();
+  const cranium::ContextIndex sensed = robot_index(item);
+  const auto refs = sensed.referents();
   if (refs.size() >= 3) {
     radius = to_vec2(refs[0]).norm();
     left = std::atan2(refs[1].y, refs[1].x);
@@ -222,13 +240,17 @@ void MapperMemory::integrate_reading(const Pose2& robot_pose, const SonarScanPer
   if (std::isnan(r.range_m) || r.range_m <= 0.0 || !std::isfinite(r.cone_half_angle) || r.cone_half_angle < 0.0) {
     return;
   }
-  // Free space reaches the range (less half the arc) for a mapped echo, else the mapping range.
-  const bool echo = r.echo && std::isfinite(r.range_m);
+  // A reading at the sonar's maximum range is how the hardware says "nothing heard" (a spurious
+  // max-range return): as ambiguous as no echo at all.
+  const bool echo = r.echo && std::isfinite(r.range_m) && r.range_m < r.max_range;
   const bool occupied_arc = echo && r.range_m <= config.max_mapping_range_m;
   const double half_arc = 0.5 * config.arc_thickness_m;
+  // Free space: before the echo's arc; for an echo past the mapping range, up to that range;
+  // without an echo, only the short no-echo range (an echo would have come from closer).
   const double free_until =
       occupied_arc ? r.range_m - half_arc
-                   : std::min(config.max_mapping_range_m, echo ? r.range_m : std::max(r.max_range, 0.0));
+      : echo       ? std::min(config.max_mapping_range_m, r.range_m)
+                   : std::min({config.no_echo_free_range_m, config.max_mapping_range_m, std::max(r.max_range, 0.0)});
   const double reach = occupied_arc ? r.range_m + half_arc : free_until;
   if (!(reach > 0.0)) return;
 
@@ -253,6 +275,7 @@ void MapperMemory::integrate_reading(const Pose2& robot_pose, const SonarScanPer
   const CellBox box = cell_box(grid, lo - margin, hi + margin);
   if (box.empty()) return;
 
+  find_occluders(o, sensor.theta, alpha, free_until);
   const float free_delta = static_cast<float>(config.free_log_odds);
   for (int y = box.y0; y <= box.y1; ++y) {
     for (int x = box.x0; x <= box.x1; ++x) {
@@ -262,14 +285,17 @@ void MapperMemory::integrate_reading(const Pose2& robot_pose, const SonarScanPer
       if (d > reach) continue;
       const double along = v.dot(axis);
       const double across = axis.x() * v.y() - axis.y() * v.x();
-      const double off_axis = std::abs(std::atan2(across, along));
+      const double off_axis = std::atan2(across, along);
       // Inside the cone, or on the axis' own cells (a narrow cone's apex, a zero-width beam).
       const bool on_axis = along >= 0.0 && std::abs(across) <= 0.5 * res;
-      if (off_axis > alpha && !on_axis) continue;
+      if (std::abs(off_axis) > alpha && !on_axis) continue;
       if (d < free_until) {
-        add_free(cell, free_delta);
+        const Occluder& block = occluder_for(off_axis, alpha);
+        // Nothing behind a cell the map holds occupied is seen through it; the cell itself
+        // takes an echo's free evidence (an obstacle that moved away fades), not a no-echo's.
+        if (d < block.distance || (echo && block.cell && *block.cell == cell)) add_free(cell, free_delta);
       } else if (occupied_arc) {
-        const double rel = alpha > 0.0 ? std::min(off_axis / alpha, 1.0) : 0.0;
+        const double rel = alpha > 0.0 ? std::min(std::abs(off_axis) / alpha, 1.0) : 0.0;
         arc.push_back({cell, 1.0 - (1.0 - kArcEdgeWeight) * rel * rel});
       }
     }
@@ -284,6 +310,41 @@ void MapperMemory::integrate_reading(const Pose2& robot_pose, const SonarScanPer
     if (all_free || !grid.is_free(cell)) grid.add_evidence(cell, static_cast<float>(share * weight));
   }
   arc.clear();
+}
+
+void MapperMemory::find_occluders(const Vec2& apex, double heading, double alpha, double until) {
+  const double res = grid.resolution();
+  // Rays at most half a cell apart at the far end, so that every cell of the cone meets one.
+  const int count = 1 + 2 * static_cast<int>(std::ceil(2.0 * alpha * until / res));
+  occluders.assign(static_cast<std::size_t>(count), Occluder{});
+  const double step = 0.5 * res;
+  for (int i = 0; i < count; ++i) {
+    const double off = count == 1 ? 0.0 : -alpha + 2.0 * alpha * (i + 0.5) / count;
+    const Vec2 dir = unit(heading + off);
+    std::optional<GridCell> last;
+    for (double t = 0.0; t <= until + res; t += step) {
+      const std::optional<GridCell> c = grid.cell_at(apex + t * dir);
+      if (!c || (last && *c == *last)) continue;
+      last = c;
+      if (!grid.is_occupied(*c)) continue;
+      // Free space stops at the occupied cell's near side.
+      occluders[static_cast<std::size_t>(i)] = {(grid.center_of(*c) - apex).norm() - 0.5 * res, *c};
+      break;
+    }
+  }
+}
+
+const MapperMemory::Occluder& MapperMemory::occluder_for(double off_axis, double alpha) const {
+  const int count = static_cast<int>(occluders.size());
+  const int bin = alpha > 0.0 ? std::clamp(static_cast<int>(std::floor((off_axis + alpha) / (2.0 * alpha) * count)), 0, count - 1)
+                              : count / 2;
+  // The nearest of the ray through the cell's bearing and its two neighbours: a cell between
+  // two rays is blocked by what either of them met.
+  const Occluder* best = &occluders[static_cast<std::size_t>(bin)];
+  for (int b : {bin - 1, bin + 1}) {
+    if (b >= 0 && b < count && occluders[static_cast<std::size_t>(b)].distance < best->distance) best = &occluders[static_cast<std::size_t>(b)];
+  }
+  return *best;
 }
 
 }  // namespace mission

@@ -158,15 +158,13 @@ void WallCorridorDetector::process(cranium::ProcessorContext& ctx, std::span<con
     // Right and left as the robot sees them: a is clockwise of b.
     const bool ccw = (w.a - robot).x() * (w.b - robot).y() - (w.a - robot).y() * (w.b - robot).x() >= 0.0;
     WallPercept wall;
-    wall.a = ccw ? w.a : w.b;
-    wall.b = ccw ? w.b : w.a;
+    wall.a = OdometryPoint(ccw ? w.a : w.b);  // echo points were fitted in the odometry frame
+    wall.b = OdometryPoint(ccw ? w.b : w.a);
     wall.support = w.support;
     if (!s.walls.offer(wall.a, wall.b, 0.0, now, same_line, parallel)) continue;
     cranium::PostOptions options;
-    options.index.add_referent(to_referent(0.5 * (wall.a + wall.b)))
-        .add_referent(to_referent(wall.b))
-        .add_referent(to_referent(wall.a))
-        .set_time(now);
+    options.index = index_at(OdometryPoint(0.5 * (wall.a + wall.b)));
+    options.index.add_referent(to_referent(wall.b)).add_referent(to_referent(wall.a)).set_time(now);
     options.provenance = newest_sources(w.sources);
     ctx.post(wall, std::move(options));
   }
@@ -197,14 +195,15 @@ void WallCorridorDetector::process(cranium::ProcessorContext& ctx, std::span<con
       Vec2 near = robot + lo * d + middle * n, far = robot + hi * d + middle * n;
       if ((far - near).dot(heading) < 0.0) std::swap(near, far);  // the far end lies ahead
       CorridorPercept corridor;
-      corridor.axis_a = near;
-      corridor.axis_b = far;
+      corridor.axis_a = OdometryPoint(near);
+      corridor.axis_b = OdometryPoint(far);
       corridor.width_m = width;
       if (!s.corridors.offer(near, far, width, now, same_line, parallel)) continue;
       std::vector<cranium::ItemId> sources = w1.sources;
       sources.insert(sources.end(), w2.sources.begin(), w2.sources.end());
       cranium::PostOptions options;
-      options.index.add_referent(to_referent(far)).add_referent(to_referent(near)).set_time(now);
+      options.index = index_at(corridor.axis_b);
+      options.index.add_referent(to_referent(near)).set_time(now);
       options.provenance = newest_sources(std::move(sources));
       ctx.post(corridor, std::move(options));
     }

@@ -31,6 +31,7 @@ struct Queued {
   cranium::ItemId id = 0;  // the single action's item
   SingleAction single;
   cranium::ContextIndex index;
+  Pose2 planned_from;          // the pose its index's robot frame is
   std::uint64_t arrival = 0;  // its behavior's arrival
 
   cranium::ItemId behavior() const { return single.action.behavior; }
@@ -42,6 +43,7 @@ struct BehaviorEntry {
   SimpleBehaviorKind kind = SimpleBehaviorKind::stop;
   BehaviorPriority priority = BehaviorPriority::mission;
   cranium::ContextIndex index;
+  Pose2 planned_from;          // the pose its index's robot frame is
   std::uint64_t arrival = 0;
   bool started = false;
 };
@@ -68,6 +70,7 @@ BehaviorEntry describe(cranium::ItemId behavior, BehaviorPriority priority,
     e.kind = sb.kind;
     e.mission = sb.mission_behavior;
     e.index = b->index;
+    e.planned_from = sb.planned_from;
     // a copy forwarded from another workspace names its original as its only provenance
     if (b->provenance.size() == 1 &&
         cranium::workspace_of(b->provenance[0]) != cranium::workspace_of(b->id)) {
@@ -117,6 +120,7 @@ struct ActionDispatcher::State {
     st.mission_behavior = e.mission;
     st.kind = e.kind;
     st.outcome = outcome;
+    st.planned_from = e.planned_from;
     cranium::ContextIndex index = e.index;
     index.set_time(now);
     ctx->post(std::move(st), physical::post_options(index, {behavior}));
@@ -245,7 +249,7 @@ ActionDispatcher::~ActionDispatcher() = default;
 
 cranium::Ports ActionDispatcher::ports() const {
   return {.inputs = {cranium::type_of<SingleAction>(), cranium::type_of<BodyState>()},
-          .queries = {cranium::type_of<NearestObstacle>(), cranium::type_of<SimpleBehavior>()},
+          .queries = {cranium::type_of<ObstacleComplexPercept>(), cranium::type_of<SimpleBehavior>()},
           .outputs = {cranium::type_of<DispatchRecord>(), cranium::type_of<BehaviorStatus>()}};
 }
 
@@ -271,12 +275,9 @@ void ActionDispatcher::process(cranium::ProcessorContext& ctx,
 
   // 2. the control law, from where the robot is now and what is ahead of it
   const Pose2 pose = s.pose();
-  std::optional<double>
-      obstacle_ahead;  // distance of a recent nearest obstacle in the robot's lane
-  if (const std::optional<cranium::ItemView> n = physical::recent<NearestObstacle>(ctx)) {
-    const NearestObstacle& o = (*n)->as<NearestObstacle>();
-    if (physical::in_the_way(o.point)) obstacle_ahead = o.distance_m;
-  }
+  // the nearest recent obstacle in the robot's lane
+  const std::optional<double> obstacle_ahead =
+      physical::obstacle_ahead(config_.footprint, physical::recent_obstacles(ctx, pose).points);
   const auto done = [&](const Running& r) { return r.tracker.done(pose, config_); };
   const auto command_for = [&](const Running& r) {
     return physical::limit(r.tracker.command(pose, config_), r.q.single.action.priority,

@@ -39,8 +39,9 @@ void BumpReflex::process(cranium::ProcessorContext& ctx,
     b.turn_rad = physical::turn_away_from(middle, deg_to_rad(config_.turn_deg));
     b.speed = config_.speed;
     b.stimulus_ms = physical::time_of(*v);
+    b.planned_from = contact.sensed_from;  // its CI-index is in the robot frame of the contact
 
-    // CI-index: where it ends, in the robot frame now: backed off, then turned
+    // CI-index: where it ends, in the robot frame of the contact: backed off, then turned
     const cranium::ContextIndex index = physical::place_index({-b.back_off_m, 0.0, b.turn_rad});
     ctx.post(std::move(b), physical::post_options(index, {v->id}, 1.0));
   }

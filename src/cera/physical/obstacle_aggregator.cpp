@@ -69,7 +69,7 @@ void ObstacleAggregator::process(cranium::ProcessorContext& ctx,
         flush();
         continue;
       }
-      const Vec2 point = physical::reading_point(r);
+      const RobotPoint point = physical::reading_point(r);
       if (!current.points.empty() &&
           (r.transducer != current.transducers.back() + 1 ||
            (point - current.points.back()).norm() >= config_.join_distance_m)) {

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cera/frames.hpp"
 #include "cera/geometry.hpp"
 #include "cera/percepts.hpp"
 #include "cranium/processor.hpp"
@@ -18,7 +19,7 @@ namespace cera::physical {
 
 // The "heading" dimension of I- and CI-indexes: the heading at the place, relative to the
 // robot frame the index is given in.
-inline constexpr cranium::Dimension kHeading{"heading"};
+inline constexpr cranium::Dimension kHeading = kHeadingDimension;
 // The "range" dimension of sonar J-indexes.
 inline constexpr cranium::Dimension kRange{"range"};
 
@@ -76,12 +77,14 @@ inline Pose2 sensing_pose(const cranium::ProcessorContext& ctx, cranium::TimeMs 
   return body ? (*body)->as<BodyState>().pose : Pose2{};
 }
 
-// Post options: the index and the ids of the items the new one was made from, and a salience
-// when it must differ from the workspace's default.
+// Post options: the index (its referents in the robot frame: the physical workspace's) and the
+// ids of the items the new one was made from, and a salience when it must differ from the
+// workspace's default.
 inline cranium::PostOptions post_options(cranium::ContextIndex index,
                                          std::vector<cranium::ItemId> provenance,
                                          std::optional<double> salience = std::nullopt) {
   cranium::PostOptions o;
+  if (!index.referents().empty()) in_frame<RobotFrame>(index);
   o.index = index;
   o.provenance = std::move(provenance);
   o.salience = salience;

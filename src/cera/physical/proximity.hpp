@@ -1,11 +1,16 @@
 #pragma once
 // What the reactive processors and the action dispatcher share about nearby obstacles: the
-// lane ahead, which NearestObstacle percepts still count, and which way "away" is.
+// lane ahead, which obstacle complex percepts still count, and which way "away" is. Both judge
+// the physical layer's own percepts: a reflex closes inside the layer (paper loop (a)).
 #include <cmath>
 #include <optional>
 
 #include "cera/geometry.hpp"
-#include "cera/mission_percepts.hpp"
+#include <span>
+#include <vector>
+
+#include "cera/body.hpp"
+#include "cera/percepts.hpp"
 #include "cranium/processor.hpp"
 
 namespace cera::physical {
@@ -28,6 +33,19 @@ std::optional<cranium::ItemView> recent(const cranium::ProcessorContext& ctx) {
   if (v && ctx.now() - (*v)->created_ms <= kRecentObstacleMs) return v;
   return std::nullopt;
 }
+
+// The echo points of the recent obstacle complex percepts (ObstacleAggregator; one per group
+// of neighbouring echoes, each in the robot frame of its scan), moved into the robot frame at
+// `here` (the robot's odometry pose now): a few scans together, so that one scan's dropped
+// echo does not hide an obstacle. `sources[i]` is the percept point i came from.
+struct RecentObstacles {
+  std::vector<RobotPoint> points;
+  std::vector<cranium::ItemView> sources;
+};
+RecentObstacles recent_obstacles(const cranium::ProcessorContext& ctx, const Pose2& here);
+
+// The footprint distance of the nearest obstacle point in the lane ahead, if any.
+std::optional<double> obstacle_ahead(const RobotFootprint& footprint, std::span<const RobotPoint> points);
 
 // The signed rotation that turns the robot away from something at `bearing` (robot frame):
 // something on the left (bearing > 0) makes it turn right (clockwise, negative), something on

@@ -16,12 +16,12 @@ inline Vec2 reading_point(const Vec2& sensor_position, double heading, bool echo
   return sonar_point(sensor_position, heading, echo ? range : max_range);
 }
 
-inline Vec2 reading_point(const SonarSinglePercept& p) {
-  return reading_point(p.sensor_position, p.sensor_heading, p.echo, p.range_m, p.max_range);
+inline RobotPoint reading_point(const SonarSinglePercept& p) {
+  return RobotPoint(reading_point(p.sensor_position, p.sensor_heading, p.echo, p.range_m, p.max_range));
 }
 
-inline Vec2 reading_point(const SonarScanPercept::Reading& r) {
-  return reading_point(r.sensor_position, r.sensor_heading, r.echo, r.range_m, r.max_range);
+inline RobotPoint reading_point(const SonarScanPercept::Reading& r) {
+  return RobotPoint(reading_point(r.sensor_position, r.sensor_heading, r.echo, r.range_m, r.max_range));
 }
 
 }  // namespace cera::physical

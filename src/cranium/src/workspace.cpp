@@ -32,8 +32,8 @@ void Workspace::command(const ContextCommand& command) { impl_->command(command)
 void Workspace::command(const ParameterCommand& command) { impl_->command(command); }
 CycleReport Workspace::run_cycle() { return impl_->run_cycle(); }
 void Workspace::wait_idle() { impl_->wait_idle(); }
-void Workspace::link(Workspace& target, std::vector<ItemType> types, LinkPolicy policy) {
-  impl_->link(*target.impl_, types, policy);
+void Workspace::link(Workspace& target, std::vector<ItemType> types, LinkPolicy policy, Reindex reindex) {
+  impl_->link(*target.impl_, types, policy, std::move(reindex));
 }
 void Workspace::on_winners(std::function<void(std::span<const ItemView>)> listener) {
   impl_->on_winners(std::move(listener));
@@ -261,9 +261,9 @@ void WorkspaceCore::submit(Submission s) {
   flush(fx);
 }
 
-void WorkspaceCore::receive_forward(const ContentItem& original, std::string_view producer) {
+void WorkspaceCore::receive_forward(const ContentItem& original, std::string_view producer, const ContextIndex* index) {
   PostOptions options;
-  options.index = original.index;
+  options.index = index ? *index : original.index;
   options.provenance = {original.id};
   options.salience = original.salience;
   options.signal = original.signal;
@@ -341,7 +341,7 @@ void WorkspaceCore::flush(Effects& fx) {
   for (const Forward& f : fx.forwards) {
     if (!error) {
       try {
-        f.target->receive_forward(*f.item, f.producer);
+        f.target->receive_forward(*f.item, f.producer, f.index ? &*f.index : nullptr);
       } catch (...) {
         error = std::current_exception();
       }

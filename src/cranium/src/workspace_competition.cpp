@@ -61,14 +61,16 @@ std::vector<ItemView> WorkspaceCore::compete_locked(TimeMs now, Effects& fx) {
 void WorkspaceCore::forward_locked(std::uint32_t link, const StoredItem& s, Effects& fx) {
   const Link& l = links_[link];
   if (l.target == nullptr) return;  // the target has been destroyed
+  std::optional<ContextIndex> index;
+  if (l.reindex) index = l.reindex(*s.item);  // first: if it throws, nothing is counted
   ++l.target->forwards_in_flight_;  // before this lock is released: the target waits for it
   ++stats_.forwarded;
   if (trace_.wants(kTraceForward)) trace_.forward(*s.item, l.target->name(), l.policy);
-  fx.forwards.push_back(Forward{l.target, l.producer, s.item});
+  fx.forwards.push_back(Forward{l.target, l.producer, s.item, std::move(index)});
 }
 
 void WorkspaceCore::link(WorkspaceCore& target, const std::vector<ItemType>& types,
-                         LinkPolicy policy) {
+                         LinkPolicy policy, Workspace::Reindex reindex) {
   const std::string what = "workspace '" + name_ + "': cannot link to workspace '" + target.name_ + "'";
   if (&target == this) throw WiringError(what + ": a workspace cannot link to itself");
   if (types.empty()) throw WiringError(what + " without any type");
@@ -92,7 +94,7 @@ void WorkspaceCore::link(WorkspaceCore& target, const std::vector<ItemType>& typ
   target.add_source(*this);
   std::lock_guard lock(mutex_);
   const auto index = static_cast<std::uint32_t>(links_.size());
-  links_.push_back(Link{&target, producer, policy});
+  links_.push_back(Link{&target, producer, policy, std::move(reindex)});
   for (const std::uint32_t t : source_types) {
     auto& links = policy == LinkPolicy::every_item ? types_[t].every_item_links
                                                    : types_[t].winner_links;

@@ -49,6 +49,7 @@ struct Forward {
   WorkspaceCore* target = nullptr;
   std::string_view producer;  // "link:<source>" (producer_name())
   ItemPtr item;
+  std::optional<ContextIndex> index;  // the link's re-index of it, made under the source's lock
 };
 
 using Observer = std::function<void(const ItemView&)>;
@@ -79,6 +80,7 @@ struct Link {
   WorkspaceCore* target = nullptr;
   std::string_view producer;
   LinkPolicy policy = LinkPolicy::every_item;
+  Workspace::Reindex reindex;  // empty: the copy keeps the original's index
 };
 
 struct TypeInfo {
@@ -163,7 +165,7 @@ class WorkspaceCore : public TaskOwner {
   void command(const ParameterCommand& command);
   CycleReport run_cycle();
   void wait_idle();
-  void link(WorkspaceCore& target, const std::vector<ItemType>& types, LinkPolicy policy);
+  void link(WorkspaceCore& target, const std::vector<ItemType>& types, LinkPolicy policy, Workspace::Reindex reindex);
   void on_winners(std::function<void(std::span<const ItemView>)> listener);
   void observe(ItemType type, Observer observer);
   std::vector<ItemView> items(ItemType type, bool above_threshold_only) const;
@@ -206,7 +208,8 @@ class WorkspaceCore : public TaskOwner {
   Submission prepare(std::uint32_t type_index, std::shared_ptr<const Payload>&& payload,
                      PostOptions& options, std::string_view producer) const;
   void submit(Submission s);  // rounds: to the inbox; free running: commit now
-  void receive_forward(const ContentItem& original, std::string_view producer);
+  // `index`: the copy's context index when the link re-indexes (else the original's).
+  void receive_forward(const ContentItem& original, std::string_view producer, const ContextIndex* index);
   void commit_locked(Submission& s, TimeMs now, Effects& fx);
   void commit_outbox_locked(ProcessorSlot& slot, TimeMs now, Effects& fx);
   void expire_locked(TimeMs now, Effects& fx) {

@@ -10,8 +10,16 @@ namespace {
 constexpr double kMarginM = 1.0;  // around the known region of the map
 }
 
-render::MapGrid map_grid(const cera::OccupancyGrid& grid, std::span<const render::Vec2> keep) {
-  // the bounding box of the known cells and the points to keep, in cells
+namespace {
+
+// The cells to draw: the bounding box of the known cells and the points to keep, with a margin.
+struct CellBox {
+  int x0, y0, x1, y1;
+  int width() const { return x1 - x0 + 1; }
+  int height() const { return y1 - y0 + 1; }
+};
+
+CellBox drawn_cells(const cera::OccupancyGrid& grid, std::span<const render::Vec2> keep) {
   int x0 = grid.width(), y0 = grid.height(), x1 = -1, y1 = -1;
   const auto include = [&](int ix, int iy) {
     x0 = std::min(x0, ix), y0 = std::min(y0, iy), x1 = std::max(x1, ix), y1 = std::max(y1, iy);
@@ -26,20 +34,40 @@ render::MapGrid map_grid(const cera::OccupancyGrid& grid, std::span<const render
   }
   if (x1 < 0) include(grid.width() / 2, grid.height() / 2);
   const int margin = static_cast<int>(std::ceil(kMarginM / grid.resolution()));
-  x0 = std::max(0, x0 - margin), y0 = std::max(0, y0 - margin);
-  x1 = std::min(grid.width() - 1, x1 + margin), y1 = std::min(grid.height() - 1, y1 + margin);
+  return {std::max(0, x0 - margin), std::max(0, y0 - margin), std::min(grid.width() - 1, x1 + margin),
+          std::min(grid.height() - 1, y1 + margin)};
+}
 
+}  // namespace
+
+render::MapGrid map_grid(const cera::OccupancyGrid& grid, std::span<const render::Vec2> keep) {
+  const CellBox box = drawn_cells(grid, keep);
   render::MapGrid out;
-  out.width = x1 - x0 + 1;
-  out.height = y1 - y0 + 1;
+  out.width = box.width();
+  out.height = box.height();
   out.resolution = grid.resolution();
-  out.origin = {grid.origin().x() + x0 * grid.resolution(), grid.origin().y() + y0 * grid.resolution()};
+  out.origin = {grid.origin().x() + box.x0 * grid.resolution(), grid.origin().y() + box.y0 * grid.resolution()};
   out.cells.reserve(static_cast<std::size_t>(out.width) * out.height);
-  for (int iy = y0; iy <= y1; ++iy) {
-    for (int ix = x0; ix <= x1; ++ix) {
+  for (int iy = box.y0; iy <= box.y1; ++iy) {
+    for (int ix = box.x0; ix <= box.x1; ++ix) {
       const cera::GridCell c{ix, iy};
       out.cells.push_back(grid.is_unknown(c) ? std::int8_t{-1}
                                              : static_cast<std::int8_t>(std::lround(100.0 * grid.probability(c))));
+    }
+  }
+  return out;
+}
+
+render::MapErrorGrid map_error_grid(const cera::OccupancyGrid& grid, const std::vector<MapCellVerdict>& verdicts,
+                                    std::span<const render::Vec2> keep) {
+  const CellBox box = drawn_cells(grid, keep);
+  render::MapErrorGrid out;
+  out.width = box.width();
+  out.height = box.height();
+  out.cells.reserve(static_cast<std::size_t>(out.width) * out.height);
+  for (int iy = box.y0; iy <= box.y1; ++iy) {
+    for (int ix = box.x0; ix <= box.x1; ++ix) {
+      out.cells.push_back(static_cast<render::MapErrorCell>(verdicts.at(static_cast<std::size_t>(iy) * grid.width() + ix)));
     }
   }
   return out;

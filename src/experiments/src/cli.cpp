@@ -21,11 +21,13 @@ constexpr int kFailed = 3;
 const char* const kUsage =
     "usage: cera run [SCENARIO] [--out DIR] [--seed N] [--duration S] [--model NAME]\n"
     "                [--mode lockstep|fast|realtime] [--workers N] [--trace LEVEL] [--no-video]\n"
+    "                [--random-start]\n"
     "                [--set PATH=VALUE]...\n"
     "       cera sweep SWEEP.xml [--out DIR] [-j N] [--shard K/N] [--resume]\n"
     "       cera sweep --merge DIR\n"
     "       cera compare [SCENARIO] [--models A,B,...] [--seeds LIST] [--out DIR] [-j N]\n"
     "                [--duration S] [--mode M] [--workers N] [--trace LEVEL] [--no-video]\n"
+    "                [--random-start]\n"
     "                [--set PATH=VALUE]...\n"
     "       cera models\n"
     "       cera help\n";
@@ -191,6 +193,12 @@ CommandLine parse_command_line(const std::vector<std::string>& args) {
       if (sweep) throw unknown();
       if (inline_value) throw UsageError("--no-video takes no value");
       c.overrides.push_back({"video.enabled", "false", "--no-video"});
+      continue;
+    }
+    if (flag == "--random-start") {
+      if (sweep) throw unknown();
+      if (inline_value) throw UsageError("--random-start takes no value");
+      c.overrides.push_back({"start.random", "true", "--random-start"});
       continue;
     }
     if (flag == "--set") {

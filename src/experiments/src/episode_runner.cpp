@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <mutex>
 #include <system_error>
@@ -33,8 +34,8 @@ using Clock = std::chrono::steady_clock;
 constexpr TimeMs kCoveragePeriodMs = 1000;  // coverage.csv: one row per simulated second
 constexpr TimeMs kPathPeriodMs = 100;       // the robot's believed path, for map.png and the video
 
-const char* const kOutputs[] = {"metrics.json", "scenario.xml", "trace.jsonl", "coverage.csv",
-                                "map.png",      "coverage.png", "video.mp4"};
+const char* const kOutputs[] = {"metrics.json", "scenario.xml", "trace.jsonl",  "coverage.csv",
+                                "map.png",      "map_error.png", "coverage.png", "video.mp4"};
 
 // Clears what an earlier episode left in the folder, metrics.json first, so that no reader
 // takes the old files for this episode's.
@@ -60,6 +61,15 @@ robots::LoopConfig loop_config(const Scenario& s, int steps_per_cycle) {
   return robots::LoopConfig{s.mode, steps_per_cycle, s.duration_s, s.realtime_factor};
 }
 
+// map_error.png's banner: accuracy and the two kinds of error, in words.
+std::string map_error_banner(const MapQuality& q) {
+  char text[160];
+  std::snprintf(text, sizeof text, "right (green)  false free (red) %.2f m2  false occupied (blue) %.2f m2  accuracy %s",
+                q.false_free_m2, q.false_occupied_m2,
+                q.accuracy ? (detail::format_number(std::round(*q.accuracy * 1000.0) / 10.0) + " %").c_str() : "n/a");
+  return text;
+}
+
 // A map of unknown cells for map.png when the robot never published one.
 render::MapGrid unknown_map() {
   render::MapGrid g;
@@ -82,8 +92,10 @@ class Episode {
         loop_(sim_, loop_config(s_, setup.steps_per_cycle)),
         trace_(temporary_path(dir_ / "trace.jsonl"), s_.trace != TraceLevel::none, s_.expectations),
         coverage_(setup.ground_truth, *s_.start),
+        map_quality_(std::move(setup.fine_ground_truth), *s_.start),
         video_(setup.world, s_, dir_ / "video.mp4"),
         last_pose_(*s_.start),
+        odometry_error_(*s_.start),
         watchdog_(std::chrono::milliseconds(s_.watchdog_ms), [this](TimeMs at) { on_hang(at); }) {}
 
   EpisodeResult run() {
@@ -121,6 +133,8 @@ class Episode {
     contacts_.observe(step_start_ms_, v.bumper_pressed);  // the panels as sensed when the step began
     step_start_ms_ = v.time_ms;
     path_length_m_ += std::hypot(v.pose.x - last_pose_.x, v.pose.y - last_pose_.y);
+    // the odometry was read when the step began, where the robot was before it
+    if (v.odometry.time_ms >= 0) odometry_error_.observe({v.odometry.x, v.odometry.y, v.odometry.theta}, last_pose_);
     last_pose_ = v.pose;
     video_.on_step(v);
   }
@@ -246,13 +260,17 @@ class Episode {
     m.cycles = r.cycles;
     m.reachable_area_m2 = coverage_.reachable_area_m2();
     m.coverage_final = samples_.back().coverage;
+    std::vector<MapCellVerdict> verdicts;
+    if (latest_snapshot_ && latest_snapshot_->map) m.map = map_quality_.measure(*latest_snapshot_->map, &verdicts);
+    m.odometry_error_final_m = odometry_error_.final_m();
+    m.odometry_error_max_m = odometry_error_.max_m();
     for (double fraction : kCoverageMilestones) m.time_to_coverage_s.emplace_back(fraction, time_to_coverage(samples_, fraction));
     m.path_length_m = path_length_m_;
     m.bumper_events = contacts_.count();
     m.bump_max_duration_s = static_cast<double>(contacts_.max_duration_ms()) / 1000.0;
     const ReflexLatencies latencies = reflex_latencies(reflexes_, contacts_.press_times());
     m.reflex_latency = summarize_latencies(latencies.bump_ms);
-    m.other_reflexes = latencies.other_stimuli;
+    m.avoidance_latency = summarize_latencies(latencies.avoidance_ms);
     m.warnings = setup_.world.load_warnings();
     m.warnings.insert(m.warnings.end(), r.warnings.begin(), r.warnings.end());
 
@@ -273,7 +291,7 @@ class Episode {
     }
     commit_file(dir_ / "trace.jsonl");
     write_coverage_csv();
-    write_images(m.coverage_final);
+    write_images(m, verdicts);
     m.video = video_.finish();
 
     m.status = to_string(out.status);
@@ -301,7 +319,8 @@ class Episode {
     write_file_atomically(dir_ / "coverage.csv", csv);
   }
 
-  void write_images(double coverage_final) const {
+  void write_images(const EpisodeMetrics& m, const std::vector<MapCellVerdict>& verdicts) const {
+    const double coverage_final = m.coverage_final;
     render::MapOverlay map;
     if (latest_snapshot_ && latest_snapshot_->map) {
       map = detail::map_overlay(*latest_snapshot_, detail::map_grid(*latest_snapshot_->map, path_), path_);
@@ -311,6 +330,17 @@ class Episode {
     }
     render::write_map_png(temporary_path(dir_ / "map.png"), map, coverage_final);
     commit_file(dir_ / "map.png");
+
+    render::MapErrorGrid errors;
+    if (latest_snapshot_ && latest_snapshot_->map && !verdicts.empty()) {
+      errors = detail::map_error_grid(*latest_snapshot_->map, verdicts, path_);
+    } else {  // no map: all unknown, the size map.png gives an unknown map
+      errors.width = map.grid.width;
+      errors.height = map.grid.height;
+      errors.cells.assign(static_cast<std::size_t>(errors.width) * errors.height, render::MapErrorCell::unknown);
+    }
+    render::write_map_error_png(temporary_path(dir_ / "map_error.png"), errors, map_error_banner(m.map));
+    commit_file(dir_ / "map_error.png");
 
     std::vector<render::CoverageSample> samples;
     for (const CoverageSample& s : samples_) samples.push_back({s.time_s, s.coverage});
@@ -328,6 +358,7 @@ class Episode {
   robots::PhysicsLoop loop_;
   detail::EpisodeTrace trace_;          // outlives the agent, which writes to it
   CoverageMeter coverage_;
+  MapQualityMeter map_quality_;
   detail::EpisodeVideo video_;
   std::unique_ptr<cera::CeraAgent> agent_;
 
@@ -337,6 +368,7 @@ class Episode {
   TimeMs step_start_ms_ = 0;
   robots::Pose2D last_pose_;
   double path_length_m_ = 0.0;
+  OdometryError odometry_error_;
   std::uint64_t steps_ = 0;
   std::vector<robots::ReflexLatency> reflexes_;
 

@@ -8,6 +8,7 @@
 #include "robots/robot_config.hpp"
 #include "robots/simulation.hpp"
 #include "scenario_values.hpp"
+#include "start_pose.hpp"
 
 namespace experiments::detail {
 
@@ -29,6 +30,7 @@ robots::World load_world(const Scenario& s) {
 }
 
 constexpr double kGroundTruthCellM = 0.1;
+constexpr double kFineGroundTruthCellM = 0.025;  // a quarter of the robot's map cells
 
 // The free space reachable from the start, which must be enclosed: a start pose outside the
 // walls would run an "exploration" of the open plane around the building, whose coverage means
@@ -157,19 +159,19 @@ EpisodeSetup prepare_episode(const Scenario& scenario, const cera::ModelRegistry
   std::unique_ptr<cera::CognitiveModel> model = build_model(s, models, scripted);
 
   robots::World world = load_world(s);
-  if (s.start) {
-    try {
-      world.check_start_pose(*s.start);
-    } catch (const std::exception& e) {
-      bad(s, "start", e.what());
-    }
-  } else {
-    s.start = world.default_start();
+  const robots::Pose2D start = resolve_start(s, world);
+  if (s.start_settings.random) {  // the resolved scenario gives the pose drawn, and says so
+    s.start_settings.drawn_around = s.start.value_or(robots::Pose2D{s.start_settings.x.value_or(world.default_start().x),
+                                                                     s.start_settings.y.value_or(world.default_start().y),
+                                                                     s.start_settings.theta.value_or(world.default_start().theta)});
+    s.start_settings.random = false;
   }
+  s.start = start;
   robots::GroundTruthGrid truth = enclosed_free_space(s, world);
   const int steps = steps_per_cycle(s, world);
   check_lists(s, world);
-  return EpisodeSetup{std::move(s), std::move(world), steps, std::move(truth), std::move(model), scripted};
+  robots::GroundTruthGrid fine_truth = world.ground_truth(*s.start, kFineGroundTruthCellM);
+  return EpisodeSetup{std::move(s), std::move(world), steps, std::move(truth), std::move(fine_truth), std::move(model), scripted};
 }
 
 }  // namespace experiments::detail

@@ -15,6 +15,8 @@ struct EpisodeSetup {
   int steps_per_cycle = 5;
   // The free space reachable from the start pose (0.1 m cells): coverage is measured over it.
   robots::GroundTruthGrid ground_truth;
+  // The same at a quarter of the map's cell size, to judge the robot's map cell by cell.
+  robots::GroundTruthGrid fine_ground_truth;
   std::unique_ptr<cera::CognitiveModel> model;    // built from the episode's seed
   // The model, when scripted events change its parameters (it is `model`): it traces them.
   ScriptedModel* scripted_model = nullptr;

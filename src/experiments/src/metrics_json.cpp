@@ -14,6 +14,13 @@ using Json = nlohmann::ordered_json;
 
 Json optional_number(const std::optional<double>& v) { return v ? Json(*v) : Json(nullptr); }
 
+Json latency_json(const LatencySummary& l) {
+  return Json{{"p50", optional_number(l.p50_ms)},
+              {"p99", optional_number(l.p99_ms)},
+              {"max", optional_number(l.max_ms)},
+              {"count", l.count}};
+}
+
 Json workspace_json(const cranium::WorkspaceStats& s) {
   return Json{{"posted", s.posted},
               {"invocations", s.invocations},
@@ -102,6 +109,8 @@ std::vector<std::string> metric_paths() {
   EpisodeMetrics sample;
   for (double fraction : kCoverageMilestones) sample.time_to_coverage_s.emplace_back(fraction, 0.0);
   sample.reflex_latency = {1, 0.0, 0.0, 0.0};
+  sample.avoidance_latency = {1, 0.0, 0.0, 0.0};
+  sample.map.accuracy = 1.0;
   sample.counts = cera::AgentCounts{};
   std::vector<std::string> out;
   collect_paths(Json::parse(to_json(sample)), "", out);
@@ -124,17 +133,18 @@ std::string to_json(const EpisodeMetrics& m) {
   j["cycles"] = m.cycles;
   j["reachable_area_m2"] = m.reachable_area_m2;
   j["coverage_final"] = m.coverage_final;
+  j["map_false_free_m2"] = m.map.false_free_m2;
+  j["map_false_occupied_m2"] = m.map.false_occupied_m2;
+  j["map_accuracy"] = optional_number(m.map.accuracy);
+  j["odometry_error_m"] = Json{{"final", m.odometry_error_final_m}, {"max", m.odometry_error_max_m}};
   Json ttc = Json::object();
   for (const auto& [fraction, time] : m.time_to_coverage_s) ttc[detail::format_number(fraction)] = optional_number(time);
   j["time_to_coverage_s"] = ttc;
   j["path_length_m"] = m.path_length_m;
   j["bumper_events"] = m.bumper_events;
   j["bump_max_duration_s"] = m.bump_max_duration_s;
-  j["reflex_latency_ms"] = Json{{"p50", optional_number(m.reflex_latency.p50_ms)},
-                                {"p99", optional_number(m.reflex_latency.p99_ms)},
-                                {"max", optional_number(m.reflex_latency.max_ms)},
-                                {"count", m.reflex_latency.count}};
-  j["other_reflexes"] = m.other_reflexes;
+  j["reflex_latency_ms"] = latency_json(m.reflex_latency);
+  j["avoidance_latency_ms"] = latency_json(m.avoidance_latency);
   j["counts"] = m.counts ? counts_json(*m.counts) : Json(nullptr);
   j["video"] = Json{{"enabled", m.video.enabled},
                     {"written", m.video.written},

@@ -36,7 +36,7 @@ ReflexLatencies reflex_latencies(std::span<const robots::ReflexLatency> reflexes
       out.bump_ms.push_back(static_cast<double>(applied - stimulus));
       out.answered_press_ms.push_back(stimulus);
     } else {
-      ++out.other_stimuli;
+      out.avoidance_ms.push_back(static_cast<double>(applied - stimulus));
     }
   }
   return out;

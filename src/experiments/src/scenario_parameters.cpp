@@ -92,16 +92,29 @@ Parameter world_file(std::string attribute, WorldFormat format) {
           }};
 }
 
-// The start pose: setting any coordinate gives the scenario a start (the others 0 until set).
-Parameter start_coordinate(std::string attribute, double robots::Pose2D::*coordinate) {
+// A start coordinate: given alone, the others come from the world's default start. The writer
+// gives the whole pose once an episode resolved it.
+Parameter start_coordinate(std::string attribute, std::optional<double> StartSettings::*given,
+                           double robots::Pose2D::*resolved) {
   return {"start", std::move(attribute),
-          [coordinate](Scenario& s, std::string_view text, const SetContext&) {
-            if (!s.start) s.start = robots::Pose2D{};
-            (*s.start).*coordinate = parse_number(text, NumberRange::any());
+          [given](Scenario& s, std::string_view text, const SetContext&) {
+            const double value = parse_number(text, NumberRange::any());
+            StartSettings& st = s.start_settings;
+            if (s.start) {  // a whole pose given before: this coordinate replaces its own
+              st.x = s.start->x, st.y = s.start->y, st.theta = s.start->theta;
+              s.start.reset();
+            }
+            st.*given = value;
+            if (st.x && st.y && st.theta) {  // the whole pose
+              s.start = robots::Pose2D{*st.x, *st.y, *st.theta};
+              st.x.reset(), st.y.reset(), st.theta.reset();
+            }
           },
-          [coordinate](const Scenario& s) -> std::optional<std::string> {
-            if (!s.start) return std::nullopt;
-            return format_number((*s.start).*coordinate);
+          [given, resolved](const Scenario& s) -> std::optional<std::string> {
+            if (s.start) return format_number((*s.start).*resolved);
+            const std::optional<double>& v = s.start_settings.*given;
+            if (!v) return std::nullopt;
+            return format_number(*v);
           }};
 }
 
@@ -128,9 +141,12 @@ std::vector<Parameter> make_parameters() {
   p.push_back(world_file("mjcf", WorldFormat::mjcf));
   p.push_back(world_file("map", WorldFormat::map_yaml));
 
-  p.push_back(start_coordinate("x", &robots::Pose2D::x));
-  p.push_back(start_coordinate("y", &robots::Pose2D::y));
-  p.push_back(start_coordinate("theta", &robots::Pose2D::theta));
+  p.push_back(start_coordinate("x", &StartSettings::x, &robots::Pose2D::x));
+  p.push_back(start_coordinate("y", &StartSettings::y, &robots::Pose2D::y));
+  p.push_back(start_coordinate("theta", &StartSettings::theta, &robots::Pose2D::theta));
+  p.push_back(boolean("start", "random", [](Scenario& s) -> bool& { return s.start_settings.random; }));
+  p.push_back(number("start", "clearance_m", NumberRange::closed(0, 100),
+                     [](Scenario& s) -> double& { return s.start_settings.clearance_m; }));
 
   p.push_back(boolean("robot.sonar", "enabled", [](Scenario& s) -> bool& { return s.robot.sonar.enabled; }));
   p.push_back(integer<int>("robot.sonar", "rays_per_cone", 1, 64,

@@ -158,11 +158,6 @@ class Reader {
       if (!mjcf && !map) fail(e.GetLineNum(), "<world> needs attribute 'mjcf' (an MJCF file) or 'map' (a map_server YAML)");
       if (mjcf && map) fail(e.GetLineNum(), "<world> takes 'mjcf' or 'map', not both");
     }
-    if (path == "start") {
-      for (const char* required : {"x", "y"}) {
-        if (!e.Attribute(required)) fail(e.GetLineNum(), "<start> needs attribute '" + std::string(required) + "'");
-      }
-    }
   }
 
   const std::string& source_;

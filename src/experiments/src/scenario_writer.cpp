@@ -53,9 +53,16 @@ std::string element_xml(const Scenario& s, const std::string& path, int depth) {
 }  // namespace
 
 std::string to_xml(const Scenario& scenario) {
+  std::string drawn;
+  if (const std::optional<robots::Pose2D>& around = scenario.start_settings.drawn_around) {
+    drawn = "<!-- The start pose was drawn at random (start.random, seed " + std::to_string(scenario.seed) +
+            ") from the free space reachable from (" + detail::format_number(around->x) + ", " +
+            detail::format_number(around->y) + "), at least " + detail::format_number(scenario.start_settings.clearance_m) +
+            " m from every wall. -->\n";
+  }
   return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
          "<!-- Resolved scenario: every setting, defaults included (schema: scenarios/default.xml). -->\n" +
-         element_xml(scenario, std::string(detail::kRootElement), 0);
+         drawn + element_xml(scenario, std::string(detail::kRootElement), 0);
 }
 
 }  // namespace experiments

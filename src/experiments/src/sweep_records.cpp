@@ -105,6 +105,11 @@ void write_not_started_record(const std::filesystem::path& episode_dir) {
 const std::vector<MetricColumn>& metric_columns() {
   static const std::vector<MetricColumn> columns = {
       {"coverage_final", "/coverage_final", false},
+      {"map_accuracy", "/map_accuracy", false},
+      {"map_false_free_m2", "/map_false_free_m2", false},
+      {"map_false_occupied_m2", "/map_false_occupied_m2", false},
+      {"odometry_error_final_m", "/odometry_error_m/final", false},
+      {"odometry_error_max_m", "/odometry_error_m/max", false},
       {"time_to_coverage_0.5_s", "/time_to_coverage_s/0.5", false},
       {"time_to_coverage_0.8_s", "/time_to_coverage_s/0.8", false},
       {"reachable_area_m2", "/reachable_area_m2", false},
@@ -115,7 +120,10 @@ const std::vector<MetricColumn>& metric_columns() {
       {"reflex_latency_p99_ms", "/reflex_latency_ms/p99", false},
       {"reflex_latency_max_ms", "/reflex_latency_ms/max", false},
       {"reflex_latency_count", "/reflex_latency_ms/count", false},
-      {"other_reflexes", "/other_reflexes", false},
+      {"avoidance_latency_p50_ms", "/avoidance_latency_ms/p50", false},
+      {"avoidance_latency_p99_ms", "/avoidance_latency_ms/p99", false},
+      {"avoidance_latency_max_ms", "/avoidance_latency_ms/max", false},
+      {"avoidance_latency_count", "/avoidance_latency_ms/count", false},
       {"sim_time_s", "/sim_time_s", false},
       {"cycles", "/cycles", false},
       {"wall_time_s", "/wall_time_s", true},

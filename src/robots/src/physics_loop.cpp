@@ -138,6 +138,7 @@ struct PhysicsLoop::Impl {
     const StepView view{sim.time_ms(),
                         sim.step_count(),
                         sim.ground_truth_pose(),
+                        sim.odometry(),
                         sim.bumper_pressed(),
                         sim.wheel_command(),
                         sim.motor_command(),

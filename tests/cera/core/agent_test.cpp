@@ -115,6 +115,65 @@ TEST(CeraAgent, TheCoreLayerRunsEveryPeriodAndShowsTheModelState) {
   EXPECT_EQ(names, (std::vector<std::string>{"curiosity", "fear", "boredom"}));
 }
 
+// A model that keeps what reached the core layer and attends to nothing.
+class RecordingModel final : public CognitiveModel {
+ public:
+  explicit RecordingModel(std::vector<CoreInput>& seen) : seen_(seen) {}
+  CoreCommands step(const CoreInput& in) override {
+    seen_.push_back(in);
+    return {};
+  }
+
+ private:
+  std::vector<CoreInput>& seen_;
+};
+
+TEST(CeraAgent, EverythingThatReachesTheCoreLayerIsInTheOdometryFrameAndLandsWhereThePerceptIs) {
+  // The robot stands at (2, 1) in the odometry frame, facing +y; transducer 3 (10 degrees left
+  // of ahead) hears a wall 1 m away, then, from 1 s on, 2.5 m away: a surprise (mismatch).
+  FakeServices world;
+  const Pose2 pose{2.0, 1.0, deg_to_rad(90)};
+  std::vector<CoreInput> seen;
+  CeraAgent agent(world.services(), lockstep(), std::make_unique<RecordingModel>(seen), nullptr);
+  for (cranium::TimeMs t = 0; t <= 3000; t += 10) {
+    world.odometry.odometry = {t, pose.x, pose.y, pose.theta, 0.0, 0.0, 0.0, 0.0};
+    if (t % 40 == 0) {
+      world.sonar.scan.time_ms = t;
+      ++world.sonar.scan.sequence;
+      world.sonar.scan.range_m.assign(8, std::numeric_limits<double>::infinity());
+      world.sonar.scan.range_m[3] = t < 1000 ? 1.0 : 2.5;
+    }
+    agent.cycle(t);
+  }
+  const SonarTransducer& s3 = world.sonar.ring[3];
+  const auto wall_at = [&](double range) {  // in the odometry frame: the robot's pose is known
+    return pose.to_odometry(RobotPoint(Vec2{s3.x, s3.y} + range * unit(s3.heading)));
+  };
+
+  int mismatches = 0, indexed = 0;
+  for (const CoreInput& in : seen) {
+    for (const auto* list : {&in.explicit_content, &in.signals, &in.behaviors, &in.goal_reports}) {
+      for (const cranium::ItemView& v : *list) {
+        if (v->index.referents().empty()) continue;
+        ++indexed;
+        EXPECT_EQ(frame_of(v->index), "odometry") << v->type->name;
+      }
+    }
+    for (const cranium::ItemView& v : in.signals) {
+      const OdometryPoint target = referent_in<OdometryFrame>(v->index);  // an attention target taken from it
+      if (v->is<MismatchPercept>()) {
+        ++mismatches;
+        const MismatchPercept& m = v->as<MismatchPercept>();
+        EXPECT_NEAR((target - wall_at(m.measured_m)).norm(), 0.0, 1e-9) << "mismatch at " << target.transpose();
+      } else if (v->is<NoveltyPercept>()) {
+        EXPECT_NEAR((target - v->as<NoveltyPercept>().target).norm(), 0.0, 1e-9);
+      }
+    }
+  }
+  EXPECT_GT(indexed, 0);
+  EXPECT_GT(mismatches, 0);  // the surprise reached the core layer
+}
+
 TEST(CeraAgent, RejectsAMissingModelAndNegativeWorkers) {
   FakeServices world;
   EXPECT_THROW(CeraAgent(world.services(), lockstep(), nullptr, nullptr), std::invalid_argument);

@@ -10,21 +10,23 @@
 
 namespace cera::test {
 
-// An item of type T as it would reach the core layer, with its J-index at `referent`.
+// An item of type T as it would reach the core layer, with its J-index at `referent` (in the
+// odometry frame, as everything that reaches the core layer).
 template <class T>
-cranium::ItemView item(cranium::ItemId id, T payload, Vec2 referent = {0, 0}, cranium::TimeMs created_ms = 0) {
+cranium::ItemView item(cranium::ItemId id, T payload, OdometryPoint referent = {0, 0}, cranium::TimeMs created_ms = 0) {
   auto content = std::make_shared<cranium::ContentItem>();
   content->id = id;
   content->type = cranium::type_of<T>();
   content->signal = cranium::type_of<T>()->signal;
-  content->index.add_referent(to_referent(referent)).set_time(created_ms);
+  content->index = index_at(referent);
+  content->index.set_time(created_ms);
   content->created_ms = created_ms;
   content->salience = 1.0;
   content->payload = std::make_shared<T>(std::move(payload));
   return {content, 1.0};
 }
 
-inline cranium::ItemView novelty(cranium::ItemId id, Vec2 target, double path_distance_m, int unknown_cells,
+inline cranium::ItemView novelty(cranium::ItemId id, OdometryPoint target, double path_distance_m, int unknown_cells,
                                  cranium::TimeMs t = 0) {
   NoveltyPercept n;
   n.target = target;
@@ -33,21 +35,22 @@ inline cranium::ItemView novelty(cranium::ItemId id, Vec2 target, double path_di
   return item(id, n, target, t);
 }
 
-inline cranium::ItemView failed_goal(cranium::ItemId id, Vec2 target) {
+inline cranium::ItemView failed_goal(cranium::ItemId id, OdometryPoint target) {
   MissionStatus s;
   s.outcome = BehaviorOutcome::failed;
   s.target = target;
   return item(id, s, target);
 }
 
-// A front-panel bump at `bearing` (robot frame) of a robot standing at `robot`.
+// A front-panel bump at `bearing` (robot frame) of a robot standing at `robot`, indexed as the
+// link up from the physical layer indexes it: in the odometry frame.
 inline cranium::ItemView bump(cranium::ItemId id, Pose2 robot, double bearing, cranium::TimeMs t) {
   BumperComplexPercept b;
   b.front = true;
   b.left_angle = bearing + 0.2;
   b.right_angle = bearing - 0.2;
   b.sensed_from = robot;
-  return item(id, b, 0.26 * unit(bearing), t);
+  return item(id, b, robot.to_odometry(RobotPoint(0.26 * unit(bearing))), t);
 }
 
 // A 10 x 10 m map (0.1 m cells, origin (-5, -5)): a corridor 1 m wide along y = 0 from

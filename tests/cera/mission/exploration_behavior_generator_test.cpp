@@ -19,7 +19,7 @@ class GeneratorTest : public ::testing::Test {
 
   void novelty(cranium::TimeMs t, const Vec2& target, double salience) {
     NoveltyPercept n;
-    n.target = target;
+    n.target = OdometryPoint(target);
     cranium::PostOptions o = test::at_index(target, t);
     o.salience = salience;
     bench_.post(n, o);
@@ -30,7 +30,7 @@ class GeneratorTest : public ::testing::Test {
   }
   void attend(const Vec2& focus) {
     cranium::ContextCommand c;
-    c.target.add_referent(to_referent(focus));
+    c.target = index_at(OdometryPoint(focus));
     bench_.workspace().command(c);
   }
   void status(cranium::TimeMs t, cranium::ItemId behavior, BehaviorOutcome outcome) {
@@ -54,12 +54,12 @@ TEST_F(GeneratorTest, WithoutAttentionItHeadsForTheMostActiveNovelty) {
   ASSERT_EQ(out.size(), 1u);
   const MissionBehavior& b = out[0]->as<MissionBehavior>();
   EXPECT_EQ(b.kind, MissionBehaviorKind::explore_towards);
-  EXPECT_EQ(b.target, (Vec2{0.0, 3.0}));
+  EXPECT_EQ(b.target, (OdometryPoint{0.0, 3.0}));
   EXPECT_FALSE(b.from_attention);
   // CI-index: the target; made from that novelty.
-  EXPECT_EQ(to_vec2(*out[0]->index.primary()), (Vec2{0.0, 3.0}));
+  EXPECT_EQ(referent_in<OdometryFrame>(out[0]->index), (OdometryPoint{0.0, 3.0}));
   ASSERT_EQ(out[0]->provenance.size(), 1u);
-  EXPECT_EQ(bench_.workspace().find(out[0]->provenance[0])->item->as<NoveltyPercept>().target, (Vec2{0.0, 3.0}));
+  EXPECT_EQ(bench_.workspace().find(out[0]->provenance[0])->item->as<NoveltyPercept>().target, (OdometryPoint{0.0, 3.0}));
 }
 
 TEST_F(GeneratorTest, NothingToExploreMakesNoBehavior) {
@@ -73,7 +73,7 @@ TEST_F(GeneratorTest, TheFocusOfAttentionTakesPrecedenceOverNovelty) {
   novelty(100, {0.0, 3.0}, 1.0);
   bench_.run_at(100);
   ASSERT_EQ(behaviors().size(), 1u);
-  EXPECT_EQ(last().target, (Vec2{5.0, 5.0}));
+  EXPECT_EQ(last().target, (OdometryPoint{5.0, 5.0}));
   EXPECT_TRUE(last().from_attention);
 }
 
@@ -92,7 +92,7 @@ TEST_F(GeneratorTest, AttentionRetargetsOnlyWhenTheFocusMovesFarEnoughAndNotTooO
   heartbeat(2100);
   bench_.run_at(2100);
   ASSERT_EQ(behaviors().size(), 2u);
-  EXPECT_EQ(last().target, (Vec2{8.0, 5.0}));
+  EXPECT_EQ(last().target, (OdometryPoint{8.0, 5.0}));
 
   attend({2.0, 5.0});  // far again, but only 0.5 s later: kept
   heartbeat(2600);
@@ -101,7 +101,7 @@ TEST_F(GeneratorTest, AttentionRetargetsOnlyWhenTheFocusMovesFarEnoughAndNotTooO
   heartbeat(3600);  // the minimum time has passed
   bench_.run_at(3600);
   ASSERT_EQ(behaviors().size(), 3u);
-  EXPECT_EQ(last().target, (Vec2{2.0, 5.0}));
+  EXPECT_EQ(last().target, (OdometryPoint{2.0, 5.0}));
 }
 
 TEST_F(GeneratorTest, NoveltyDrivenBehaviorsAreKeptUntilTheyEnd) {
@@ -125,7 +125,7 @@ TEST_F(GeneratorTest, NoveltyDrivenBehaviorsAreKeptUntilTheyEnd) {
   novelty(6500, {0.0, -3.0}, 0.8);
   bench_.run_at(6500);
   ASSERT_EQ(behaviors().size(), 2u);
-  EXPECT_EQ(last().target, (Vec2{0.0, -3.0}));
+  EXPECT_EQ(last().target, (OdometryPoint{0.0, -3.0}));
 }
 
 TEST_F(GeneratorTest, AfterAFailureTheFailedTargetIsPassedOver) {
@@ -138,7 +138,7 @@ TEST_F(GeneratorTest, AfterAFailureTheFailedTargetIsPassedOver) {
   novelty(1500, {-2.0, 1.0}, 0.6);
   bench_.run_at(1500);
   ASSERT_EQ(behaviors().size(), 2u);
-  EXPECT_EQ(last().target, (Vec2{-2.0, 1.0}));
+  EXPECT_EQ(last().target, (OdometryPoint{-2.0, 1.0}));
 }
 
 TEST_F(GeneratorTest, AnOlderBehaviorsNewsIsIgnored) {
@@ -159,7 +159,7 @@ TEST_F(GeneratorTest, AnOlderBehaviorsNewsIsIgnored) {
   heartbeat(2700);
   bench_.run_at(2700);  // a new focus after completion: at once
   ASSERT_EQ(behaviors().size(), 3u);
-  EXPECT_EQ(last().target, (Vec2{1.0, -4.0}));
+  EXPECT_EQ(last().target, (OdometryPoint{1.0, -4.0}));
 }
 
 TEST_F(GeneratorTest, AFocusWhereABehaviorJustFailedGivesWayToNoveltyUntilTheModelMovesIt) {
@@ -172,14 +172,14 @@ TEST_F(GeneratorTest, AFocusWhereABehaviorJustFailedGivesWayToNoveltyUntilTheMod
   novelty(1000, {-2.0, 1.0}, 0.8);
   bench_.run_at(1000);
   ASSERT_EQ(behaviors().size(), 2u);
-  EXPECT_EQ(last().target, (Vec2{-2.0, 1.0}));
+  EXPECT_EQ(last().target, (OdometryPoint{-2.0, 1.0}));
   EXPECT_FALSE(last().from_attention);
   // the model points elsewhere: attention takes over again
   attend({1.0, -4.0});
   heartbeat(2600);
   bench_.run_at(2600);
   ASSERT_EQ(behaviors().size(), 3u);
-  EXPECT_EQ(last().target, (Vec2{1.0, -4.0}));
+  EXPECT_EQ(last().target, (OdometryPoint{1.0, -4.0}));
   EXPECT_TRUE(last().from_attention);
 }
 
@@ -195,7 +195,7 @@ TEST_F(GeneratorTest, AFailedFocusIsTriedAgainOnceItIsForgotten) {
   heartbeat(30600);
   bench_.run_at(30600);
   ASSERT_EQ(behaviors().size(), 2u);
-  EXPECT_EQ(last().target, (Vec2{5.0, 5.0}));
+  EXPECT_EQ(last().target, (OdometryPoint{5.0, 5.0}));
 }
 
 TEST(ExplorationBehaviorGenerator, RejectsBadConfig) {

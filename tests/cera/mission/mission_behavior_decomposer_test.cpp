@@ -67,7 +67,7 @@ class DecomposerTest : public ::testing::Test {
   }
   void explore(cranium::TimeMs t, const Vec2& target) {
     MissionBehavior b;
-    b.target = target;
+    b.target = OdometryPoint(target);
     bench_.post(b, test::at_index(target, t));
   }
   void behavior_status(cranium::TimeMs t, cranium::ItemId behavior, cranium::ItemId mission, SimpleBehaviorKind kind,
@@ -146,10 +146,11 @@ TEST_F(DecomposerTest, StartsTheMissionWithAGoToAlongAPlanAroundAWall) {
   EXPECT_EQ(go.mission_behavior, mission_id());
   EXPECT_LE((go.target - Vec2{1.0, 1.0}).norm(), 0.8 + 0.1);  // one waypoint spacing at most
   EXPECT_GT(go.target.y(), 1.0 + 0.3);                         // heading up, for the passage
-  // CI-index: the waypoint in the robot frame at creation.
-  const Vec2 ci = to_vec2(*gs[0]->index.primary());
-  EXPECT_NEAR(ci.x(), go.target.x() - 1.0, 1e-9);
-  EXPECT_NEAR(ci.y(), go.target.y() - 1.0, 1e-9);
+  // CI-index: the waypoint, in the mission workspace's odometry frame; planned from where the
+  // robot stood (the link down re-indexes it in that robot frame).
+  EXPECT_EQ(referent_in<OdometryFrame>(gs[0]->index), go.target);
+  EXPECT_EQ(go.planned_from.x, 1.0);
+  EXPECT_EQ(go.planned_from.y, 1.0);
 }
 
 TEST_F(DecomposerTest, LeadsTheRobotAroundAWallWaypointByWaypointAndCompletesAtTheGoal) {
@@ -179,7 +180,7 @@ TEST_F(DecomposerTest, LeadsTheRobotAroundAWallWaypointByWaypointAndCompletesAtT
   EXPECT_GE(early * 2, static_cast<int>(d.distance_when_next.size()));
   // Completion is reported once, with the target.
   const MissionStatus done = statuses().back();
-  EXPECT_EQ(done.target, (Vec2{5.0, 1.0}));
+  EXPECT_EQ(done.target, (OdometryPoint{5.0, 1.0}));
   EXPECT_EQ(done.mission_behavior, mission_id());
 }
 
@@ -310,10 +311,11 @@ TEST_F(DecomposerTest, ReplansFromWhereTheReflexLeftTheRobot) {
   run(900);
   ASSERT_EQ(go_tos().size(), 2u);
   const cranium::ItemView again = go_tos()[1];
-  // Planned from the new pose: its CI-index is relative to (0.8, 2.6).
-  const Vec2 target = again->as<SimpleBehavior>().target;
-  EXPECT_NEAR(again->index.primary()->x, target.x() - 0.8, 1e-9);
-  EXPECT_NEAR(again->index.primary()->y, target.y() - 2.6, 1e-9);
+  // Planned from the new pose (the link down re-indexes it in that robot frame).
+  const SimpleBehavior& b = again->as<SimpleBehavior>();
+  EXPECT_EQ(b.planned_from.x, 0.8);
+  EXPECT_EQ(b.planned_from.y, 2.6);
+  EXPECT_EQ(referent_in<OdometryFrame>(again->index), b.target);
   EXPECT_EQ(last_outcome(), BehaviorOutcome::started);
 }
 

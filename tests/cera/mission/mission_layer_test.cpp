@@ -204,7 +204,9 @@ TEST(MissionLayer, ExploresAnOfficeOnItsOwn) {
   const double coverage = static_cast<double>(known) / static_cast<double>(free_space.size());
   RecordProperty("coverage", std::to_string(coverage));
   RecordProperty("bumps", std::to_string(bumps));
-  EXPECT_GE(coverage, 0.85) << "explored " << coverage * 100 << "% of the reachable free space in 300 s";
+  // 0.76 on this code. (It was 0.85 while readings without an echo cleared the cone out to 4 m,
+  // through walls: such free space is no longer counted.)
+  EXPECT_GE(coverage, 0.7) << "explored " << coverage * 100 << "% of the reachable free space in 300 s";
 }
 
 }  // namespace

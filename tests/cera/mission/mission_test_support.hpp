@@ -108,7 +108,7 @@ inline SonarScanPercept sonar_scan(const Pose2& from, std::vector<SonarScanPerce
   return s;
 }
 
-inline ObstacleComplexPercept obstacle(std::vector<Vec2> points, const Pose2& from = {}) {
+inline ObstacleComplexPercept obstacle(std::vector<RobotPoint> points, const Pose2& from = {}) {
   ObstacleComplexPercept o;
   o.points = std::move(points);
   o.sensed_from = from;
@@ -161,9 +161,11 @@ inline MapPercept map_percept(const OccupancyGrid& grid, const Pose2& robot) {
   return m;
 }
 
+// Post options with a J-index at `j`, in the odometry frame (the mission workspace's).
 inline cranium::PostOptions at_index(const Vec2& j, cranium::TimeMs t) {
   cranium::PostOptions o;
-  o.index.add_referent(to_referent(j)).set_time(t);
+  o.index = index_at(OdometryPoint(j));
+  o.index.set_time(t);
   return o;
 }
 

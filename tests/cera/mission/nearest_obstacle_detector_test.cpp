@@ -42,9 +42,10 @@ TEST_F(NearestObstacleTest, ReportsTheEchoNearestTheBodyOutline) {
   EXPECT_NEAR(o.distance_m, expected.x() - 0.26, 1e-12);  // straight ahead of the front edge
   EXPECT_NEAR(o.bearing, std::atan2(expected.y(), expected.x()), 1e-12);
   EXPECT_DOUBLE_EQ(o.sensed_from.x, 3.0);
-  // J: the point in the robot frame, at the scan's time; made from the scan.
-  ASSERT_TRUE(out[0]->index.primary());
-  EXPECT_NEAR(out[0]->index.primary()->x, expected.x(), 1e-12);
+  // J: the point, in the odometry frame (the mission workspace's), at the scan's time; made from
+  // the scan.
+  const OdometryPoint j = referent_in<OdometryFrame>(out[0]->index);
+  EXPECT_NEAR((j - from.to_odometry(RobotPoint(expected))).norm(), 0.0, 1e-12);
   EXPECT_EQ(out[0]->index.time(), 100);
   ASSERT_EQ(out[0]->provenance.size(), 1u);
   EXPECT_EQ(out[0]->provenance[0], bench_.items<SonarScanPercept>()[0]->id);

@@ -71,13 +71,61 @@ TEST_F(MapperTest, AReadingFreesTheConeBeforeTheRangeAndOccupiesTheArc) {
   EXPECT_LT(at(*g, edge), at(*g, along({}, 3, 2.0)));
 }
 
-TEST_F(MapperTest, ANoEchoReadingFreesTheConeUpToTheMappingRange) {
+TEST_F(MapperTest, ANoEchoReadingFreesNothing) {
+  // No echo: open space, specular loss, an absorbing surface or a dead transducer alike.
+  scans(5, {}, {sonar_reading(3, kInf)});
+  const auto g = latest_map();
+  EXPECT_FLOAT_EQ(at(*g, along({}, 3, 1.0)), 0.0f);
+  EXPECT_FLOAT_EQ(at(*g, along({}, 3, 3.8)), 0.0f);
+  // free evidence only under the robot's own body (the footprint: 0.26 m ahead and behind, 0.2 m aside)
+  for (int y = 0; y < g->height(); ++y) {
+    for (int x = 0; x < g->width(); ++x) {
+      if (g->log_odds({x, y}) >= 0.0f) continue;
+      const Vec2 c = g->center_of({x, y});
+      EXPECT_TRUE(std::abs(c.x()) <= 0.3 && std::abs(c.y()) <= 0.25) << "freed at " << c.transpose();
+    }
+  }
+}
+
+TEST_F(MapperTest, AnEchoAtTheMaximumRangeIsTakenAsNoEcho) {
+  scans(5, {}, {sonar_reading(3, 5.0)});  // the spurious max-range return of a real sonar
+  const auto g = latest_map();
+  EXPECT_FLOAT_EQ(at(*g, along({}, 3, 1.0)), 0.0f);
+  EXPECT_FLOAT_EQ(at(*g, along({}, 3, 3.8)), 0.0f);
+}
+
+class ShortNoEchoRangeMapperTest : public MapperTest {
+ protected:
+  static OccupancyMapperConfig config() {
+    OccupancyMapperConfig c;
+    c.no_echo_free_range_m = 1.0;
+    return c;
+  }
+  ShortNoEchoRangeMapperTest() : MapperTest(config()) {}
+};
+
+TEST_F(ShortNoEchoRangeMapperTest, ANoEchoReadingFreesOnlyTheConfiguredRange) {
   scans(1, {}, {sonar_reading(3, kInf)});
   const auto g = latest_map();
-  EXPECT_FLOAT_EQ(at(*g, along({}, 3, 1.0)), -0.4f);
-  EXPECT_FLOAT_EQ(at(*g, along({}, 3, 3.8)), -0.4f);
-  EXPECT_FLOAT_EQ(at(*g, along({}, 3, 4.3)), 0.0f);
+  EXPECT_FLOAT_EQ(at(*g, along({}, 3, 0.8)), -0.4f);
+  EXPECT_FLOAT_EQ(at(*g, along({}, 3, 1.3)), 0.0f);
   for (float l : g->raw()) EXPECT_LE(l, 0.0f);
+}
+
+TEST_F(MapperTest, NoCellBehindAWallAnEchoHasShownBecomesFree) {
+  // A wall at 2 m along transducer 3, seen many times...
+  scans(30, {}, {sonar_reading(3, 2.0)});
+  const float wall_before = at(*latest_map(), along({}, 3, 2.0));
+  ASSERT_TRUE(latest_map()->is_occupied(*latest_map()->cell_at(along({}, 3, 2.0))));
+  // ...then readings through it: a far echo along the same axis and, at an angle, from the
+  // neighbouring transducer whose cone also crosses the wall.
+  scans(10, {}, {sonar_reading(3, 4.6), sonar_reading(2, 4.6)});
+  const auto g = latest_map();
+  EXPECT_FLOAT_EQ(at(*g, along({}, 3, 3.0)), 0.0f);  // behind the wall: never seen
+  EXPECT_FLOAT_EQ(at(*g, along({}, 3, 3.8)), 0.0f);
+  EXPECT_LT(at(*g, along({}, 3, 1.0)), -3.0f);         // before it: free
+  // the wall's own cell takes the far echoes' free evidence (an obstacle that moved away fades)
+  EXPECT_LT(at(*g, along({}, 3, 2.0)), wall_before);
 }
 
 TEST_F(MapperTest, EchoesBeyondTheMappingRangeOnlyFreeSpace) {
@@ -102,7 +150,7 @@ TEST_F(MapperTest, ANearEchoCountsMoreOnItsNarrowArcThanAFarOneOnItsWideArc) {
 TEST_F(MapperTest, KnownFreeCellsOnAnArcAreNotBlamedForItsEcho) {
   // Sonar 3 (10 degrees) sees far through an opening; then sonar 4 (-10 degrees) hears a jamb at
   // 2 m, its arc reaching over the cells sonar 3 saw through.
-  scans(10, {}, {sonar_reading(3, kInf)});
+  scans(10, {}, {sonar_reading(3, 4.6)});
   const Vec2 seen_through = Vec2{0.166, -0.027} + 2.0 * unit(deg_to_rad(3));
   const float before = at(*latest_map(), seen_through);
   ASSERT_LT(before, -3.0f);
@@ -114,7 +162,7 @@ TEST_F(MapperTest, KnownFreeCellsOnAnArcAreNotBlamedForItsEcho) {
 
 TEST_F(MapperTest, AnEchoFromAnArcKnownToBeFreeUpdatesTheMap) {
   // Everything on the arc was free; now something is there (a door closed): all of it takes a share.
-  scans(10, {}, {sonar_reading(3, kInf)});
+  scans(10, {}, {sonar_reading(3, 4.6)});
   const float before = at(*latest_map(), along({}, 3, 2.0));
   scans(1, {}, {sonar_reading(3, 2.0)});
   EXPECT_NEAR(at(*latest_map(), along({}, 3, 2.0)), before + arc_share(2.0), 0.01);
@@ -171,11 +219,11 @@ TEST_F(MapperTest, ABumperContactMarksItsPlaceOccupiedAndSonarCannotClearIt) {
   EXPECT_TRUE(latest_map()->is_occupied(*latest_map()->cell_at(contact)));
 
   // Sonar saying "nothing there" does not overrule touch...
-  scans(20, {}, {sonar_reading(3, kInf), sonar_reading(4, kInf)});
+  scans(20, {}, {sonar_reading(3, 4.6), sonar_reading(4, 4.6)});
   EXPECT_TRUE(latest_map()->is_occupied(*latest_map()->cell_at(contact)));
   // ...but the robot's own body standing there does.
   scans(1, {0.3, 0.0, 0.0}, {});
-  scans(20, {}, {sonar_reading(3, kInf), sonar_reading(4, kInf)});
+  scans(20, {}, {sonar_reading(3, 4.6), sonar_reading(4, 4.6)});
   EXPECT_TRUE(latest_map()->is_free(*latest_map()->cell_at(contact)));
 }
 
@@ -250,6 +298,12 @@ TEST_F(MapperTest, SnapshotsAreImmutable) {
 }
 
 TEST(OccupancyMapper, RejectsBadConfig) {
+  EXPECT_THROW(OccupancyMapper([] {
+                 OccupancyMapperConfig c;
+                 c.no_echo_free_range_m = -1.0;
+                 return c;
+               }()),
+               std::invalid_argument);
   const auto with = [](auto change) {
     OccupancyMapperConfig c;
     change(c);

@@ -19,12 +19,12 @@ class PossibleImpactTest : public ::testing::Test {
     bench_.add(std::make_unique<PossibleImpactDetector>(RobotFootprint{}, config));
   }
   // A wall across the robot's path, `x` metres ahead (robot frame at the origin).
-  static std::vector<Vec2> wall_ahead(double x) {
-    std::vector<Vec2> points;
+  static std::vector<RobotPoint> wall_ahead(double x) {
+    std::vector<RobotPoint> points;
     for (int i = -3; i <= 3; ++i) points.push_back({x, 0.1 * i});
     return points;
   }
-  std::vector<PossibleImpact> run(std::vector<Vec2> points, const BodyState& b, cranium::TimeMs t = 40) {
+  std::vector<PossibleImpact> run(std::vector<RobotPoint> points, const BodyState& b, cranium::TimeMs t = 40) {
     bench_.post(b, test::at_index({0, 0}, t));
     bench_.post(test::obstacle(std::move(points)), test::at_index({0, 0}, t));
     bench_.run_at(t);
@@ -42,7 +42,8 @@ TEST_F(PossibleImpactTest, DrivingAtAWallPredictsWhenTheBumperTouchesIt) {
   EXPECT_NEAR(out[0].distance_m, 0.54, 1e-12);
   const cranium::ItemView item = bench_.items<PossibleImpact>()[0];
   ASSERT_TRUE(item->index.primary());
-  EXPECT_NEAR(item->index.primary()->x, 0.8, 1e-12);
+  EXPECT_NEAR(item->index.primary()->x, 0.8, 1e-12);  // the robot at the origin: both frames agree
+  EXPECT_EQ(frame_of(item->index), "odometry");
   EXPECT_EQ(item->provenance.size(), 1u);
 }
 
@@ -61,7 +62,7 @@ TEST_F(PossibleImpactTest, BackingAwayFromANearWallReportsItWithoutApproaching) 
 
 TEST_F(PossibleImpactTest, TurningIntoAnObstacleApproachesItAndTurningAwayDoesNot) {
   // Ahead on the right, outside the straight path of the body (|y| > 0.2).
-  const Vec2 post{0.6, -0.35};
+  const RobotPoint post{0.6, -0.35};
   const std::vector<PossibleImpact> away = run({post}, test::body({}, 0.45, +0.9), 40);
   ASSERT_EQ(away.size(), 1u);
   EXPECT_FALSE(away[0].approaching);  // near (0.37 m) but the left turn swings the body clear

@@ -34,8 +34,11 @@ class WallCorridorTest : public ::testing::Test {
   WallCorridorTest() : bench_({type_of<ObstacleComplexPercept>()}) {
     bench_.add(std::make_unique<WallCorridorDetector>());
   }
-  void see(cranium::TimeMs t, std::vector<Vec2> points, const Pose2& from = {}) {
-    bench_.post(test::obstacle(std::move(points), from), test::at_index({0, 0}, t));
+  // Echo points in the robot frame of `from`.
+  void see(cranium::TimeMs t, const std::vector<Vec2>& points, const Pose2& from = {}) {
+    std::vector<RobotPoint> echoes;
+    for (const Vec2& p : points) echoes.emplace_back(p);
+    bench_.post(test::obstacle(std::move(echoes), from), test::at_index({0, 0}, t));
     bench_.run_at(t);
   }
   MissionBench bench_;

@@ -17,7 +17,7 @@ struct ActionDispatcherTest : ::testing::Test {
     bench = std::make_unique<Bench>();
     bench->accept<SimpleBehavior>("mission")
         .accept<BodyState>("proprioception")
-        .accept<NearestObstacle>("nearest_obstacle_detector")
+        .accept<ObstacleComplexPercept>("obstacle_aggregator")
         .add(std::make_unique<ActionPlanner>())
         .add(std::make_unique<ActionPreprocessor>())
         .add(std::make_unique<ActionDispatcher>(config, limits, motor.sink()))
@@ -31,6 +31,11 @@ struct ActionDispatcherTest : ::testing::Test {
     t += 50;
     base.follow(motor.last(), 0.05);
     bench->post(base.body(t));
+    for (ObstacleComplexPercept& o : seen_) {  // sensed where the robot now is
+      o.sensed_from = base.pose;
+      bench->post(o);
+    }
+    seen_.clear();
     return bench->cycle_at(t);
   }
   void ticks(int n) {
@@ -63,13 +68,16 @@ struct ActionDispatcherTest : ::testing::Test {
   cranium::ItemId behavior_id(std::size_t n) const {
     return bench->items<SimpleBehavior>().at(n)->id;
   }
+  // An obstacle at `bearing_deg`, `distance` from the front of the outline (ahead: the point
+  // (0.26 + distance, its bearing's y), whose footprint distance is just that), as the obstacle
+  // aggregator reports it: seen by the next tick's scan, in the robot frame there.
   void obstacle(double distance, double bearing_deg) {
-    NearestObstacle n;
-    n.distance_m = distance;
-    n.bearing = deg_to_rad(bearing_deg);
-    n.point = (distance + 0.26) * unit(n.bearing);
-    bench->post(n);
+    const double b = deg_to_rad(bearing_deg), x = 0.26 + distance;
+    ObstacleComplexPercept o;
+    o.points = {std::cos(b) > 0.5 ? RobotPoint(x, x * std::tan(b)) : RobotPoint(x * unit(b))};
+    seen_.push_back(o);
   }
+  std::vector<ObstacleComplexPercept> seen_;
 };
 
 SimpleBehavior avoid(double turn_rad) {
@@ -265,6 +273,9 @@ TEST_F(ActionDispatcherTest, ForwardSpeedFadesLinearlyNearAnObstacleAhead) {
   obstacle(0.1, -5);  // inside the stop zone
   tick();
   EXPECT_EQ(motor.last().v, 0.0);
+  ticks(5);  // an echo dropped from the newest scans does not make the obstacle go away...
+  EXPECT_EQ(motor.last().v, 0.0);
+  ticks(6);  // ...but half a second later nothing recent is ahead
   obstacle(0.1, 170);  // behind: no reason to slow
   tick();
   EXPECT_DOUBLE_EQ(motor.last().v, 0.4);
@@ -280,6 +291,7 @@ TEST_F(ActionDispatcherTest, AWallAlongsideDoesNotSlowTheRobot) {
 
 TEST_F(ActionDispatcherTest, ReflexIsNotSlowedNearObstacles) {
   obstacle(0.15, 0);
+  tick();
   behave(evade(-0.25, 0.5));  // a rear contact: forward, towards the obstacle ahead
   tick();
   EXPECT_DOUBLE_EQ(motor.last().v, 0.3);
@@ -289,7 +301,7 @@ TEST_F(ActionDispatcherTest, StaleSingleActionIsAbortedInsteadOfStarted) {
   Bench direct;
   direct.accept<SingleAction>("action_preprocessor")
       .accept<BodyState>("proprioception")
-      .accept<NearestObstacle>("mission")
+      .accept<ObstacleComplexPercept>("obstacle_aggregator")
       .accept<SimpleBehavior>("mission")
       .add(
           std::make_unique<ActionDispatcher>(ActionDispatcherConfig{}, MotorLimits{}, motor.sink()))

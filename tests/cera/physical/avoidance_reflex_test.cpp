@@ -1,3 +1,5 @@
+// The avoidance reflex (physical layer): the sonar obstacle complex percepts and the body's
+// motion, judged inside the physical workspace (loop (a)), with no mission-layer percept.
 #include "physical_fixture.hpp"
 
 namespace cera::test {
@@ -6,34 +8,41 @@ namespace {
 struct AvoidanceReflexTest : ::testing::Test {
   Bench bench;
   void SetUp() override {
-    bench.accept<NearestObstacle>("mission")
-        .accept<PossibleImpact>("mission")
+    bench.accept<ObstacleComplexPercept>("sonar_scan_aggregator")
         .accept<BodyState>("proprioception")
+        .accept<SimpleBehavior>("mission")
         .add(std::make_unique<AvoidanceReflex>())
         .build();
   }
-  static NearestObstacle nearest(double distance, double bearing_deg) {
-    NearestObstacle n;
-    n.bearing = deg_to_rad(bearing_deg);
-    n.distance_m = distance;
-    n.point = (distance + 0.25) * unit(n.bearing);
-    return n;
+  // An obstacle seen `distance` metres from the front of the body outline (0.26 m ahead of the
+  // centre, 0.2 m aside) at `bearing_deg`, by a scan at time t taken from `from`.
+  static ObstacleComplexPercept obstacle_at(double distance, double bearing_deg, const Pose2& from = {}) {
+    ObstacleComplexPercept o;
+    const double b = deg_to_rad(bearing_deg);
+    // along the bearing, from where the ray leaves the outline's front or side
+    const double to_outline = std::min(0.26 / std::max(std::cos(b), 1e-9), 0.2 / std::max(std::abs(std::sin(b)), 1e-9));
+    o.points = {RobotPoint((to_outline + distance) * unit(b))};
+    o.sensed_from = from;
+    return o;
   }
-  static PossibleImpact impact(double distance, double bearing_deg, bool approaching, double tti) {
-    PossibleImpact i;
-    i.point = (distance + 0.25) * unit(deg_to_rad(bearing_deg));
-    i.distance_m = distance;
-    i.approaching = approaching;
-    i.time_to_impact_s = tti;
-    return i;
+  void scan(cranium::TimeMs t, const ObstacleComplexPercept& o) { bench.post(o, at_time(t)); }
+  static cranium::PostOptions at_time(cranium::TimeMs t) {
+    cranium::PostOptions p;
+    p.index.set_time(t);
+    return p;
   }
-  std::vector<SimpleBehavior> behaviors() const { return bench.payloads<SimpleBehavior>(); }
+  std::vector<SimpleBehavior> behaviors() const {
+    std::vector<SimpleBehavior> out;
+    for (const SimpleBehavior& b : bench.payloads<SimpleBehavior>()) {
+      if (b.kind == SimpleBehaviorKind::avoid_obstacle) out.push_back(b);
+    }
+    return out;
+  }
 };
 
-TEST_F(AvoidanceReflexTest, CloseObstacleBeingApproachedMakesAnAvoidance) {
+TEST_F(AvoidanceReflexTest, CloseObstacleBeingApproachedMakesAnAvoidanceStampedWithItsScan) {
   bench.post(body_at({}, 1000, 0.3));
-  bench.post(nearest(0.25, 20));
-  bench.post(impact(0.25, 20, true, 0.8));
+  scan(990, obstacle_at(0.2, 10));
   bench.cycle_at(1000);
   const auto items = bench.items<SimpleBehavior>();
   ASSERT_EQ(items.size(), 1u);
@@ -41,13 +50,19 @@ TEST_F(AvoidanceReflexTest, CloseObstacleBeingApproachedMakesAnAvoidance) {
   EXPECT_EQ(b.kind, SimpleBehaviorKind::avoid_obstacle);
   EXPECT_EQ(b.priority, BehaviorPriority::avoidance);
   EXPECT_DOUBLE_EQ(b.turn_rad, -deg_to_rad(50));  // obstacle on the left: turn right
-  EXPECT_EQ(b.stimulus_ms, 1000);
+  EXPECT_EQ(b.stimulus_ms, 990);                  // the reading that showed the threat
   EXPECT_DOUBLE_EQ(items[0]->salience, 1.0);
   EXPECT_DOUBLE_EQ(*items[0]->index.get(cranium::Dimension("heading")), -deg_to_rad(50));
+  EXPECT_EQ(frame_of(items[0]->index), "robot");
+  // made from the obstacle percept and the body state, in this workspace
+  ASSERT_EQ(items[0]->provenance.size(), 2u);
+  EXPECT_TRUE(bench.find(items[0]->provenance[0])->is<ObstacleComplexPercept>());
+  EXPECT_TRUE(bench.find(items[0]->provenance[1])->is<BodyState>());
 }
 
 TEST_F(AvoidanceReflexTest, ObstacleOnTheRightMakesItTurnLeft) {
-  bench.post(impact(0.2, -30, true, 0.5));
+  bench.post(body_at({}, 1000, 0.3));
+  scan(1000, obstacle_at(0.15, -15));
   bench.cycle_at(1000);
   ASSERT_EQ(behaviors().size(), 1u);
   EXPECT_DOUBLE_EQ(behaviors()[0].turn_rad, deg_to_rad(50));
@@ -55,58 +70,54 @@ TEST_F(AvoidanceReflexTest, ObstacleOnTheRightMakesItTurnLeft) {
 
 TEST_F(AvoidanceReflexTest, CloseObstacleNotApproachedMakesNone) {
   bench.post(body_at({}, 1000, 0.3));
-  bench.post(nearest(0.2, 90));              // alongside, not ahead
-  bench.post(impact(0.2, 90, false, kInf));  // steering away
+  scan(1000, obstacle_at(0.15, 90));  // alongside, not ahead
   bench.cycle_at(1000);
-  bench.post(body_at({}, 1100, 0.0));
-  bench.post(nearest(0.2, 0));  // ahead, but standing still
-  bench.cycle_at(1100);
-  bench.post(body_at({}, 1200, -0.2));
-  bench.post(nearest(0.2, 0));  // ahead, backing away from it
-  bench.cycle_at(1200);
+  bench.post(body_at({}, 1900, 0.0));
+  scan(1900, obstacle_at(0.15, 0));  // ahead, but standing still
+  bench.cycle_at(1900);
+  bench.post(body_at({}, 2800, -0.2));
+  scan(2800, obstacle_at(0.15, 0));  // ahead, backing away from it
+  bench.cycle_at(2800);
   EXPECT_TRUE(behaviors().empty());
 }
 
 TEST_F(AvoidanceReflexTest, ApproachedObstacleFarAwayMakesNone) {
   bench.post(body_at({}, 1000, 0.4));
-  bench.post(nearest(0.8, 0));
-  bench.post(impact(0.8, 0, true, 2.0));
+  scan(1000, obstacle_at(0.8, 0));  // would be hit in 2 s: not yet close
   bench.cycle_at(1000);
-  bench.post(impact(0.8, 0, true, 0.5));  // soon, but not close
-  bench.cycle_at(1100);
   EXPECT_TRUE(behaviors().empty());
 }
 
 TEST_F(AvoidanceReflexTest, ImpactTooFarInTheFutureMakesNone) {
-  bench.post(impact(0.25, 0, true, 3.0));
+  bench.post(body_at({}, 1000, 0.1));
+  scan(1000, obstacle_at(0.25, 0));  // 2.5 s at 0.1 m/s
   bench.cycle_at(1000);
   EXPECT_TRUE(behaviors().empty());
 }
 
-TEST_F(AvoidanceReflexTest, CloseObstacleAheadWhileDrivingForwardMakesAnAvoidance) {
-  bench.post(body_at({}, 1000, 0.3));
+TEST_F(AvoidanceReflexTest, StandingStillUnderAGoToItJudgesTheDriveAboutToStart) {
+  bench.post(body_at({}, 1000, 0.0));
+  bench.post(go_to(OdometryPoint(3.0, 0.0), 0.4));
+  scan(1000, obstacle_at(0.2, 0));
   bench.cycle_at(1000);
-  bench.post(nearest(0.25, -10));  // no impact estimate at all
-  bench.cycle_at(1100);
+  EXPECT_EQ(behaviors().size(), 1u);
+}
+
+TEST_F(AvoidanceReflexTest, AnEchoDroppedFromTheNewestScanDoesNotHideTheObstacle) {
+  // the obstacle was seen 200 ms ago from 6 cm further back; the newest scan missed it
+  bench.post(body_at({0.06, 0.0, 0.0}, 1200, 0.3));
+  scan(1000, obstacle_at(0.26, 0));
+  ObstacleComplexPercept elsewhere = obstacle_at(1.5, 60);
+  scan(1200, elsewhere);
+  bench.cycle_at(1200);
   ASSERT_EQ(behaviors().size(), 1u);
-  EXPECT_DOUBLE_EQ(behaviors()[0].turn_rad, deg_to_rad(50));
-}
-
-TEST_F(AvoidanceReflexTest, AnImpactEstimateOfNoApproachOverridesTheNearestObstacle) {
-  bench.post(body_at({}, 1000, 0.3));
-  bench.post(nearest(0.2, 10));              // close and nearly ahead ...
-  bench.post(impact(0.2, 10, false, kInf));  // ... but the roll-out says the robot misses it
-  bench.cycle_at(1000);
-  bench.post(body_at({}, 1100, 0.3));
-  bench.post(nearest(0.15, 50));  // a wall alongside, no impact estimate: not in the way
-  bench.cycle_at(1100);
-  EXPECT_TRUE(behaviors().empty());
+  EXPECT_EQ(behaviors()[0].stimulus_ms, 1000);
 }
 
 TEST_F(AvoidanceReflexTest, AtMostOneAvoidancePerRefractoryPeriod) {
-  bench.post(body_at({}, 1000, 0.3));
   for (cranium::TimeMs t = 1000; t <= 2000; t += 100) {
-    bench.post(impact(0.2, 10, true, 0.5));
+    bench.post(body_at({}, t, 0.3));
+    scan(t, obstacle_at(0.15, 10));
     bench.cycle_at(t);
   }
   const auto items = bench.items<SimpleBehavior>();
@@ -117,15 +128,24 @@ TEST_F(AvoidanceReflexTest, AtMostOneAvoidancePerRefractoryPeriod) {
 
 TEST_F(AvoidanceReflexTest, StaleObstaclePerceptsDoNotCount) {
   bench.post(body_at({}, 1000, 0.3));
-  bench.post(impact(0.2, 10, true, 0.5));
-  bench.post(nearest(0.2, 10));
-  AvoidanceReflexConfig config;
-  // (the first cycle triggers; what matters is that 600 ms later the same percepts do not)
+  scan(1000, obstacle_at(0.15, 10));
   bench.cycle_at(1000);
   ASSERT_EQ(behaviors().size(), 1u);
-  bench.post(nearest(0.9, 10));  // fresh and far; the close ones are 1.6 s old by now
-  bench.cycle_at(1000 + config.refractory_ms + 800);
+  AvoidanceReflexConfig config;
+  const cranium::TimeMs later = 1000 + config.refractory_ms + 800;  // the close one is 1.6 s old by now
+  bench.post(body_at({}, later, 0.3));
+  scan(later, obstacle_at(0.9, 10));  // fresh and far
+  bench.cycle_at(later);
   EXPECT_EQ(behaviors().size(), 1u);
+}
+
+TEST(AvoidanceReflex, RejectsABadConfig) {
+  AvoidanceReflexConfig c;
+  c.horizon_s = 0.0;
+  EXPECT_THROW(AvoidanceReflex{c}, std::invalid_argument);
+  c = {};
+  c.footprint.front_m = -1.0;
+  EXPECT_THROW(AvoidanceReflex{c}, std::invalid_argument);
 }
 
 }  // namespace

@@ -79,7 +79,7 @@ TEST(BumpReflexLoop, BumpReachesTheMotorsAsAReverseCommandWithinOneCycle) {
   Bench bench;
   bench.accept<RawBumperContact>("bumper_service")
       .accept<RawOdometry>("odometry_service")
-      .accept<NearestObstacle>("mission")  // linked down from the mission layer; none here
+      .accept<ObstacleComplexPercept>("obstacle_aggregator")  // the dispatcher asks for it; none here
       .add(std::make_unique<ProprioceptionModule>())
       .add(std::make_unique<BumperPreprocessor>(pioneer_panels()))
       .add(std::make_unique<BumperAggregator>(pioneer_panels()))

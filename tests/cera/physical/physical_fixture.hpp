@@ -101,6 +101,13 @@ class Bench {
     return out;
   }
 
+  // The live item with this id (it must be there).
+  cranium::ItemView find(cranium::ItemId id) const {
+    const std::optional<cranium::ItemView> v = ws_->find(id);
+    if (!v) throw std::logic_error("no live item " + std::to_string(id));
+    return *v;
+  }
+
   cranium::AgentClock clock;
   cranium::SequentialExecutor executor;
 
@@ -227,7 +234,7 @@ inline BodyState body_at(Pose2 pose, cranium::TimeMs t, double v = 0.0, double w
   return b;
 }
 
-inline SimpleBehavior go_to(Vec2 target, double speed = 0.0) {
+inline SimpleBehavior go_to(OdometryPoint target, double speed = 0.0) {
   SimpleBehavior b;
   b.kind = SimpleBehaviorKind::go_to;
   b.priority = BehaviorPriority::mission;

@@ -20,7 +20,7 @@ namespace cera {
 namespace {
 
 struct Candidate {
-  Vec2 target{0, 0};
+  OdometryPoint target;
   double path_distance = 0.0;
   int unknown_cells = 0;
   cranium::TimeMs seen_ms = 0;
@@ -104,8 +104,7 @@ class CuriosityModel final : public CognitiveModel {
       newest = std::max(newest, v->id);
       if (v->is<BumperComplexPercept>()) {
         fear_ = std::min(1.0, fear_ + 0.6);
-        const BumperComplexPercept& b = v->as<BumperComplexPercept>();
-        if (const cranium::Referent* j = v->index.primary()) impacts_.push_back(b.sensed_from.to_parent(to_vec2(*j)));
+        if (v->index.primary()) impacts_.push_back(referent_in<OdometryFrame>(v->index));  // CoreInput's frame
       } else if (v->is<MismatchPercept>()) {
         // a surprise startles a little; sonar mismatches are common, so it must take many
         // to frighten (else fear is always saturated and means nothing)
@@ -159,7 +158,7 @@ class CuriosityModel final : public CognitiveModel {
     const double visited = v == visits_.end() ? 0.0 : std::min(1.0, v->second / 10.0);
     s -= boredom_gain_ * (0.3 + boredom_) * visited * 0.2;
     // fear repels attention from recent impacts
-    for (const Vec2& p : impacts_) {
+    for (const OdometryPoint& p : impacts_) {
       const double d = (c.target - p).norm();
       s -= fear_gain_ * (0.2 + fear_) * std::exp(-d * d / 2.0) * 0.2;
     }
@@ -183,7 +182,7 @@ class CuriosityModel final : public CognitiveModel {
   cranium::TimeMs dread_ms_;
   double dread_radius_;
   struct Failure {
-    Vec2 target;
+    OdometryPoint target;
     cranium::TimeMs at_ms;
   };
   std::vector<Failure> failures_;
@@ -191,9 +190,9 @@ class CuriosityModel final : public CognitiveModel {
   double curiosity_ = 0.0, fear_ = 0.0, boredom_ = 0.0;
   bool vigilant_ = false;
   cranium::TimeMs last_ms_ = -1;
-  std::optional<Vec2> focus_;
+  std::optional<OdometryPoint> focus_;
   std::vector<Candidate> candidates_;
-  std::vector<Vec2> impacts_;
+  std::vector<OdometryPoint> impacts_;
   cranium::ItemId newest_seen_ = 0;
   std::map<Cell, double> visits_;
 };

@@ -39,7 +39,7 @@ class FrontierModel final : public CognitiveModel {
     // Go to the frontier, then pick the next (Yamauchi): switching to whichever is nearest
     // as the robot moves makes it zigzag between frontiers and reach none.
     if (target_ && !reached && still_a_frontier(grid, frontiers, *target_)) return out;
-    const std::optional<Vec2> next = nearest_frontier(grid, frontiers, in.pose.position());
+    const std::optional<OdometryPoint> next = nearest_frontier(grid, frontiers, in.pose.position());
     if (!next) return out;
     if (target_ && (*next - *target_).norm() < 0.3) return out;  // same frontier: nothing new to say
     target_ = next;
@@ -68,8 +68,8 @@ class FrontierModel final : public CognitiveModel {
     }
   }
 
-  bool blacklisted(const Vec2& p) const {
-    for (const Vec2& b : blacklist_) {
+  bool blacklisted(const OdometryPoint& p) const {
+    for (const OdometryPoint& b : blacklist_) {
       if ((p - b).norm() < blacklist_radius_) return true;
     }
     return false;
@@ -87,7 +87,7 @@ class FrontierModel final : public CognitiveModel {
     return false;
   }
 
-  std::optional<Vec2> nearest_frontier(const OccupancyGrid& grid, const std::vector<Frontier>& frontiers,
+  std::optional<OdometryPoint> nearest_frontier(const OccupancyGrid& grid, const std::vector<Frontier>& frontiers,
                                        const Vec2& robot) const {
     const std::vector<std::uint8_t> traversable = traversable_cells(grid, robot_radius_, false);
     const std::optional<GridCell> start = nearest_traversable(grid, traversable, robot);
@@ -97,7 +97,7 @@ class FrontierModel final : public CognitiveModel {
     // A frontier cell is often too close to a wall for the robot's centre: it counts as reached
     // from any reachable cell within two cells of it.
     double best = std::numeric_limits<double>::infinity();
-    std::optional<Vec2> best_point;
+    std::optional<OdometryPoint> best_point;
     for (const Frontier& f : frontiers) {
       for (const GridCell& c : f.cells) {
         for (int dy = -2; dy <= 2; ++dy) {
@@ -106,7 +106,7 @@ class FrontierModel final : public CognitiveModel {
             if (!grid.contains(n)) continue;
             const double d = distance[index(grid, n)] + grid.resolution() * std::hypot(dx, dy);
             if (d >= best) continue;
-            const Vec2 p = grid.center_of(n);
+            const OdometryPoint p(grid.center_of(n));  // the map is in the odometry frame
             // the front-only sonar ring leaves unknown space just behind the robot: a frontier
             // there is where the robot already is, and would count as reached at once
             if (blacklisted(p) || (p - robot).norm() < min_distance_) continue;
@@ -153,8 +153,8 @@ class FrontierModel final : public CognitiveModel {
   cranium::TimeMs replan_ms_;
   double min_distance_;
   cranium::TimeMs next_plan_ms_ = 0;
-  std::optional<Vec2> target_;
-  std::vector<Vec2> blacklist_;
+  std::optional<OdometryPoint> target_;
+  std::vector<OdometryPoint> blacklist_;
 };
 
 }  // namespace

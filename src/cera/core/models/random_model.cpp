@@ -23,7 +23,7 @@ class RandomModel final : public CognitiveModel {
     const double bearing = random_.uniform(-kPi, kPi);
     const double distance = random_.uniform(min_distance_, max_distance_);
     Attention a;
-    a.target = in.pose.position() + distance * unit(bearing);
+    a.target = OdometryPoint(in.pose.position() + distance * unit(bearing));
     a.reason = "random";
     out.attention = a;
     return out;

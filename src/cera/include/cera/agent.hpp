@@ -10,7 +10,8 @@
 //   5. the action dispatcher's motor command -> motor service
 //
 // Links: physical -> mission (every complex percept, body state, behavior status);
-// mission -> physical (simple behaviors, nearest-obstacle and possible-impact percepts).
+// mission -> physical (simple behaviors). Reflexes (bump and avoidance) close in the physical
+// layer on its own percepts.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -41,7 +42,7 @@ struct PhysicalLayerConfig {
 
 struct MissionLayerConfig {
   cranium::WorkspaceParams workspace = default_workspace();
-  RobotFootprint footprint;
+  RobotFootprint footprint;          // the robot's body, for both layers
   PossibleImpactConfig possible_impact;
   OccupancyMapperConfig mapper;
   WallCorridorConfig walls;
@@ -71,8 +72,8 @@ struct AgentSnapshot {
   Pose2 pose;                                    // odometry frame
   std::shared_ptr<const OccupancyGrid> map;
   std::optional<Attention> attention;
-  std::vector<Vec2> novelty_targets;             // odometry frame
-  std::optional<Vec2> behavior_target;           // the current mission behavior's target
+  std::vector<OdometryPoint> novelty_targets;
+  std::optional<OdometryPoint> behavior_target;  // the current mission behavior's target
   std::string current_behavior;                  // e.g. "go_to (mission)", "evade_bump (reflex)"
   std::vector<std::string> winners;              // the last explicit content, as type names
   std::vector<std::pair<std::string, double>> model_state;

@@ -22,17 +22,19 @@ enum class SimpleBehaviorKind : std::uint8_t {
 };
 std::string_view to_string(SimpleBehaviorKind k);
 
-// A simple behavior. CI-index: the place (robot frame at creation) expected when it is done.
+// A simple behavior. CI-index: the place expected when it is done, in the robot frame of
+// planned_from (in the mission workspace, where go_to behaviors are planned: the odometry frame).
 struct SimpleBehavior : cranium::Payload {
   static constexpr std::string_view kTypeName = "simple_behavior";
   SimpleBehaviorKind kind = SimpleBehaviorKind::stop;
   BehaviorPriority priority = BehaviorPriority::mission;
-  Vec2 target{0, 0};             // go_to: odometry frame; others unused
+  OdometryPoint target;          // go_to; others unused
   double speed = 0.0;            // preferred speed, m/s
   double back_off_m = 0.0;       // evade_bump: distance to reverse (negative: forward)
   double turn_rad = 0.0;         // evade_bump / avoid_obstacle: rotation after backing off
   cranium::ItemId mission_behavior = 0;  // the mission behavior it serves (0: none)
   cranium::TimeMs stimulus_ms = -1;      // reflexes: when the stimulus was sensed
+  Pose2 planned_from;            // the robot's odometry pose when it was planned
   void describe(cranium::JsonWriter& out) const override;
 };
 
@@ -43,7 +45,7 @@ std::string_view to_string(MissionBehaviorKind k);
 struct MissionBehavior : cranium::Payload {
   static constexpr std::string_view kTypeName = "mission_behavior";
   MissionBehaviorKind kind = MissionBehaviorKind::explore_towards;
-  Vec2 target{0, 0};             // odometry frame
+  OdometryPoint target;
   bool from_attention = false;   // generated towards the contextual J-index (else: a winning novelty)
   void describe(cranium::JsonWriter& out) const override;
 };
@@ -58,6 +60,7 @@ struct BehaviorStatus : cranium::Payload {
   cranium::ItemId mission_behavior = 0;
   SimpleBehaviorKind kind = SimpleBehaviorKind::stop;
   BehaviorOutcome outcome = BehaviorOutcome::started;
+  Pose2 planned_from;            // the behavior's (its index is the behavior's)
   void describe(cranium::JsonWriter& out) const override;
 };
 
@@ -66,7 +69,7 @@ struct MissionStatus : cranium::Payload {
   static constexpr std::string_view kTypeName = "mission_status";
   cranium::ItemId mission_behavior = 0;
   BehaviorOutcome outcome = BehaviorOutcome::started;
-  Vec2 target{0, 0};
+  OdometryPoint target;
   double known_area_m2 = 0.0;    // known-free area of the robot's own map
   void describe(cranium::JsonWriter& out) const override;
 };

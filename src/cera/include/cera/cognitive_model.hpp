@@ -39,7 +39,7 @@ struct CoreInput {
 // Where attention points: a contextual J-index in the odometry frame. The core layer turns it
 // into a context command for each workspace (in that workspace's frame).
 struct Attention {
-  Vec2 target{0, 0};
+  OdometryPoint target;
   double location_weight = 1.0;
   double time_weight = 0.0;
   double kernel_scale_m = 2.0;                  // relevance halves at this distance (inverse kernel)

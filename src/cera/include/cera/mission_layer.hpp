@@ -9,6 +9,7 @@
 
 #include "cera/actions.hpp"
 #include "cera/behaviors.hpp"
+#include "cera/body.hpp"
 #include "cera/mission_percepts.hpp"
 #include "cera/occupancy_grid.hpp"
 #include "cera/percepts.hpp"
@@ -16,13 +17,7 @@
 
 namespace cera {
 
-// --- local obstacle monitoring (feeds the physical layer's AvoidanceReflex) -------------
-struct RobotFootprint {
-  double front_m = 0.26;   // centre to front bumper
-  double rear_m = 0.26;
-  double half_width_m = 0.2;
-};
-
+// --- local obstacle monitoring: mission percepts of nearby obstacles -------------------
 class NearestObstacleDetector final : public cranium::SpecializedProcessor {
  public:
   explicit NearestObstacleDetector(RobotFootprint footprint = {});
@@ -62,6 +57,10 @@ struct OccupancyMapperConfig {
   double occupied_probability = 0.65;
   float clamp = 6.0f;
   double max_mapping_range_m = 4.0; // readings farther than this add free space only up to it
+  // A reading without an echo (or at the sonar's maximum range) is ambiguous: open space, a
+  // surface that reflected the sound away (specular loss), an absorbing surface or a dead
+  // transducer. It clears free space only this far along the cone (0: not at all).
+  double no_echo_free_range_m = 0.0;
   cranium::TimeMs publish_period_ms = 500;
   // The snapshot covers the cells with evidence and this much unknown space around them (not
   // the whole map): the searches over it cost what the explored area costs.

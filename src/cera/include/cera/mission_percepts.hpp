@@ -1,7 +1,7 @@
 #pragma once
 // Mission-specific layer content (paper 3.1): mission percepts built from complex percepts.
-// J-indexes are in the odometry frame, except the obstacle percepts that the physical layer's
-// reactive processors consume, which are in the robot frame.
+// Their J-indexes are in the odometry frame (geometry.hpp), like everything in the mission
+// workspace; fields say their frame by their type.
 #include <memory>
 #include <string_view>
 #include <vector>
@@ -12,10 +12,10 @@
 
 namespace cera {
 
-// Nearest-Obstacle-Detector output. J: the obstacle point (robot frame).
+// Nearest-Obstacle-Detector output. J: the obstacle point.
 struct NearestObstacle : cranium::Payload {
   static constexpr std::string_view kTypeName = "nearest_obstacle";
-  Vec2 point{0, 0};              // robot frame
+  RobotPoint point;              // in the robot frame of sensed_from
   double distance_m = 0.0;       // from the robot's body outline
   double bearing = 0.0;
   Pose2 sensed_from;
@@ -25,7 +25,7 @@ struct NearestObstacle : cranium::Payload {
 // Possible-Impact-Detector output: the current motion brings the robot towards an obstacle.
 struct PossibleImpact : cranium::Payload {
   static constexpr std::string_view kTypeName = "possible_impact";
-  Vec2 point{0, 0};              // robot frame
+  RobotPoint point;              // in the robot frame of sensed_from
   double distance_m = 0.0;
   double time_to_impact_s = 0.0; // +infinity if not approaching
   bool approaching = false;
@@ -45,8 +45,8 @@ struct MapPercept : cranium::Payload {
 // A wall seen by the sonars. J: midpoint; left/right j-referents: the endpoints.
 struct WallPercept : cranium::Payload {
   static constexpr std::string_view kTypeName = "wall_mission_percept";
-  Vec2 a{0, 0};
-  Vec2 b{0, 0};
+  OdometryPoint a;
+  OdometryPoint b;
   int support = 0;               // echo points on the line
   void describe(cranium::JsonWriter& out) const override;
 };
@@ -54,22 +54,22 @@ struct WallPercept : cranium::Payload {
 // Two roughly parallel walls on either side of the robot. J: the axis's far end.
 struct CorridorPercept : cranium::Payload {
   static constexpr std::string_view kTypeName = "corridor_mission_percept";
-  Vec2 axis_a{0, 0};
-  Vec2 axis_b{0, 0};
+  OdometryPoint axis_a;
+  OdometryPoint axis_b;
   double width_m = 0.0;
   void describe(cranium::JsonWriter& out) const override;
 };
 
 // An unexplored direction found by scanning the map. J: the j-referent vector towards it
-// (primary referent: the frontier point, odometry frame).
+// (primary referent: the frontier point).
 struct NoveltyPercept : cranium::Payload {
   static constexpr std::string_view kTypeName = "novelty_mission_percept";
   static constexpr cranium::Signal kSignal = cranium::Signal::novelty;
-  Vec2 target{0, 0};             // odometry frame
+  OdometryPoint target;
   double bearing = 0.0;          // direction from the robot, odometry frame
   double path_distance_m = 0.0;  // along traversable cells
   int unknown_cells = 0;         // size of the unexplored region behind it
-  Vec2 robot{0, 0};              // where the robot was when it was found
+  OdometryPoint robot;           // where the robot was when it was found
   void describe(cranium::JsonWriter& out) const override;
 };
 

@@ -3,8 +3,8 @@
 // workspace from the sensor services, single percepts N(dS_j) made by sensor preprocessors,
 // and complex percepts M(S_CJ) made by percept aggregators and sensory predictors.
 // J-indexes of these items are in the robot frame at the sensing time; each percept also
-// records the odometry pose it was sensed from, so the mission layer can place it in the
-// odometry frame.
+// records the odometry pose it was sensed from, so that the link up to the mission layer can
+// re-index it in the odometry frame (geometry.hpp).
 #include <cstdint>
 #include <string_view>
 #include <vector>
@@ -61,7 +61,7 @@ struct SonarSinglePercept : cranium::Payload {
   int transducer = 0;
   double range_m = 0.0;          // +infinity: nothing seen
   bool echo = false;
-  Vec2 sensor_position{0, 0};    // robot frame (proprioception)
+  RobotPoint sensor_position;    // proprioception
   double sensor_heading = 0.0;
   double cone_half_angle = 0.0;
   double max_range = 5.0;
@@ -104,7 +104,7 @@ struct SonarScanPercept : cranium::Payload {
     int transducer = 0;
     double range_m = 0.0;        // +infinity: nothing seen
     bool echo = false;
-    Vec2 sensor_position{0, 0};
+    RobotPoint sensor_position;
     double sensor_heading = 0.0;
     double cone_half_angle = 0.0;
     double max_range = 5.0;
@@ -119,7 +119,7 @@ struct SonarScanPercept : cranium::Payload {
 // obstacle as the sonars see it. CJ: j = the nearest point, left/right = the extreme points.
 struct ObstacleComplexPercept : cranium::Payload {
   static constexpr std::string_view kTypeName = "obstacle_complex_percept";
-  std::vector<Vec2> points;      // robot frame at the newest scan
+  std::vector<RobotPoint> points;  // in the robot frame of sensed_from (the newest scan)
   std::vector<int> transducers;
   double nearest_m = 0.0;
   Pose2 sensed_from;

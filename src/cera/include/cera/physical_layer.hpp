@@ -14,6 +14,7 @@
 
 #include "cera/actions.hpp"
 #include "cera/behaviors.hpp"
+#include "cera/body.hpp"
 #include "cera/mission_percepts.hpp"
 #include "cera/percepts.hpp"
 #include "cera/sensory_motor_services.hpp"
@@ -140,14 +141,17 @@ class BumpReflex final : public cranium::SpecializedProcessor {
 };
 
 struct AvoidanceReflexConfig {
+  RobotFootprint footprint;
   double trigger_distance_m = 0.3;   // from the body outline
   double max_time_to_impact_s = 1.0;
+  double horizon_s = 1.5;            // how far ahead the body's motion is rolled
   double turn_deg = 50.0;
   cranium::TimeMs refractory_ms = 800;  // one avoidance at a time
 };
 
-// Monitors the Nearest-Obstacle-Detector and Possible-Impact-Detector output and makes an
-// avoidance simple behavior only when an obstacle is close and being approached.
+// Monitors the sonar obstacle complex percepts and the body's motion and makes an avoidance
+// simple behavior only when an obstacle is close and being approached (a reflex: it needs no
+// upper layer).
 class AvoidanceReflex final : public cranium::SpecializedProcessor {
  public:
   explicit AvoidanceReflex(AvoidanceReflexConfig config = {});
@@ -186,6 +190,7 @@ class ActionPreprocessor final : public cranium::SpecializedProcessor {
 };
 
 struct ActionDispatcherConfig {
+  RobotFootprint footprint;             // obstacle distances are from its outline
   cranium::TimeMs max_queue_ms = 1000;  // an action planned longer ago than this is aborted
   double max_speed = 0.6;               // safety limits (also never above the motor's limits)
   double max_turn_rate = 2.5;

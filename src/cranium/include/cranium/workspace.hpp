@@ -180,7 +180,11 @@ class Workspace {
   // provenance. Rounds: it lands in the target's inbox. Linked workspaces may be destroyed in
   // any order: destroying the target removes the link, after the forwards already under way
   // have arrived. (Not two linked workspaces at once from two threads.)
-  void link(Workspace& target, std::vector<ItemType> types, LinkPolicy policy);
+  // `reindex`, when given, makes the forwarded copy's context index from the original (the
+  // target may index content in another frame of reference); it runs under the source's lock
+  // and must not call either workspace.
+  using Reindex = std::function<ContextIndex(const ContentItem&)>;
+  void link(Workspace& target, std::vector<ItemType> types, LinkPolicy policy, Reindex reindex = {});
 
   // Called at the end of every run_cycle() with that cycle's winners (possibly empty).
   void on_winners(std::function<void(std::span<const ItemView>)> listener);

@@ -35,6 +35,50 @@ class CoverageMeter {
   double area_m2_ = 0.0;
 };
 
+// How right the robot's map is, cell by cell, against a ground truth finer than the map (so
+// that a map cell's centre falls clearly inside or outside a wall). A known-free map cell is
+// right when the ground truth at its centre is free space reachable from the start, and false
+// free otherwise (inside a wall or an obstacle, or free space the robot cannot reach, such as
+// the outside of the building). A known-occupied cell is right when some ground-truth
+// obstacle lies within one map cell of its centre (an echo's arc straddles the wall's face),
+// and false occupied otherwise.
+enum class MapCellVerdict : std::uint8_t { unknown, right_free, right_occupied, false_free, false_occupied };
+
+struct MapQuality {
+  double false_free_m2 = 0.0;
+  double false_occupied_m2 = 0.0;
+  std::optional<double> accuracy;   // right cells over known cells; nothing when none is known
+  std::size_t known_cells = 0;
+};
+
+class MapQualityMeter {
+ public:
+  // `fine_truth`: the world's ground truth at a cell size well under the map's (episodes use
+  // 0.025 m against the map's 0.1 m).
+  MapQualityMeter(robots::GroundTruthGrid fine_truth, robots::Pose2D start);
+  // With `verdicts`, also each map cell's verdict (row-major, the map's cells).
+  MapQuality measure(const cera::OccupancyGrid& map, std::vector<MapCellVerdict>* verdicts = nullptr) const;
+
+ private:
+  robots::GroundTruthGrid truth_;
+  cera::Pose2 odometry_origin_;     // the odometry frame in the world
+};
+
+// Dead reckoning against the ground truth: the distance between where odometry puts the robot
+// (taken into the world through the start pose) and where it is.
+class OdometryError {
+ public:
+  explicit OdometryError(robots::Pose2D start) : origin_{start.x, start.y, start.theta} {}
+  void observe(const cera::Pose2& odometry, robots::Pose2D truth);
+  double final_m() const { return final_m_; }
+  double max_m() const { return max_m_; }
+
+ private:
+  cera::Pose2 origin_;
+  double final_m_ = 0.0;
+  double max_m_ = 0.0;
+};
+
 // The coverage fractions whose first time metrics.json gives (time_to_coverage_s).
 inline constexpr double kCoverageMilestones[] = {0.5, 0.8};
 
@@ -82,12 +126,13 @@ struct LatencySummary {
 LatencySummary summarize_latencies(std::vector<double> latencies_ms);
 
 // Reflex latency from the physics loop's records. A reflex command names its stimulus
-// (MotorCommand::stimulus_ms); the bump reflexes are those whose stimulus is a bumper press.
-// For each press answered, the latency is from the press to the first such command applied.
+// (MotorCommand::stimulus_ms): a bumper press for the bump reflex, the sonar reading that showed
+// the threat for the avoidance reflex. For each stimulus answered, the latency runs from the
+// stimulus to the first such command applied.
 struct ReflexLatencies {
   std::vector<double> bump_ms;                // one per answered press, in press order
   std::vector<TimeMs> answered_press_ms;      // the press each of bump_ms answers
-  std::size_t other_stimuli = 0;              // stimuli that were no bumper press (avoidance)
+  std::vector<double> avoidance_ms;           // one per answered sonar threat, in time order
 };
 ReflexLatencies reflex_latencies(std::span<const robots::ReflexLatency> reflexes,
                                  std::span<const TimeMs> press_times);
@@ -128,12 +173,15 @@ struct EpisodeMetrics {
   std::uint64_t cycles = 0;
   double reachable_area_m2 = 0.0;
   double coverage_final = 0.0;
+  MapQuality map;                             // the final map against the ground truth
+  double odometry_error_final_m = 0.0;
+  double odometry_error_max_m = 0.0;
   std::vector<std::pair<double, std::optional<double>>> time_to_coverage_s;  // (fraction, time)
   double path_length_m = 0.0;
   int bumper_events = 0;
   double bump_max_duration_s = 0.0;
-  LatencySummary reflex_latency;
-  std::size_t other_reflexes = 0;             // reflexes answering no bumper press (avoidance)
+  LatencySummary reflex_latency;              // bump reflexes: bumper press to motor command
+  LatencySummary avoidance_latency;           // avoidance reflexes: sonar reading to motor command
   std::optional<cera::AgentCounts> counts;    // nothing if the agent was never built
   VideoOutcome video;
   std::vector<std::string> warnings;          // MuJoCo's

@@ -101,12 +101,27 @@ struct Expectation {
   std::string origin;                    // "FILE:LINE"
 };
 
+// How an episode's start pose is made when the scenario does not give the whole of it.
+struct StartSettings {
+  // Coordinates given (world frame); each one not given is the world's default start's.
+  std::optional<double> x, y, theta;
+  // Draw x, y and theta uniformly from the free space reachable from the pose above, with the
+  // episode's seeded generator, at least clearance_m from every wall.
+  bool random = false;
+  double clearance_m = 0.5;
+  // Set when the episode drew its start: the pose it was drawn around (for scenario.xml).
+  std::optional<robots::Pose2D> drawn_around;
+};
+
 struct Scenario {
   std::string name = "default";                  // a file without one: the file's name, less .xml
 
   WorldFormat world_format = WorldFormat::mjcf;
   std::filesystem::path world_file;              // absolute
-  std::optional<robots::Pose2D> start;           // world frame; empty: the world's default start
+  // The start pose, world frame: the whole pose (a resolved scenario has it), or empty and
+  // start_settings says how to make it.
+  std::optional<robots::Pose2D> start;
+  StartSettings start_settings;
 
   robots::RobotConfig robot;
   robots::NoiseConfig noise;

@@ -58,6 +58,7 @@ struct StepView {
   TimeMs time_ms = 0;                        // simulated time after the step
   std::uint64_t step = 0;                    // steps taken so far
   Pose2D pose;                               // ground truth
+  const cera::Odometry& odometry;            // dead reckoning (odometry frame), as published
   const std::vector<bool>& bumper_pressed;   // one per panel
   WheelCommand wheels;                       // applied during the step
   cera::MotorCommand command;                // the command behind it

@@ -20,8 +20,8 @@ double emotion(const CognitiveModel& model, const std::string& name) {
 }
 
 // Two novelties: A is the better one (more unknown space behind it, same path distance).
-const Vec2 kA{1.2, 0.9};
-const Vec2 kB{-1.5, 0.9};
+const OdometryPoint kA{1.2, 0.9};
+const OdometryPoint kB{-1.5, 0.9};
 void add_both(CoreInput& in, cranium::ItemId first_id) {
   in.explicit_content.push_back(novelty(first_id, kA, 2.0, 100, in.now_ms));
   in.explicit_content.push_back(novelty(first_id + 1, kB, 2.0, 81, in.now_ms));
@@ -33,7 +33,7 @@ TEST(CuriosityModel, AttentionGoesToANoveltyPercept) {
   in.explicit_content.push_back(novelty(5, {3.0, -1.0}, 3.5, 60));
   const CoreCommands out = model->step(in);
   ASSERT_TRUE(out.attention);
-  EXPECT_EQ(out.attention->target, (Vec2{3.0, -1.0}));
+  EXPECT_EQ(out.attention->target, (OdometryPoint{3.0, -1.0}));
   EXPECT_EQ(out.attention->reason, "curiosity");
   EXPECT_GT(emotion(*model, "curiosity"), 0.0);
   EXPECT_DOUBLE_EQ(emotion(*model, "fear"), 0.0);
@@ -102,7 +102,7 @@ TEST(CuriosityModel, TheSameImpactSeenAgainIsNotNews) {
 TEST(CuriosityModel, LingeringInOnePlaceIsBoringAndVisitedPlacesLoseTheirPull) {
   std::unique_ptr<CognitiveModel> model = make_model("curiosity");
   const Pose2 robot{0.1, 0.1, 0.0};  // in the same 1 m cell as A = (0.9, 0.9)
-  const Vec2 a{0.9, 0.9};
+  const OdometryPoint a{0.9, 0.9};
   for (cranium::TimeMs t = 0; t <= 40000; t += 100) model->step(input_at(t, robot));
   EXPECT_GT(emotion(*model, "boredom"), 0.9);
 

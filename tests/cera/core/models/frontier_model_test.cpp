@@ -41,7 +41,7 @@ TEST(FrontierModel, AFrontierWhoseBehaviorFailedIsBlacklisted) {
   in.map = corridor_map(robot);
   const CoreCommands first = model->step(in);
   ASSERT_TRUE(first.attention);
-  const Vec2 east = first.attention->target;
+  const OdometryPoint east = first.attention->target;
 
   // the mission layer reports that the way there failed: the model turns to the other end
   CoreInput later = input_at(200, robot);

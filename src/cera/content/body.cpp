@@ -1,0 +1,101 @@
+#include "cera/body.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace cera {
+
+namespace {
+
+// Below these the body is taken as standing still.
+constexpr double kStillSpeed = 0.05;     // m/s
+constexpr double kStillTurnRate = 0.1;   // rad/s
+// Roll step; at cruise speed the footprint moves under 1 cm per step.
+constexpr double kRollStepS = 0.02;
+constexpr int kRefineIterations = 10;
+
+// The robot's pose at time t along the motion, in the frame it starts from.
+Pose2 pose_at(const BodyMotion& m, double t) {
+  if (std::abs(m.w) < 1e-9) return Pose2{0, 0, m.turn}.compose({m.v * t, 0.0, 0.0});
+  const double a = m.w * t;
+  return Pose2{0, 0, m.turn}.compose({m.v / m.w * std::sin(a), m.v / m.w * (1.0 - std::cos(a)), a});
+}
+
+// The first time the footprint rolled along `motion` touches `point` within the horizon.
+double time_to_touch(const RobotFootprint& f, const BodyMotion& motion, const RobotPoint& point, double horizon) {
+  const auto touches = [&](double t) { return inside_footprint(f, RobotPoint(pose_at(motion, t).from_parent(point))); };
+  for (double t = kRollStepS; t < horizon + kRollStepS; t += kRollStepS) {
+    const double t_hi = std::min(t, horizon);
+    if (!touches(t_hi)) continue;
+    double lo = t_hi - kRollStepS, hi = t_hi;
+    for (int i = 0; i < kRefineIterations; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (touches(mid) ? hi : lo) = mid;
+    }
+    return hi;
+  }
+  return kInf;
+}
+
+}  // namespace
+
+double footprint_distance(const RobotFootprint& f, const RobotPoint& p) {
+  const double dx = std::max({-f.rear_m - p.x(), 0.0, p.x() - f.front_m});
+  const double dy = std::max({-f.half_width_m - p.y(), 0.0, p.y() - f.half_width_m});
+  return std::hypot(dx, dy);
+}
+
+bool inside_footprint(const RobotFootprint& f, const RobotPoint& p) {
+  return p.x() >= -f.rear_m && p.x() <= f.front_m && std::abs(p.y()) <= f.half_width_m;
+}
+
+void check_footprint(const RobotFootprint& f, const char* who) {
+  const auto ok = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!ok(f.front_m) || !ok(f.rear_m) || !ok(f.half_width_m)) {
+    throw std::invalid_argument(std::string(who) + ": the robot footprint needs positive front, rear and half width, got " +
+                                std::to_string(f.front_m) + ", " + std::to_string(f.rear_m) + ", " +
+                                std::to_string(f.half_width_m));
+  }
+}
+
+BodyMotion expected_motion(const Pose2& here, double v, double w, const SimpleBehavior* behavior) {
+  BodyMotion motion{v, w, 0.0};
+  if (motion.moving() || !behavior) return motion;
+  const Vec2 to_target = here.from_parent(behavior->target);
+  if (behavior->kind == SimpleBehaviorKind::go_to && behavior->speed > 0.0 && to_target.norm() > kStillSpeed) {
+    motion = {behavior->speed, 0.0, std::atan2(to_target.y(), to_target.x())};
+  }
+  return motion;
+}
+
+bool BodyMotion::moving() const { return std::abs(v) >= kStillSpeed || std::abs(w) >= kStillTurnRate; }
+
+ImpactEstimate predict_impact(const RobotFootprint& f, std::span<const RobotPoint> points, const BodyMotion& motion,
+                              double horizon_s) {
+  // Only points the footprint can sweep within the horizon need rolling.
+  const double corner = std::hypot(std::max(f.front_m, f.rear_m), f.half_width_m);
+  const double reach = std::abs(motion.v) * horizon_s + corner;
+  ImpactEstimate e;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const RobotPoint& p = points[i];
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y())) continue;
+    const double distance = footprint_distance(f, p);
+    if (distance < e.nearest_distance_m) {
+      e.nearest_distance_m = distance;
+      e.nearest_point = p;
+    }
+    // A point already inside the outline is not a prediction (the bumpers report contacts).
+    if (!motion.moving() || distance == 0.0 || p.norm() > reach) continue;
+    const double t = time_to_touch(f, motion, p, horizon_s);
+    if (t < e.time_to_impact_s) {
+      e.time_to_impact_s = t;
+      e.impact_point = p;
+      e.impact_index = i;
+    }
+  }
+  return e;
+}
+
+}  // namespace cera

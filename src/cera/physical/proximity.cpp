@@ -1,0 +1,34 @@
+#include "physical/proximity.hpp"
+
+#include <algorithm>
+
+#include "physical/physical_support.hpp"
+
+namespace cera::physical {
+
+RecentObstacles recent_obstacles(const cranium::ProcessorContext& ctx, const Pose2& here) {
+  std::vector<cranium::ItemView> items = ctx.items<ObstacleComplexPercept>();
+  std::sort(items.begin(), items.end(), [](const cranium::ItemView& a, const cranium::ItemView& b) { return a->id < b->id; });
+  RecentObstacles out;
+  for (const cranium::ItemView& v : items) {
+    if (ctx.now() - v->created_ms > kRecentObstacleMs) continue;
+    const ObstacleComplexPercept& o = v->as<ObstacleComplexPercept>();
+    for (const RobotPoint& p : o.points) {
+      out.points.push_back(here.to_robot(o.sensed_from.to_odometry(p)));
+      out.sources.push_back(v);
+    }
+  }
+  return out;
+}
+
+std::optional<double> obstacle_ahead(const RobotFootprint& footprint, std::span<const RobotPoint> points) {
+  std::optional<double> nearest;
+  for (const RobotPoint& p : points) {
+    if (!in_the_way(p)) continue;
+    const double d = footprint_distance(footprint, p);
+    if (!nearest || d < *nearest) nearest = d;
+  }
+  return nearest;
+}
+
+}  // namespace cera::physical
