@@ -36,7 +36,7 @@
       <sonar range_sd_m="0" bias_m="0" dropout_probability="0"
              spurious_max_range_probability="0" dead="" stuck=""/>
                                                   dead, stuck: transducer indexes 0..7,
-                                                    separated by spaces
+                                                    separated by spaces ("" or "none": none)
       <bumper dead_panels=""/>                    panel indexes 0..9 (0..4 front, 5..9 rear)
       <odometry left_scale_error="0" right_scale_error="0" slip_sd_per_sqrt_rad="0"/>
     </noise>

@@ -27,6 +27,8 @@ TEST(Scenario, SetParameterReachesNestedSettingsByPath) {
   EXPECT_EQ(s.duration_s, 20.0);
   EXPECT_TRUE(s.robot.sonar.specular_loss);
   EXPECT_EQ(s.noise.bumper.dead_panels, (std::vector<int>{4, 5}));
+  set_parameter(s, "noise.bumper.dead_panels", "none", "test");  // a sweep's way to say none
+  EXPECT_TRUE(s.noise.bumper.dead_panels.empty());
   EXPECT_EQ(s.model_params.at("fear_gain"), 2.5);
   EXPECT_EQ(s.where("run.duration_s"), "--duration");
   EXPECT_EQ(s.where("model.params.fear_gain"), "--set model.params.fear_gain");

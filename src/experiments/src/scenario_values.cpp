@@ -83,6 +83,7 @@ bool parse_bool(std::string_view text) {
 
 std::vector<int> parse_index_list(std::string_view text, int count, std::string_view what) {
   std::vector<int> out;
+  if (trimmed(text) == "none") return out;  // an empty list in words (a sweep's value cannot be empty)
   std::string_view rest = text;
   const std::string expectation =
       std::string(what) + " indexes 0.." + std::to_string(count - 1) + " separated by spaces, each once";
