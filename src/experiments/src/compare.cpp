@@ -10,8 +10,9 @@ namespace experiments {
 namespace {
 
 // The metrics of the table: coverage and how fast it came, path, bumps, reflexes.
-constexpr const char* kTableMetrics[] = {"coverage_final", "time_to_coverage_0.5_s", "time_to_coverage_0.8_s",
-                                         "path_length_m",  "bumper_events",          "reflex_latency_p50_ms"};
+constexpr const char* kTableMetrics[] = {"coverage_final",    "time_to_coverage_0.5_s", "time_to_coverage_0.8_s",
+                                         "map_accuracy",      "map_false_free_m2",      "path_length_m",
+                                         "bumper_events",     "reflex_latency_p50_ms"};
 
 std::string significant(double v) {
   char buffer[32];

@@ -46,13 +46,20 @@ TEST(Compare, TheTableHasARowPerModelWithMeansAndConfidenceIntervals) {
   const double coverages[] = {0.1, 0.3, 0.6, 0.6};
   for (std::size_t i = 0; i < e.size(); ++i) {
     std::filesystem::create_directories(dir / e[i].folder);
-    nlohmann::json m{{"status", "completed"}, {"coverage_final", coverages[i]}, {"path_length_m", 2.0}};
+    nlohmann::json m{{"status", "completed"}, {"coverage_final", coverages[i]}, {"map_accuracy", 0.9},
+                     {"map_false_free_m2", 0.25}, {"path_length_m", 2.0}};
     testing::write_file(dir / e[i].folder / "metrics.json", m.dump());
   }
   const std::string table = comparison_table(dir.path());
-  EXPECT_EQ(table.rfind("| model.name | episodes | coverage_final | time_to_coverage_0.5_s |", 0), 0u) << table;
+  EXPECT_EQ(table.rfind("| model.name | episodes | coverage_final | time_to_coverage_0.5_s | time_to_coverage_0.8_s | "
+                        "map_accuracy | map_false_free_m2 | path_length_m |",
+                        0),
+            0u)
+      << table;
   // null: mean 0.2, sd 0.1414, t(0.975, 1) 12.71: [-1.07, 1.47]; frontier: no spread
-  EXPECT_NE(table.find("\n| null | 2/2 | 0.2 [-1.07, 1.47] | n/a | n/a | 2 [2, 2] |"), std::string::npos) << table;
+  EXPECT_NE(table.find("\n| null | 2/2 | 0.2 [-1.07, 1.47] | n/a | n/a | 0.9 [0.9, 0.9] | 0.25 [0.25, 0.25] | 2 [2, 2] |"),
+            std::string::npos)
+      << table;
   EXPECT_NE(table.find("\n| frontier | 2/2 | 0.6 [0.6, 0.6] |"), std::string::npos) << table;
 }
 
