@@ -34,8 +34,8 @@ using Clock = std::chrono::steady_clock;
 constexpr TimeMs kCoveragePeriodMs = 1000;  // coverage.csv: one row per simulated second
 constexpr TimeMs kPathPeriodMs = 100;       // the robot's believed path, for map.png and the video
 
-const char* const kOutputs[] = {"metrics.json", "scenario.xml", "trace.jsonl",  "coverage.csv",
-                                "map.png",      "map_error.png", "coverage.png", "video.mp4"};
+const char* const kOutputs[] = {"metrics.json", "scenario.xml", "trace.jsonl",  "trace.jsonl.zst", "trace.index.json",
+                                "coverage.csv", "map.png",      "map_error.png", "coverage.png",    "video.mp4"};
 
 // Clears what an earlier episode left in the folder, metrics.json first, so that no reader
 // takes the old files for this episode's.
@@ -90,7 +90,7 @@ class Episode {
         started_(started),
         sim_(setup.world, *s_.start, s_.robot, s_.noise, s_.seed),
         loop_(sim_, loop_config(s_, setup.steps_per_cycle)),
-        trace_(temporary_path(dir_ / "trace.jsonl"), s_.trace != TraceLevel::none, s_.expectations),
+        trace_(dir_, s_.trace, s_.trace_format, s_.expectations),
         coverage_(setup.ground_truth, *s_.start),
         map_quality_(std::move(setup.fine_ground_truth), *s_.start),
         video_(setup.world, s_, dir_ / "video.mp4"),
@@ -136,6 +136,7 @@ class Episode {
     // the odometry was read when the step began, where the robot was before it
     if (v.odometry.time_ms >= 0) odometry_error_.observe({v.odometry.x, v.odometry.y, v.odometry.theta}, last_pose_);
     last_pose_ = v.pose;
+    trace_.ground_truth(v.time_ms, v.pose);
     video_.on_step(v);
   }
 
@@ -184,6 +185,7 @@ class Episode {
       const double t = static_cast<double>(now) / 1000.0;
       if (samples_.empty() || samples_.back().time_s < t) samples_.push_back({t, latest_coverage_});
       next_coverage_ms_ = (now / kCoveragePeriodMs + 1) * kCoveragePeriodMs;
+      trace_.map(now, snapshot.map);
     }
     if (overlay_due) {
       video_.set_overlay(detail::map_overlay(snapshot, view_grid(snapshot), path_),
@@ -284,12 +286,7 @@ class Episode {
     } else if (agent_) {
       m.counts = latest_counts_;
     }
-    if (agent_alive) {
-      trace_.close();
-    } else {
-      trace_.flush();  // the hung thread may still write: the file stays open
-    }
-    commit_file(dir_ / "trace.jsonl");
+    trace_.commit(agent_alive);  // else the hung thread may still write: the file stays open
     write_coverage_csv();
     write_images(m, verdicts);
     m.video = video_.finish();
