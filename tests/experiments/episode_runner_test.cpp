@@ -415,6 +415,21 @@ TEST(EpisodeRunner, AnEarlierEpisodesFilesAreNotLeftBehind) {
   EXPECT_EQ(testing::read_file(dir / "notes.txt"), "the user's");
 }
 
+// Trace level none writes no trace at all (an empty .zst is not even a valid zstd file), and a
+// trace an earlier episode left in the folder goes too.
+TEST(EpisodeRunner, AtTraceLevelNoneNoTraceFileIsWritten) {
+  testing::TempDir dir;
+  testing::write_file(dir / "trace.jsonl.zst", "an earlier episode's");
+  testing::write_file(dir / "trace.index.json", "{}");
+  const EpisodeResult r = run_short(dir.path(), [](Scenario& s) {
+    s.duration_s = 1;
+    s.trace = TraceLevel::none;
+  });
+  EXPECT_EQ(r.status, EpisodeStatus::completed);
+  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"coverage.csv", "coverage.png", "map.png", "map_error.png",
+                                                            "metrics.json", "scenario.xml"}));
+}
+
 TEST(EpisodeRunner, BadInputThrowsBeforeAnythingIsWritten) {
   testing::TempDir dir;
   Scenario s = short_office(1);

@@ -82,8 +82,9 @@ EpisodeTrace::EpisodeTrace(const std::filesystem::path& dir, TraceLevel level, T
       name_(trace_file_name(format)),
       record_(level != TraceLevel::none),
       episode_lines_(level == TraceLevel::standard || level == TraceLevel::full),
-      file_(temporary_path(dir / name_), name_, file_options(format)),
-      posts_(expectations) {}
+      posts_(expectations) {
+  if (record_) file_.emplace(temporary_path(dir / name_), name_, file_options(format));
+}
 
 void EpisodeTrace::write_line(std::string_view line) {
   // every line starts {"t":..,"ws":"..","ev":"..": look no further than the first few fields
@@ -100,13 +101,16 @@ void EpisodeTrace::write_line(std::string_view line) {
     }
   }
   posts_.observe(line);
-  if (record_) file_.write_line(line);
+  if (file_) file_->write_line(line);
 }
 
-void EpisodeTrace::flush() { file_.flush(); }
+void EpisodeTrace::flush() {
+  if (file_) file_->flush();
+}
 
 void EpisodeTrace::commit(bool close) {
-  const tracing::TraceIndex index = close ? file_.close() : file_.seal();
+  if (!file_) return;  // trace level none: an empty zstd file would not even decompress
+  const tracing::TraceIndex index = close ? file_->close() : file_->seal();
   commit_file(dir_ / name_);
   write_file_atomically(dir_ / tracing::kIndexName, tracing::to_json(index));
 }

@@ -68,7 +68,7 @@ class EpisodeTrace final : public cranium::TraceSink {
   std::string name_;
   bool record_;
   bool episode_lines_;
-  tracing::TraceFileWriter file_;
+  std::optional<tracing::TraceFileWriter> file_;  // none at trace level none: no trace files at all
   PostWatch posts_;
   mutable std::mutex mutex_;
   std::optional<std::string> error_;
