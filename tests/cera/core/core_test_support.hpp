@@ -35,11 +35,15 @@ inline cranium::ItemView novelty(cranium::ItemId id, OdometryPoint target, doubl
   return item(id, n, target, t);
 }
 
-inline cranium::ItemView failed_goal(cranium::ItemId id, OdometryPoint target) {
+inline cranium::ItemView goal_report(cranium::ItemId id, OdometryPoint target, BehaviorOutcome outcome) {
   MissionStatus s;
-  s.outcome = BehaviorOutcome::failed;
+  s.outcome = outcome;
   s.target = target;
   return item(id, s, target);
+}
+
+inline cranium::ItemView failed_goal(cranium::ItemId id, OdometryPoint target) {
+  return goal_report(id, target, BehaviorOutcome::failed);
 }
 
 // A front-panel bump at `bearing` (robot frame) of a robot standing at `robot`, indexed as the

@@ -1,7 +1,8 @@
 // frontier: not a machine-consciousness model at all, but the classical baseline the models are
 // compared against (Yamauchi 1997): go to the nearest reachable frontier between known-free and
-// unknown space; blacklist frontiers that turn out unreachable. It reads the map mission percept
-// and points attention at the chosen frontier; the mission layer drives there.
+// unknown space; blacklist frontiers that turn out unreachable, and those the robot went to that
+// stayed frontiers (the front-only sonar ring cannot see them from there). It reads the map
+// mission percept and points attention at the chosen frontier; the mission layer drives there.
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -18,7 +19,7 @@ class FrontierModel final : public CognitiveModel {
       : min_cells_(static_cast<std::size_t>(ctx.params.get("min_frontier_cells", 4))),
         robot_radius_(ctx.params.get("robot_radius_m", 0.28)),
         reached_m_(ctx.params.get("reached_m", 0.6)),
-        blacklist_radius_(ctx.params.get("blacklist_radius_m", 0.8)),
+        blacklist_radius_(ctx.params.get("blacklist_radius_m", 1.0)),
         replan_ms_(cranium::AgentClock::from_seconds(ctx.params.get("replan_period_s", 1.0))),
         min_distance_(ctx.params.get("min_distance_m", 1.0)) {
     if (robot_radius_ < 0 || reached_m_ <= 0 || replan_ms_ <= 0 || min_distance_ < 0)
@@ -56,14 +57,20 @@ class FrontierModel final : public CognitiveModel {
   }
 
  private:
-  // A mission behavior towards our target failed: that frontier is unreachable.
+  // A mission behavior that failed went to an unreachable frontier; one that completed went where
+  // the robot has now been, and a frontier still there cannot be seen from it. Either way the
+  // place is blacklisted (the mission layer too passes over a focus where a behavior just ended:
+  // ExplorationConfig::retarget_distance_m, 1 m, the blacklist radius's default), and when it was
+  // our target the next frontier is chosen at once.
   void learn_from_goal_reports(const CoreInput& in) {
     for (const cranium::ItemView& v : in.goal_reports) {
       if (!v->is<MissionStatus>()) continue;
       const MissionStatus& s = v->as<MissionStatus>();
-      if (s.outcome == BehaviorOutcome::failed) {
-        blacklist_.push_back(s.target);
-        if (target_ && (*target_ - s.target).norm() < blacklist_radius_) target_.reset();
+      if (s.outcome != BehaviorOutcome::failed && s.outcome != BehaviorOutcome::completed) continue;
+      blacklist_.push_back(s.target);
+      if (target_ && (*target_ - s.target).norm() < blacklist_radius_) {
+        target_.reset();
+        next_plan_ms_ = in.now_ms;
       }
     }
   }

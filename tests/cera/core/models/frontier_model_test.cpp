@@ -1,6 +1,6 @@
 // The frontier baseline (src/cera/core/models/frontier_model.cpp): attention goes to the
-// nearest reachable frontier of the robot's map; a frontier whose mission behavior failed is
-// blacklisted.
+// nearest reachable frontier of the robot's map; a frontier whose mission behavior failed, or
+// ended there with the frontier still in place, is blacklisted.
 #include <gtest/gtest.h>
 
 #include "core/core_test_support.hpp"
@@ -61,6 +61,31 @@ TEST(FrontierModel, AFrontierWhoseBehaviorFailedIsBlacklisted) {
   if (third.attention) {
     EXPECT_LT(third.attention->target.x(), -3.5);
   }
+}
+
+// A behavior that got there, with the frontier still unseen (out of the sonar ring's view),
+// ends the target at once, before the replan period; a started one changes nothing.
+TEST(FrontierModel, AFrontierStillThereWhenItsBehaviorCompletedIsPassedOver) {
+  const Pose2 robot{1.5, 0.0, 0.0};
+  std::unique_ptr<CognitiveModel> model = make_model("frontier", {{"replan_period_s", 10.0}});
+  CoreInput in = input_at(0, robot);
+  in.map = corridor_map(robot);
+  const CoreCommands first = model->step(in);
+  ASSERT_TRUE(first.attention);
+  const OdometryPoint east = first.attention->target;
+
+  CoreInput started = input_at(100, robot);
+  started.map = in.map;
+  started.goal_reports.push_back(goal_report(10, east, BehaviorOutcome::started));
+  EXPECT_FALSE(model->step(started).attention);
+
+  CoreInput completed = input_at(200, robot);
+  completed.map = in.map;
+  completed.goal_reports.push_back(goal_report(11, east, BehaviorOutcome::completed));
+  const CoreCommands second = model->step(completed);
+  ASSERT_TRUE(second.attention);
+  EXPECT_LT(second.attention->target.x(), -3.5);
+  EXPECT_EQ(model->state()[0].second, 1.0);
 }
 
 TEST(FrontierModel, HoldsItsTargetUntilTheReplanPeriod) {
