@@ -11,6 +11,8 @@
 
 #include <mujoco/mujoco.h>
 
+#include "mujoco_ptr.hpp"
+
 #include "mujoco_handlers.hpp"
 #include "robots/errors.hpp"
 
@@ -140,13 +142,7 @@ GreyImage read_png(const std::filesystem::path& path, std::int64_t max_pixels) {
   check_png_size(path, max_pixels);
   const std::string xml = "<mujoco><asset><texture name=\"image\" type=\"2d\" file=\"" +
                           xml_attribute(std::filesystem::absolute(path).string()) + "\"/></asset></mujoco>";
-  struct VfsDeleter {
-    void operator()(mjVFS* vfs) const {
-      mj_deleteVFS(vfs);
-      delete vfs;
-    }
-  };
-  std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
+  VfsPtr vfs(new mjVFS);
   mj_defaultVFS(vfs.get());
   if (mj_makeEmptyFileVFS(vfs.get(), "png_reader.xml", static_cast<int>(xml.size())) != 0) {
     throw std::runtime_error("cannot make the in-memory texture model");

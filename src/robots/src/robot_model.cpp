@@ -9,15 +9,13 @@
 
 #include <mujoco/mujoco.h>
 
+#include "mujoco_ptr.hpp"
+
 namespace robots::detail {
 namespace {
 
 // The panels' directions (paper section 3.1); the rear array mirrors the front one.
 constexpr std::array<double, 5> front_panel_angles_deg = {-52.0, -19.0, 0.0, 19.0, 52.0};
-
-struct DataDeleter {
-  void operator()(mjData* d) const { mj_deleteData(d); }
-};
 
 class Finder {
  public:
@@ -170,7 +168,7 @@ RobotModel find_robot(const mjModel* m, const std::string& world_name) {
   }
 
   // positions at the model's reference configuration
-  std::unique_ptr<mjData, DataDeleter> data(mj_makeData(m));
+  DataPtr data(mj_makeData(m));
   mj_kinematics(m, data.get());
   const mjData* d = data.get();
 

@@ -11,6 +11,7 @@
 #include "cranium/random.hpp"
 #include "motor.hpp"
 #include "mujoco_handlers.hpp"
+#include "mujoco_ptr.hpp"
 #include "noise_model.hpp"
 #include "odometry.hpp"
 #include "robot_model.hpp"
@@ -19,10 +20,6 @@
 
 namespace robots {
 namespace {
-
-struct DataDeleter {
-  void operator()(mjData* d) const { mj_deleteData(d); }
-};
 
 // The MuJoCo warnings that mean the state is no longer physical.
 constexpr mjtWarning divergence_warnings[] = {mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC, mjWARN_BADCTRL};
@@ -78,7 +75,7 @@ struct Simulation::Impl {
   const World& world;
   const mjModel* m;
   const detail::RobotModel& robot;
-  std::unique_ptr<mjData, DataDeleter> d;
+  detail::DataPtr d;
   RobotConfig config;
   NoiseConfig noise;
   std::uint64_t seed;
@@ -240,7 +237,7 @@ Pose2D Simulation::ground_truth_pose() const noexcept {
 
 GroundTruthGrid Simulation::ground_truth_grid(double cell_size) const {
   // positions of the current state (the mocap obstacles as placed)
-  std::unique_ptr<mjData, DataDeleter> copy(mj_makeData(impl_->m));
+  detail::DataPtr copy(mj_makeData(impl_->m));
   mj_copyData(copy.get(), impl_->m, impl_->d.get());
   mj_kinematics(impl_->m, copy.get());
   return robots::ground_truth_grid(impl_->m, copy.get(), impl_->start, cell_size);
