@@ -2,7 +2,14 @@
 # motor services with their noise models, the physics loop, and ground truth for metrics.
 find_package(mujoco REQUIRED)
 
+find_package(ZLIB REQUIRED)
+
 add_library(robots
+  src/building_files.cpp
+  src/building_generator.cpp
+  src/building_layout.cpp
+  src/building_reachability.cpp
+  src/building_speckle.cpp
   src/bumper_array.cpp
   src/geom_footprint.cpp
   src/grey_image.cpp
@@ -14,6 +21,7 @@ add_library(robots
   src/noise.cpp
   src/odometry.cpp
   src/physics_loop.cpp
+  src/png_file.cpp
   src/robot_model.cpp
   src/sensor_exchange.cpp
   src/simulation.cpp
@@ -32,6 +40,7 @@ target_include_directories(robots
   PRIVATE
     ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(robots
-  PUBLIC mujoco::mujoco Threads::Threads)
+  PUBLIC mujoco::mujoco Threads::Threads
+  PRIVATE ZLIB::ZLIB)
 # where the robot and the shared scene live, for worlds generated from floor plans
 target_compile_definitions(robots PRIVATE ROBOTS_MODELS_DIR="${CERA_SOURCE_DIR}/models/mjcf")

@@ -2,6 +2,7 @@
 # The threaded ones also carry "threaded" (run them under -DCERA_SANITIZER=thread too).
 cera_add_gtest(NAME robots_test
   SOURCES
+    building_generator_test.cpp
     bumper_array_test.cpp
     ground_truth_test.cpp
     map_world_test.cpp

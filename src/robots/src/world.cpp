@@ -11,26 +11,15 @@
 
 #include "geom_footprint.hpp"
 #include "mujoco_handlers.hpp"
+#include "mujoco_ptr.hpp"
 #include "robot_model.hpp"
 #include "robots/errors.hpp"
 
 namespace robots {
 namespace {
 
-struct ModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
-};
-struct DataDeleter {
-  void operator()(mjData* d) const { mj_deleteData(d); }
-};
-struct VfsDeleter {
-  void operator()(mjVFS* vfs) const {
-    mj_deleteVFS(vfs);
-    delete vfs;
-  }
-};
-using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
-using DataPtr = std::unique_ptr<mjData, DataDeleter>;
+using detail::DataPtr;
+using detail::ModelPtr;
 
 struct Loaded {
   mjModel* model = nullptr;
@@ -57,7 +46,7 @@ Loaded load_xml(const char* file, const mjVFS* vfs, const std::string& name) {
 
 // Loads MJCF text from memory: a one-file virtual file system.
 Loaded load_xml_text(std::string_view xml, const std::string& file_name, const std::string& name) {
-  std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
+  detail::VfsPtr vfs(new mjVFS);
   mj_defaultVFS(vfs.get());
   if (mj_makeEmptyFileVFS(vfs.get(), file_name.c_str(), static_cast<int>(xml.size())) != 0) {
     throw std::runtime_error(name + ": cannot make the in-memory MJCF file");
@@ -212,11 +201,15 @@ World World::from_mjcf_string(std::string_view xml, std::string name) {
 }
 
 World World::from_map_yaml(const std::filesystem::path& yaml_path, const MapWorldOptions& options) {
-  const OccupancyMap map = read_occupancy_map(yaml_path);
+  return from_occupancy_map(read_occupancy_map(yaml_path), options);
+}
+
+World World::from_occupancy_map(const OccupancyMap& map, const MapWorldOptions& options) {
   const std::string xml = map_world_mjcf(map, options);
-  const std::string name = yaml_path.string();
-  Loaded loaded = load_xml_text(xml, vfs_file_name(yaml_path.stem().string()), name);
-  World world = from_loaded(loaded.model, name, xml, name + ":" + std::to_string(map.start_pose_line));
+  const std::string name = map.yaml_path.string();
+  Loaded loaded = load_xml_text(xml, vfs_file_name(map.yaml_path.stem().string()), name);
+  const std::string start_source = map.start_pose_line > 0 ? name + ":" + std::to_string(map.start_pose_line) : name;
+  World world = from_loaded(loaded.model, name, xml, start_source);
   world.impl_->load_warnings = std::move(loaded.warnings);
   return world;
 }

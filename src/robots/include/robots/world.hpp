@@ -32,6 +32,8 @@ class World {
   // A floor plan in the ROS map_server format, converted to walls in memory (map_world.hpp).
   static World from_map_yaml(const std::filesystem::path& yaml_path,
                              const MapWorldOptions& options = {});
+  // A floor plan already in memory (a generated building); map.yaml_path names the world.
+  static World from_occupancy_map(const OccupancyMap& map, const MapWorldOptions& options = {});
 
   World(World&&) noexcept;
   World& operator=(World&&) noexcept;
