@@ -14,8 +14,14 @@
                                                     results/<name>-<model>-seed<N>/; default:
                                                     the file's name without .xml
     <world mjcf="FILE"/>                          REQUIRED, one of: world.mjcf (an MJCF world
-    <world map="FILE"/>                             that includes the robot) or world.map (a ROS
-                                                    map_server YAML floor plan)
+    <world map="FILE"/>                             that includes the robot), world.map (a ROS
+                                                    map_server YAML floor plan) or world.generate
+    <world>                                         (a seeded building, made when the episode
+      <generate width_m="20" height_m="15"          starts and written into its folder as
+                seed="1" speckle="0"/>              building.yaml and building.png; width_m,
+    </world>                                        height_m in [8, 200]; speckle in [0, 1] adds
+                                                    specks, ragged walls and gaps as in SLAM maps;
+                                                    `cera world generate` writes the same files)
     <start x="" y="" theta=""/>                   start.x, start.y (REQUIRED if <start> is given;
                                                     metres, world frame), start.theta (radians, 0).
                                                     Without <start>: the world's default start.

@@ -16,6 +16,7 @@ cera_add_gtest(NAME experiments_test
     scenario_reader_test.cpp
     scenario_test.cpp
     scenario_writer_test.cpp
+    world_command_test.cpp
   LIBS experiments nlohmann_json::nlohmann_json
   LABELS experiments)
 

@@ -74,8 +74,8 @@ TEST(CommandLine, ABuiltInScenarioCanBeNamed) {
 }
 
 TEST(CommandLine, BadUsageIsAOneLineError) {
-  EXPECT_EQ(usage_error({}), "no command given (expected run, sweep, compare, models or help)");
-  EXPECT_EQ(usage_error({"fly"}), "unknown command 'fly' (expected run, sweep, compare, models or help)");
+  EXPECT_EQ(usage_error({}), "no command given (expected run, sweep, compare, world, models or help)");
+  EXPECT_EQ(usage_error({"fly"}), "unknown command 'fly' (expected run, sweep, compare, world, models or help)");
   EXPECT_EQ(usage_error({"run", "--seed"}), "--seed: expected a value");
   EXPECT_EQ(usage_error({"run", "--speed", "3"}), "run: unknown option '--speed'");
   EXPECT_EQ(usage_error({"run", "a.xml", "b.xml"}), "run: more than one scenario given ('a.xml', 'b.xml')");

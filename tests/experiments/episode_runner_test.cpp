@@ -15,6 +15,8 @@
 #include "experiments/episode.hpp"
 #include "experiments/output_files.hpp"
 #include "experiments_test_support.hpp"
+#include "robots/building_generator.hpp"
+#include "robots/world.hpp"
 
 namespace experiments {
 namespace {
@@ -186,6 +188,61 @@ TEST(LockstepEpisode, VideoOnOrOffChangesNoMetricAndNoTraceLine) {
   // frames at t = 0, 1/fps, ..., the end: 5 fps of simulated time
   EXPECT_EQ(v["video"]["frames"], static_cast<int>(kEpisodeSeconds * 5) + 1);
   EXPECT_EQ(v["video"]["dropped"], 0);
+}
+
+TEST(LockstepEpisode, AGeneratedWorldIsMadeFromItsSettingsAndWrittenIntoTheFolder) {
+  testing::TempDir dir;
+  const auto generated = [](Scenario& s) {
+    set_parameter(s, "world.generate.seed", "3", "test");
+    set_parameter(s, "world.generate.width_m", "12", "test");
+    set_parameter(s, "world.generate.height_m", "10", "test");
+    set_parameter(s, "world.generate.speckle", "0.01", "test");
+    set_parameter(s, "run.duration_s", "2", "test");
+    set_parameter(s, "trace.level", "none", "test");
+  };
+  const EpisodeResult r = run_short(dir.path(), generated);
+  EXPECT_EQ(r.status, EpisodeStatus::completed);
+  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"building.png", "building.yaml", "coverage.csv", "coverage.png",
+                                                            "map.png", "metrics.json", "scenario.xml", "trace.jsonl"}));
+  const nlohmann::json m = metrics_of(dir.path());
+  EXPECT_EQ(m["world"], "building");
+
+  // the files hold the building the episode ran in, and its start
+  robots::BuildingSpec spec;
+  spec.seed = 3;
+  spec.width_m = 12;
+  spec.height_m = 10;
+  spec.speckle = 0.01;
+  const robots::BuildingPlan plan = robots::generate_building(spec);
+  const robots::OccupancyMap map = robots::read_occupancy_map(dir / "building.yaml");
+  EXPECT_EQ(map.cells, plan.map.cells);
+  const Scenario written = load_scenario(dir / "scenario.xml");
+  EXPECT_EQ(written.world_format, WorldFormat::generated);
+  EXPECT_EQ(written.building.seed, 3u);
+  EXPECT_EQ(written.building.speckle, 0.01);
+  ASSERT_TRUE(written.start.has_value());
+  EXPECT_EQ(written.start->x, plan.start.x);
+  const robots::World world = robots::World::from_map_yaml(dir / "building.yaml");
+  EXPECT_NEAR(m["reachable_area_m2"].get<double>(), world.ground_truth(plan.start).reachable_area(), 1e-9);
+
+  // rerun from its scenario.xml: the same episode
+  EpisodeOptions o;
+  o.out_dir = dir / "again";
+  run_episode(written, o);
+  EXPECT_EQ(comparable_metrics(dir.path()), comparable_metrics(dir / "again"));
+  EXPECT_EQ(testing::read_file(dir / "building.png"), testing::read_file(dir / "again/building.png"));
+}
+
+TEST(LockstepEpisode, ABadBuildingIsBadInputAndWritesNothing) {
+  testing::TempDir dir;
+  Scenario s = short_office();
+  set_parameter(s, "world.generate.width_m", "12", "test.xml:9");
+  s.building.width_m = 5;  // past what the file's reader lets through
+  EpisodeOptions o;
+  o.out_dir = dir / "out";
+  EXPECT_EQ(testing::scenario_error([&] { run_episode(s, o); }),
+            "test.xml:9: world.generate.width_m: expected metres in [8, 200], got 5");
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
 }
 
 // --- free-running modes ----------------------------------------------------------------

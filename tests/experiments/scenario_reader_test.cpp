@@ -162,7 +162,9 @@ TEST(ScenarioReader, UnknownNestedElementNamesItsParent) {
                      "</scenario>"),
             "test.xml:5: unknown element <laser> in <noise> (expected one of: sonar, bumper, odometry)");
   EXPECT_EQ(error_of("<scenario>\n  <world mjcf=\"../models/mjcf/worlds/office.xml\"><x/></world>\n</scenario>"),
-            "test.xml:2: unknown element <x> in <world> (it has no child elements)");
+            "test.xml:2: unknown element <x> in <world> (expected one of: generate)");
+  EXPECT_EQ(error_of("<scenario>\n  <world mjcf=\"../models/mjcf/worlds/office.xml\"/>\n  <run><x/></run>\n</scenario>"),
+            "test.xml:3: unknown element <x> in <run> (it has no child elements)");
 }
 
 TEST(ScenarioReader, UnknownAttributeNamesTheLineOfTheAttribute) {
@@ -186,10 +188,11 @@ TEST(ScenarioReader, MissingRequiredAttributeNamesTheElementsLine) {
                      "</scenario>"),
             "test.xml:4: <start> needs attribute 'y'");
   EXPECT_EQ(error_of("<scenario>\n  <world/>\n</scenario>"),
-            "test.xml:2: <world> needs attribute 'mjcf' (an MJCF file) or 'map' (a map_server YAML)");
+            "test.xml:2: <world> needs attribute 'mjcf' (an MJCF file) or 'map' (a map_server YAML), or a "
+            "<generate> element (a generated building)");
   EXPECT_EQ(error_of("<scenario>\n  <world mjcf=\"../models/mjcf/worlds/office.xml\"\n"
                      "         map=\"../models/mjcf/maps/cave.yaml\"/>\n</scenario>"),
-            "test.xml:2: <world> takes 'mjcf' or 'map', not both");
+            "test.xml:2: <world> takes one of 'mjcf', 'map' and <generate>, not more");
 }
 
 TEST(ScenarioReader, MissingWorldElementNamesTheScenarioLine) {

@@ -50,6 +50,42 @@ TEST(Scenario, SettingTheWorldResolvesAgainstTheGivenFolderAndSwitchesFormat) {
   EXPECT_EQ(to_xml(s).find("mjcf=\""), std::string::npos);
 }
 
+TEST(Scenario, WorldGenerateSettingsMakeTheWorldAGeneratedBuilding) {
+  Scenario s = office_scenario();
+  set_parameter(s, "world.generate.seed", "12", "--set world.generate.seed");
+  set_parameter(s, "world.generate.width_m", "30", "--set world.generate.width_m");
+  EXPECT_EQ(s.world_format, WorldFormat::generated);
+  EXPECT_EQ(s.building.seed, 12u);
+  EXPECT_EQ(s.building.width_m, 30.0);
+  EXPECT_EQ(s.building.height_m, robots::BuildingSpec{}.height_m);
+  const std::string xml = to_xml(s);
+  EXPECT_NE(xml.find("  <world>\n    <generate width_m=\"30\" height_m=\"15\" seed=\"12\" speckle=\"0\"/>\n  </world>\n"),
+            std::string::npos)
+      << xml;
+  EXPECT_EQ(xml.find("mjcf=\""), std::string::npos);
+  const Scenario back = parse_scenario(xml, "back.xml", testing::source_dir());
+  EXPECT_EQ(back.world_format, WorldFormat::generated);
+  EXPECT_EQ(to_xml(back), xml);
+
+  // a world file given later wins
+  set_parameter(s, "world.mjcf", testing::world_file("office").string(), "--set world.mjcf");
+  EXPECT_EQ(s.world_format, WorldFormat::mjcf);
+  EXPECT_EQ(to_xml(s).find("<generate"), std::string::npos);
+
+  // <generate/> alone: the default building
+  EXPECT_EQ(testing::parse("<scenario>\n  <world>\n    <generate/>\n  </world>\n</scenario>").world_format,
+            WorldFormat::generated);
+  EXPECT_EQ(scenario_error([&] { set_parameter(s, "world.generate.width_m", "7", "--set world.generate.width_m"); }),
+            "--set world.generate.width_m: world.generate.width_m: expected a number in [8, 200], got '7'");
+  EXPECT_EQ(scenario_error([&] { set_parameter(s, "world.generate.speckle", "2", "sweep.xml:4"); }),
+            "sweep.xml:4: world.generate.speckle: expected a number in [0, 1], got '2'");
+  EXPECT_EQ(scenario_error([] {
+              testing::parse("<scenario>\n  <world map=\"../models/mjcf/maps/cave.yaml\">\n    <generate seed=\"2\"/>\n"
+                             "  </world>\n</scenario>");
+            }),
+            "test.xml:2: <world> takes one of 'mjcf', 'map' and <generate>, not more");
+}
+
 TEST(Scenario, BadValuesAndUnknownPathsNameTheOrigin) {
   Scenario s = office_scenario();
   EXPECT_EQ(scenario_error([&] { set_parameter(s, "run.seed", "x", "--seed"); }),
@@ -67,7 +103,7 @@ TEST(Scenario, BadValuesAndUnknownPathsNameTheOrigin) {
 
 TEST(Scenario, ParameterPathsListEverySettingOnce) {
   const std::vector<std::string> paths = parameter_paths();
-  for (const char* p : {"scenario.name", "world.mjcf", "world.map", "start.x", "robot.sonar.rays_per_cone",
+  for (const char* p : {"scenario.name", "world.mjcf", "world.map", "world.generate.seed", "start.x", "robot.sonar.rays_per_cone",
                         "noise.sonar.range_sd_m", "noise.odometry.slip_sd_per_sqrt_rad", "model.name",
                         "model.params.<name>", "cranium.workers", "run.duration_s", "run.mode", "video.fps",
                         "trace.level"}) {
@@ -78,7 +114,8 @@ TEST(Scenario, ParameterPathsListEverySettingOnce) {
                                     "  <start x=\"0\" y=\"0\"/>\n</scenario>");
   const std::string xml = to_xml(s);
   for (const std::string& path : paths) {
-    if (path == "model.params.<name>" || path == "world.map") continue;
+    // the model's own, and the world settings of the formats not in use
+    if (path == "model.params.<name>" || path == "world.map" || path.starts_with("world.generate.")) continue;
     const std::string attribute = path.substr(path.rfind('.') + 1);
     const std::size_t at = xml.find(" " + attribute + "=\"");
     ASSERT_NE(at, std::string::npos) << path;
@@ -91,6 +128,7 @@ TEST(Scenario, NamesOfEnumsAreTheFilesWords) {
   EXPECT_STREQ(to_string(robots::LoopMode::realtime), "realtime");
   EXPECT_STREQ(to_string(TraceLevel::commands), "commands");
   EXPECT_STREQ(to_string(WorldFormat::map_yaml), "map");
+  EXPECT_STREQ(to_string(WorldFormat::generated), "generate");
 }
 
 }  // namespace

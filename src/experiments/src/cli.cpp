@@ -9,6 +9,7 @@
 #include "experiments/episode.hpp"
 #include "experiments/sweep.hpp"
 #include "sweep_command.hpp"
+#include "world_command.hpp"
 #include "scenario_values.hpp"
 
 namespace experiments {
@@ -27,6 +28,7 @@ const char* const kUsage =
     "       cera compare [SCENARIO] [--models A,B,...] [--seeds LIST] [--out DIR] [-j N]\n"
     "                [--duration S] [--mode M] [--workers N] [--trace LEVEL] [--no-video]\n"
     "                [--set PATH=VALUE]...\n"
+    "       cera world generate OUT.yaml [--width-m W] [--height-m H] [--seed N] [--speckle P]\n"
     "       cera models\n"
     "       cera help\n";
 
@@ -60,6 +62,8 @@ std::string help_text() {
           "--models null,curiosity,frontier --seeds 1-10, DIR results/compare-<scenario name>/); prints\n"
           "the Markdown table (also compare.md in DIR).\n"
           "Exit codes of sweep and compare: 0 every episode complete, 2 bad input, 3 otherwise.\n"
+          "cera world generate: writes a seeded building, OUT.yaml and OUT.png, that <world map=...> loads\n"
+          "(defaults: 20 m x 15 m, seed 1, speckle 0; speckle P in [0, 1] adds specks, ragged walls, gaps).\n"
           "cera models: lists the cognitive models.\n";
   return text;
 }
@@ -90,7 +94,7 @@ void crash_if_asked(const Scenario& scenario) {
 
 CommandLine parse_command_line(const std::vector<std::string>& args) {
   CommandLine c;
-  if (args.empty()) throw UsageError("no command given (expected run, sweep, compare, models or help)");
+  if (args.empty()) throw UsageError("no command given (expected run, sweep, compare, world, models or help)");
   const std::string& command = args[0];
   if (command == "help" || command == "--help" || command == "-h") return c;
   if (command == "models") {
@@ -105,7 +109,7 @@ CommandLine parse_command_line(const std::vector<std::string>& args) {
   } else if (command == "compare") {
     c.command = CommandLine::Command::compare;
   } else {
-    throw UsageError("unknown command '" + command + "' (expected run, sweep, compare, models or help)");
+    throw UsageError("unknown command '" + command + "' (expected run, sweep, compare, world, models or help)");
   }
   const bool run = c.command == CommandLine::Command::run;
   const bool sweep = c.command == CommandLine::Command::sweep;
@@ -249,6 +253,7 @@ Scenario scenario_for(const CommandLine& command, const cera::ModelRegistry& mod
 }
 
 int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, const std::atomic<bool>* stop) {
+  if (!args.empty() && args[0] == "world") return detail::run_world_command(args, out, err);
   CommandLine command;
   try {
     command = parse_command_line(args);

@@ -34,7 +34,7 @@ constexpr TimeMs kCoveragePeriodMs = 1000;  // coverage.csv: one row per simulat
 constexpr TimeMs kPathPeriodMs = 100;       // the robot's believed path, for map.png and the video
 
 const char* const kOutputs[] = {"metrics.json", "scenario.xml", "trace.jsonl", "coverage.csv",
-                                "map.png",      "coverage.png", "video.mp4"};
+                                "map.png",      "coverage.png", "video.mp4",   "building.yaml", "building.png"};
 
 // Clears what an earlier episode left in the folder, metrics.json first, so that no reader
 // takes the old files for this episode's.
@@ -238,7 +238,7 @@ class Episode {
     m.scenario = s_.name;
     m.seed = s_.seed;
     m.model = s_.model;
-    m.world = s_.world_file.stem().string();
+    m.world = s_.world_format == WorldFormat::generated ? "building" : s_.world_file.stem().string();
     m.mode = to_string(s_.mode);
     m.workers = s_.workers;
     m.sim_time_s = static_cast<double>(r.end_ms) / 1000.0;
@@ -393,6 +393,7 @@ EpisodeResult run_episode(const Scenario& scenario, const EpisodeOptions& option
   detail::EpisodeSetup setup = detail::prepare_episode(scenario, *options.models);
   prepare_folder(options.out_dir);
   write_file_atomically(options.out_dir / "scenario.xml", to_xml(setup.scenario));
+  if (setup.building) robots::write_building(*setup.building, setup.scenario.building, options.out_dir / "building.yaml");
   Episode episode(setup, options, started);
   return episode.run();
 }

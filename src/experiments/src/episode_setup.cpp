@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "building_settings.hpp"
 #include "robots/errors.hpp"
 #include "robots/noise.hpp"
 #include "robots/robot_config.hpp"
@@ -17,7 +18,36 @@ namespace {
   throw ScenarioError(s.where(path) + ": " + what);
 }
 
-robots::World load_world(const Scenario& s) {
+std::string generated_name(const robots::BuildingSpec& b) {
+  return "generated building (seed " + std::to_string(b.seed) + ", " + format_number(b.width_m) + " m x " +
+         format_number(b.height_m) + " m, speckle " + format_number(b.speckle) + ")";
+}
+
+// The path of the setting a generator message ("speckle: ...") names, where it has an origin.
+std::string building_path(const Scenario& s, std::string_view message) {
+  for (const BuildingSetting& b : building_settings()) {
+    const std::string path = "world.generate." + b.attribute;
+    if (message.starts_with(b.attribute + ":") && s.origins.contains(path)) return path;
+  }
+  return s.origins.contains("world.generate") ? "world.generate" : "world";
+}
+
+robots::World generate_world(const Scenario& s, std::optional<robots::BuildingPlan>& plan) {
+  try {
+    plan = robots::generate_building(s.building);
+  } catch (const std::invalid_argument& e) {
+    bad(s, building_path(s, e.what()), std::string("world.generate.") + e.what());
+  }
+  plan->map.yaml_path = generated_name(s.building);
+  try {
+    return robots::World::from_occupancy_map(plan->map);
+  } catch (const std::exception& e) {
+    bad(s, "world.generate", std::string("world.generate: ") + e.what());
+  }
+}
+
+robots::World load_world(const Scenario& s, std::optional<robots::BuildingPlan>& plan) {
+  if (s.world_format == WorldFormat::generated) return generate_world(s, plan);
   const char* path = s.world_format == WorldFormat::mjcf ? "world.mjcf" : "world.map";
   if (s.world_file.empty()) bad(s, "world", "the scenario names no world (world.mjcf or world.map)");
   try {
@@ -156,7 +186,8 @@ EpisodeSetup prepare_episode(const Scenario& scenario, const cera::ModelRegistry
   ScriptedModel* scripted = nullptr;
   std::unique_ptr<cera::CognitiveModel> model = build_model(s, models, scripted);
 
-  robots::World world = load_world(s);
+  std::optional<robots::BuildingPlan> building;
+  robots::World world = load_world(s, building);
   if (s.start) {
     try {
       world.check_start_pose(*s.start);
@@ -169,7 +200,8 @@ EpisodeSetup prepare_episode(const Scenario& scenario, const cera::ModelRegistry
   robots::GroundTruthGrid truth = enclosed_free_space(s, world);
   const int steps = steps_per_cycle(s, world);
   check_lists(s, world);
-  return EpisodeSetup{std::move(s), std::move(world), steps, std::move(truth), std::move(model), scripted};
+  return EpisodeSetup{std::move(s),           std::move(world), std::move(building), steps,
+                      std::move(truth),       std::move(model), scripted};
 }
 
 }  // namespace experiments::detail

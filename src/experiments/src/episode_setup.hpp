@@ -1,10 +1,12 @@
 #pragma once
 // An episode ready to start: the scenario resolved, its world loaded, its model built.
 #include <memory>
+#include <optional>
 
 #include "cera/cognitive_model.hpp"
 #include "episode_events.hpp"
 #include "experiments/scenario.hpp"
+#include "robots/building_generator.hpp"
 #include "robots/world.hpp"
 
 namespace experiments::detail {
@@ -12,6 +14,8 @@ namespace experiments::detail {
 struct EpisodeSetup {
   Scenario scenario;                              // resolved: start pose filled in
   robots::World world;
+  // A generated world's plan (WorldFormat::generated), for the episode folder.
+  std::optional<robots::BuildingPlan> building;
   int steps_per_cycle = 5;
   // The free space reachable from the start pose (0.1 m cells): coverage is measured over it.
   robots::GroundTruthGrid ground_truth;

@@ -24,7 +24,14 @@ std::string Scenario::where(std::string_view path) const {
   return source.empty() ? "scenario" : source;
 }
 
-const char* to_string(WorldFormat format) { return format == WorldFormat::mjcf ? "mjcf" : "map"; }
+const char* to_string(WorldFormat format) {
+  switch (format) {
+    case WorldFormat::mjcf: return "mjcf";
+    case WorldFormat::map_yaml: return "map";
+    case WorldFormat::generated: return "generate";
+  }
+  return "unknown";
+}
 
 const char* to_string(TraceLevel level) {
   switch (level) {

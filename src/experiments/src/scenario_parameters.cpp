@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "building_settings.hpp"
 #include "robots/robot_config.hpp"
 #include "scenario_values.hpp"
 
@@ -92,6 +93,19 @@ Parameter world_file(std::string attribute, WorldFormat format) {
           }};
 }
 
+// world.generate.<attribute>: setting any of them makes the world a generated building.
+Parameter building_setting(const BuildingSetting& b) {
+  return {"world.generate", b.attribute,
+          [set = b.set](Scenario& s, std::string_view text, const SetContext&) {
+            set(s.building, text);
+            s.world_format = WorldFormat::generated;
+          },
+          [get = b.get](const Scenario& s) -> std::optional<std::string> {
+            if (s.world_format != WorldFormat::generated) return std::nullopt;
+            return get(s.building);
+          }};
+}
+
 // The start pose: setting any coordinate gives the scenario a start (the others 0 until set).
 Parameter start_coordinate(std::string attribute, double robots::Pose2D::*coordinate) {
   return {"start", std::move(attribute),
@@ -127,6 +141,7 @@ std::vector<Parameter> make_parameters() {
 
   p.push_back(world_file("mjcf", WorldFormat::mjcf));
   p.push_back(world_file("map", WorldFormat::map_yaml));
+  for (const BuildingSetting& b : building_settings()) p.push_back(building_setting(b));
 
   p.push_back(start_coordinate("x", &robots::Pose2D::x));
   p.push_back(start_coordinate("y", &robots::Pose2D::y));

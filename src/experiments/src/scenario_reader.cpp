@@ -51,6 +51,8 @@ class Reader {
     }
     for (const tinyxml2::XMLAttribute* a = e.FirstAttribute(); a; a = a->Next()) read_attribute(*a, e, path);
     check_required(e, path);
+    // <generate/> alone is a building of the default spec
+    if (path == "world.generate") s_.world_format = WorldFormat::generated;
 
     for (const tinyxml2::XMLElement* c = e.FirstChildElement(); c; c = c->NextSiblingElement()) {
       const std::string name = c->Name();
@@ -155,8 +157,12 @@ class Reader {
   void check_required(const tinyxml2::XMLElement& e, const std::string& path) const {
     if (path == "world") {
       const bool mjcf = e.Attribute("mjcf") != nullptr, map = e.Attribute("map") != nullptr;
-      if (!mjcf && !map) fail(e.GetLineNum(), "<world> needs attribute 'mjcf' (an MJCF file) or 'map' (a map_server YAML)");
-      if (mjcf && map) fail(e.GetLineNum(), "<world> takes 'mjcf' or 'map', not both");
+      const bool generate = e.FirstChildElement("generate") != nullptr;
+      if (!mjcf && !map && !generate) {
+        fail(e.GetLineNum(), "<world> needs attribute 'mjcf' (an MJCF file) or 'map' (a map_server YAML), or a "
+                             "<generate> element (a generated building)");
+      }
+      if (mjcf + map + generate > 1) fail(e.GetLineNum(), "<world> takes one of 'mjcf', 'map' and <generate>, not more");
     }
     if (path == "start") {
       for (const char* required : {"x", "y"}) {

@@ -34,7 +34,8 @@ std::vector<std::string> split_values(std::string_view text) {
 // World files given relative to the sweep file are made absolute: the episodes' processes
 // resolve --set values against their own working folder.
 std::string resolved_value(const std::string& path, const std::string& value, const std::filesystem::path& base_dir) {
-  if (!path.starts_with("world.") || value.empty() || std::filesystem::path(value).is_absolute()) return value;
+  const bool file = path == "world.mjcf" || path == "world.map";
+  if (!file || value.empty() || std::filesystem::path(value).is_absolute()) return value;
   return (base_dir / value).lexically_normal().string();
 }
 

@@ -58,6 +58,15 @@ TEST(SweepFile, WorldFilesBecomeAbsolute) {
   EXPECT_EQ(s.varied[0].values[0], (dir / "office.xml").string());
 }
 
+TEST(SweepFile, GeneratedBuildingSettingsStayNumbers) {
+  const Sweep s = load_sweep(testing::source_dir() / "scenarios/sweeps/buildings.xml");
+  EXPECT_EQ(episode_count(s), 24u);
+  ASSERT_EQ(s.varied[0].path, "world.generate.seed");
+  EXPECT_EQ(s.varied[0].values, (std::vector<std::string>{"1", "2", "3", "4"}));
+  ASSERT_EQ(s.fixed[0].path, "world.generate.width_m");
+  EXPECT_EQ(s.fixed[0].value, "20");
+}
+
 TEST(SweepFile, BadInputNamesTheFileAndLine) {
   testing::TempDir dir;
   testing::short_scenario(dir.path());

@@ -8,6 +8,7 @@
 //   map.png        the robot's own map with its path (render module)
 //   coverage.png   coverage against time (render module)
 //   video.mp4      unless the scenario disables video (render module)
+//   building.yaml, building.png   a generated world's floor plan (world.generate.*)
 //   metrics.json   written last: its presence means the folder is complete (metrics.hpp)
 //
 // Each file is written under a temporary name and renamed when complete (output_files.hpp).

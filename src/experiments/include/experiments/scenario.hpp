@@ -20,6 +20,7 @@
 
 #include "cera/cognitive_model.hpp"
 #include "cranium/clock.hpp"
+#include "robots/building_generator.hpp"
 #include "robots/noise.hpp"
 #include "robots/physics_loop.hpp"
 #include "robots/pose.hpp"
@@ -34,7 +35,9 @@ class ScenarioError : public std::runtime_error {
   explicit ScenarioError(const std::string& what);  // line breaks in `what` become spaces
 };
 
-enum class WorldFormat { mjcf, map_yaml };
+// generated: a building made from Scenario::building (world.generate.*) when the episode is
+// prepared, and written into its folder (building.yaml, building.png).
+enum class WorldFormat { mjcf, map_yaml, generated };
 
 // Which workspace events trace.jsonl gets.
 enum class TraceLevel {
@@ -105,7 +108,8 @@ struct Scenario {
   std::string name = "default";                  // a file without one: the file's name, less .xml
 
   WorldFormat world_format = WorldFormat::mjcf;
-  std::filesystem::path world_file;              // absolute
+  std::filesystem::path world_file;              // absolute (mjcf, map_yaml)
+  robots::BuildingSpec building;                 // generated
   std::optional<robots::Pose2D> start;           // world frame; empty: the world's default start
 
   robots::RobotConfig robot;
