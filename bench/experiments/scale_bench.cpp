@@ -1,0 +1,236 @@
+// scale_bench: does an episode's cost grow with the building? Generated buildings (world.generate)
+// of about 100, 400 and 1600 m2 of reachable floor, and the 1600 m2 one with speckle, explored
+// by each model for the same simulated time without video; every episode is a `cera run`
+// process (as a sweep runs it), timed from its start to its exit, its peak RSS from wait4().
+//
+//   scale_bench [--runs N] [--duration S] [--models A,B] [--cera PATH] [--only LABEL,...]
+//
+// Defaults: 3 runs, 300 s, frontier and curiosity, the cera of this build. Runs are
+// interleaved (every building and model once, then again) so that the machine's load falls on
+// all alike. Prints each episode, then per building and model the median wall seconds per
+// simulated second, the lines `scale ratio 1600/100 (MODEL): R` (and the same for the
+// speckled building), and the peak RSS of the 1600 m2 episodes.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "robots/building_generator.hpp"
+#include "robots/map_world.hpp"
+
+extern char** environ;
+
+namespace {
+
+struct Building {
+  std::string label;  // "100", "400", "1600", "1600 speckled"
+  double width_m, height_m, speckle;
+};
+
+// Sizes whose reachable floor (building seed 1) is about the label's m2.
+const std::vector<Building> kBuildings = {
+    {"100", 12.0, 10.0, 0.0},
+    {"400", 22.5, 20.0, 0.0},
+    {"1600", 45.0, 40.0, 0.0},
+    {"1600 speckled", 45.0, 40.0, 0.01},
+};
+
+struct Options {
+  int runs = 3;
+  double duration_s = 300.0;
+  std::vector<std::string> models = {"frontier", "curiosity"};
+  std::string cera = CERA_BINARY;
+  std::vector<std::string> only;  // building labels; empty: all
+};
+
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(arg + ": expected a value");
+      return argv[++i];
+    };
+    if (arg == "--runs") {
+      o.runs = std::stoi(value());
+    } else if (arg == "--duration") {
+      o.duration_s = std::stod(value());
+    } else if (arg == "--models") {
+      o.models = split(value());
+    } else if (arg == "--cera") {
+      o.cera = value();
+    } else if (arg == "--only") {
+      o.only = split(value());
+    } else {
+      throw std::invalid_argument("unknown argument '" + arg + "' (expected --runs, --duration, --models, --cera, --only)");
+    }
+  }
+  if (o.runs < 1 || !(o.duration_s > 0) || o.models.empty()) throw std::invalid_argument("expected runs >= 1, duration > 0, models");
+  return o;
+}
+
+std::string number(double v) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
+struct Episode {
+  double wall_s = 0.0;
+  long max_rss_kb = 0;
+  std::string status;
+  double reachable_m2 = 0.0;
+};
+
+// One `cera run` in its own process, its output in DIR/cera.log.
+Episode run_episode(const Options& o, const Building& b, const std::string& model, const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
+  const std::vector<std::string> args = {o.cera, "run", "--no-video", "--trace", "none", "--model", model,
+                                         "--duration", number(o.duration_s), "--out", dir.string(),
+                                         "--set", "world.generate.seed=1",
+                                         "--set", "world.generate.width_m=" + number(b.width_m),
+                                         "--set", "world.generate.height_m=" + number(b.height_m),
+                                         "--set", "world.generate.speckle=" + number(b.speckle)};
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  const std::string log = (dir / "cera.log").string();
+  posix_spawn_file_actions_addopen(&files, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&files, 1, 2);
+  const auto start = std::chrono::steady_clock::now();
+  pid_t pid = 0;
+  const int error = posix_spawn(&pid, o.cera.c_str(), &files, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&files);
+  if (error != 0) throw std::runtime_error(o.cera + ": cannot start: " + std::strerror(error));
+  int status = 0;
+  rusage usage{};
+  if (wait4(pid, &status, 0, &usage) != pid) throw std::runtime_error("wait4 failed");
+  Episode e;
+  e.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  e.max_rss_kb = usage.ru_maxrss;
+  try {
+    std::ifstream in(dir / "metrics.json");
+    const nlohmann::json m = nlohmann::json::parse(in);
+    e.status = m.at("status").get<std::string>();
+    e.reachable_m2 = m.at("reachable_area_m2").get<double>();
+  } catch (const std::exception&) {
+    e.status = "no metrics (exit " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ", see " + log + ")";
+  }
+  return e;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2.0;
+}
+
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string one, five, fifteen;
+  in >> one >> five >> fifteen;
+  return one + " " + five + " " + fifteen;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  try {
+    o = parse(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "scale_bench: %s\n", e.what());
+    return 2;
+  }
+  std::vector<Building> buildings;
+  for (const Building& b : kBuildings) {
+    if (o.only.empty() || std::find(o.only.begin(), o.only.end(), b.label) != o.only.end()) buildings.push_back(b);
+  }
+  const std::filesystem::path work =
+      std::filesystem::temp_directory_path() / ("scale_bench_" + std::to_string(getpid()));
+  std::printf("scale_bench: %s s simulated, no video, %d run(s) each, %s; load average %s\n", number(o.duration_s).c_str(),
+              o.runs, o.cera.c_str(), load_average().c_str());
+  for (const Building& b : buildings) {
+    robots::BuildingSpec spec;
+    spec.width_m = b.width_m;
+    spec.height_m = b.height_m;
+    spec.speckle = b.speckle;
+    const std::size_t boxes = robots::merge_wall_pixels(robots::generate_building(spec).map).size();
+    std::printf("  building %-14s %s m x %s m, speckle %s, seed 1: %zu wall boxes\n", (b.label + ":").c_str(),
+                number(b.width_m).c_str(), number(b.height_m).c_str(), number(b.speckle).c_str(), boxes);
+  }
+  std::fflush(stdout);
+
+  std::map<std::pair<std::string, std::string>, std::vector<Episode>> results;  // (building, model)
+  for (int run = 0; run < o.runs; ++run) {
+    for (const Building& b : buildings) {
+      for (const std::string& model : o.models) {
+        const std::filesystem::path dir = work / (std::to_string(run) + "_" + model + "_" + std::to_string(&b - buildings.data()));
+        const Episode e = run_episode(o, b, model, dir);
+        results[{b.label, model}].push_back(e);
+        std::printf("  run %d %-14s %-10s %7.2f s wall, %.4f wall s per simulated s, RSS %6.1f MB, reachable %.0f m2, %s (load %s)\n",
+                    run + 1, b.label.c_str(), model.c_str(), e.wall_s, e.wall_s / o.duration_s, e.max_rss_kb / 1024.0,
+                    e.reachable_m2, e.status.c_str(), load_average().c_str());
+        std::fflush(stdout);
+      }
+    }
+  }
+
+  std::printf("median wall s per simulated s (of %d):\n", o.runs);
+  std::map<std::pair<std::string, std::string>, double> per_sim_s;
+  for (const Building& b : buildings) {
+    for (const std::string& model : o.models) {
+      std::vector<double> v;
+      for (const Episode& e : results[{b.label, model}]) v.push_back(e.wall_s / o.duration_s);
+      per_sim_s[{b.label, model}] = median(v);
+      std::printf("  %-14s %-10s %.4f (%.2f s wall for %s s)\n", b.label.c_str(), model.c_str(), median(v),
+                  median(v) * o.duration_s, number(o.duration_s).c_str());
+    }
+  }
+  for (const std::string& model : o.models) {
+    if (per_sim_s.contains({"100", model}) && per_sim_s.contains({"1600", model})) {
+      std::printf("scale ratio 1600/100 (%s): %.2f\n", model.c_str(), per_sim_s[{"1600", model}] / per_sim_s[{"100", model}]);
+    }
+    if (per_sim_s.contains({"100", model}) && per_sim_s.contains({"1600 speckled", model})) {
+      std::printf("scale ratio 1600 speckled/100 (%s): %.2f\n", model.c_str(),
+                  per_sim_s[{"1600 speckled", model}] / per_sim_s[{"100", model}]);
+    }
+  }
+  for (const char* label : {"1600", "1600 speckled"}) {
+    for (const std::string& model : o.models) {
+      if (!results.contains({label, model})) continue;
+      long rss = 0;
+      for (const Episode& e : results[{label, model}]) rss = std::max(rss, e.max_rss_kb);
+      std::printf("peak RSS %s m2 (%s): %.1f MB\n", label, model.c_str(), rss / 1024.0);
+    }
+  }
+  std::error_code ignored;
+  std::filesystem::remove_all(work, ignored);
+  return 0;
+}
