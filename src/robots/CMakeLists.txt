@@ -26,8 +26,10 @@ add_library(robots
   src/sensor_exchange.cpp
   src/simulation.cpp
   src/sonar_array.cpp
+  src/static_walls.cpp
   src/surface_normal.cpp
   src/validation.cpp
+  src/wall_pool.cpp
   src/world.cpp
 )
 target_include_directories(robots

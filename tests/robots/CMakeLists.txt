@@ -15,6 +15,7 @@ cera_add_gtest(NAME robots_test
     simulation_test.cpp
     sonar_array_test.cpp
     surface_normal_test.cpp
+    wall_pool_test.cpp
     world_test.cpp
   LIBS robots
   LABELS robots)

@@ -108,22 +108,35 @@ TEST(MapWorld, TheCaveGetsAnOuterWallAndTheRoomsKeepTheirOwn) {
   }
 }
 
-TEST(MapWorld, ManyWallsAreGroupedInTileBodies) {
-  auto tiles = [](const World& world) {
-    int n = 0;
-    for (int b = 0; b < world.model()->nbody; ++b) n += starts_with(mj_id2name(world.model(), mjOBJ_BODY, b), "map_tile_");
-    return n;
-  };
+TEST(MapWorld, ThePhysicsModelHoldsWallSlotsInsteadOfTheWalls) {
   const World cave = World::from_map_yaml(shared_map("cave"));  // hundreds of boxes
-  EXPECT_GT(tiles(cave), 20);
-  const World rooms = World::from_map_yaml(shared_map("simple_rooms"));  // a few dozen
-  EXPECT_EQ(tiles(rooms), 0);
-  // tiles are static and at the origin, so geom positions are world positions
-  for (int b = 0; b < cave.model()->nbody; ++b) {
-    if (!starts_with(mj_id2name(cave.model(), mjOBJ_BODY, b), "map_tile_")) continue;
-    EXPECT_EQ(cave.model()->body_weldid[b], 0);
-    EXPECT_EQ(cave.model()->body_pos[3 * b], 0.0);
+  const mjModel* full = cave.model();
+  const mjModel* physics = cave.physics_model();
+  ASSERT_NE(physics, full);
+  ASSERT_NE(cave.map_physics(), nullptr);
+  // the walls are in one static body at the origin, so geom positions are world positions
+  const int walls = mj_name2id(full, mjOBJ_BODY, "map_walls");
+  ASSERT_GE(walls, 0);
+  EXPECT_EQ(full->body_weldid[walls], 0);
+  EXPECT_EQ(full->body_pos[3 * walls], 0.0);
+  EXPECT_EQ(full->body_geomnum[walls], count_geoms(cave, "map_wall_") + count_geoms(cave, "map_outer_wall_"));
+  // the physics model: the same robot and scene, a few slots and no wall
+  int slots = 0, named_walls = 0;
+  for (int g = 0; g < physics->ngeom; ++g) {
+    slots += starts_with(mj_id2name(physics, mjOBJ_GEOM, g), "map_wall_slot_");
+    named_walls += starts_with(mj_id2name(physics, mjOBJ_GEOM, g), "map_wall_") &&
+                   !starts_with(mj_id2name(physics, mjOBJ_GEOM, g), "map_wall_slot_");
   }
+  EXPECT_EQ(named_walls, 0);
+  EXPECT_GE(slots, 1);
+  EXPECT_LT(slots, full->body_geomnum[walls] / 4);
+  EXPECT_EQ(physics->ngeom, full->ngeom - full->body_geomnum[walls] + slots);
+  EXPECT_EQ(physics->nq, full->nq);
+  EXPECT_EQ(physics->nmocap, full->nmocap);
+  // an MJCF world is stepped as it is
+  const World office = World::from_mjcf(testing::world_file("office"));
+  EXPECT_EQ(office.physics_model(), office.model());
+  EXPECT_EQ(office.map_physics(), nullptr);
 }
 
 class MapWorldFiles : public MapFiles {};

@@ -1,7 +1,9 @@
 #include "robots/simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <limits>
 #include <stdexcept>
 
@@ -17,6 +19,7 @@
 #include "robot_model.hpp"
 #include "robots/errors.hpp"
 #include "sonar_array.hpp"
+#include "wall_pool.hpp"
 
 namespace robots {
 namespace {
@@ -41,6 +44,14 @@ void set_yaw(mjtNum* quat, double theta) {
   quat[3] = std::sin(theta / 2.0);
 }
 
+// A Simulation of a floor plan steps its own copy of the physics model: its wall slots change.
+detail::ModelPtr own_physics_model(const World& w) {
+  if (!w.map_physics()) return nullptr;
+  detail::ModelPtr copy(mj_copyModel(nullptr, w.physics_model()));
+  if (!copy) throw std::runtime_error(w.name() + ": cannot copy the physics model");
+  return copy;
+}
+
 // How high an obstacle body must stand for its geoms to rest on the floor.
 double standing_height(const mjModel* m, int body) {
   double lowest = std::numeric_limits<double>::infinity();
@@ -59,21 +70,26 @@ struct Simulation::Impl {
   Impl(const World& w, Pose2D start_pose, RobotConfig robot_config, NoiseConfig noise_config,
        std::uint64_t episode_seed)
       : world(w),
-        m(w.model()),
+        own_model(own_physics_model(w)),
+        m(own_model ? own_model.get() : w.model()),
         robot(w.robot()),
         config(robot_config),
         noise(std::move(noise_config)),
         seed(episode_seed),
-        sonar(m, robot, config.sonar),
+        sonar(m, robot, config.sonar, w.map_physics() ? &w.map_physics()->walls : nullptr),
         sonar_noise(cranium::Random(episode_seed).stream("sonar_noise")),
         odometry_noise(cranium::Random(episode_seed).stream("odometry_noise")),
         bumpers(robot, config.bumper),
         odometry(robot.wheel_radius, robot.track),
         start(start_pose),
-        dt(m->opt.timestep) {}
+        dt(m->opt.timestep) {
+    if (own_model) pool.emplace(own_model.get(), *w.map_physics(), w.model());
+  }
 
   const World& world;
-  const mjModel* m;
+  detail::ModelPtr own_model;    // floor plans: the physics model with this episode's wall slots
+  const mjModel* m;              // what is stepped: own_model, or the world's model
+  std::optional<detail::WallPool> pool;
   const detail::RobotModel& robot;
   detail::DataPtr d;
   RobotConfig config;
@@ -144,6 +160,13 @@ struct Simulation::Impl {
     }
   }
 
+  // The walls near the robot's current position into the physics model, before a position stage.
+  void place_walls() {
+    if (!pool) return;
+    const mjtNum* root = d->qpos + robot.root_qpos;
+    pool->update(root[0], root[1]);
+  }
+
   // Runs a MuJoCo stage; a MuJoCo error ends the simulation and propagates.
   template <typename Stage>
   void run_stage(Stage stage) {
@@ -212,6 +235,7 @@ Simulation::Simulation(const World& world, Pose2D start, RobotConfig robot, Nois
   root[0] = start.x;
   root[1] = start.y;
   set_yaw(root + 3, start.theta);
+  s.place_walls();
   s.run_stage([&] { mj_forward(s.m, s.d.get()); });
   if (s.health != SimulationHealth::running) throw std::runtime_error(world.name() + ": " + s.health_message);
 }
@@ -236,11 +260,17 @@ Pose2D Simulation::ground_truth_pose() const noexcept {
 }
 
 GroundTruthGrid Simulation::ground_truth_grid(double cell_size) const {
-  // positions of the current state (the mocap obstacles as placed)
-  detail::DataPtr copy(mj_makeData(impl_->m));
-  mj_copyData(copy.get(), impl_->m, impl_->d.get());
-  mj_kinematics(impl_->m, copy.get());
-  return robots::ground_truth_grid(impl_->m, copy.get(), impl_->start, cell_size);
+  // the world's full model (every wall) at the current state: the robot and the mocap
+  // obstacles as placed (the two models share their joints and mocap bodies)
+  const mjModel* full = impl_->world.model();
+  const mjData* d = impl_->d.get();
+  detail::DataPtr copy(mj_makeData(full));
+  if (!copy) throw std::runtime_error(impl_->world.name() + ": cannot allocate mjData");
+  std::copy_n(d->qpos, full->nq, copy->qpos);
+  std::copy_n(d->mocap_pos, 3 * full->nmocap, copy->mocap_pos);
+  std::copy_n(d->mocap_quat, 4 * full->nmocap, copy->mocap_quat);
+  mj_kinematics(full, copy.get());
+  return robots::ground_truth_grid(full, copy.get(), impl_->start, cell_size);
 }
 
 int Simulation::obstacle_count() const noexcept { return static_cast<int>(impl_->robot.obstacle_mocap.size()); }
@@ -299,6 +329,7 @@ void Simulation::sense() {
   force[0] = pushing ? s.push_fx : 0.0;
   force[1] = pushing ? s.push_fy : 0.0;
 
+  s.place_walls();
   s.run_stage([&] { mj_step1(s.m, s.d.get()); });
   if (s.health != SimulationHealth::running) return;
 

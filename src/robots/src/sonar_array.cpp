@@ -15,8 +15,10 @@ double radians(double degrees) { return degrees * std::numbers::pi / 180.0; }
 
 }  // namespace
 
-SonarArray::SonarArray(const mjModel* model, const RobotModel& robot, const SonarConfig& config)
+SonarArray::SonarArray(const mjModel* model, const RobotModel& robot, const SonarConfig& config,
+                       const StaticWalls* walls)
     : model_(model),
+      walls_(walls),
       config_(config),
       robot_body_(robot.root_body),
       min_cos_incidence_(std::cos(radians(config.max_incidence_deg))) {
@@ -54,18 +56,23 @@ double SonarArray::cast_ray(const mjData* d, const mjtNum origin[3], const mjtNu
   int geom = -1;
   const mjtNum distance =
       mj_ray(model_, d, origin, direction, wall_groups_.data(), 1, robot_body_, &geom);
-  if (distance < 0 || geom < 0) return -1.0;
+  const bool geom_hit = distance >= 0 && geom >= 0;
+  // a floor plan's walls: only nearer than what mj_ray found can win (and only in range counts)
+  const auto wall = walls_ ? walls_->cast(origin, direction, geom_hit ? distance : config_.max_range) : std::nullopt;
+  if (!geom_hit && !wall) return -1.0;
+  const double nearest = wall ? wall->distance : distance;
   if (config_.specular_loss) {
-    const Vec3 hit = {origin[0] + distance * direction[0], origin[1] + distance * direction[1],
-                      origin[2] + distance * direction[2]};
+    const Vec3 hit = {origin[0] + nearest * direction[0], origin[1] + nearest * direction[1],
+                      origin[2] + nearest * direction[2]};
     // surfaces whose normal is unknown (meshes) always echo
-    if (const auto normal = surface_normal(model_, d, geom, hit)) {
+    const auto normal = wall ? std::optional<Vec3>(wall->normal) : surface_normal(model_, d, geom, hit);
+    if (normal) {
       const double cos_incidence = -((*normal)[0] * direction[0] + (*normal)[1] * direction[1] +
                                      (*normal)[2] * direction[2]);
       if (cos_incidence < min_cos_incidence_) return -1.0;
     }
   }
-  return distance;
+  return nearest;
 }
 
 void SonarArray::cast(const mjData* d, std::span<double> ranges, std::span<SonarCone> cones) const {

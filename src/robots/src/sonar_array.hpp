@@ -1,8 +1,9 @@
 #pragma once
 // The sonar ring's geometry: each transducer a cone of rays cast with mj_ray from its site,
-// against group-1 geoms only (walls and obstacles), skipping the robot's own body. The nearest
-// echo within range wins; with specular loss, rays meeting the surface farther than
-// max_incidence from its normal return nothing.
+// against group-1 geoms only (walls and obstacles), skipping the robot's own body, and for a
+// floor plan against its StaticWalls too (they are not in the stepped model). The nearest echo
+// within range wins; with specular loss, rays meeting the surface farther than max_incidence
+// from its normal return nothing.
 #include <array>
 #include <span>
 #include <vector>
@@ -13,6 +14,7 @@
 
 #include "cera/sensory_motor_services.hpp"
 #include "robot_model.hpp"
+#include "static_walls.hpp"
 #include "robots/robot_config.hpp"
 #include "robots/simulation.hpp"
 
@@ -20,7 +22,9 @@ namespace robots::detail {
 
 class SonarArray {
  public:
-  SonarArray(const mjModel* model, const RobotModel& robot, const SonarConfig& config);
+  // `walls`: a floor plan's walls outside `model`, or null.
+  SonarArray(const mjModel* model, const RobotModel& robot, const SonarConfig& config,
+             const StaticWalls* walls = nullptr);
 
   std::span<const cera::SonarTransducer> transducers() const { return transducers_; }
 
@@ -33,6 +37,7 @@ class SonarArray {
   double cast_ray(const mjData* data, const mjtNum origin[3], const mjtNum direction[3]) const;
 
   const mjModel* model_;
+  const StaticWalls* walls_;
   SonarConfig config_;
   int robot_body_;
   double min_cos_incidence_;

@@ -9,9 +9,9 @@ namespace robots::detail {
 namespace {
 
 // A local-frame normal rotated into the world frame and normalised.
-std::optional<Vec3> to_world(const mjData* d, int geom, const mjtNum local[3]) {
+std::optional<Vec3> to_world(const mjtNum mat[9], const mjtNum local[3]) {
   mjtNum world[3];
-  mju_mulMatVec(world, d->geom_xmat + 9 * geom, local, 3, 3);
+  mju_mulMatVec(world, mat, local, 3, 3);
   if (mju_normalize3(world) < mjMINVAL) return std::nullopt;
   return Vec3{world[0], world[1], world[2]};
 }
@@ -46,14 +46,26 @@ void cylinder_normal(const mjtNum p[3], const mjtNum* size, mjtNum n[3]) {
   }
 }
 
+// The point in a frame's coordinates.
+void to_local(const mjtNum pos[3], const mjtNum mat[9], const Vec3& point, mjtNum p[3]) {
+  const mjtNum dif[3] = {point[0] - pos[0], point[1] - pos[1], point[2] - pos[2]};
+  mju_mulMatTVec(p, mat, dif, 3, 3);
+}
+
 }  // namespace
 
+std::optional<Vec3> box_surface_normal(const mjtNum pos[3], const mjtNum mat[9], const mjtNum size[3],
+                                       const Vec3& point) {
+  mjtNum p[3], n[3];
+  to_local(pos, mat, point, p);
+  box_normal(p, size, n);
+  return to_world(mat, n);
+}
+
 std::optional<Vec3> surface_normal(const mjModel* m, const mjData* d, int geom, const Vec3& point) {
-  // the point in the geom's frame
-  mjtNum dif[3] = {point[0] - d->geom_xpos[3 * geom], point[1] - d->geom_xpos[3 * geom + 1],
-                   point[2] - d->geom_xpos[3 * geom + 2]};
+  const mjtNum* mat = d->geom_xmat + 9 * geom;
   mjtNum p[3];
-  mju_mulMatTVec(p, d->geom_xmat + 9 * geom, dif, 3, 3);
+  to_local(d->geom_xpos + 3 * geom, mat, point, p);
   const mjtNum* size = m->geom_size + 3 * geom;
 
   mjtNum n[3] = {0.0, 0.0, 0.0};
@@ -86,7 +98,7 @@ std::optional<Vec3> surface_normal(const mjModel* m, const mjData* d, int geom, 
     default:
       return std::nullopt;
   }
-  return to_world(d, geom, n);
+  return to_world(mat, n);
 }
 
 }  // namespace robots::detail

@@ -16,4 +16,8 @@ using Vec3 = std::array<double, 3>;
 std::optional<Vec3> surface_normal(const mjModel* model, const mjData* data, int geom,
                                    const Vec3& point);
 
+// The same for a box given by its frame (world position, rotation matrix) and half sizes.
+std::optional<Vec3> box_surface_normal(const mjtNum pos[3], const mjtNum mat[9], const mjtNum size[3],
+                                       const Vec3& point);
+
 }  // namespace robots::detail

@@ -14,6 +14,7 @@
 #include "mujoco_ptr.hpp"
 #include "robot_model.hpp"
 #include "robots/errors.hpp"
+#include "wall_pool.hpp"
 
 namespace robots {
 namespace {
@@ -172,6 +173,7 @@ std::optional<std::string> start_pose_problem(const mjModel* m, const detail::Ro
 
 struct World::Impl {
   ModelPtr model;
+  std::unique_ptr<detail::MapPhysics> map_physics;
   std::string name;
   std::string mjcf;
   std::vector<std::string> load_warnings;
@@ -211,7 +213,34 @@ World World::from_occupancy_map(const OccupancyMap& map, const MapWorldOptions& 
   const std::string start_source = map.start_pose_line > 0 ? name + ":" + std::to_string(map.start_pose_line) : name;
   World world = from_loaded(loaded.model, name, xml, start_source);
   world.impl_->load_warnings = std::move(loaded.warnings);
+  world.add_map_physics(map, options);
   return world;
+}
+
+void World::add_map_physics(const OccupancyMap& map, const MapWorldOptions& options) {
+  const mjModel* full = impl_->model.get();
+  auto physics = std::make_unique<detail::MapPhysics>();
+  const DataPtr d = reference_data(full);
+  physics->walls = detail::StaticWalls(full, d.get(), mj_name2id(full, mjOBJ_BODY, "map_walls"));
+  physics->reach = impl_->robot.footprint_radius + detail::kWallReachMargin;
+  physics->slots = static_cast<int>(std::max<std::size_t>(1, physics->walls.most_near(physics->reach)));
+  Loaded loaded = load_xml_text(map_physics_mjcf(map, physics->slots, options),
+                                vfs_file_name(map.yaml_path.stem().string() + "_physics"), impl_->name);
+  physics->model.reset(loaded.model);
+  physics->first_slot = mj_name2id(loaded.model, mjOBJ_GEOM, "map_wall_slot_0");
+  // a Simulation uses the robot's ids in either model
+  const detail::RobotModel other = detail::find_robot(loaded.model, impl_->name);
+  const detail::RobotModel& robot = impl_->robot;
+  bool same = other.root_body == robot.root_body && other.root_qpos == robot.root_qpos &&
+              other.root_qvel == robot.root_qvel && other.left_motor == robot.left_motor &&
+              other.right_motor == robot.right_motor && other.left_encoder == robot.left_encoder &&
+              other.right_encoder == robot.right_encoder && other.bumper_sites == robot.bumper_sites &&
+              other.bumper_touch == robot.bumper_touch && other.obstacle_body == robot.obstacle_body &&
+              other.obstacle_mocap == robot.obstacle_mocap && loaded.model->nq == full->nq &&
+              loaded.model->nv == full->nv && loaded.model->nmocap == full->nmocap;
+  for (int i = 0; i < sonar_count; ++i) same = same && other.sonars[i].site == robot.sonars[i].site;
+  if (!same) throw std::logic_error(impl_->name + ": the physics model's robot differs from the world's");
+  impl_->map_physics = std::move(physics);
 }
 
 World World::from_loaded(mjModel* model, std::string name, std::string mjcf,
@@ -242,6 +271,10 @@ World World::from_loaded(mjModel* model, std::string name, std::string mjcf,
 }
 
 const mjModel* World::model() const noexcept { return impl_->model.get(); }
+const mjModel* World::physics_model() const noexcept {
+  return impl_->map_physics ? impl_->map_physics->model.get() : impl_->model.get();
+}
+const detail::MapPhysics* World::map_physics() const noexcept { return impl_->map_physics.get(); }
 const std::string& World::name() const noexcept { return impl_->name; }
 const std::string& World::mjcf() const noexcept { return impl_->mjcf; }
 const std::vector<std::string>& World::load_warnings() const noexcept { return impl_->load_warnings; }

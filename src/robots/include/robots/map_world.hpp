@@ -75,11 +75,6 @@ std::vector<PixelRect> merge_wall_pixels(const OccupancyMap& map);
 struct MapWorldOptions {
   double wall_height = 0.5;           // metres
   double outer_wall_thickness = 0.1;  // the wall added outside the image where its edge is free
-  // Many walls are grouped in static bodies map_tile_<i>_<j>, tile_size metres square, so that
-  // MuJoCo's broadphase can skip distant ones (measured on cave.yaml, 514 boxes: 0.96 ms a
-  // step without tiles, 0.24 ms with 1 m tiles); a few stay in the world body, which is faster.
-  double tile_size = 1.0;
-  int tile_above_walls = 64;
   // models/mjcf of this repository: where pioneer3dx.xml and scene.xml are
   std::filesystem::path models_dir;   // empty: World::models_dir()
 };
@@ -87,8 +82,14 @@ struct MapWorldOptions {
 // The MJCF of a world holding the map's walls (geoms map_wall_<i>, group 1), an outer wall
 // (map_outer_wall_<i>) just outside the image along every stretch of free edge pixels, the
 // shared scene and the robot; start_pose, if the YAML gives one, as <numeric name="start_pose">.
-// Wall geoms are at world positions (in the world body, or in tile bodies at the origin).
-// Throws std::runtime_error "<yaml file>: ..." for more than kMaxMapWallBoxes wall boxes.
+// The walls are in one static body, map_walls, at the world's origin, so geom positions are
+// world positions. Throws std::runtime_error "<yaml file>: ..." for more than
+// kMaxMapWallBoxes wall boxes.
 std::string map_world_mjcf(const OccupancyMap& map, const MapWorldOptions& options = {});
+
+// The same world for the physics: the robot, the scene and the start pose, and instead of the
+// walls a static body map_wall_slots of `slots` box geoms map_wall_slot_<i> (class wall, group
+// 3, colliding with nothing until a Simulation puts a wall near the robot into one).
+std::string map_physics_mjcf(const OccupancyMap& map, int slots, const MapWorldOptions& options = {});
 
 }  // namespace robots

@@ -18,6 +18,7 @@ namespace robots {
 
 namespace detail {
 struct RobotModel;
+struct MapPhysics;
 }
 
 class World {
@@ -39,7 +40,11 @@ class World {
   World& operator=(World&&) noexcept;
   ~World();
 
+  // Every part of the world: what rendering, ground truth and start-pose checks use.
   const mjModel* model() const noexcept;
+  // What a Simulation steps: model() itself, or for a floor plan the robot and the scene with
+  // wall slots instead of the walls (the walls near the robot are copied in as it moves).
+  const mjModel* physics_model() const noexcept;
   const std::string& name() const noexcept;
   // The MJCF text of a world built in memory (maps, strings); empty for files.
   const std::string& mjcf() const noexcept;
@@ -58,8 +63,11 @@ class World {
   // Ground truth with the spare obstacles parked (ground_truth.hpp).
   GroundTruthGrid ground_truth(Pose2D start, double cell_size = 0.1) const;
 
-  // The robot's parts as found in the model (for the library's own use).
+  // The robot's parts as found in the model (the same in physics_model(); for the library's
+  // own use).
   const detail::RobotModel& robot() const noexcept;
+  // A floor plan's walls outside the physics model, and its slots; null for other worlds.
+  const detail::MapPhysics* map_physics() const noexcept;
 
   // models/mjcf of the source tree this library was built from.
   static std::filesystem::path models_dir();
@@ -70,6 +78,8 @@ class World {
   // start_pose_source: where a custom start_pose came from, for messages ("<file>[:<line>]")
   static World from_loaded(mjModel* model, std::string name, std::string mjcf,
                            const std::string& start_pose_source);
+  // The physics model and wall index of a World made from `map`.
+  void add_map_physics(const OccupancyMap& map, const MapWorldOptions& options);
   std::unique_ptr<Impl> impl_;
 };
 

@@ -1,0 +1,153 @@
+// A floor plan's Simulation steps a model without the plan's walls: the walls near the robot
+// are copied into wall slots, and the sonar casts against the walls outside the model. Stepped
+// side by side with the same world's full model (every wall a geom, stepped as it is, sonar by
+// mj_ray), from the same state, it meets the same contacts, hears the same echoes and feels
+// the same bumps.
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "cranium/random.hpp"
+#include "robots/building_generator.hpp"
+#include "robots_test_support.hpp"
+
+namespace robots {
+namespace {
+
+
+// A contact as positions and depth, whichever geoms (slots or walls) made it.
+using ContactKey = std::array<double, 7>;
+
+std::vector<ContactKey> contacts(const mjData* d) {
+  std::vector<ContactKey> out;
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    out.push_back({c.pos[0], c.pos[1], c.pos[2], c.dist, std::abs(c.frame[0]), std::abs(c.frame[1]), std::abs(c.frame[2])});
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// The full model's state set to the pooled one's: the same joints, velocities and solver warm start.
+void copy_state(const Simulation& from, Simulation& to) {
+  const mjModel* m = from.model();
+  mjData* d = to.mutable_data();
+  std::copy_n(from.data()->qpos, m->nq, d->qpos);
+  std::copy_n(from.data()->qvel, m->nv, d->qvel);
+  std::copy_n(from.data()->qacc_warmstart, m->nv, d->qacc_warmstart);
+  std::copy_n(from.data()->act, m->na, d->act);
+}
+
+// Contacts with a wall slot.
+int wall_contacts(const Simulation& sim) {
+  int n = 0;
+  for (int i = 0; i < sim.data()->ncon; ++i) {
+    for (const int g : {sim.data()->contact[i].geom1, sim.data()->contact[i].geom2}) {
+      const char* name = mj_id2name(sim.model(), mjOBJ_GEOM, g);
+      n += name && std::string(name).rfind("map_wall_slot_", 0) == 0;
+    }
+  }
+  return n;
+}
+
+BuildingSpec spec(double width_m, double height_m, std::uint64_t seed, double speckle) {
+  BuildingSpec s;
+  s.width_m = width_m;
+  s.height_m = height_m;
+  s.seed = seed;
+  s.speckle = speckle;
+  return s;
+}
+
+// Drives both with the same random commands for `seconds`, resetting the full model's
+// simulation to the pooled one's state before every step; returns the wall contacts compared.
+int compare_side_by_side(const World& pooled_world, double seconds, std::uint64_t seed) {
+  const World full_world = World::from_mjcf_string(pooled_world.mjcf(), "full");
+  EXPECT_EQ(full_world.physics_model(), full_world.model());
+  Simulation pooled(pooled_world, pooled_world.default_start());
+  Simulation full(full_world, pooled_world.default_start());
+  cranium::Random random(seed);
+  int compared = 0;
+  const auto steps = static_cast<long>(seconds / pooled.timestep());
+  for (long step = 0; step < steps; ++step) {
+    if (step % 250 == 0) {
+      // every 2 s: turn somewhere for 0.5 s, then drive straight on into whatever is there
+      const bool turn = step % 1000 == 0;
+      cera::MotorCommand command;
+      command.v = turn ? 0.0 : 0.8;
+      command.w = turn ? random.uniform(-3.0, 3.0) : 0.0;
+      command.issued_ms = pooled.time_ms();
+      pooled.set_motor_command(command);
+      full.set_motor_command(command);
+    }
+    copy_state(pooled, full);
+    pooled.sense();
+    full.sense();
+    if (pooled.health() != SimulationHealth::running) break;
+    const auto a = contacts(pooled.data()), b = contacts(full.data());
+    EXPECT_EQ(a.size(), b.size()) << "step " << step;
+    for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+      for (int k = 0; k < 7; ++k) EXPECT_NEAR(a[i][k], b[i][k], 1e-9) << "step " << step << " contact " << i;
+    }
+    compared += wall_contacts(pooled);
+    EXPECT_EQ(pooled.sonar_scanned(), full.sonar_scanned());
+    if (pooled.sonar_scanned()) {
+      for (int i = 0; i < sonar_count; ++i) {
+        const double x = pooled.sonar_scan().range_m[i], y = full.sonar_scan().range_m[i];
+        if (std::isinf(x) || std::isinf(y)) {
+          EXPECT_EQ(x, y) << "step " << step << " sonar " << i;
+        } else {
+          EXPECT_NEAR(x, y, 1e-9) << "step " << step << " sonar " << i;
+        }
+      }
+    }
+    // the touch sensors under the bumper panels, the wheel encoders
+    for (int i = 0; i < pooled.model()->nsensordata; ++i) {
+      EXPECT_NEAR(pooled.data()->sensordata[i], full.data()->sensordata[i], 1e-5) << "step " << step << " sensor " << i;
+    }
+    EXPECT_EQ(pooled.bumper_pressed(), full.bumper_pressed()) << "step " << step;
+    if (::testing::Test::HasFailure()) break;
+    pooled.advance();
+    full.advance();
+  }
+  return compared;
+}
+
+TEST(WallPool, ASpeckledBuildingCollidesAndEchoesAsItsFullModel) {
+  BuildingPlan plan = generate_building(spec(12, 10, 5, 0.02));
+  plan.map.yaml_path = "speckled";
+  const World world = World::from_occupancy_map(plan.map);
+  const int compared = compare_side_by_side(world, 10.0, 11);
+  EXPECT_GT(compared, 100);
+}
+
+TEST(WallPool, ARotatedFloorPlanCollidesAndEchoesAsItsFullModel) {
+  // the plan turned about its origin, so that no wall is aligned with the world's axes
+  BuildingPlan plan = generate_building(spec(10, 9, 6, 0.005));
+  const double turn = 0.4, c = std::cos(turn), s = std::sin(turn);
+  plan.map.origin.theta = turn;
+  plan.map.start_pose = Pose2D{c * plan.start.x - s * plan.start.y, s * plan.start.x + c * plan.start.y, turn};
+  plan.map.yaml_path = "turned";
+  const World world = World::from_occupancy_map(plan.map);
+  const int compared = compare_side_by_side(world, 10.0, 12);
+  EXPECT_GT(compared, 100);
+}
+
+TEST(WallPool, TheStepCostsTheSameWallSlotsInAnyBuilding) {
+  // the slots are as many as walls can be near the robot at once: the building's size does not count
+  const BuildingSpec small = spec(12, 10, 1, 0.01), large = spec(60, 50, 1, 0.01);
+  const auto slots = [](const BuildingSpec& s) {
+    const World world = World::from_occupancy_map(generate_building(s).map);
+    EXPECT_LT(world.physics_model()->ngeom, 200);
+    return world.physics_model()->ngeom;
+  };
+  const int a = slots(small), b = slots(large);
+  EXPECT_LT(std::abs(a - b), 40) << a << " " << b;
+}
+
+}  // namespace
+}  // namespace robots
