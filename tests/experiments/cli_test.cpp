@@ -7,6 +7,7 @@
 
 #include "experiments/cli.hpp"
 #include "experiments/episode.hpp"
+#include "cli_run.hpp"
 #include "experiments_test_support.hpp"
 
 namespace experiments {
@@ -21,20 +22,9 @@ std::string usage_error(const std::vector<std::string>& args) {
   return "";
 }
 
-struct CliRun {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
+using testing::CliRun;
 
-CliRun run(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  CliRun r;
-  r.code = run_cli(args, out, err);
-  r.out = out.str();
-  r.err = err.str();
-  return r;
-}
+CliRun run(const std::vector<std::string>& args) { return testing::run_cli_captured(args); }
 
 TEST(CommandLine, RunWithoutAScenarioUsesTheDefaultOne) {
   const CommandLine c = parse_command_line({"run"});

@@ -5,26 +5,16 @@
 #include <gtest/gtest.h>
 
 #include "experiments/cli.hpp"
+#include "cli_run.hpp"
 #include "experiments_test_support.hpp"
 #include "robots/map_world.hpp"
 
 namespace experiments {
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
+using testing::CliRun;
 
-CliRun run(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  CliRun r;
-  r.code = run_cli(args, out, err);
-  r.out = out.str();
-  r.err = err.str();
-  return r;
-}
+CliRun run(const std::vector<std::string>& args) { return testing::run_cli_captured(args); }
 
 std::size_t lines(const std::string& text) { return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')); }
 
