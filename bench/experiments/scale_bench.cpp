@@ -101,6 +101,7 @@ std::string number(double v) {
 
 struct Episode {
   double wall_s = 0.0;
+  double cpu_s = 0.0;  // user + system, all threads: less disturbed by a busy machine
   long max_rss_kb = 0;
   std::string status;
   double reachable_m2 = 0.0;
@@ -134,6 +135,8 @@ Episode run_episode(const Options& o, const Building& b, const std::string& mode
   Episode e;
   e.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   e.max_rss_kb = usage.ru_maxrss;
+  e.cpu_s = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+            static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) / 1e6;
   try {
     std::ifstream in(dir / "metrics.json");
     const nlohmann::json m = nlohmann::json::parse(in);
@@ -194,34 +197,41 @@ int main(int argc, char** argv) {
         const std::filesystem::path dir = work / (std::to_string(run) + "_" + model + "_" + std::to_string(&b - buildings.data()));
         const Episode e = run_episode(o, b, model, dir);
         results[{b.label, model}].push_back(e);
-        std::printf("  run %d %-14s %-10s %7.2f s wall, %.4f wall s per simulated s, RSS %6.1f MB, reachable %.0f m2, %s (load %s)\n",
-                    run + 1, b.label.c_str(), model.c_str(), e.wall_s, e.wall_s / o.duration_s, e.max_rss_kb / 1024.0,
-                    e.reachable_m2, e.status.c_str(), load_average().c_str());
+        std::printf("  run %d %-14s %-10s %7.2f s wall (%.4f per simulated s), %7.2f s CPU, RSS %6.1f MB, reachable %.0f m2, %s "
+                    "(load %s)\n",
+                    run + 1, b.label.c_str(), model.c_str(), e.wall_s, e.wall_s / o.duration_s, e.cpu_s,
+                    e.max_rss_kb / 1024.0, e.reachable_m2, e.status.c_str(), load_average().c_str());
         std::fflush(stdout);
       }
     }
   }
 
-  std::printf("median wall s per simulated s (of %d):\n", o.runs);
-  std::map<std::pair<std::string, std::string>, double> per_sim_s;
+  std::printf("median wall s per simulated s (of %d), and CPU s per simulated s:\n", o.runs);
+  std::map<std::pair<std::string, std::string>, double> per_sim_s, cpu_per_sim_s;
   for (const Building& b : buildings) {
     for (const std::string& model : o.models) {
-      std::vector<double> v;
-      for (const Episode& e : results[{b.label, model}]) v.push_back(e.wall_s / o.duration_s);
-      per_sim_s[{b.label, model}] = median(v);
-      std::printf("  %-14s %-10s %.4f (%.2f s wall for %s s)\n", b.label.c_str(), model.c_str(), median(v),
-                  median(v) * o.duration_s, number(o.duration_s).c_str());
+      std::vector<double> wall, cpu;
+      for (const Episode& e : results[{b.label, model}]) {
+        wall.push_back(e.wall_s / o.duration_s);
+        cpu.push_back(e.cpu_s / o.duration_s);
+      }
+      per_sim_s[{b.label, model}] = median(wall);
+      cpu_per_sim_s[{b.label, model}] = median(cpu);
+      std::printf("  %-14s %-10s %.4f (%.2f s wall for %s s), CPU %.4f\n", b.label.c_str(), model.c_str(), median(wall),
+                  median(wall) * o.duration_s, number(o.duration_s).c_str(), median(cpu));
     }
   }
-  for (const std::string& model : o.models) {
-    if (per_sim_s.contains({"100", model}) && per_sim_s.contains({"1600", model})) {
-      std::printf("scale ratio 1600/100 (%s): %.2f\n", model.c_str(), per_sim_s[{"1600", model}] / per_sim_s[{"100", model}]);
+  const auto ratios = [&](const char* what, auto& table) {
+    for (const std::string& model : o.models) {
+      if (!table.contains({"100", model})) continue;
+      for (const char* large : {"1600", "1600 speckled"}) {
+        if (!table.contains({large, model})) continue;
+        std::printf("%s %s/100 (%s): %.2f\n", what, large, model.c_str(), table[{large, model}] / table[{"100", model}]);
+      }
     }
-    if (per_sim_s.contains({"100", model}) && per_sim_s.contains({"1600 speckled", model})) {
-      std::printf("scale ratio 1600 speckled/100 (%s): %.2f\n", model.c_str(),
-                  per_sim_s[{"1600 speckled", model}] / per_sim_s[{"100", model}]);
-    }
-  }
+  };
+  ratios("scale ratio", per_sim_s);
+  ratios("CPU scale ratio", cpu_per_sim_s);
   for (const char* label : {"1600", "1600 speckled"}) {
     for (const std::string& model : o.models) {
       if (!results.contains({label, model})) continue;
