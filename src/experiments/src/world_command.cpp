@@ -59,6 +59,10 @@ WorldArguments parse(const std::vector<std::string>& args) {
   return w;
 }
 
+std::string count(std::size_t n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
 }  // namespace
 
 int run_world_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -87,8 +91,9 @@ int run_world_command(const std::vector<std::string>& args, std::ostream& out, s
   image.replace_extension(".png");
   out << w.out.string() << ", " << image.filename().string() << ": " << format_number(w.spec.width_m) << " m x "
       << format_number(w.spec.height_m) << " m, seed " << w.spec.seed << ", speckle " << format_number(w.spec.speckle)
-      << ": " << plan.corridors.size() << " corridors, " << plan.rooms.size() << " rooms, " << plan.doorways.size()
-      << " doorways, " << plan.furniture.size() << " pieces of furniture\n";
+      << ": " << count(plan.corridors.size(), "corridor", "corridors") << ", " << count(plan.rooms.size(), "room", "rooms")
+      << ", " << count(plan.doorways.size(), "doorway", "doorways") << ", "
+      << count(plan.furniture.size(), "piece of furniture", "pieces of furniture") << "\n";
   return 0;
 }
 

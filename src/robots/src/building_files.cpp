@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <system_error>
 
+#include <unistd.h>
+
 #include "building_grid.hpp"
 #include "png_file.hpp"
 #include "robots/building_generator.hpp"
@@ -14,10 +16,11 @@ namespace {
 
 using detail::number;
 
-// "<stem>.tmp<ext>" beside the file: the extension stays last.
+// "<stem>.tmp<pid><ext>" beside the file (the extension stays last; two processes writing the
+// same plan do not share one), renamed when complete.
 void write_atomically(const std::filesystem::path& path, const std::string& content) {
   std::filesystem::path temporary = path;
-  temporary.replace_filename(path.stem().string() + ".tmp" + path.extension().string());
+  temporary.replace_filename(path.stem().string() + ".tmp" + std::to_string(::getpid()) + path.extension().string());
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     out.write(content.data(), static_cast<std::streamsize>(content.size()));
