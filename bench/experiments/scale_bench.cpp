@@ -5,6 +5,10 @@
 //
 //   scale_bench [--runs N] [--duration S] [--models A,B] [--cera PATH] [--only LABEL,...]
 //
+// First, the physics alone in each building: robots::Simulation::step() (MuJoCo, the sonar
+// cones, bumpers, odometry) for 20000 steps, the robot circling at its start; CPU microseconds
+// a step of this thread.
+//
 // Defaults: 3 runs, 300 s, frontier and curiosity, the cera of this build. Runs are
 // interleaved (every building and model once, then again) so that the machine's load falls on
 // all alike. Prints each episode, then per building and model the median wall seconds per
@@ -14,6 +18,7 @@
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -32,6 +37,8 @@
 
 #include "robots/building_generator.hpp"
 #include "robots/map_world.hpp"
+#include "robots/simulation.hpp"
+#include "robots/world.hpp"
 
 extern char** environ;
 
@@ -154,6 +161,25 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2.0;
 }
 
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// CPU microseconds per Simulation::step(), the robot circling (0.4 m/s, 0.8 rad/s) at its start.
+double physics_us_per_step(const robots::World& world) {
+  robots::Simulation sim(world, world.default_start());
+  cera::MotorCommand circle;
+  circle.v = 0.4;
+  circle.w = 0.8;
+  sim.set_motor_command(circle);
+  constexpr int steps = 20000;
+  const double start = thread_cpu_seconds();
+  for (int i = 0; i < steps; ++i) sim.step();
+  return 1e6 * (thread_cpu_seconds() - start) / steps;
+}
+
 std::string load_average() {
   std::ifstream in("/proc/loadavg");
   std::string one, five, fifteen;
@@ -184,9 +210,12 @@ int main(int argc, char** argv) {
     spec.width_m = b.width_m;
     spec.height_m = b.height_m;
     spec.speckle = b.speckle;
-    const std::size_t boxes = robots::merge_wall_pixels(robots::generate_building(spec).map).size();
-    std::printf("  building %-14s %s m x %s m, speckle %s, seed 1: %zu wall boxes\n", (b.label + ":").c_str(),
-                number(b.width_m).c_str(), number(b.height_m).c_str(), number(b.speckle).c_str(), boxes);
+    const robots::BuildingPlan plan = robots::generate_building(spec);
+    const robots::World world = robots::World::from_occupancy_map(plan.map);
+    std::printf("  building %-14s %s m x %s m, speckle %s, seed 1: %zu wall boxes; physics model %d geoms; "
+                "Simulation::step %.1f us CPU\n",
+                (b.label + ":").c_str(), number(b.width_m).c_str(), number(b.height_m).c_str(), number(b.speckle).c_str(),
+                robots::merge_wall_pixels(plan.map).size(), world.physics_model()->ngeom, physics_us_per_step(world));
   }
   std::fflush(stdout);
 

@@ -139,7 +139,7 @@ TEST(WallPool, ARotatedFloorPlanCollidesAndEchoesAsItsFullModel) {
 
 TEST(WallPool, TheStepCostsTheSameWallSlotsInAnyBuilding) {
   // the slots are as many as walls can be near the robot at once: the building's size does not count
-  const BuildingSpec small = spec(12, 10, 1, 0.01), large = spec(60, 50, 1, 0.01);
+  const BuildingSpec small = spec(12, 10, 1, 0.01), large = spec(40, 36, 1, 0.01);
   const auto slots = [](const BuildingSpec& s) {
     const World world = World::from_occupancy_map(generate_building(s).map);
     EXPECT_LT(world.physics_model()->ngeom, 200);

@@ -28,7 +28,7 @@ inline constexpr std::int64_t kMaxMapPixels = std::int64_t{4096} * 4096;
 inline constexpr std::uintmax_t kMaxMapImageBytes = std::uintmax_t{512} << 20;
 // - ground covered: 200000 m2 (the ground-truth grid's 0.1 m cells are capped at 25 million);
 inline constexpr double kMaxMapAreaM2 = 200000.0;
-// - wall boxes after merging: MuJoCo compiles and collides each one.
+// - wall boxes after merging: MuJoCo compiles each one into the world's full model.
 inline constexpr std::size_t kMaxMapWallBoxes = 20000;
 
 enum class MapCell : std::uint8_t { free, occupied, unknown };
