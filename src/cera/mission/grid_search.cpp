@@ -158,21 +158,24 @@ void squared_clearance_row(const std::int64_t* g2, int n, double far, double* d,
   }
 }
 
-// Squared distance, in cells, from every cell centre to the nearest occupied cell centre.
-// First down the columns: the cells to the nearest occupied cell in the same column, from a
-// sweep down and a sweep up the rows (each reads the grid in its storage order). Then along the
-// rows, the 1-D transform of those squared column distances.
-std::vector<double> squared_distance_to_occupied(const OccupancyGrid& grid) {
-  const int w = grid.width(), h = grid.height();
-  // With no obstacle at all: a "far" farther than any two cells are apart.
-  const double far = 4.0 * (double(w) * w + double(h) * h) + 1.0;
+// Squared distance, in cells, from the centre of every cell of `box` to the nearest occupied
+// cell centre, row-major over the box. Exact for the whole grid when the box holds every
+// occupied cell (evidence_bounds() does). First down the columns: the cells to the nearest
+// occupied cell in the same column, from a sweep down and a sweep up the rows (each reads the
+// grid in its storage order). Then along the rows, the 1-D transform of those squared column
+// distances.
+std::vector<double> squared_distance_to_occupied(const OccupancyGrid& grid, const GridBox& box) {
+  const int w = box.width(), h = box.height();
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  // With no obstacle at all: a "far" farther than any two cells of the grid are apart.
+  const double far = 4.0 * (double(grid.width()) * grid.width() + double(grid.height()) * grid.height()) + 1.0;
   constexpr int kNone = std::numeric_limits<int>::max();
-  std::vector<int> column(cell_count(grid));
+  std::vector<int> column(n);
   std::vector<int> run(static_cast<std::size_t>(w), kNone);  // cells since the last occupied one
   for (int y = 0; y < h; ++y) {  // down: the nearest occupied cell at or above
     int* out = column.data() + static_cast<std::size_t>(y) * w;
     for (int x = 0; x < w; ++x) {
-      run[x] = grid.is_occupied({x, y}) ? 0 : run[x] == kNone ? kNone : run[x] + 1;
+      run[x] = grid.is_occupied({box.lo.ix + x, box.lo.iy + y}) ? 0 : run[x] == kNone ? kNone : run[x] + 1;
       out[x] = run[x];
     }
   }
@@ -186,7 +189,7 @@ std::vector<double> squared_distance_to_occupied(const OccupancyGrid& grid) {
   }
   // num < w^2 + h^2 and den <= 2 w: 64 bits hold num * den unless the grid is a long strip
   const bool narrow = 2.0 * w * (double(w) * w + double(h) * h) < 0x1p62;
-  std::vector<double> dist(cell_count(grid));
+  std::vector<double> dist(n);
   std::vector<std::int64_t> g2(w), znum(w), zden(w);
   std::vector<int> v(w);
   for (int y = 0; y < h; ++y) {  // rows
@@ -202,15 +205,21 @@ std::vector<double> squared_distance_to_occupied(const OccupancyGrid& grid) {
   return dist;
 }
 
+GridBox whole(const OccupancyGrid& grid) { return {{0, 0}, {grid.width() - 1, grid.height() - 1}}; }
+
 }  // namespace
 
-void OccupancyGrid::keep_clearance() {
-  clearance_ = std::make_shared<const std::vector<double>>(squared_distance_to_occupied(*this));
+std::vector<double> OccupancyGrid::squared_clearance() const {
+  return squared_distance_to_occupied(*this, whole(*this));
 }
 
-std::shared_ptr<const std::vector<double>> OccupancyGrid::squared_clearance() const {
+void OccupancyGrid::keep_clearance() {
+  clearance_ = std::make_shared<const std::vector<double>>(squared_distance_to_occupied(*this, evidence_));
+}
+
+std::shared_ptr<const std::vector<double>> OccupancyGrid::known_clearance() const {
   if (clearance_) return clearance_;
-  return std::make_shared<const std::vector<double>>(squared_distance_to_occupied(*this));
+  return std::make_shared<const std::vector<double>>(squared_distance_to_occupied(*this, evidence_));
 }
 
 std::vector<std::uint8_t> traversable_cells(const OccupancyGrid& grid, double radius, bool unknown_is_traversable) {
@@ -218,27 +227,35 @@ std::vector<std::uint8_t> traversable_cells(const OccupancyGrid& grid, double ra
     throw std::invalid_argument("traversable_cells: radius must be a non-negative number of metres, got " +
                                 std::to_string(radius));
   }
-  const std::shared_ptr<const std::vector<double>> clearance = grid.squared_clearance();
-  const std::vector<double>& d2 = *clearance;
   // "Farther than radius": a cell exactly at the radius is blocked, whatever the rounding of
   // radius / resolution.
   const double r_cells = radius / grid.resolution();
   const double r2 = r_cells * r_cells * (1.0 + 1e-9);
-  const int w = grid.width(), h = grid.height();
+  const int w = grid.width();
   std::vector<std::uint8_t> mask(cell_count(grid), 0);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * w + x;
-      const GridCell c{x, y};
-      const bool standable = grid.is_free(c) || (unknown_is_traversable && grid.is_unknown(c));
-      mask[i] = standable && d2[i] > r2 ? 1 : 0;
+  if (unknown_is_traversable) {  // unknown cells anywhere on the grid may be stood on
+    const std::vector<double> d2 = grid.squared_clearance();
+    for (int y = 0; y < grid.height(); ++y) {
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * w + x;
+        mask[i] = !grid.is_occupied({x, y}) && d2[i] > r2 ? 1 : 0;
+      }
     }
+    return mask;
+  }
+  // Only known-free cells, all inside the evidence bounds, can be stood on.
+  const GridBox& box = grid.evidence_bounds();
+  const std::shared_ptr<const std::vector<double>> clearance = grid.known_clearance();
+  const double* d2 = clearance->data();
+  for (int y = box.lo.iy; y <= box.hi.iy; ++y) {
+    std::uint8_t* out = mask.data() + static_cast<std::size_t>(y) * w;
+    for (int x = box.lo.ix; x <= box.hi.ix; ++x, ++d2) out[x] = grid.is_free({x, y}) && *d2 > r2 ? 1 : 0;
   }
   return mask;
 }
 
 std::vector<double> path_distances(const OccupancyGrid& grid, const std::vector<std::uint8_t>& traversable,
-                                   GridCell start) {
+                                   GridCell start, double offset_m) {
   check_mask(grid, traversable, "path_distances");
   check_cell(grid, start, "path_distances", "start");
   const int w = grid.width(), h = grid.height();
@@ -249,11 +266,13 @@ std::vector<double> path_distances(const OccupancyGrid& grid, const std::vector<
   // Dijkstra in cell units (steps of 1 and sqrt 2) on buckets one step wide: a cell's
   // neighbours always land in a later bucket, so every cell is final when it is popped.
   BucketQueue open(1.0, kSqrt2);
+  std::vector<std::uint32_t> reached;  // each cell once, when it is final
   dist[s] = 0.0;
   open.push(0.0, {static_cast<std::uint32_t>(s), 0.0});
   while (!open.empty()) {
     const BucketQueue::Entry e = open.pop();
     if (e.cost > dist[e.cell]) continue;
+    reached.push_back(e.cell);
     const double d = e.cost;
     each_step(static_cast<int>(e.cell % w), static_cast<int>(e.cell / w), w, h, traversable,
               [&](std::size_t n, double len) {
@@ -265,7 +284,7 @@ std::vector<double> path_distances(const OccupancyGrid& grid, const std::vector<
               });
   }
   const double res = grid.resolution();
-  for (double& d : dist) d *= res;  // inf stays inf
+  for (const std::uint32_t i : reached) dist[i] = dist[i] * res + offset_m;  // the rest stays inf
   return dist;
 }
 
@@ -327,8 +346,9 @@ std::vector<Frontier> find_frontiers(const OccupancyGrid& grid, std::size_t min_
   const int w = grid.width(), h = grid.height();
   const auto unknown_at = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h && grid.is_unknown({x, y}); };
   std::vector<std::uint8_t> frontier(cell_count(grid), 0);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
+  const GridBox& box = grid.evidence_bounds();  // every free cell lies inside
+  for (int y = box.lo.iy; y <= box.hi.iy; ++y) {
+    for (int x = box.lo.ix; x <= box.hi.ix; ++x) {
       if (grid.is_free({x, y}) &&
           (unknown_at(x + 1, y) || unknown_at(x - 1, y) || unknown_at(x, y + 1) || unknown_at(x, y - 1))) {
         frontier[static_cast<std::size_t>(y) * w + x] = 1;
@@ -338,8 +358,7 @@ std::vector<Frontier> find_frontiers(const OccupancyGrid& grid, std::size_t min_
   // Group 8-connected, seeds in row-major order; cells listed row-major within a group.
   std::vector<Frontier> groups;
   std::vector<std::size_t> stack;
-  for (std::size_t seed = 0; seed < frontier.size(); ++seed) {
-    if (frontier[seed] != 1) continue;
+  const auto group_from = [&](std::size_t seed) {
     Frontier group;
     frontier[seed] = 2;
     stack.assign(1, seed);
@@ -358,13 +377,19 @@ std::vector<Frontier> find_frontiers(const OccupancyGrid& grid, std::size_t min_
         }
       }
     }
-    if (group.cells.size() < min_cells) continue;
+    if (group.cells.size() < min_cells) return;
     std::sort(group.cells.begin(), group.cells.end(),
               [](GridCell a, GridCell b) { return a.iy != b.iy ? a.iy < b.iy : a.ix < b.ix; });
     Vec2 sum{0, 0};
     for (GridCell c : group.cells) sum += grid.center_of(c);
     group.centroid = sum / static_cast<double>(group.cells.size());
     groups.push_back(std::move(group));
+  };
+  for (int y = box.lo.iy; y <= box.hi.iy; ++y) {
+    for (int x = box.lo.ix; x <= box.hi.ix; ++x) {
+      const std::size_t seed = static_cast<std::size_t>(y) * w + x;
+      if (frontier[seed] == 1) group_from(seed);
+    }
   }
   return groups;
 }

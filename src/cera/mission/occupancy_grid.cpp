@@ -59,6 +59,12 @@ void OccupancyGrid::add_evidence(GridCell c, float delta) {
   if (!std::isfinite(delta)) throw std::invalid_argument("OccupancyGrid::add_evidence: evidence must be finite");
   float& cell = cells_[index(c)];
   cell = std::clamp(cell + delta, -clamp_, clamp_);
+  if (evidence_.empty()) {
+    evidence_ = {c, c};
+  } else {
+    evidence_.lo = {std::min(evidence_.lo.ix, c.ix), std::min(evidence_.lo.iy, c.iy)};
+    evidence_.hi = {std::max(evidence_.hi.ix, c.ix), std::max(evidence_.hi.iy, c.iy)};
+  }
   clearance_.reset();  // the occupied cells may have changed
 }
 
@@ -85,7 +91,10 @@ void OccupancyGrid::set_thresholds(double free_probability, double occupied_prob
   free_log_odds_ = free_lo;
   occupied_log_odds_ = occupied_lo;
   clamp_ = clamp;
-  for (float& cell : cells_) cell = std::clamp(cell, -clamp_, clamp_);
+  for (int y = evidence_.lo.iy; y <= evidence_.hi.iy; ++y) {  // outside the bounds every cell is 0
+    float* row = cells_.data() + index({0, y});
+    for (int x = evidence_.lo.ix; x <= evidence_.hi.ix; ++x) row[x] = std::clamp(row[x], -clamp_, clamp_);
+  }
   clearance_.reset();
 }
 
@@ -101,16 +110,26 @@ OccupancyGrid OccupancyGrid::crop(GridCell lo, GridCell hi) const {
   out.free_log_odds_ = free_log_odds_;
   out.occupied_log_odds_ = occupied_log_odds_;
   out.clamp_ = clamp_;
-  for (int y = y0; y <= y1; ++y) {
-    const auto row = cells_.begin() + static_cast<std::ptrdiff_t>(index({x0, y}));
-    std::copy(row, row + (x1 - x0 + 1), out.cells_.begin() + static_cast<std::ptrdiff_t>(out.index({0, y - y0})));
+  // Only the rows and columns that can hold evidence need copying: the rest is 0 in both.
+  const GridBox kept{{std::max(x0, evidence_.lo.ix), std::max(y0, evidence_.lo.iy)},
+                     {std::min(x1, evidence_.hi.ix), std::min(y1, evidence_.hi.iy)}};
+  if (kept.empty()) return out;
+  for (int y = kept.lo.iy; y <= kept.hi.iy; ++y) {
+    const auto row = cells_.begin() + static_cast<std::ptrdiff_t>(index({kept.lo.ix, y}));
+    std::copy(row, row + kept.width(),
+              out.cells_.begin() + static_cast<std::ptrdiff_t>(out.index({kept.lo.ix - x0, y - y0})));
   }
+  out.evidence_ = {{kept.lo.ix - x0, kept.lo.iy - y0}, {kept.hi.ix - x0, kept.hi.iy - y0}};
   return out;
 }
 
 std::size_t OccupancyGrid::free_cell_count() const {
-  return static_cast<std::size_t>(
-      std::count_if(cells_.begin(), cells_.end(), [this](float l) { return l < free_log_odds_; }));
+  std::size_t count = 0;
+  for (int y = evidence_.lo.iy; y <= evidence_.hi.iy; ++y) {
+    const float* row = cells_.data() + index({0, y});
+    for (int x = evidence_.lo.ix; x <= evidence_.hi.ix; ++x) count += row[x] < free_log_odds_ ? 1 : 0;
+  }
+  return count;
 }
 
 }  // namespace cera

@@ -156,12 +156,13 @@ OccupancyGrid MapperMemory::snapshot() const {
   const int w = grid.width(), h = grid.height();
   GridCell lo{w, h}, hi{-1, -1};
   const std::vector<float>& cells = grid.raw();
-  for (int y = 0; y < h; ++y) {
+  const GridBox& bounds = grid.evidence_bounds();  // no evidence outside
+  for (int y = bounds.lo.iy; y <= bounds.hi.iy; ++y) {
     const float* row = cells.data() + static_cast<std::size_t>(y) * w;
-    int x = 0;
-    while (x < w && row[x] == 0.0f) ++x;
-    if (x == w) continue;
-    int last = w - 1;
+    int x = bounds.lo.ix;
+    while (x <= bounds.hi.ix && row[x] == 0.0f) ++x;
+    if (x > bounds.hi.ix) continue;
+    int last = bounds.hi.ix;
     while (row[last] == 0.0f) --last;
     lo = {std::min(lo.ix, x), std::min(lo.iy, y)};
     hi = {std::max(hi.ix, last), std::max(hi.iy, y)};

@@ -6,9 +6,6 @@
 
 namespace cera::mission {
 
-namespace {
-}
-
 std::optional<GridCell> standing_cell(const OccupancyGrid& grid, const std::vector<std::uint8_t>& traversable,
                                       const Vec2& robot, double max_distance_m) {
   const std::optional<GridCell> own = grid.cell_at(robot);
@@ -101,10 +98,9 @@ Reach reach_from(const OccupancyGrid& grid, const Vec2& robot, double radius_m) 
   reach.traversable = traversable_cells(grid, radius_m, false);
   reach.start = standing_cell(grid, reach.traversable, robot);
   if (!reach.start) return reach;
-  reach.distances = path_distances(grid, reach.traversable, *reach.start);
   // Path distances count from the robot itself, including the way onto the start cell.
   const double offset = (grid.center_of(*reach.start) - robot).norm();
-  for (double& d : reach.distances) d += offset;
+  reach.distances = path_distances(grid, reach.traversable, *reach.start, offset);
   return reach;
 }
 

@@ -85,7 +85,7 @@ TEST(SquaredClearance, IsTheExactSquaredDistanceToTheNearestOccupiedCell) {
       if (x % 4 != 1 && y % 5 != 2) put(rows, x, y, rng.below(3) == 0 ? '?' : '#');  // clear lines stay clear
     }
     const OccupancyGrid g = draw_grid(rows);
-    const std::vector<double> d2 = *g.squared_clearance();
+    const std::vector<double> d2 = g.squared_clearance();
     ASSERT_EQ(d2.size(), static_cast<std::size_t>(w) * h);
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
@@ -107,7 +107,7 @@ TEST(SquaredClearance, IsExactOnAStripTooLongForSixtyFourBitProducts) {
   OccupancyGrid g(Vec2{0, 0}, w, 1, 0.1);
   const int obstacles[] = {3, 1000000, w - 2};
   for (const int x : obstacles) g.add_evidence({x, 0}, 5.0f);
-  const std::vector<double> d2 = *g.squared_clearance();
+  const std::vector<double> d2 = g.squared_clearance();
   ASSERT_EQ(d2.size(), static_cast<std::size_t>(w));
   for (int x = 0; x < w; ++x) {
     double nearest = std::numeric_limits<double>::infinity();
@@ -120,7 +120,7 @@ TEST(SquaredClearance, IsFartherThanTheGridEverywhereWithoutObstacles) {
   std::vector<std::string> rows = blank_rows(12, 7, '.');
   put(rows, 3, 3, '?');
   const OccupancyGrid g = draw_grid(rows);
-  const std::vector<double> d2 = *g.squared_clearance();
+  const std::vector<double> d2 = g.squared_clearance();
   ASSERT_EQ(d2.size(), 84u);
   for (const double d : d2) EXPECT_GT(d, 12.0 * 12.0 + 7.0 * 7.0);
   const std::vector<std::uint8_t> mask = traversable_cells(g, 2.0, false);  // wider than the grid

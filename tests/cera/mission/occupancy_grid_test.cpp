@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 namespace cera {
 namespace {
@@ -53,26 +54,61 @@ TEST(OccupancyGrid, ACropKeepsTheCellsWhereTheyWereWithTheirEvidenceAndThreshold
   EXPECT_THROW(g.crop({45, 0}, {60, 5}), std::invalid_argument);  // nothing of the grid left
 }
 
+// The known clearance is the whole grid's, cut to the evidence bounds.
+std::vector<double> cut(const std::vector<double>& whole, int width, const GridBox& box) {
+  std::vector<double> out;
+  for (int y = box.lo.iy; y <= box.hi.iy; ++y) {
+    for (int x = box.lo.ix; x <= box.hi.ix; ++x) out.push_back(whole[static_cast<std::size_t>(y) * width + x]);
+  }
+  return out;
+}
+
 TEST(OccupancyGrid, AKeptClearanceEqualsAFreshOneUntilTheEvidenceChanges) {
   OccupancyGrid grid(Vec2{0, 0}, 20, 10, 0.1);
   grid.add_evidence({5, 5}, 5.0f);  // occupied
-  const std::vector<double> fresh = *grid.squared_clearance();
+  grid.add_evidence({12, 2}, -2.0f);  // free
+  const std::vector<double> fresh = grid.squared_clearance();
   EXPECT_EQ(fresh[5 * 20 + 5], 0.0);
   EXPECT_EQ(fresh[5 * 20 + 8], 9.0);
   EXPECT_EQ(fresh[2 * 20 + 9], 9.0 + 16.0);
+  EXPECT_EQ(grid.evidence_bounds(), (GridBox{{5, 2}, {12, 5}}));
+  EXPECT_EQ(*grid.known_clearance(), cut(fresh, 20, grid.evidence_bounds()));
 
   grid.keep_clearance();
-  EXPECT_EQ(*grid.squared_clearance(), fresh);
-  EXPECT_EQ(grid.squared_clearance(), grid.squared_clearance());  // kept: the same transform
+  EXPECT_EQ(*grid.known_clearance(), cut(fresh, 20, grid.evidence_bounds()));
+  EXPECT_EQ(grid.known_clearance(), grid.known_clearance());  // kept: the same transform
 
   grid.add_evidence({8, 5}, 5.0f);  // a new obstacle: the kept transform no longer holds
-  const std::vector<double> after = *grid.squared_clearance();
+  const std::vector<double> after = grid.squared_clearance();
   EXPECT_EQ(after[5 * 20 + 8], 0.0);
+  EXPECT_EQ(*grid.known_clearance(), cut(after, 20, grid.evidence_bounds()));
   EXPECT_EQ(traversable_cells(grid, 0.15, true)[5 * 20 + 9], 0);  // next to the new obstacle
 
   grid.keep_clearance();
   grid.set_thresholds(0.35, 0.999, 8.0f);  // 5.0 log-odds is no longer "occupied"
-  EXPECT_GT((*grid.squared_clearance())[5 * 20 + 8], 0.0);
+  EXPECT_GT((*grid.known_clearance())[3 * 8 + 3], 0.0);  // cell (8, 5) in the bounds' frame
+  EXPECT_GT(grid.squared_clearance()[5 * 20 + 8], 0.0);
+}
+
+TEST(OccupancyGrid, EvidenceBoundsHoldEveryCellWithEvidenceAndFollowACrop) {
+  OccupancyGrid grid(Vec2{0, 0}, 30, 20, 0.1);
+  EXPECT_TRUE(grid.evidence_bounds().empty());
+  EXPECT_EQ(grid.known_clearance()->size(), 0u);
+  EXPECT_TRUE(find_frontiers(grid, 1).empty());
+  EXPECT_EQ(grid.free_cell_count(), 0u);
+  grid.add_evidence({4, 7}, -3.0f);
+  grid.add_evidence({20, 3}, 3.0f);
+  grid.add_evidence({20, 3}, -3.0f);  // back to 0: still inside the bounds
+  EXPECT_EQ(grid.evidence_bounds(), (GridBox{{4, 3}, {20, 7}}));
+  EXPECT_EQ(grid.free_cell_count(), 1u);
+  const OccupancyGrid part = grid.crop({10, 0}, {29, 19});
+  EXPECT_EQ(part.evidence_bounds(), (GridBox{{0, 3}, {10, 7}}));  // columns 10..20 of the grid
+  EXPECT_EQ(part.free_cell_count(), 0u);
+  EXPECT_TRUE(grid.crop({22, 0}, {29, 19}).evidence_bounds().empty());
+  const OccupancyGrid left = grid.crop({2, 5}, {8, 9});
+  EXPECT_EQ(left.evidence_bounds(), (GridBox{{2, 0}, {6, 2}}));
+  EXPECT_TRUE(left.is_free({2, 2}));
+  EXPECT_EQ(left.free_cell_count(), 1u);
 }
 
 TEST(OccupancyGrid, RejectsBadDimensions) {

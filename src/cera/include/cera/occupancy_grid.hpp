@@ -16,6 +16,17 @@ struct GridCell {
   friend bool operator==(const GridCell&, const GridCell&) = default;
 };
 
+// A rectangle of cells, corners inclusive; empty when lo lies past hi on either axis.
+struct GridBox {
+  GridCell lo{0, 0};
+  GridCell hi{-1, -1};
+  bool empty() const { return lo.ix > hi.ix || lo.iy > hi.iy; }
+  bool contains(GridCell c) const { return c.ix >= lo.ix && c.iy >= lo.iy && c.ix <= hi.ix && c.iy <= hi.iy; }
+  int width() const { return empty() ? 0 : hi.ix - lo.ix + 1; }
+  int height() const { return empty() ? 0 : hi.iy - lo.iy + 1; }
+  friend bool operator==(const GridBox&, const GridBox&) = default;
+};
+
 class OccupancyGrid {
  public:
   // A square-celled grid covering [origin, origin + size*resolution).
@@ -41,17 +52,26 @@ class OccupancyGrid {
   bool is_unknown(GridCell c) const { return !is_free(c) && !is_occupied(c); }
   void set_thresholds(double free_probability, double occupied_probability, float clamp);
 
+  // Every cell outside this box has never had evidence (log-odds 0: unknown), so every free
+  // and occupied cell lies inside it: the searches look no further. Empty for a grid without
+  // evidence; it only grows (evidence that returns to 0 leaves the box as it was).
+  const GridBox& evidence_bounds() const { return evidence_; }
+
   std::size_t free_cell_count() const;
   double known_free_area_m2() const { return free_cell_count() * resolution_ * resolution_; }
 
   const std::vector<float>& raw() const { return cells_; }
 
   // Squared distance, in cells, from every cell centre to the nearest occupied cell centre (the
-  // distance transform traversable_cells thresholds). keep_clearance() computes it once and
-  // keeps it with the grid until the evidence changes: every planner reading one map snapshot
-  // then shares one transform. Without it, squared_clearance() computes a fresh one.
+  // distance transform traversable_cells thresholds), row-major over the whole grid; farther
+  // than any two cells are apart where the grid has no occupied cell. Computed afresh.
+  std::vector<double> squared_clearance() const;
+  // The same values for the cells of evidence_bounds() only, row-major over that box: the only
+  // cells that can be free. keep_clearance() computes them once and keeps them with the grid
+  // until the evidence changes: every planner reading one map snapshot then shares one
+  // transform. Without it, known_clearance() computes a fresh one.
   void keep_clearance();
-  std::shared_ptr<const std::vector<double>> squared_clearance() const;
+  std::shared_ptr<const std::vector<double>> known_clearance() const;
 
   // The cells [lo, hi] (inclusive, clipped to the grid) as a grid of their own, with the same
   // resolution and thresholds: a point maps to the same place in both. Throws if the clipped
@@ -68,6 +88,7 @@ class OccupancyGrid {
   float occupied_log_odds_;
   float clamp_;
   std::vector<float> cells_;
+  GridBox evidence_;
   std::shared_ptr<const std::vector<double>> clearance_;  // kept by keep_clearance(), else empty
 };
 
@@ -76,10 +97,10 @@ class OccupancyGrid {
 std::vector<std::uint8_t> traversable_cells(const OccupancyGrid& grid, double radius,
                                             bool unknown_is_traversable);
 
-// Breadth-first path distances (metres, 8-connected) over traversable cells from `start`;
-// unreachable cells are +infinity.
+// Breadth-first path distances (metres, 8-connected) over traversable cells from `start`, plus
+// `offset_m` (the way onto the start cell, say); unreachable cells are +infinity.
 std::vector<double> path_distances(const OccupancyGrid& grid, const std::vector<std::uint8_t>& traversable,
-                                   GridCell start);
+                                   GridCell start, double offset_m = 0.0);
 
 // A* over traversable cells; the path runs from start to goal inclusive; empty if none.
 std::vector<GridCell> plan_path(const OccupancyGrid& grid, const std::vector<std::uint8_t>& traversable,
