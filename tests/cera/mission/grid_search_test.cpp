@@ -9,6 +9,7 @@
 
 #include "cera/occupancy_grid.hpp"
 #include "cranium/random.hpp"
+#include "grid_reference.hpp"
 #include "mission_test_support.hpp"
 
 namespace cera {
@@ -316,6 +317,87 @@ TEST(FindFrontiers, IgnoreTheGridEdgeAndEnclosedSpace) {
   const std::vector<Frontier> one = find_frontiers(draw_grid(rows), 1);
   ASSERT_EQ(one.size(), 1u);
   EXPECT_EQ(one[0].cells.size(), 4u);  // the unknown cell's 4-neighbours
+}
+
+// Every search against its whole-grid definition on one grid: the known clearance, traversable
+// cells at the planners' radii, frontiers, and path distances from each of a few start cells.
+void expect_whole_grid_results(const OccupancyGrid& g, const std::vector<GridCell>& starts, const std::string& where) {
+  const std::vector<double> whole = g.squared_clearance();
+  const GridBox& box = g.evidence_bounds();
+  const std::vector<double> known = *g.known_clearance();
+  ASSERT_EQ(known.size(), static_cast<std::size_t>(box.width()) * box.height()) << where;
+  for (int y = box.lo.iy, k = 0; y <= box.hi.iy; ++y) {
+    for (int x = box.lo.ix; x <= box.hi.ix; ++x, ++k) {
+      ASSERT_EQ(known[static_cast<std::size_t>(k)], whole[at(g, {x, y})]) << where << " cell " << x << "," << y;
+    }
+  }
+  for (double radius : {0.0, 0.1, 0.28, 0.3, 0.38, 0.75}) {
+    for (bool unknown_ok : {false, true}) {
+      ASSERT_EQ(traversable_cells(g, radius, unknown_ok), test::whole_grid_traversable(g, whole, radius, unknown_ok))
+          << where << " radius " << radius << (unknown_ok ? ", unknown traversable" : "");
+    }
+  }
+  for (std::size_t min_cells : {1u, 4u}) {
+    test::expect_same_frontiers(find_frontiers(g, min_cells), test::whole_grid_frontiers(g, min_cells),
+                                where + " min_cells " + std::to_string(min_cells));
+  }
+  const std::vector<std::uint8_t> mask = traversable_cells(g, 0.28, false);
+  for (GridCell start : starts) {
+    for (double offset : {0.0, 0.037}) {
+      ASSERT_EQ(path_distances(g, mask, start, offset), test::whole_grid_path_distances(g, mask, start, offset))
+          << where << " from " << start.ix << "," << start.iy << " offset " << offset;
+    }
+  }
+}
+
+// Grids whose evidence covers only part of them, as the robot's map does: evidence in a random
+// box (some of it back to exactly 0), free space with random obstacles and unknown patches,
+// and crops that cut the evidence or leave margins around it.
+TEST(GridSearches, EqualTheirWholeGridDefinitionsOnRandomPartlyKnownGrids) {
+  cranium::Random rng = cranium::Random(5).stream("grid_searches_windowed");
+  const auto below = [&](int n) { return static_cast<int>(rng.below(static_cast<std::uint64_t>(n))); };
+  for (int trial = 0; trial < 40; ++trial) {
+    const int w = 8 + below(40), h = 8 + below(40);
+    OccupancyGrid g(Vec2{-1.0, 2.0}, w, h, 0.1);
+    const GridBox known{{below(w / 2), below(h / 2)}, {w / 2 + below(w - w / 2), h / 2 + below(h - h / 2)}};
+    for (int y = known.lo.iy; y <= known.hi.iy; ++y) {
+      for (int x = known.lo.ix; x <= known.hi.ix; ++x) {
+        const int kind = below(20);
+        if (kind < 14) g.add_evidence({x, y}, -3.0f);       // free
+        else if (kind < 16) g.add_evidence({x, y}, 3.0f);   // occupied
+        else if (kind < 17) g.add_evidence({x, y}, 0.2f);   // unknown, with some evidence
+      }
+    }
+    for (int i = 0; i < 3; ++i) {  // evidence that went back to exactly 0
+      const GridCell c{known.lo.ix + below(known.width()), known.lo.iy + below(known.height())};
+      g.add_evidence(c, -g.log_odds(c));
+    }
+    std::vector<GridCell> starts;
+    for (int i = 0; i < 3; ++i) starts.push_back({known.lo.ix + below(known.width()), known.lo.iy + below(known.height())});
+    expect_whole_grid_results(g, starts, "trial " + std::to_string(trial));
+
+    const GridCell lo{below(w) - 3, below(h) - 3};
+    const GridCell hi{lo.ix + 3 + below(w), lo.iy + 3 + below(h)};
+    if (std::max(lo.ix, 0) > std::min(hi.ix, w - 1) || std::max(lo.iy, 0) > std::min(hi.iy, h - 1)) continue;
+    OccupancyGrid part = g.crop(lo, hi);
+    expect_whole_grid_results(part, {{0, 0}, {part.width() / 2, part.height() / 2}},
+                              "trial " + std::to_string(trial) + ", cropped");
+    part.keep_clearance();
+    expect_whole_grid_results(part, {{part.width() - 1, part.height() - 1}},
+                              "trial " + std::to_string(trial) + ", cropped, kept");
+  }
+}
+
+// The same on the maps the robot made in a real episode (the default scenario's office).
+TEST(GridSearches, EqualTheirWholeGridDefinitionsOnEpisodeSnapshots) {
+  for (const std::string& file : test::episode_snapshot_files()) {
+    test::Snapshot s = test::load_snapshot(file);
+    const std::optional<GridCell> robot = s.grid.cell_at(s.robot.position());
+    ASSERT_TRUE(robot) << file;
+    s.grid.keep_clearance();
+    const GridBox& box = s.grid.evidence_bounds();
+    expect_whole_grid_results(s.grid, {*robot, {(box.lo.ix + box.hi.ix) / 2, (box.lo.iy + box.hi.iy) / 2}}, file);
+  }
 }
 
 }  // namespace
