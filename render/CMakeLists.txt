@@ -1,19 +1,21 @@
-# render, in two parts, so that only a process that records a video loads OSMesa and OpenCV's
-# videoio (and, through it, imgcodecs and FFmpeg): together about 250 shared libraries and
-# 0.3 s of start-up per process, which every test program paid whether it recorded or not.
+# render, in two parts, so that only a process that records a video loads OSMesa and FFmpeg
+# (and LLVM behind llvmpipe): together about 250 shared libraries and 0.3 s of start-up per
+# process, which every test program paid whether it recorded or not.
 #
 # - render: the library users link. The end-of-episode images (map.png, coverage.png, line
 #   plots; PNG through libpng) and render::Recorder, which checks its options and frames and
 #   forwards to the video module, loaded with dlopen() by the first Recorder of a process.
 #   Links opencv_core/imgproc, libpng, dl and MuJoCo only.
 # - render_video: the recorder backend behind it (render thread, scene renderer, OSMesa context,
-#   decorations, overlays, H.264 writer, MuJoCo GL handles), static and position-independent;
+#   decorations, overlays, H.264 writer (libavformat, libx264), MuJoCo GL handles), static and position-independent;
 #   render_video_module (libcera_render_video.so) is the MODULE made from it, exporting one
 #   factory (src/recorder_backend.hpp).
 # A target that records must make the module build too: add_dependencies(<target>
 # render_video_module). `render` itself cannot (the module links it: a cycle).
 find_package(mujoco REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
 find_package(PNG REQUIRED)
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
 find_library(OSMESA_LIBRARY OSMesa REQUIRED)
@@ -54,7 +56,7 @@ target_include_directories(render_video
   PRIVATE ${OSMESA_INCLUDE_DIR})
 target_link_libraries(render_video
   PUBLIC render opencv_core opencv_imgproc
-  PRIVATE ${OSMESA_LIBRARY} opencv_videoio Threads::Threads)
+  PRIVATE ${OSMESA_LIBRARY} PkgConfig::FFMPEG Threads::Threads)
 
 add_library(render_video_module MODULE src/video/module_entry.cpp)
 target_link_libraries(render_video_module PRIVATE render_video)

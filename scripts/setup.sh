@@ -6,6 +6,7 @@ packages=(
   cmake g++ make pkg-config
   libmujoco-dev libmujoco-samples libqhull-dev
   libosmesa6-dev libeigen3-dev libopencv-dev libpng-dev libtinyxml2-dev
+  libavformat-dev libavcodec-dev libavutil-dev libswscale-dev  # the video writer (libx264)
   libgtest-dev nlohmann-json3-dev
   ffmpeg
   clang libclang-rt-14-dev  # the fuzz targets (libFuzzer)

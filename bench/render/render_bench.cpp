@@ -1,4 +1,5 @@
-// render_bench [frames] [runs]: the cost of a video frame in the office world at 640x480.
+// render_bench [frames] [runs] [only]: the cost of a video frame in the office world at 640x480;
+// `only` keeps the configurations whose name contains it (e.g. "default").
 //
 // A scripted drive through the office (corridor, two rooms) is turned into FrameStates up front,
 // as the episode runner would hand them over: qpos, the eight sonar cones with ranges from
@@ -205,6 +206,11 @@ Figures measure(const mjModel& model, RecorderOptions options, const std::vector
 int main(int argc, char** argv) {
   const int frame_count = argc > 1 ? std::atoi(argv[1]) : 150;
   const int runs = argc > 2 ? std::atoi(argv[2]) : 3;
+  const std::string only = argc > 3 ? argv[3] : "";
+  if (frame_count < 1 || runs < 1 || argc > 4) {
+    std::fprintf(stderr, "usage: render_bench [frames >= 1] [runs >= 1] [configuration name part]\n");
+    return 2;
+  }
   const char* world = CERA_SOURCE_DIR "/models/mjcf/worlds/office.xml";
   char error[1000] = "";
   std::unique_ptr<mjModel, ModelDeleter> model(mj_loadXML(world, nullptr, error, sizeof error));
@@ -253,6 +259,7 @@ int main(int argc, char** argv) {
               "overlay", "encode", "total", "wall", "cpu", "cpu/dflt");
   double default_cpu = 0.0;
   for (const Config& c : configs) {
+    if (std::string(c.name).find(only) == std::string::npos) continue;
     const bool cones = std::string(c.name) != "no sonar cones";
     const Figures f = measure(*model, c.options, cones ? frames : without_cones, runs);
     if (default_cpu == 0.0) default_cpu = f.cpu_ms;

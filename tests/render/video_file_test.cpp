@@ -1,10 +1,15 @@
 // The H.264 MP4: it opens, has every frame at the right size and codec, and carries its real
 // name only once complete.
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "render/recorder.hpp"
@@ -118,6 +123,47 @@ TEST(VideoFile, AnUnopenableWriterIsARenderError) {
   RecorderOptions options = small_frames(64, 48);
   options.video_path = dir / "video.mp4";
   testing::expect_error<RenderError>([&] { Recorder recorder(*model, options); }, "cannot open an H.264");
+}
+
+// What the file shows is what was composed: each decoded frame against the frame handed to the
+// encoder (the on_frame image), the checkered floor, walls and robot at 320x240.
+TEST(VideoFile, ShowsTheComposedFramesAtHighFidelity) {
+  const auto model = load_test_world();
+  TempDir dir;
+  RecorderOptions options = small_frames(320, 240);
+  options.video_path = dir / "video.mp4";
+  std::vector<cv::Mat> composed;
+  options.on_frame = [&](const FrameImage& f) {
+    composed.push_back(cv::Mat(f.height, f.width, CV_8UC3, const_cast<std::uint8_t*>(f.bgr.data())).clone());
+  };
+  Recorder recorder(*model, options);
+  record(*model, recorder, 30);
+  recorder.close();
+  cv::VideoCapture capture(options.video_path.string(), cv::CAP_FFMPEG);
+  ASSERT_TRUE(capture.isOpened());
+  std::size_t i = 0;
+  for (cv::Mat frame; capture.read(frame); ++i) {
+    ASSERT_LT(i, composed.size());
+    EXPECT_GT(cv::PSNR(frame, composed[i]), 32.0) << "frame " << i;
+  }
+  EXPECT_EQ(i, composed.size());
+}
+
+// The index (moov atom) comes before the frames (mdat): a browser can start playing at once.
+TEST(VideoFile, PutsTheIndexFirst) {
+  const auto model = load_test_world();
+  TempDir dir;
+  RecorderOptions options = small_frames(64, 48);
+  options.video_path = dir / "video.mp4";
+  Recorder recorder(*model, options);
+  record(*model, recorder, 10);
+  recorder.close();
+  std::ifstream in(options.video_path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t moov = bytes.find("moov"), mdat = bytes.find("mdat");
+  ASSERT_NE(moov, std::string::npos);
+  ASSERT_NE(mdat, std::string::npos);
+  EXPECT_LT(moov, mdat);
 }
 
 }  // namespace
