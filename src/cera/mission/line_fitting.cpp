@@ -1,6 +1,7 @@
 #include "mission/line_fitting.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <utility>
@@ -105,24 +106,37 @@ std::vector<FittedSegment> fit_segments(std::span<const EchoPoint> points, const
   for (const Spot& s : spots) extent = std::max(extent, (s.position - origin).norm());
   const int rho_bins = static_cast<int>(std::ceil(2.0 * extent / rho_bin)) + 2;
   std::vector<Vec2> normals(kThetaBins);
-  for (int k = 0; k < kThetaBins; ++k) normals[k] = unit(kPi * k / kThetaBins);
-  const auto rho_index = [&](const Vec2& p, int k) {
-    return static_cast<int>(std::floor(((p - origin).dot(normals[k]) + extent) / rho_bin));
+  std::array<double, kThetaBins> nx{}, ny{};  // the same, component by component, for the vote loop
+  for (int k = 0; k < kThetaBins; ++k) {
+    normals[k] = unit(kPi * k / kThetaBins);
+    nx[k] = normals[k].x();
+    ny[k] = normals[k].y();
+  }
+  // The rho cell of a spot at each angle: floor(((p - origin) . n_k + extent) / rho_bin), clipped
+  // to the accumulator. Truncating is flooring for the quotients at or above 0, and those below
+  // clip to cell 0 either way: the same cells, in a loop the compiler vectorises.
+  std::array<int, kThetaBins> rho{};
+  const auto rho_cells = [&](const Vec2& p) {
+    const double qx = p.x() - origin.x(), qy = p.y() - origin.y();
+    for (int k = 0; k < kThetaBins; ++k) {
+      rho[k] = std::clamp(static_cast<int>((qx * nx[k] + qy * ny[k] + extent) / rho_bin), 0, rho_bins - 1);
+    }
   };
 
   // Vote once; spent spots take their votes back, so each proposal costs one scan for the peak.
   std::vector<std::uint8_t> active(spots.size(), 1);
   std::vector<int> votes(static_cast<std::size_t>(kThetaBins) * rho_bins, 0);
   const auto vote = [&](std::size_t i, int delta) {
-    for (int k = 0; k < kThetaBins; ++k) {
-      const int r = std::clamp(rho_index(spots[i].position, k), 0, rho_bins - 1);
-      votes[static_cast<std::size_t>(k) * rho_bins + r] += delta;
-    }
+    rho_cells(spots[i].position);
+    for (int k = 0; k < kThetaBins; ++k) votes[static_cast<std::size_t>(k) * rho_bins + rho[k]] += delta;
   };
   for (std::size_t i = 0; i < spots.size(); ++i) vote(i, +1);
   for (int proposal = 0; proposal < kMaxLines; ++proposal) {
-    // The strongest cell (ties: the lowest angle, then the lowest rho).
-    const auto best = std::max_element(votes.begin(), votes.end());
+    // The strongest cell (ties: the lowest angle, then the lowest rho): the first one holding the
+    // most votes, found in two passes that vectorise.
+    int most = votes.front();
+    for (const int v : votes) most = std::max(most, v);
+    const auto best = std::find(votes.begin(), votes.end(), most);
     if (*best < params.min_support) break;
     const std::size_t cell = static_cast<std::size_t>(best - votes.begin());
     const int k = static_cast<int>(cell / rho_bins), r = static_cast<int>(cell % rho_bins);
