@@ -43,6 +43,7 @@ set_source_files_properties(src/video_module.cpp PROPERTIES
 set_target_properties(render PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into the module
 
 add_library(render_video STATIC
+  src/video/encode_thread.cpp
   src/video/frame_layout.cpp
   src/video/frame_overlay.cpp
   src/video/mujoco_handles.cpp

@@ -87,7 +87,7 @@ struct StageMedians {
   double render_ms = 0.0;    // state copy, kinematics, scene update, decorations, mjr_render
   double readback_ms = 0.0;  // mjr_readPixels, flip and RGB -> BGR
   double overlay_ms = 0.0;   // map inset and text (OpenCV)
-  double encode_ms = 0.0;    // VideoWriter::write (0 without a video file)
+  double encode_ms = 0.0;    // colour conversion and x264, on the encoder thread (0 without a video file)
   double total_ms = 0.0;     // median of the per-frame sums
 };
 

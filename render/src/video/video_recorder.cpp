@@ -6,6 +6,7 @@
 #include <span>
 #include <stdexcept>
 
+#include "encode_thread.hpp"
 #include "frame_overlay.hpp"
 #include "scene_renderer.hpp"
 #include "stopwatch.hpp"
@@ -13,6 +14,9 @@
 
 namespace render::detail {
 namespace {
+
+// Composed frames waiting for the encoder thread: two keep it busy while the next one renders.
+constexpr std::size_t kEncoderDepth = 2;
 
 double stage_median(std::vector<double> values) {
   if (values.empty()) return 0.0;
@@ -56,11 +60,15 @@ VideoRecorder::~VideoRecorder() {
 
 void VideoRecorder::run(ModelPtr model, ModelBindings bindings, std::promise<void>& ready) {
   std::optional<SceneRenderer> renderer;
-  std::optional<VideoFile> video;
+  std::optional<EncodeThread> encoder;
   try {
     renderer.emplace(std::move(model), std::move(bindings), options_);
     if (!options_.video_path.empty()) {
-      video.emplace(options_.video_path, options_.width, options_.height, options_.fps);
+      encoder.emplace(std::make_unique<VideoFile>(options_.video_path, options_.width, options_.height, options_.fps),
+                      kEncoderDepth, [this](std::size_t frame, double ms) {
+                        std::lock_guard lock(mutex_);
+                        if (frame < times_.size()) times_[frame].encode_ms = ms;
+                      });
     }
   } catch (const RenderError&) {
     ready.set_exception(std::current_exception());
@@ -74,14 +82,14 @@ void VideoRecorder::run(ModelPtr model, ModelBindings bindings, std::promise<voi
   try {
     cv::Mat image(options_.height, options_.width, CV_8UC3);
     while (std::optional<FrameState> frame = next_frame()) {
-      draw(*renderer, video ? &*video : nullptr, *frame, image);
+      draw(*renderer, encoder ? &*encoder : nullptr, *frame, image);
     }
     bool abandoned;
     {
       std::lock_guard lock(mutex_);
       abandoned = abandon_;
     }
-    if (video && !abandoned) video->finish();
+    if (encoder && !abandoned) encoder->finish();
   } catch (const std::exception& e) {
     fail(e.what());
   }
@@ -100,7 +108,7 @@ std::optional<FrameState> VideoRecorder::next_frame() {
   return frame;
 }
 
-void VideoRecorder::draw(SceneRenderer& renderer, VideoFile* video, const FrameState& frame, cv::Mat& image) {
+void VideoRecorder::draw(SceneRenderer& renderer, EncodeThread* encoder, const FrameState& frame, cv::Mat& image) {
   const RenderTimes gl = renderer.render(frame, image);
   const auto overlay_start = std::chrono::steady_clock::now();
   draw_overlays(image, frame, layout_, options_);
@@ -109,11 +117,11 @@ void VideoRecorder::draw(SceneRenderer& renderer, VideoFile* video, const FrameS
     options_.on_frame(FrameImage{image.cols, image.rows, frame.sim_time,
                                  std::span<const std::uint8_t>(image.data, image.total() * image.elemSize())});
   }
-  const auto encode_start = std::chrono::steady_clock::now();
-  if (video) video->write(image);
-  const double encode_ms = video ? ms_since(encode_start) : 0.0;
-  std::lock_guard lock(mutex_);
-  times_.push_back({gl.render_ms, gl.readback_ms, overlay_ms, encode_ms});
+  {
+    std::lock_guard lock(mutex_);
+    times_.push_back({gl.render_ms, gl.readback_ms, overlay_ms, 0.0});  // the encoder fills in its time
+  }
+  if (encoder) encoder->write(image);
 }
 
 void VideoRecorder::fail(const std::string& message) {

@@ -21,8 +21,8 @@
 
 namespace render::detail {
 
+class EncodeThread;
 class SceneRenderer;
-class VideoFile;
 
 class VideoRecorder final : public RecorderBackend {
  public:
@@ -42,7 +42,7 @@ class VideoRecorder final : public RecorderBackend {
   };
 
   void run(ModelPtr model, ModelBindings bindings, std::promise<void>& ready);  // thread body
-  void draw(SceneRenderer& renderer, VideoFile* video, const FrameState& frame, cv::Mat& image);
+  void draw(SceneRenderer& renderer, EncodeThread* encoder, const FrameState& frame, cv::Mat& image);
   std::optional<FrameState> next_frame();
   void fail(const std::string& message);
   void throw_if_failed() const;  // with mutex_ held
