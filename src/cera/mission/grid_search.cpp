@@ -158,6 +158,12 @@ void squared_clearance_row(const std::int64_t* g2, int n, double far, double* d,
   }
 }
 
+// The squared clearance of every cell of a grid without an occupied cell: farther than any
+// two cells of the grid are apart.
+double no_obstacle_clearance(const OccupancyGrid& grid) {
+  return 4.0 * (double(grid.width()) * grid.width() + double(grid.height()) * grid.height()) + 1.0;
+}
+
 // Squared distance, in cells, from the centre of every cell of `box` to the nearest occupied
 // cell centre, row-major over the box. Exact for the whole grid when the box holds every
 // occupied cell (evidence_bounds() does). First down the columns: the cells to the nearest
@@ -167,8 +173,7 @@ void squared_clearance_row(const std::int64_t* g2, int n, double far, double* d,
 std::vector<double> squared_distance_to_occupied(const OccupancyGrid& grid, const GridBox& box) {
   const int w = box.width(), h = box.height();
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-  // With no obstacle at all: a "far" farther than any two cells of the grid are apart.
-  const double far = 4.0 * (double(grid.width()) * grid.width() + double(grid.height()) * grid.height()) + 1.0;
+  const double far = no_obstacle_clearance(grid);
   constexpr int kNone = std::numeric_limits<int>::max();
   std::vector<int> column(n);
   std::vector<int> run(static_cast<std::size_t>(w), kNone);  // cells since the last occupied one
@@ -207,6 +212,40 @@ std::vector<double> squared_distance_to_occupied(const OccupancyGrid& grid, cons
 
 GridBox whole(const OccupancyGrid& grid) { return {{0, 0}, {grid.width() - 1, grid.height() - 1}}; }
 
+// The box and `by` more cells on every side, clipped to the grid.
+GridBox grown(const OccupancyGrid& grid, const GridBox& b, int by) {
+  return {{std::max(b.lo.ix - by, 0), std::max(b.lo.iy - by, 0)},
+          {std::min(b.hi.ix + by, grid.width() - 1), std::min(b.hi.iy + by, grid.height() - 1)}};
+}
+
+std::size_t area(const GridBox& b) { return static_cast<std::size_t>(b.width()) * static_cast<std::size_t>(b.height()); }
+
+// min(d, cap) into `out` (the whole grid's, row-major) for the cells of `region`, d the squared
+// distance to the nearest occupied cell of `window` (which holds `region`). Exact for the
+// region's cells when every occupied cell within kClearanceReach of them lies in the window.
+void write_capped(const OccupancyGrid& grid, const GridBox& window, const GridBox& region, std::vector<std::uint8_t>& out) {
+  constexpr double cap = OccupancyGrid::kClearanceCap;
+  const std::vector<double> d = squared_distance_to_occupied(grid, window);
+  for (int y = region.lo.iy; y <= region.hi.iy; ++y) {
+    const double* in = d.data() + static_cast<std::size_t>(y - window.lo.iy) * window.width();
+    std::uint8_t* row = out.data() + static_cast<std::size_t>(y) * grid.width();
+    for (int x = region.lo.ix; x <= region.hi.ix; ++x) {
+      const double v = in[x - window.lo.ix];
+      row[x] = v < cap ? static_cast<std::uint8_t>(v) : OccupancyGrid::kClearanceCap;
+    }
+  }
+}
+
+// Every occupied cell lies in the evidence bounds: farther than the reach from them, every cell
+// is at the cap; within it, a transform over that box alone is exact.
+std::shared_ptr<std::vector<std::uint8_t>> fresh_capped_clearance(const OccupancyGrid& grid) {
+  auto out = std::make_shared<std::vector<std::uint8_t>>(cell_count(grid), OccupancyGrid::kClearanceCap);
+  if (grid.evidence_bounds().empty()) return out;
+  const GridBox near = grown(grid, grid.evidence_bounds(), OccupancyGrid::kClearanceReach);
+  write_capped(grid, near, near, *out);
+  return out;
+}
+
 }  // namespace
 
 std::vector<double> OccupancyGrid::squared_clearance() const {
@@ -214,12 +253,29 @@ std::vector<double> OccupancyGrid::squared_clearance() const {
 }
 
 void OccupancyGrid::keep_clearance() {
-  clearance_ = std::make_shared<const std::vector<double>>(squared_distance_to_occupied(*this, evidence_));
+  static_assert(kClearanceReach * kClearanceReach >= kClearanceCap);
+  if (clearance_ && occupancy_changes_.empty()) return;  // current
+  if (clearance_) {
+    // Values change only within the reach of what changed; they depend on the cells within the
+    // reach of those. Redo that, unless redoing everything near the evidence is less work.
+    const GridBox changed = grown(*this, occupancy_changes_, kClearanceReach);
+    const GridBox window = grown(*this, changed, kClearanceReach);
+    if (area(window) < area(grown(*this, evidence_, kClearanceReach))) {
+      auto next = clearance_.use_count() == 1 ? std::const_pointer_cast<std::vector<std::uint8_t>>(clearance_)
+                                              : std::make_shared<std::vector<std::uint8_t>>(*clearance_);
+      write_capped(*this, window, changed, *next);
+      clearance_ = std::move(next);
+      occupancy_changes_ = {};
+      return;
+    }
+  }
+  clearance_ = fresh_capped_clearance(*this);
+  occupancy_changes_ = {};
 }
 
-std::shared_ptr<const std::vector<double>> OccupancyGrid::known_clearance() const {
-  if (clearance_) return clearance_;
-  return std::make_shared<const std::vector<double>>(squared_distance_to_occupied(*this, evidence_));
+std::shared_ptr<const std::vector<std::uint8_t>> OccupancyGrid::capped_clearance() const {
+  if (clearance_ && occupancy_changes_.empty()) return clearance_;
+  return fresh_capped_clearance(*this);
 }
 
 std::vector<std::uint8_t> traversable_cells(const OccupancyGrid& grid, double radius, bool unknown_is_traversable) {
@@ -243,13 +299,25 @@ std::vector<std::uint8_t> traversable_cells(const OccupancyGrid& grid, double ra
     }
     return mask;
   }
-  // Only known-free cells, all inside the evidence bounds, can be stood on.
+  // Only known-free cells, all inside the evidence bounds, can be stood on. Below the cap (and
+  // the no-obstacle clearance, below it on grids a few cells wide) the capped clearance answers
+  // "farther than the radius" exactly; beyond, the exact transform does.
   const GridBox& box = grid.evidence_bounds();
-  const std::shared_ptr<const std::vector<double>> clearance = grid.known_clearance();
-  const double* d2 = clearance->data();
+  if (r2 < OccupancyGrid::kClearanceCap && r2 < no_obstacle_clearance(grid)) {
+    const std::shared_ptr<const std::vector<std::uint8_t>> clearance = grid.capped_clearance();
+    for (int y = box.lo.iy; y <= box.hi.iy; ++y) {
+      const std::size_t row = static_cast<std::size_t>(y) * w;
+      for (int x = box.lo.ix; x <= box.hi.ix; ++x) {
+        mask[row + x] = grid.is_free({x, y}) && (*clearance)[row + x] > r2 ? 1 : 0;
+      }
+    }
+    return mask;
+  }
+  const std::vector<double> d2 = squared_distance_to_occupied(grid, box);
+  const double* d = d2.data();
   for (int y = box.lo.iy; y <= box.hi.iy; ++y) {
     std::uint8_t* out = mask.data() + static_cast<std::size_t>(y) * w;
-    for (int x = box.lo.ix; x <= box.hi.ix; ++x, ++d2) out[x] = grid.is_free({x, y}) && *d2 > r2 ? 1 : 0;
+    for (int x = box.lo.ix; x <= box.hi.ix; ++x, ++d) out[x] = grid.is_free({x, y}) && *d > r2 ? 1 : 0;
   }
   return mask;
 }

@@ -58,14 +58,24 @@ void OccupancyGrid::add_evidence(GridCell c, float delta) {
   }
   if (!std::isfinite(delta)) throw std::invalid_argument("OccupancyGrid::add_evidence: evidence must be finite");
   float& cell = cells_[index(c)];
+  const bool was_occupied = cell > occupied_log_odds_;
   cell = std::clamp(cell + delta, -clamp_, clamp_);
+  if (clearance_ && was_occupied != (cell > occupied_log_odds_)) mark_occupancy_change(c);
   if (evidence_.empty()) {
     evidence_ = {c, c};
   } else {
     evidence_.lo = {std::min(evidence_.lo.ix, c.ix), std::min(evidence_.lo.iy, c.iy)};
     evidence_.hi = {std::max(evidence_.hi.ix, c.ix), std::max(evidence_.hi.iy, c.iy)};
   }
-  clearance_.reset();  // the occupied cells may have changed
+}
+
+void OccupancyGrid::mark_occupancy_change(GridCell c) {
+  if (occupancy_changes_.empty()) {
+    occupancy_changes_ = {c, c};
+    return;
+  }
+  occupancy_changes_.lo = {std::min(occupancy_changes_.lo.ix, c.ix), std::min(occupancy_changes_.lo.iy, c.iy)};
+  occupancy_changes_.hi = {std::max(occupancy_changes_.hi.ix, c.ix), std::max(occupancy_changes_.hi.iy, c.iy)};
 }
 
 double OccupancyGrid::probability(GridCell c) const {
@@ -95,7 +105,8 @@ void OccupancyGrid::set_thresholds(double free_probability, double occupied_prob
     float* row = cells_.data() + index({0, y});
     for (int x = evidence_.lo.ix; x <= evidence_.hi.ix; ++x) row[x] = std::clamp(row[x], -clamp_, clamp_);
   }
-  clearance_.reset();
+  clearance_.reset();  // any cell may have changed class
+  occupancy_changes_ = {};
 }
 
 OccupancyGrid OccupancyGrid::crop(GridCell lo, GridCell hi) const {
@@ -120,6 +131,16 @@ OccupancyGrid OccupancyGrid::crop(GridCell lo, GridCell hi) const {
               out.cells_.begin() + static_cast<std::ptrdiff_t>(out.index({kept.lo.ix - x0, y - y0})));
   }
   out.evidence_ = {{kept.lo.ix - x0, kept.lo.iy - y0}, {kept.hi.ix - x0, kept.hi.iy - y0}};
+  // A current kept clearance holds for the crop too when every cell with evidence (every
+  // occupied one) is inside it.
+  if (clearance_ && occupancy_changes_.empty() && kept == evidence_) {
+    auto part = std::make_shared<std::vector<std::uint8_t>>(out.cells_.size());
+    for (int y = y0; y <= y1; ++y) {
+      const auto row = clearance_->begin() + static_cast<std::ptrdiff_t>(index({x0, y}));
+      std::copy(row, row + (x1 - x0 + 1), part->begin() + static_cast<std::ptrdiff_t>(out.index({0, y - y0})));
+    }
+    out.clearance_ = std::move(part);
+  }
   return out;
 }
 

@@ -139,6 +139,7 @@ void OccupancyMapper::process(cranium::ProcessorContext& ctx, std::span<const cr
   if (s.last_publish && now - *s.last_publish < config_.publish_period_ms) return;
   s.last_publish = now;
   MapPercept map;
+  s.grid.keep_clearance();  // kept up to date around what changed; the snapshot takes its part
   OccupancyGrid snapshot = s.snapshot();
   snapshot.keep_clearance();  // the novelty detector, the decomposer and models plan on it
   map.grid = std::make_shared<const OccupancyGrid>(std::move(snapshot));  // immutable

@@ -126,6 +126,18 @@ inline std::vector<double> whole_grid_path_distances(const OccupancyGrid& g, con
   return d;
 }
 
+// The capped clearance equals the whole grid's squared clearance `whole`, capped, cell for cell
+// (the cap everywhere when no cell is occupied).
+inline void expect_capped_clearance(const OccupancyGrid& g, const std::vector<double>& whole, const std::string& where) {
+  const std::vector<std::uint8_t> capped = *g.capped_clearance();
+  ASSERT_EQ(capped.size(), whole.size()) << where;
+  const bool occupied = std::find(whole.begin(), whole.end(), 0.0) != whole.end();
+  for (std::size_t i = 0; i < whole.size(); ++i) {
+    const double want = occupied ? std::min(whole[i], double{OccupancyGrid::kClearanceCap}) : OccupancyGrid::kClearanceCap;
+    ASSERT_EQ(static_cast<double>(capped[i]), want) << where << " cell " << i % g.width() << "," << i / g.width();
+  }
+}
+
 inline void expect_same_frontiers(const std::vector<Frontier>& got, const std::vector<Frontier>& want,
                                   const std::string& where) {
   ASSERT_EQ(got.size(), want.size()) << where;

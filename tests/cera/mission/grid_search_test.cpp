@@ -323,15 +323,9 @@ TEST(FindFrontiers, IgnoreTheGridEdgeAndEnclosedSpace) {
 // cells at the planners' radii, frontiers, and path distances from each of a few start cells.
 void expect_whole_grid_results(const OccupancyGrid& g, const std::vector<GridCell>& starts, const std::string& where) {
   const std::vector<double> whole = g.squared_clearance();
-  const GridBox& box = g.evidence_bounds();
-  const std::vector<double> known = *g.known_clearance();
-  ASSERT_EQ(known.size(), static_cast<std::size_t>(box.width()) * box.height()) << where;
-  for (int y = box.lo.iy, k = 0; y <= box.hi.iy; ++y) {
-    for (int x = box.lo.ix; x <= box.hi.ix; ++x, ++k) {
-      ASSERT_EQ(known[static_cast<std::size_t>(k)], whole[at(g, {x, y})]) << where << " cell " << x << "," << y;
-    }
-  }
-  for (double radius : {0.0, 0.1, 0.28, 0.3, 0.38, 0.75}) {
+  test::expect_capped_clearance(g, whole, where);
+  // 1.3 m: beyond the no-obstacle clearance of the smallest crops; 1.7 m: beyond the cap
+  for (double radius : {0.0, 0.1, 0.28, 0.3, 0.38, 0.75, 1.3, 1.7}) {
     for (bool unknown_ok : {false, true}) {
       ASSERT_EQ(traversable_cells(g, radius, unknown_ok), test::whole_grid_traversable(g, whole, radius, unknown_ok))
           << where << " radius " << radius << (unknown_ok ? ", unknown traversable" : "");
@@ -397,6 +391,62 @@ TEST(GridSearches, EqualTheirWholeGridDefinitionsOnEpisodeSnapshots) {
     s.grid.keep_clearance();
     const GridBox& box = s.grid.evidence_bounds();
     expect_whole_grid_results(s.grid, {*robot, {(box.lo.ix + box.hi.ix) / 2, (box.lo.iy + box.hi.iy) / 2}}, file);
+  }
+}
+
+// The kept clearance, updated at the cost of what changed, against a fresh whole-grid transform
+// after each of many rounds of changes: obstacles appearing and vanishing in a small patch (the
+// update redoes only around it), across the grid (it redoes everything), none at all; grids
+// copied on the way (a published snapshot) keep theirs.
+TEST(GridSearches, AKeptClearanceEqualsAFreshOneAfterEveryRoundOfChanges) {
+  cranium::Random rng = cranium::Random(9).stream("kept_clearance_rounds");
+  const auto below = [&](int n) { return static_cast<int>(rng.below(static_cast<std::uint64_t>(n))); };
+  OccupancyGrid g(Vec2{0, 0}, 130, 110, 0.1);
+  for (int y = 5; y < 100; ++y) {
+    for (int x = 10; x < 120; ++x) g.add_evidence({x, y}, below(12) == 0 ? 3.0f : -3.0f);
+  }
+  g.keep_clearance();
+  test::expect_capped_clearance(g, g.squared_clearance(), "start");
+  for (int round = 0; round < 60; ++round) {
+    const OccupancyGrid before = g;
+    const std::vector<std::uint8_t> before_values = *before.capped_clearance();
+    const int kind = below(6);
+    const int changes = kind == 0 ? 0 : kind == 1 ? 40 : 12;
+    const GridCell patch{below(126), below(106)};
+    for (int i = 0; i < changes; ++i) {
+      const GridCell c = kind == 1 ? GridCell{below(130), below(110)} : GridCell{patch.ix + below(5), patch.iy + below(5)};
+      g.add_evidence(c, below(2) == 0 ? 6.0f : -6.0f);
+    }
+    g.keep_clearance();
+    test::expect_capped_clearance(g, g.squared_clearance(), "round " + std::to_string(round));
+    ASSERT_EQ(*before.capped_clearance(), before_values) << "round " << round << ": a copy changed";
+    if (round % 10 == 0) {  // the crop a snapshot is: it carries its part
+      const GridBox& b = g.evidence_bounds();
+      const OccupancyGrid part = g.crop({b.lo.ix - 3, b.lo.iy - 3}, {b.hi.ix + 3, b.hi.iy + 2});
+      test::expect_capped_clearance(part, part.squared_clearance(), "round " + std::to_string(round) + ", cropped");
+    }
+  }
+}
+
+// Each recorded snapshot of the episode, kept, then changed into the next one cell by cell (as
+// the mapper's evidence changes it) and kept again.
+TEST(GridSearches, AKeptClearanceFollowsTheEpisodeFromSnapshotToSnapshot) {
+  const std::vector<std::string> files = test::episode_snapshot_files();
+  test::Snapshot first = test::load_snapshot(files.front());
+  OccupancyGrid g = first.grid;
+  g.keep_clearance();
+  for (std::size_t k = 1; k < files.size(); ++k) {
+    const test::Snapshot next = test::load_snapshot(files[k]);
+    ASSERT_EQ(next.grid.width(), g.width());
+    for (int y = 0; y < g.height(); ++y) {
+      for (int x = 0; x < g.width(); ++x) {
+        const GridCell c{x, y};
+        if (next.grid.log_odds(c) != g.log_odds(c)) g.add_evidence(c, next.grid.log_odds(c) - g.log_odds(c));
+      }
+    }
+    g.keep_clearance();
+    test::expect_capped_clearance(g, g.squared_clearance(), files[k]);
+    ASSERT_EQ(traversable_cells(g, 0.3, false), traversable_cells(next.grid, 0.3, false)) << files[k];
   }
 }
 

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <memory>
 #include <limits>
 #include <stdexcept>
 #include <vector>
@@ -54,46 +56,53 @@ TEST(OccupancyGrid, ACropKeepsTheCellsWhereTheyWereWithTheirEvidenceAndThreshold
   EXPECT_THROW(g.crop({45, 0}, {60, 5}), std::invalid_argument);  // nothing of the grid left
 }
 
-// The known clearance is the whole grid's, cut to the evidence bounds.
-std::vector<double> cut(const std::vector<double>& whole, int width, const GridBox& box) {
-  std::vector<double> out;
-  for (int y = box.lo.iy; y <= box.hi.iy; ++y) {
-    for (int x = box.lo.ix; x <= box.hi.ix; ++x) out.push_back(whole[static_cast<std::size_t>(y) * width + x]);
-  }
+// The capped clearance is the whole grid's squared clearance, capped.
+std::vector<std::uint8_t> capped(const std::vector<double>& whole) {
+  std::vector<std::uint8_t> out;
+  for (const double d : whole) out.push_back(d < 255.0 ? static_cast<std::uint8_t>(d) : std::uint8_t{255});
   return out;
 }
 
-TEST(OccupancyGrid, AKeptClearanceEqualsAFreshOneUntilTheEvidenceChanges) {
-  OccupancyGrid grid(Vec2{0, 0}, 20, 10, 0.1);
+TEST(OccupancyGrid, AKeptClearanceFollowsTheEvidence) {
+  OccupancyGrid grid(Vec2{0, 0}, 60, 10, 0.1);
   grid.add_evidence({5, 5}, 5.0f);  // occupied
   grid.add_evidence({12, 2}, -2.0f);  // free
   const std::vector<double> fresh = grid.squared_clearance();
-  EXPECT_EQ(fresh[5 * 20 + 5], 0.0);
-  EXPECT_EQ(fresh[5 * 20 + 8], 9.0);
-  EXPECT_EQ(fresh[2 * 20 + 9], 9.0 + 16.0);
+  EXPECT_EQ(fresh[5 * 60 + 5], 0.0);
+  EXPECT_EQ(fresh[5 * 60 + 8], 9.0);
+  EXPECT_EQ(fresh[2 * 60 + 9], 9.0 + 16.0);
+  EXPECT_EQ(fresh[5 * 60 + 55], 50.0 * 50.0);
   EXPECT_EQ(grid.evidence_bounds(), (GridBox{{5, 2}, {12, 5}}));
-  EXPECT_EQ(*grid.known_clearance(), cut(fresh, 20, grid.evidence_bounds()));
+  EXPECT_EQ(*grid.capped_clearance(), capped(fresh));
+  EXPECT_EQ((*grid.capped_clearance())[5 * 60 + 55], 255);
 
   grid.keep_clearance();
-  EXPECT_EQ(*grid.known_clearance(), cut(fresh, 20, grid.evidence_bounds()));
-  EXPECT_EQ(grid.known_clearance(), grid.known_clearance());  // kept: the same transform
+  EXPECT_EQ(*grid.capped_clearance(), capped(fresh));
+  EXPECT_EQ(grid.capped_clearance(), grid.capped_clearance());  // kept: the same transform
+  const OccupancyGrid copy = grid;
+  const std::shared_ptr<const std::vector<std::uint8_t>> shared = copy.capped_clearance();
 
-  grid.add_evidence({8, 5}, 5.0f);  // a new obstacle: the kept transform no longer holds
+  grid.add_evidence({8, 5}, 5.0f);   // a new obstacle
+  grid.add_evidence({5, 5}, -9.0f);  // and the old one gone
+  EXPECT_EQ(*grid.capped_clearance(), capped(grid.squared_clearance()));  // not yet kept: fresh
+  grid.keep_clearance();
   const std::vector<double> after = grid.squared_clearance();
-  EXPECT_EQ(after[5 * 20 + 8], 0.0);
-  EXPECT_EQ(*grid.known_clearance(), cut(after, 20, grid.evidence_bounds()));
-  EXPECT_EQ(traversable_cells(grid, 0.15, true)[5 * 20 + 9], 0);  // next to the new obstacle
+  EXPECT_EQ(after[5 * 60 + 8], 0.0);
+  EXPECT_EQ(*grid.capped_clearance(), capped(after));
+  EXPECT_EQ(*shared, capped(fresh));  // the copy (a published snapshot) kept its own
+  EXPECT_EQ(*copy.capped_clearance(), capped(fresh));
+  EXPECT_EQ(traversable_cells(grid, 0.15, true)[5 * 60 + 9], 0);  // next to the new obstacle
 
-  grid.keep_clearance();
   grid.set_thresholds(0.35, 0.999, 8.0f);  // 5.0 log-odds is no longer "occupied"
-  EXPECT_GT((*grid.known_clearance())[3 * 8 + 3], 0.0);  // cell (8, 5) in the bounds' frame
-  EXPECT_GT(grid.squared_clearance()[5 * 20 + 8], 0.0);
+  EXPECT_EQ((*grid.capped_clearance())[5 * 60 + 8], 255);
+  grid.keep_clearance();
+  EXPECT_EQ(*grid.capped_clearance(), capped(grid.squared_clearance()));
 }
 
 TEST(OccupancyGrid, EvidenceBoundsHoldEveryCellWithEvidenceAndFollowACrop) {
   OccupancyGrid grid(Vec2{0, 0}, 30, 20, 0.1);
   EXPECT_TRUE(grid.evidence_bounds().empty());
-  EXPECT_EQ(grid.known_clearance()->size(), 0u);
+  EXPECT_EQ(*grid.capped_clearance(), std::vector<std::uint8_t>(600, 255));
   EXPECT_TRUE(find_frontiers(grid, 1).empty());
   EXPECT_EQ(grid.free_cell_count(), 0u);
   grid.add_evidence({4, 7}, -3.0f);

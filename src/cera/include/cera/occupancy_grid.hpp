@@ -66,12 +66,17 @@ class OccupancyGrid {
   // distance transform traversable_cells thresholds), row-major over the whole grid; farther
   // than any two cells are apart where the grid has no occupied cell. Computed afresh.
   std::vector<double> squared_clearance() const;
-  // The same values for the cells of evidence_bounds() only, row-major over that box: the only
-  // cells that can be free. keep_clearance() computes them once and keeps them with the grid
-  // until the evidence changes: every planner reading one map snapshot then shares one
-  // transform. Without it, known_clearance() computes a fresh one.
+  // The clearance traversable_cells thresholds: min(squared clearance, kClearanceCap) for every
+  // cell, row-major (kClearanceCap everywhere on a grid without an occupied cell). Capped, a cell's value depends only on the cells within kClearanceReach of
+  // it, so keep_clearance() can keep it up to date at the cost of what changed: the first call
+  // computes it, and each later one recomputes only around the cells that became or stopped
+  // being occupied since (or, when that is more, around the evidence bounds). Every planner
+  // reading one map snapshot shares it; a crop that holds the evidence bounds takes its part.
+  // Without a kept, current one, capped_clearance() computes a fresh one.
+  static constexpr std::uint8_t kClearanceCap = 255;
+  static constexpr int kClearanceReach = 16;  // cells; kClearanceReach^2 >= kClearanceCap
   void keep_clearance();
-  std::shared_ptr<const std::vector<double>> known_clearance() const;
+  std::shared_ptr<const std::vector<std::uint8_t>> capped_clearance() const;
 
   // The cells [lo, hi] (inclusive, clipped to the grid) as a grid of their own, with the same
   // resolution and thresholds: a point maps to the same place in both. Throws if the clipped
@@ -87,9 +92,13 @@ class OccupancyGrid {
   float free_log_odds_;
   float occupied_log_odds_;
   float clamp_;
+  void mark_occupancy_change(GridCell c);
+
   std::vector<float> cells_;
   GridBox evidence_;
-  std::shared_ptr<const std::vector<double>> clearance_;  // kept by keep_clearance(), else empty
+  // Kept by keep_clearance(), else empty; a snapshot shares it, so it is copied before it changes.
+  std::shared_ptr<const std::vector<std::uint8_t>> clearance_;
+  GridBox occupancy_changes_;  // cells that became or stopped being occupied since it was kept
 };
 
 // Which cells a robot of the given radius can stand on: known-free and farther than `radius`
