@@ -10,6 +10,12 @@
 // is a FIFO of the items that arrived in order (not before the last such one), which is the
 // commit order read by a cursor that passes the others, and a LazyHeap of the others. So an
 // insert touches neither order in the common case, and an erase only the commit orders.
+//
+// The competition asks each cycle for the highest keys among the competing types. The store
+// keeps the best kTop of them as items come and go (a newcomer enters when it beats the last;
+// one that leaves is taken out), and scans every item only when the set can no longer answer
+// (more left it than remain, or a context command changed every key): at most one scan per
+// competition, as before, and in steady state none.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -24,30 +30,35 @@
 namespace cranium::detail {
 
 // The part of an item's index that a context command reads first, copied next to the other
-// items' so that a recompute does not chase a pointer per item.
-struct Place {
-  std::array<Referent, ContextIndex::kMaxReferents> referents{};
-  std::uint8_t count = 0;
+// items' so that a recompute does not chase a pointer per item: one cache line, with room for
+// two referents (an item with more is read from its index).
+struct alignas(64) Place {
+  static constexpr std::size_t kInline = 2;
   TimeMs time = 0;
-  std::span<const Referent> span() const { return {referents.data(), count}; }
+  std::uint8_t count = 0;
+  std::array<Referent, kInline> referents{};
 };
 
-struct StoredItem {
+// A recompute reads and writes only the first cache line of a slot (a recompute of many items
+// is bound by memory traffic).
+struct alignas(64) StoredItem {
   ItemPtr item;                  // empty when the slot is free
   double salience = 0.0;         // the item's, kept here for recomputes
   double base = 0.0;             // activation at age 0 under the context in force
   double growth = 1.0;           // see activation.hpp
   double key = 0.0;              // base * growth: the order of activations at any instant
-  TimeMs created_ms = 0;         // the item's, kept here so that reads need not follow item
-  TimeMs expires_ms = 0;
   std::uint64_t sequence = 0;
-  std::uint32_t type_index = 0;
   std::uint32_t generation = 0;  // changes when the slot is freed, so stale references miss
-  std::uint32_t all_position = 0;
-  std::uint32_t type_position = 0;
   bool won = false;              // has won the competition at least once
+  bool in_top = false;           // in the store's set of best competing items
   bool activation_fifo = false;  // in the activation order's FIFO (else in its heap)
   bool expiry_fifo = false;      // in the expiry order's FIFO (else in its heap)
+  // the second line
+  TimeMs created_ms = 0;         // the item's, kept here so that reads need not follow item
+  TimeMs expires_ms = 0;
+  std::uint32_t type_index = 0;
+  std::uint32_t all_position = 0;
+  std::uint32_t type_position = 0;  // in its type's commit order, if that is kept
 };
 
 // A reference that stays safe after its item is gone (get() then returns nullptr).
@@ -58,12 +69,14 @@ struct ItemRef {
 
 class ItemStore {
  public:
-  explicit ItemStore(std::size_t type_count) : by_type_(type_count) {}
+  // competes[t]: whether items of type t take part in the competition
+  explicit ItemStore(std::vector<bool> competes)
+      : by_type_(competes.size()), type_kept_(competes.size(), 0), competes_(std::move(competes)) {}
 
   // Makes the slots of a workspace of this capacity up front (it holds one more item for a
   // moment before evicting), so that slots are never moved and a commit, under the
   // workspace's lock, never waits for fresh memory (a page fault there stalls every worker).
-  // Slots cost sizeof(StoredItem) + sizeof(Place), about 200 bytes each. Past kMaxReserved
+  // Slots cost sizeof(StoredItem) + sizeof(Place), 192 bytes each. Past kMaxReserved
   // items the store grows as it goes. Scans stop at the highest slot ever used.
   void reserve_for_capacity(std::size_t capacity);
   static constexpr std::size_t kMaxReserved = std::size_t{1} << 17;
@@ -94,8 +107,8 @@ class ItemStore {
     return find_expired(now);
   }
 
-  // set(StoredItem&, const Place&) gives every item a new base and growth; then the items
-  // are re-ordered by activation.
+  // set(StoredItem&, std::span<const Referent>, TimeMs index_time) gives every item a new base
+  // and growth; then the items are re-ordered by activation.
   template <class Set>
   void rekey(Set&& set) {
     // every item goes to the heap; the FIFO starts again empty
@@ -104,7 +117,11 @@ class ItemStore {
       for (std::uint32_t slot = 0; slot < used_; ++slot) {
         StoredItem& s = slots_[slot];
         if (!s.item) continue;
-        set(s, places_[slot]);
+        const Place& place = places_[slot];
+        const std::span<const Referent> referents =
+            place.count <= Place::kInline ? std::span<const Referent>(place.referents.data(), place.count)
+                                          : s.item->index.referents();
+        set(s, referents, place.time);
         s.key = s.base * s.growth;
         s.activation_fifo = false;
         ranked.push_back({s.key, s.sequence, slot, s.generation});
@@ -112,22 +129,36 @@ class ItemStore {
     });
     activation_fifo_.clear();
     all_.skip_all(kActivationCursor);
+    for (const Best& b : top_) slots_[b.slot].in_top = false;  // every key has changed
+    top_.clear();
+    top_valid_ = false;
+  }
+
+  // f(slot) for the k competing items with the highest keys (ties: the oldest first), best
+  // first; fewer when fewer compete.
+  template <class F>
+  void best(std::size_t k, F&& f) {
+    if (k == 0) return;
+    if (k > kTop) {
+      scan_best(k, wide_);
+      for (const Best& b : wide_) f(b.slot);
+      return;
+    }
+    if (!top_valid_ || (top_.size() < k && competing_ > top_.size())) rebuild_top();
+    for (std::size_t i = 0; i < k && i < top_.size(); ++i) f(top_[i].slot);
   }
 
   template <class F>
   void newest_first(F&& f) const { all_.newest_first(f); }
   template <class F>
   void oldest_first(F&& f) const { all_.oldest_first(f); }
+  // A type's own commit order is kept from the first read of the type on (most types of a busy
+  // workspace are never read by type: keeping their orders would cost every commit and every
+  // drop a visit to one more list). Logically const: the caller holds the workspace's lock.
   template <class F>
   void newest_first_of_type(std::uint32_t type_index, F&& f) const {
+    if (!type_kept_[type_index]) const_cast<ItemStore*>(this)->keep_type(type_index);
     by_type_[type_index].newest_first(f);
-  }
-  // f(slot) for each live slot, in slot order (the cheapest walk, for scans).
-  template <class F>
-  void each(F&& f) const {
-    for (std::uint32_t i = 0; i < used_; ++i) {
-      if (slots_[i].item) f(i);
-    }
   }
 
  private:
@@ -193,18 +224,43 @@ class ItemStore {
   void sweep(std::size_t bound);
   std::optional<std::uint32_t> find_expired(TimeMs now);
 
+  // the best competing items
+  static constexpr std::size_t kTop = 64;
+  struct Best {
+    double key;
+    std::uint64_t sequence;
+    std::uint32_t slot;
+    bool operator<(const Best& o) const {  // comes first
+      return key > o.key || (key == o.key && sequence < o.sequence);
+    }
+  };
+  void top_insert(std::uint32_t slot);
+  void top_erase(std::uint32_t slot);
+  // the best k competing items, best first, into `out` (one pass over the slots)
+  void scan_best(std::size_t k, std::vector<Best>& out) const;
+  void rebuild_top();
+  void keep_type(std::uint32_t type_index);
+
   std::vector<StoredItem> slots_;  // made up front, see reserve_for_capacity()
   std::vector<Place> places_;      // by slot
   std::uint32_t used_ = 0;         // slots at and past it have never held an item
   std::vector<std::uint32_t> free_;
   std::size_t size_ = 0;
   CommitOrder all_;
-  std::vector<CommitOrder> by_type_;
+  std::vector<CommitOrder> by_type_;      // of the kept types
+  std::vector<std::uint8_t> type_kept_;  // by type index
   Fifo<Ranked> activation_fifo_;
   LazyHeap<Ranked> activation_heap_;
   Fifo<Expiring> expiry_fifo_;
   LazyHeap<Expiring> expiry_heap_;
   TimeMs no_expiry_before_ = 0;  // a lower bound of the live items' expiry times
+  const std::vector<bool> competes_;  // by type index
+  std::size_t competing_ = 0;         // live items of competing types
+  // while valid, the best top_.size() competing items (best first): every other one comes
+  // after top_.back()
+  std::vector<Best> top_;
+  bool top_valid_ = false;  // kept only once the competition has asked
+  std::vector<Best> wide_;  // scan_best's answer for k > kTop
 };
 
 }  // namespace cranium::detail

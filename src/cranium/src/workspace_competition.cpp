@@ -11,26 +11,61 @@
 
 namespace cranium::detail {
 
+namespace {
+// The competition record lists each type's best two, more only to reach every winner of the
+// type: the best winners_per_cycle of every type made the record a sixth of the compressed
+// trace (the activations, new digits every cycle, are most of its compressed bytes).
+constexpr std::size_t kListedPerType = 2;
+}  // namespace
+
 std::vector<ItemView> WorkspaceCore::compete_locked(TimeMs now, Effects& fx) {
   std::vector<ItemView> winners;
   std::vector<std::uint32_t> winner_slots;
   const std::size_t k = params_.winners_per_cycle;
+  const bool record = trace_.wants(kTraceCompetition);
+  std::vector<TypeCandidates>& by_type = best_by_type_;  // kept to reuse its storage
+  if (record) {
+    by_type.resize(types_.size());
+    for (TypeCandidates& t : by_type) {
+      t.best.clear();
+      t.count = 0;
+    }
+  }
   if (k > 0 && store_.size() > 0) {
-    // the order of keys is the order of activations, so no activation is computed here; k is
-    // small, so the best k so far are kept sorted in a short vector that is rarely touched
-    const auto before = [](const Candidate& a, const Candidate& b) {
-      return a.key > b.key || (a.key == b.key && a.sequence < b.sequence);
-    };
+    // the order of keys is the order of activations, so no activation is computed here; the
+    // store keeps the best competing items as they come and go
     std::vector<Candidate>& best = best_candidates_;
     best.clear();
-    store_.each([&](std::uint32_t slot) {
-      const StoredItem& s = store_.at(slot);
-      if (!types_[s.type_index].competes) return;
-      const Candidate c{s.key, s.sequence, slot};
-      if (best.size() == k && !before(c, best.back())) return;
-      if (best.size() == k) best.pop_back();
-      best.insert(std::upper_bound(best.begin(), best.end(), c, before), c);
-    });
+    if (!record) {
+      store_.best(k, [&](std::uint32_t slot) {
+        const StoredItem& s = store_.at(slot);
+        best.push_back(Candidate{s.key, s.sequence, slot});
+      });
+    } else {
+      // the competition record: the best of each competing type, and how many there were
+      // (a scan of every item, which only a recording competition pays)
+      const auto before = [](const Candidate& a, const Candidate& b) {
+        return a.key > b.key || (a.key == b.key && a.sequence < b.sequence);
+      };
+      const auto keep_best = [&](std::vector<Candidate>& list, std::size_t n, const Candidate& c) {
+        if (list.size() == n && !before(c, list.back())) return;
+        if (list.size() == n) list.pop_back();
+        list.insert(std::upper_bound(list.begin(), list.end(), c, before), c);
+      };
+      const std::size_t per_type = std::max(k, kListedPerType);
+      store_.each([&](std::uint32_t slot) {
+        const StoredItem& s = store_.at(slot);
+        if (!types_[s.type_index].competes) return;
+        const Candidate c{s.key, s.sequence, slot};
+        TypeCandidates& t = by_type[s.type_index];
+        ++t.count;
+        if (t.best.size() < per_type || before(c, t.best.back())) keep_best(t.best, per_type, c);
+      });
+      // the best k overall are among the best per_type >= k of each type
+      for (const TypeCandidates& t : by_type) {
+        for (const Candidate& c : t.best) keep_best(best, k, c);
+      }
+    }
     for (const Candidate& c : best) {
       const StoredItem& s = store_.at(c.slot);
       const double a = activation_locked(s, now);
@@ -48,6 +83,8 @@ std::vector<ItemView> WorkspaceCore::compete_locked(TimeMs now, Effects& fx) {
     for (const std::uint32_t link : types_[s.type_index].winner_links) forward_locked(link, s, fx);
   }
 
+  if (record) trace_competition_locked(now, winners);
+
   std::vector<ItemId> ids;
   for (const ItemView& w : winners) ids.push_back(w->id);
   std::sort(ids.begin(), ids.end());
@@ -56,6 +93,28 @@ std::vector<ItemView> WorkspaceCore::compete_locked(TimeMs now, Effects& fx) {
     last_winners_ = std::move(ids);
   }
   return winners;
+}
+
+void WorkspaceCore::trace_competition_locked(TimeMs now, std::span<const ItemView> winners) {
+  std::vector<CompetingType> types;
+  std::vector<std::pair<ItemId, double>> best;  // every type's, one after another
+  std::vector<std::size_t> listed(best_by_type_.size(), 0);
+  for (std::uint32_t t = 0; t < best_by_type_.size(); ++t) {
+    const TypeCandidates& c = best_by_type_[t];
+    const auto won = std::count_if(winners.begin(), winners.end(), [&](const ItemView& w) { return w->type == types_[t].type; });
+    listed[t] = std::min(c.best.size(), std::max(kListedPerType, static_cast<std::size_t>(won)));
+    for (std::size_t i = 0; i < listed[t]; ++i) {
+      const StoredItem& s = store_.at(c.best[i].slot);
+      best.emplace_back(s.item->id, activation_locked(s, now));
+    }
+  }
+  std::size_t first = 0;
+  for (std::uint32_t t = 0; t < best_by_type_.size(); ++t) {
+    if (best_by_type_[t].count == 0) continue;
+    types.push_back({types_[t].type->name, best_by_type_[t].count, std::span(best).subspan(first, listed[t])});
+    first += listed[t];
+  }
+  trace_.competition(params_.item_threshold, context_, winners, types);
 }
 
 void WorkspaceCore::forward_locked(std::uint32_t link, const StoredItem& s, Effects& fx) {
