@@ -7,7 +7,6 @@
 
 #include "experiments/cli.hpp"
 #include "experiments/episode.hpp"
-#include "cli_run.hpp"
 #include "experiments_test_support.hpp"
 
 namespace experiments {

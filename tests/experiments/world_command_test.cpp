@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include "experiments/cli.hpp"
-#include "cli_run.hpp"
 #include "experiments_test_support.hpp"
 #include "robots/map_world.hpp"
 
