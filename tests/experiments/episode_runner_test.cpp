@@ -238,7 +238,8 @@ TEST(LockstepEpisode, AGeneratedWorldIsMadeFromItsSettingsAndWrittenIntoTheFolde
   const EpisodeResult r = run_short(dir.path(), generated);
   EXPECT_EQ(r.status, EpisodeStatus::completed);
   EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"building.png", "building.yaml", "coverage.csv", "coverage.png",
-                                                            "map.png", "metrics.json", "scenario.xml", "trace.jsonl"}));
+                                                            "map.png", "metrics.json", "scenario.xml", "trace.index.json",
+                                                            "trace.jsonl.zst"}));
   const nlohmann::json m = metrics_of(dir.path());
   EXPECT_EQ(m["world"], "building");
 
