@@ -160,13 +160,6 @@ class ItemStore {
     if (!type_kept_[type_index]) const_cast<ItemStore*>(this)->keep_type(type_index);
     by_type_[type_index].newest_first(f);
   }
-  // f(slot) for each live slot, in slot order (the cheapest walk, for scans).
-  template <class F>
-  void each(F&& f) const {
-    for (std::uint32_t i = 0; i < used_; ++i) {
-      if (slots_[i].item) f(i);
-    }
-  }
 
  private:
   struct Ranked {
