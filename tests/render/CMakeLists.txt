@@ -20,3 +20,9 @@ cera_add_gtest(NAME render_gl_tests
   LABELS render threaded)
 add_dependencies(render_gl_tests render_video_module)  # every test here records through it
 target_compile_definitions(render_gl_tests PRIVATE CERA_RENDER_VIDEO_MODULE_FILE="$<TARGET_FILE:render_video_module>")
+
+# the encoder thread alone, linked with the video backend (no GL: no context is made)
+cera_add_gtest(NAME render_encode_tests
+  SOURCES sanitizer_suppressions.cpp encode_thread_test.cpp
+  LIBS render_video cera_test_support opencv_core opencv_videoio
+  LABELS render threaded)
