@@ -2,6 +2,7 @@
 # The threaded ones also carry "threaded" (run them under -DCERA_SANITIZER=thread too).
 cera_add_gtest(NAME robots_test
   SOURCES
+    building_generator_test.cpp
     bumper_array_test.cpp
     ground_truth_test.cpp
     map_world_test.cpp
@@ -14,6 +15,7 @@ cera_add_gtest(NAME robots_test
     simulation_test.cpp
     sonar_array_test.cpp
     surface_normal_test.cpp
+    wall_pool_test.cpp
     world_test.cpp
   LIBS robots
   LABELS robots)

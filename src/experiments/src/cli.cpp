@@ -10,6 +10,7 @@
 #include "experiments/sweep.hpp"
 #include "sweep_command.hpp"
 #include "trace_commands.hpp"
+#include "world_command.hpp"
 #include "scenario_values.hpp"
 
 namespace experiments {
@@ -32,6 +33,7 @@ const char* const kUsage =
     "                [--set PATH=VALUE]...\n"
     "       cera trace DIR --at T | --why ID | --type TYPE [--from T0] [--to T1]\n"
     "       cera export DIR --mcap OUT.mcap\n"
+    "       cera world generate OUT.yaml [--width-m W] [--height-m H] [--seed N] [--speckle P]\n"
     "       cera models\n"
     "       cera help\n";
 
@@ -71,6 +73,8 @@ std::string help_text() {
           "item ID down to raw sensor items; --type TYPE the lines of that event or item type (JSON lines),\n"
           "between --from T0 and --to T1. cera export: the trace as an MCAP file (Foxglove, Lichtblick).\n"
           "Exit codes of trace and export: 0, 2 bad input (a missing or truncated trace or index).\n"
+          "cera world generate: writes a seeded building, OUT.yaml and OUT.png, that <world map=...> loads\n"
+          "(defaults: 20 m x 15 m, seed 1, speckle 0; speckle P in [0, 1] adds specks, ragged walls, gaps).\n"
           "cera models: lists the cognitive models.\n";
   return text;
 }
@@ -101,7 +105,7 @@ void crash_if_asked(const Scenario& scenario) {
 
 CommandLine parse_command_line(const std::vector<std::string>& args) {
   CommandLine c;
-  if (args.empty()) throw UsageError("no command given (expected run, sweep, compare, trace, export, models or help)");
+  if (args.empty()) throw UsageError("no command given (expected run, sweep, compare, trace, export, world, models or help)");
   const std::string& command = args[0];
   if (command == "help" || command == "--help" || command == "-h") return c;
   if (command == "models") {
@@ -116,7 +120,7 @@ CommandLine parse_command_line(const std::vector<std::string>& args) {
   } else if (command == "compare") {
     c.command = CommandLine::Command::compare;
   } else {
-    throw UsageError("unknown command '" + command + "' (expected run, sweep, compare, trace, export, models or help)");
+    throw UsageError("unknown command '" + command + "' (expected run, sweep, compare, trace, export, world, models or help)");
   }
   const bool run = c.command == CommandLine::Command::run;
   const bool sweep = c.command == CommandLine::Command::sweep;
@@ -266,6 +270,7 @@ Scenario scenario_for(const CommandLine& command, const cera::ModelRegistry& mod
 }
 
 int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, const std::atomic<bool>* stop) {
+  if (!args.empty() && args[0] == "world") return detail::run_world_command(args, out, err);
   if (!args.empty() && (args[0] == "trace" || args[0] == "export")) {  // their own arguments
     const std::vector<std::string> rest(args.begin() + 1, args.end());
     return args[0] == "trace" ? detail::run_trace_command(rest, out, err) : detail::run_export_command(rest, out, err);
