@@ -23,6 +23,7 @@ std::string usage_error(const std::vector<std::string>& args) {
 }
 
 using testing::CliRun;
+
 CliRun run(const std::vector<std::string>& args) { return testing::run_cli_captured(args); }
 
 TEST(CommandLine, RunWithoutAScenarioUsesTheDefaultOne) {
@@ -65,8 +66,8 @@ TEST(CommandLine, ABuiltInScenarioCanBeNamed) {
 }
 
 TEST(CommandLine, BadUsageIsAOneLineError) {
-  EXPECT_EQ(usage_error({}), "no command given (expected run, sweep, compare, trace, export, report, models or help)");
-  EXPECT_EQ(usage_error({"fly"}), "unknown command 'fly' (expected run, sweep, compare, trace, export, report, models or help)");
+  EXPECT_EQ(usage_error({}), "no command given (expected run, sweep, compare, trace, export, report, world, models or help)");
+  EXPECT_EQ(usage_error({"fly"}), "unknown command 'fly' (expected run, sweep, compare, trace, export, report, world, models or help)");
   EXPECT_EQ(usage_error({"run", "--seed"}), "--seed: expected a value");
   EXPECT_EQ(usage_error({"run", "--speed", "3"}), "run: unknown option '--speed'");
   EXPECT_EQ(usage_error({"run", "a.xml", "b.xml"}), "run: more than one scenario given ('a.xml', 'b.xml')");

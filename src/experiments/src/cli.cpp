@@ -12,6 +12,7 @@
 #include "report_command.hpp"
 #include "sweep_command.hpp"
 #include "trace_commands.hpp"
+#include "world_command.hpp"
 #include "scenario_values.hpp"
 
 namespace experiments {
@@ -24,15 +25,18 @@ constexpr int kFailed = 3;
 const char* const kUsage =
     "usage: cera run [SCENARIO] [--out DIR] [--seed N] [--duration S] [--model NAME]\n"
     "                [--mode lockstep|fast|realtime] [--workers N] [--trace LEVEL] [--no-video]\n"
-    "                [--no-report] [--set PATH=VALUE]...\n"
+    "                [--random-start] [--no-report]\n"
+    "                [--set PATH=VALUE]...\n"
     "       cera sweep SWEEP.xml [--out DIR] [-j N] [--shard K/N] [--resume]\n"
     "       cera sweep --merge DIR\n"
     "       cera compare [SCENARIO] [--models A,B,...] [--seeds LIST] [--out DIR] [-j N]\n"
     "                [--duration S] [--mode M] [--workers N] [--trace LEVEL] [--no-video]\n"
+    "                [--random-start]\n"
     "                [--set PATH=VALUE]...\n"
     "       cera trace DIR --at T | --why ID | --type TYPE [--from T0] [--to T1]\n"
     "       cera export DIR --mcap OUT.mcap\n"
     "       cera report DIR\n"
+    "       cera world generate OUT.yaml [--width-m W] [--height-m H] [--seed N] [--speckle P]\n"
     "       cera models\n"
     "       cera help\n";
 
@@ -78,6 +82,8 @@ std::string help_text() {
           "signals, context commands), each workspace's competition, the explicit content, the model's output\n"
           "and provenance trees; for a sweep or comparison folder, its tables, plots and links to each episode's\n"
           "report. Episodes, sweeps and comparisons write it themselves. Exit codes: 0, 2 bad input, 3 unwritable.\n"
+          "cera world generate: writes a seeded building, OUT.yaml and OUT.png, that <world map=...> loads\n"
+          "(defaults: 20 m x 15 m, seed 1, speckle 0; speckle P in [0, 1] adds specks, ragged walls, gaps).\n"
           "cera models: lists the cognitive models.\n";
   return text;
 }
@@ -124,7 +130,7 @@ void report(const EpisodeResult& r, std::ostream& out, std::ostream& err) {
 
 CommandLine parse_command_line(const std::vector<std::string>& args) {
   CommandLine c;
-  if (args.empty()) throw UsageError("no command given (expected run, sweep, compare, trace, export, report, models or help)");
+  if (args.empty()) throw UsageError("no command given (expected run, sweep, compare, trace, export, report, world, models or help)");
   const std::string& command = args[0];
   if (command == "help" || command == "--help" || command == "-h") return c;
   if (command == "models") {
@@ -139,7 +145,7 @@ CommandLine parse_command_line(const std::vector<std::string>& args) {
   } else if (command == "compare") {
     c.command = CommandLine::Command::compare;
   } else {
-    throw UsageError("unknown command '" + command + "' (expected run, sweep, compare, trace, export, report, models or help)");
+    throw UsageError("unknown command '" + command + "' (expected run, sweep, compare, trace, export, report, world, models or help)");
   }
   const bool run = c.command == CommandLine::Command::run;
   const bool sweep = c.command == CommandLine::Command::sweep;
@@ -235,6 +241,12 @@ CommandLine parse_command_line(const std::vector<std::string>& args) {
       c.overrides.push_back({"video.enabled", "false", "--no-video"});
       continue;
     }
+    if (flag == "--random-start") {
+      if (sweep) throw unknown();
+      if (inline_value) throw UsageError("--random-start takes no value");
+      c.overrides.push_back({"start.random", "true", "--random-start"});
+      continue;
+    }
     if (flag == "--set") {
       if (sweep) throw unknown();
       const std::string assignment = value();
@@ -292,6 +304,7 @@ Scenario scenario_for(const CommandLine& command, const cera::ModelRegistry& mod
 
 int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, const std::atomic<bool>* stop,
             const std::atomic<bool>* hurry) {
+  if (!args.empty() && args[0] == "world") return detail::run_world_command(args, out, err);
   if (!args.empty() && (args[0] == "trace" || args[0] == "export" || args[0] == "report")) {  // their own arguments
     const std::vector<std::string> rest(args.begin() + 1, args.end());
     if (args[0] == "report") return detail::run_report_command(rest, out, err);

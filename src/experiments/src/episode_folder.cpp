@@ -117,8 +117,9 @@ void write_marker(int fd, const std::filesystem::path& dir) {
 
 const std::vector<std::string>& episode_outputs() {
   static const std::vector<std::string> names = {"metrics.json", "scenario.xml", "trace.jsonl", "trace.jsonl.zst",
-                                                 "trace.index.json", "coverage.csv", "map.png", "coverage.png",
-                                                 "video.mp4", "report.html"};
+                                                 "trace.index.json", "coverage.csv", "map.png", "map_error.png",
+                                                 "coverage.png", "video.mp4", "report.html", "building.yaml",
+                                                 "building.png"};
   return names;
 }
 

@@ -59,6 +59,15 @@ robots::LoopConfig loop_config(const Scenario& s, int steps_per_cycle) {
   return robots::LoopConfig{s.mode, steps_per_cycle, s.duration_s, s.realtime_factor};
 }
 
+// map_error.png's banner: accuracy and the two kinds of error, in words.
+std::string map_error_banner(const MapQuality& q) {
+  char text[160];
+  std::snprintf(text, sizeof text, "right (green)  false free (red) %.2f m2  false occupied (blue) %.2f m2  accuracy %s",
+                q.false_free_m2, q.false_occupied_m2,
+                q.accuracy ? (detail::format_number(std::round(*q.accuracy * 1000.0) / 10.0) + " %").c_str() : "n/a");
+  return text;
+}
+
 // A map of unknown cells for map.png when the robot never published one.
 render::MapGrid unknown_map() {
   render::MapGrid g;
@@ -82,8 +91,10 @@ class Episode {
         loop_(sim_, loop_config(s_, setup.steps_per_cycle)),
         trace_(dir_, s_.trace, s_.trace_format, s_.expectations),
         coverage_(setup.ground_truth, *s_.start),
+        map_quality_(std::move(setup.fine_ground_truth), *s_.start),
         video_(setup.world, s_, dir_ / "video.mp4"),
         last_pose_(*s_.start),
+        odometry_error_(*s_.start),
         watchdog_(std::chrono::milliseconds(s_.watchdog_ms), [this](TimeMs at) { on_hang(at); }) {}
 
   EpisodeResult run() {
@@ -119,6 +130,8 @@ class Episode {
     contacts_.observe(step_start_ms_, v.bumper_pressed);  // the panels as sensed when the step began
     step_start_ms_ = v.time_ms;
     path_length_m_ += std::hypot(v.pose.x - last_pose_.x, v.pose.y - last_pose_.y);
+    // the odometry was read when the step began, where the robot was before it
+    if (v.odometry.time_ms >= 0) odometry_error_.observe({v.odometry.x, v.odometry.y, v.odometry.theta}, last_pose_);
     last_pose_ = v.pose;
     trace_.ground_truth(v.time_ms, v.pose);
     video_.on_step(v);
@@ -263,7 +276,7 @@ class Episode {
     m.scenario = s_.name;
     m.seed = s_.seed;
     m.model = s_.model;
-    m.world = s_.world_file.stem().string();
+    m.world = s_.world_format == WorldFormat::generated ? "building" : s_.world_file.stem().string();
     m.mode = to_string(s_.mode);
     m.workers = s_.workers;
     m.sim_time_s = static_cast<double>(r.end_ms) / 1000.0;
@@ -274,13 +287,17 @@ class Episode {
     // before the first cycle ended nothing was mapped: a cycle that hung (or failed) then leaves none
     if (samples_.empty()) samples_.push_back({0.0, 0.0});
     m.coverage_final = samples_.back().coverage;
+    std::vector<MapCellVerdict> verdicts;
+    if (latest_snapshot_ && latest_snapshot_->map) m.map = map_quality_.measure(*latest_snapshot_->map, &verdicts);
+    m.odometry_error_final_m = odometry_error_.final_m();
+    m.odometry_error_max_m = odometry_error_.max_m();
     for (double fraction : kCoverageMilestones) m.time_to_coverage_s.emplace_back(fraction, time_to_coverage(samples_, fraction));
     m.path_length_m = path_length_m_;
     m.bumper_events = contacts_.count();
     m.bump_max_duration_s = static_cast<double>(contacts_.max_duration_ms()) / 1000.0;
     const ReflexLatencies latencies = reflex_latencies(reflexes_, contacts_.press_times());
     m.reflex_latency = summarize_latencies(latencies.bump_ms);
-    m.other_reflexes = latencies.other_stimuli;
+    m.avoidance_latency = summarize_latencies(latencies.avoidance_ms);
     m.warnings = setup_.world.load_warnings();
     m.warnings.insert(m.warnings.end(), r.warnings.begin(), r.warnings.end());
 
@@ -302,6 +319,7 @@ class Episode {
     }
     write_output(dir_ / "coverage.csv", [&] { write_coverage_csv(); });
     write_output(dir_ / "map.png", [&] { write_map_png(m.coverage_final); });
+    write_output(dir_ / "map_error.png", [&] { write_map_error_png(m, verdicts); });
     write_output(dir_ / "coverage.png", [&] { write_coverage_png(); });
     m.video = video_.finish(options_.hurry && options_.hurry->load());
 
@@ -360,6 +378,20 @@ class Episode {
     commit_file(dir_ / "map.png");
   }
 
+  void write_map_error_png(const EpisodeMetrics& m, const std::vector<MapCellVerdict>& verdicts) const {
+    render::MapErrorGrid errors;
+    if (latest_snapshot_ && latest_snapshot_->map && !verdicts.empty()) {
+      errors = detail::map_error_grid(*latest_snapshot_->map, verdicts, path_);
+    } else {  // no map: all unknown, the size map.png gives an unknown map
+      const render::MapGrid unknown = unknown_map();
+      errors.width = unknown.width;
+      errors.height = unknown.height;
+      errors.cells.assign(static_cast<std::size_t>(errors.width) * errors.height, render::MapErrorCell::unknown);
+    }
+    render::write_map_error_png(temporary_path(dir_ / "map_error.png"), errors, map_error_banner(m.map));
+    commit_file(dir_ / "map_error.png");
+  }
+
   void write_coverage_png() const {
     std::vector<render::CoverageSample> samples;
     for (const CoverageSample& s : samples_) samples.push_back({s.time_s, s.coverage});
@@ -378,6 +410,7 @@ class Episode {
   robots::PhysicsLoop loop_;
   detail::EpisodeTrace trace_;          // outlives the agent, which writes to it
   CoverageMeter coverage_;
+  MapQualityMeter map_quality_;
   detail::EpisodeVideo video_;
   std::unique_ptr<cera::CeraAgent> agent_;
 
@@ -387,6 +420,7 @@ class Episode {
   TimeMs step_start_ms_ = 0;
   robots::Pose2D last_pose_;
   double path_length_m_ = 0.0;
+  OdometryError odometry_error_;
   std::uint64_t steps_ = 0;
   std::vector<robots::ReflexLatency> reflexes_;
 
@@ -447,6 +481,7 @@ EpisodeResult run_episode(const Scenario& scenario, const EpisodeOptions& option
   const detail::EpisodeFolder folder = detail::EpisodeFolder::claim(options.out_dir);  // held to the end
   prepare_folder(options.out_dir);
   write_file_atomically(options.out_dir / "scenario.xml", to_xml(setup.scenario));
+  if (setup.building) robots::write_building(*setup.building, setup.scenario.building, options.out_dir / "building.yaml");
   Episode episode(setup, options, started);
   return episode.run();
 }

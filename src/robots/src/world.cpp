@@ -11,27 +11,17 @@
 
 #include "geom_footprint.hpp"
 #include "mujoco_handlers.hpp"
+#include "mujoco_ptr.hpp"
 #include "robot_model.hpp"
 #include "robots/errors.hpp"
 #include "robots/input_file.hpp"
+#include "wall_pool.hpp"
 
 namespace robots {
 namespace {
 
-struct ModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
-};
-struct DataDeleter {
-  void operator()(mjData* d) const { mj_deleteData(d); }
-};
-struct VfsDeleter {
-  void operator()(mjVFS* vfs) const {
-    mj_deleteVFS(vfs);
-    delete vfs;
-  }
-};
-using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
-using DataPtr = std::unique_ptr<mjData, DataDeleter>;
+using detail::DataPtr;
+using detail::ModelPtr;
 
 struct Loaded {
   mjModel* model = nullptr;
@@ -58,7 +48,7 @@ Loaded load_xml(const char* file, const mjVFS* vfs, const std::string& name) {
 
 // Loads MJCF text from memory: a one-file virtual file system.
 Loaded load_xml_text(std::string_view xml, const std::string& file_name, const std::string& name) {
-  std::unique_ptr<mjVFS, VfsDeleter> vfs(new mjVFS);
+  detail::VfsPtr vfs(new mjVFS);
   mj_defaultVFS(vfs.get());
   if (mj_makeEmptyFileVFS(vfs.get(), file_name.c_str(), static_cast<int>(xml.size())) != 0) {
     throw std::runtime_error(name + ": cannot make the in-memory MJCF file");
@@ -184,6 +174,7 @@ std::optional<std::string> start_pose_problem(const mjModel* m, const detail::Ro
 
 struct World::Impl {
   ModelPtr model;
+  std::unique_ptr<detail::MapPhysics> map_physics;
   std::string name;
   std::string mjcf;
   std::vector<std::string> load_warnings;
@@ -217,13 +208,44 @@ World World::from_mjcf_string(std::string_view xml, std::string name) {
 }
 
 World World::from_map_yaml(const std::filesystem::path& yaml_path, const MapWorldOptions& options) {
-  const OccupancyMap map = read_occupancy_map(yaml_path);
+  return from_occupancy_map(read_occupancy_map(yaml_path), options);
+}
+
+World World::from_occupancy_map(const OccupancyMap& map, const MapWorldOptions& options) {
   const std::string xml = map_world_mjcf(map, options);
-  const std::string name = yaml_path.string();
-  Loaded loaded = load_xml_text(xml, vfs_file_name(yaml_path.stem().string()), name);
-  World world = from_loaded(loaded.model, name, xml, name + ":" + std::to_string(map.start_pose_line));
+  const std::string name = map.yaml_path.string();
+  Loaded loaded = load_xml_text(xml, vfs_file_name(map.yaml_path.stem().string()), name);
+  const std::string start_source = map.start_pose_line > 0 ? name + ":" + std::to_string(map.start_pose_line) : name;
+  World world = from_loaded(loaded.model, name, xml, start_source);
   world.impl_->load_warnings = std::move(loaded.warnings);
+  world.add_map_physics(map, options);
   return world;
+}
+
+void World::add_map_physics(const OccupancyMap& map, const MapWorldOptions& options) {
+  const mjModel* full = impl_->model.get();
+  auto physics = std::make_unique<detail::MapPhysics>();
+  const DataPtr d = reference_data(full);
+  physics->walls = detail::StaticWalls(full, d.get(), mj_name2id(full, mjOBJ_BODY, "map_walls"));
+  physics->reach = impl_->robot.footprint_radius + detail::kWallReachMargin;
+  physics->slots = static_cast<int>(std::max<std::size_t>(1, physics->walls.most_near(physics->reach)));
+  Loaded loaded = load_xml_text(map_physics_mjcf(map, physics->slots, options),
+                                vfs_file_name(map.yaml_path.stem().string() + "_physics"), impl_->name);
+  physics->model.reset(loaded.model);
+  physics->first_slot = mj_name2id(loaded.model, mjOBJ_GEOM, "map_wall_slot_0");
+  // a Simulation uses the robot's ids in either model
+  const detail::RobotModel other = detail::find_robot(loaded.model, impl_->name);
+  const detail::RobotModel& robot = impl_->robot;
+  bool same = other.root_body == robot.root_body && other.root_qpos == robot.root_qpos &&
+              other.root_qvel == robot.root_qvel && other.left_motor == robot.left_motor &&
+              other.right_motor == robot.right_motor && other.left_encoder == robot.left_encoder &&
+              other.right_encoder == robot.right_encoder && other.bumper_sites == robot.bumper_sites &&
+              other.bumper_touch == robot.bumper_touch && other.obstacle_body == robot.obstacle_body &&
+              other.obstacle_mocap == robot.obstacle_mocap && loaded.model->nq == full->nq &&
+              loaded.model->nv == full->nv && loaded.model->nmocap == full->nmocap;
+  for (int i = 0; i < sonar_count; ++i) same = same && other.sonars[i].site == robot.sonars[i].site;
+  if (!same) throw std::logic_error(impl_->name + ": the physics model's robot differs from the world's");
+  impl_->map_physics = std::move(physics);
 }
 
 World World::from_loaded(mjModel* model, std::string name, std::string mjcf,
@@ -254,6 +276,10 @@ World World::from_loaded(mjModel* model, std::string name, std::string mjcf,
 }
 
 const mjModel* World::model() const noexcept { return impl_->model.get(); }
+const mjModel* World::physics_model() const noexcept {
+  return impl_->map_physics ? impl_->map_physics->model.get() : impl_->model.get();
+}
+const detail::MapPhysics* World::map_physics() const noexcept { return impl_->map_physics.get(); }
 const std::string& World::name() const noexcept { return impl_->name; }
 const std::string& World::mjcf() const noexcept { return impl_->mjcf; }
 const std::vector<std::string>& World::load_warnings() const noexcept { return impl_->load_warnings; }

@@ -9,6 +9,7 @@
 
 #include "cera/occupancy_grid.hpp"
 #include "cranium/random.hpp"
+#include "grid_reference.hpp"
 #include "mission_test_support.hpp"
 
 namespace cera {
@@ -85,7 +86,7 @@ TEST(SquaredClearance, IsTheExactSquaredDistanceToTheNearestOccupiedCell) {
       if (x % 4 != 1 && y % 5 != 2) put(rows, x, y, rng.below(3) == 0 ? '?' : '#');  // clear lines stay clear
     }
     const OccupancyGrid g = draw_grid(rows);
-    const std::vector<double> d2 = *g.squared_clearance();
+    const std::vector<double> d2 = g.squared_clearance();
     ASSERT_EQ(d2.size(), static_cast<std::size_t>(w) * h);
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
@@ -107,7 +108,7 @@ TEST(SquaredClearance, IsExactOnAStripTooLongForSixtyFourBitProducts) {
   OccupancyGrid g(Vec2{0, 0}, w, 1, 0.1);
   const int obstacles[] = {3, 1000000, w - 2};
   for (const int x : obstacles) g.add_evidence({x, 0}, 5.0f);
-  const std::vector<double> d2 = *g.squared_clearance();
+  const std::vector<double> d2 = g.squared_clearance();
   ASSERT_EQ(d2.size(), static_cast<std::size_t>(w));
   for (int x = 0; x < w; ++x) {
     double nearest = std::numeric_limits<double>::infinity();
@@ -120,7 +121,7 @@ TEST(SquaredClearance, IsFartherThanTheGridEverywhereWithoutObstacles) {
   std::vector<std::string> rows = blank_rows(12, 7, '.');
   put(rows, 3, 3, '?');
   const OccupancyGrid g = draw_grid(rows);
-  const std::vector<double> d2 = *g.squared_clearance();
+  const std::vector<double> d2 = g.squared_clearance();
   ASSERT_EQ(d2.size(), 84u);
   for (const double d : d2) EXPECT_GT(d, 12.0 * 12.0 + 7.0 * 7.0);
   const std::vector<std::uint8_t> mask = traversable_cells(g, 2.0, false);  // wider than the grid
@@ -316,6 +317,137 @@ TEST(FindFrontiers, IgnoreTheGridEdgeAndEnclosedSpace) {
   const std::vector<Frontier> one = find_frontiers(draw_grid(rows), 1);
   ASSERT_EQ(one.size(), 1u);
   EXPECT_EQ(one[0].cells.size(), 4u);  // the unknown cell's 4-neighbours
+}
+
+// Every search against its whole-grid definition on one grid: the known clearance, traversable
+// cells at the planners' radii, frontiers, and path distances from each of a few start cells.
+void expect_whole_grid_results(const OccupancyGrid& g, const std::vector<GridCell>& starts, const std::string& where) {
+  const std::vector<double> whole = g.squared_clearance();
+  test::expect_capped_clearance(g, whole, where);
+  // 1.3 m: beyond the no-obstacle clearance of the smallest crops; 1.7 m: beyond the cap
+  for (double radius : {0.0, 0.1, 0.28, 0.3, 0.38, 0.75, 1.3, 1.7}) {
+    for (bool unknown_ok : {false, true}) {
+      ASSERT_EQ(traversable_cells(g, radius, unknown_ok), test::whole_grid_traversable(g, whole, radius, unknown_ok))
+          << where << " radius " << radius << (unknown_ok ? ", unknown traversable" : "");
+    }
+  }
+  for (std::size_t min_cells : {1u, 4u}) {
+    test::expect_same_frontiers(find_frontiers(g, min_cells), test::whole_grid_frontiers(g, min_cells),
+                                where + " min_cells " + std::to_string(min_cells));
+  }
+  const std::vector<std::uint8_t> mask = traversable_cells(g, 0.28, false);
+  for (GridCell start : starts) {
+    for (double offset : {0.0, 0.037}) {
+      ASSERT_EQ(path_distances(g, mask, start, offset), test::whole_grid_path_distances(g, mask, start, offset))
+          << where << " from " << start.ix << "," << start.iy << " offset " << offset;
+    }
+  }
+}
+
+// Grids whose evidence covers only part of them, as the robot's map does: evidence in a random
+// box (some of it back to exactly 0), free space with random obstacles and unknown patches,
+// and crops that cut the evidence or leave margins around it.
+TEST(GridSearches, EqualTheirWholeGridDefinitionsOnRandomPartlyKnownGrids) {
+  cranium::Random rng = cranium::Random(5).stream("grid_searches_windowed");
+  const auto below = [&](int n) { return static_cast<int>(rng.below(static_cast<std::uint64_t>(n))); };
+  for (int trial = 0; trial < 40; ++trial) {
+    const int w = 8 + below(40), h = 8 + below(40);
+    OccupancyGrid g(Vec2{-1.0, 2.0}, w, h, 0.1);
+    const GridBox known{{below(w / 2), below(h / 2)}, {w / 2 + below(w - w / 2), h / 2 + below(h - h / 2)}};
+    for (int y = known.lo.iy; y <= known.hi.iy; ++y) {
+      for (int x = known.lo.ix; x <= known.hi.ix; ++x) {
+        const int kind = below(20);
+        if (kind < 14) g.add_evidence({x, y}, -3.0f);       // free
+        else if (kind < 16) g.add_evidence({x, y}, 3.0f);   // occupied
+        else if (kind < 17) g.add_evidence({x, y}, 0.2f);   // unknown, with some evidence
+      }
+    }
+    for (int i = 0; i < 3; ++i) {  // evidence that went back to exactly 0
+      const GridCell c{known.lo.ix + below(known.width()), known.lo.iy + below(known.height())};
+      g.add_evidence(c, -g.log_odds(c));
+    }
+    std::vector<GridCell> starts;
+    for (int i = 0; i < 3; ++i) starts.push_back({known.lo.ix + below(known.width()), known.lo.iy + below(known.height())});
+    expect_whole_grid_results(g, starts, "trial " + std::to_string(trial));
+
+    const GridCell lo{below(w) - 3, below(h) - 3};
+    const GridCell hi{lo.ix + 3 + below(w), lo.iy + 3 + below(h)};
+    if (std::max(lo.ix, 0) > std::min(hi.ix, w - 1) || std::max(lo.iy, 0) > std::min(hi.iy, h - 1)) continue;
+    OccupancyGrid part = g.crop(lo, hi);
+    expect_whole_grid_results(part, {{0, 0}, {part.width() / 2, part.height() / 2}},
+                              "trial " + std::to_string(trial) + ", cropped");
+    part.keep_clearance();
+    expect_whole_grid_results(part, {{part.width() - 1, part.height() - 1}},
+                              "trial " + std::to_string(trial) + ", cropped, kept");
+  }
+}
+
+// The same on the maps the robot made in a real episode (the default scenario's office).
+TEST(GridSearches, EqualTheirWholeGridDefinitionsOnEpisodeSnapshots) {
+  for (const std::string& file : test::episode_snapshot_files()) {
+    test::Snapshot s = test::load_snapshot(file);
+    const std::optional<GridCell> robot = s.grid.cell_at(s.robot.position());
+    ASSERT_TRUE(robot) << file;
+    s.grid.keep_clearance();
+    const GridBox& box = s.grid.evidence_bounds();
+    expect_whole_grid_results(s.grid, {*robot, {(box.lo.ix + box.hi.ix) / 2, (box.lo.iy + box.hi.iy) / 2}}, file);
+  }
+}
+
+// The kept clearance, updated at the cost of what changed, against a fresh whole-grid transform
+// after each of many rounds of changes: obstacles appearing and vanishing in a small patch (the
+// update redoes only around it), across the grid (it redoes everything), none at all; grids
+// copied on the way (a published snapshot) keep theirs.
+TEST(GridSearches, AKeptClearanceEqualsAFreshOneAfterEveryRoundOfChanges) {
+  cranium::Random rng = cranium::Random(9).stream("kept_clearance_rounds");
+  const auto below = [&](int n) { return static_cast<int>(rng.below(static_cast<std::uint64_t>(n))); };
+  OccupancyGrid g(Vec2{0, 0}, 130, 110, 0.1);
+  for (int y = 5; y < 100; ++y) {
+    for (int x = 10; x < 120; ++x) g.add_evidence({x, y}, below(12) == 0 ? 3.0f : -3.0f);
+  }
+  g.keep_clearance();
+  test::expect_capped_clearance(g, g.squared_clearance(), "start");
+  for (int round = 0; round < 60; ++round) {
+    const OccupancyGrid before = g;
+    const std::vector<std::uint8_t> before_values = *before.capped_clearance();
+    const int kind = below(6);
+    const int changes = kind == 0 ? 0 : kind == 1 ? 40 : 12;
+    const GridCell patch{below(126), below(106)};
+    for (int i = 0; i < changes; ++i) {
+      const GridCell c = kind == 1 ? GridCell{below(130), below(110)} : GridCell{patch.ix + below(5), patch.iy + below(5)};
+      g.add_evidence(c, below(2) == 0 ? 6.0f : -6.0f);
+    }
+    g.keep_clearance();
+    test::expect_capped_clearance(g, g.squared_clearance(), "round " + std::to_string(round));
+    ASSERT_EQ(*before.capped_clearance(), before_values) << "round " << round << ": a copy changed";
+    if (round % 10 == 0) {  // the crop a snapshot is: it carries its part
+      const GridBox& b = g.evidence_bounds();
+      const OccupancyGrid part = g.crop({b.lo.ix - 3, b.lo.iy - 3}, {b.hi.ix + 3, b.hi.iy + 2});
+      test::expect_capped_clearance(part, part.squared_clearance(), "round " + std::to_string(round) + ", cropped");
+    }
+  }
+}
+
+// Each recorded snapshot of the episode, kept, then changed into the next one cell by cell (as
+// the mapper's evidence changes it) and kept again.
+TEST(GridSearches, AKeptClearanceFollowsTheEpisodeFromSnapshotToSnapshot) {
+  const std::vector<std::string> files = test::episode_snapshot_files();
+  test::Snapshot first = test::load_snapshot(files.front());
+  OccupancyGrid g = first.grid;
+  g.keep_clearance();
+  for (std::size_t k = 1; k < files.size(); ++k) {
+    const test::Snapshot next = test::load_snapshot(files[k]);
+    ASSERT_EQ(next.grid.width(), g.width());
+    for (int y = 0; y < g.height(); ++y) {
+      for (int x = 0; x < g.width(); ++x) {
+        const GridCell c{x, y};
+        if (next.grid.log_odds(c) != g.log_odds(c)) g.add_evidence(c, next.grid.log_odds(c) - g.log_odds(c));
+      }
+    }
+    g.keep_clearance();
+    test::expect_capped_clearance(g, g.squared_clearance(), files[k]);
+    ASSERT_EQ(traversable_cells(g, 0.3, false), traversable_cells(next.grid, 0.3, false)) << files[k];
+  }
 }
 
 }  // namespace

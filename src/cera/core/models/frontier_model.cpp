@@ -1,7 +1,8 @@
 // frontier: not a machine-consciousness model at all, but the classical baseline the models are
 // compared against (Yamauchi 1997): go to the nearest reachable frontier between known-free and
-// unknown space; blacklist frontiers that turn out unreachable. It reads the map mission percept
-// and points attention at the chosen frontier; the mission layer drives there.
+// unknown space; blacklist frontiers that turn out unreachable, and those the robot went to that
+// stayed frontiers (the front-only sonar ring cannot see them from there). It reads the map
+// mission percept and points attention at the chosen frontier; the mission layer drives there.
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -18,7 +19,7 @@ class FrontierModel final : public CognitiveModel {
       : min_cells_(static_cast<std::size_t>(ctx.params.get("min_frontier_cells", 4))),
         robot_radius_(ctx.params.get("robot_radius_m", 0.28)),
         reached_m_(ctx.params.get("reached_m", 0.6)),
-        blacklist_radius_(ctx.params.get("blacklist_radius_m", 0.8)),
+        blacklist_radius_(ctx.params.get("blacklist_radius_m", 1.0)),
         replan_ms_(cranium::AgentClock::from_seconds(ctx.params.get("replan_period_s", 1.0))),
         min_distance_(ctx.params.get("min_distance_m", 1.0)) {
     if (robot_radius_ < 0 || reached_m_ <= 0 || replan_ms_ <= 0 || min_distance_ < 0)
@@ -39,7 +40,7 @@ class FrontierModel final : public CognitiveModel {
     // Go to the frontier, then pick the next (Yamauchi): switching to whichever is nearest
     // as the robot moves makes it zigzag between frontiers and reach none.
     if (target_ && !reached && still_a_frontier(grid, frontiers, *target_)) return out;
-    const std::optional<Vec2> next = nearest_frontier(grid, frontiers, in.pose.position());
+    const std::optional<OdometryPoint> next = nearest_frontier(grid, frontiers, in.pose.position());
     if (!next) return out;
     if (target_ && (*next - *target_).norm() < 0.3) return out;  // same frontier: nothing new to say
     target_ = next;
@@ -56,20 +57,26 @@ class FrontierModel final : public CognitiveModel {
   }
 
  private:
-  // A mission behavior towards our target failed: that frontier is unreachable.
+  // A mission behavior that failed went to an unreachable frontier; one that completed went where
+  // the robot has now been, and a frontier still there cannot be seen from it. Either way the
+  // place is blacklisted (the mission layer too passes over a focus where a behavior just ended:
+  // ExplorationConfig::retarget_distance_m, 1 m, the blacklist radius's default), and when it was
+  // our target the next frontier is chosen at once.
   void learn_from_goal_reports(const CoreInput& in) {
     for (const cranium::ItemView& v : in.goal_reports) {
       if (!v->is<MissionStatus>()) continue;
       const MissionStatus& s = v->as<MissionStatus>();
-      if (s.outcome == BehaviorOutcome::failed) {
-        blacklist_.push_back(s.target);
-        if (target_ && (*target_ - s.target).norm() < blacklist_radius_) target_.reset();
+      if (s.outcome != BehaviorOutcome::failed && s.outcome != BehaviorOutcome::completed) continue;
+      blacklist_.push_back(s.target);
+      if (target_ && (*target_ - s.target).norm() < blacklist_radius_) {
+        target_.reset();
+        next_plan_ms_ = in.now_ms;
       }
     }
   }
 
-  bool blacklisted(const Vec2& p) const {
-    for (const Vec2& b : blacklist_) {
+  bool blacklisted(const OdometryPoint& p) const {
+    for (const OdometryPoint& b : blacklist_) {
       if ((p - b).norm() < blacklist_radius_) return true;
     }
     return false;
@@ -87,7 +94,7 @@ class FrontierModel final : public CognitiveModel {
     return false;
   }
 
-  std::optional<Vec2> nearest_frontier(const OccupancyGrid& grid, const std::vector<Frontier>& frontiers,
+  std::optional<OdometryPoint> nearest_frontier(const OccupancyGrid& grid, const std::vector<Frontier>& frontiers,
                                        const Vec2& robot) const {
     const std::vector<std::uint8_t> traversable = traversable_cells(grid, robot_radius_, false);
     const std::optional<GridCell> start = nearest_traversable(grid, traversable, robot);
@@ -97,7 +104,7 @@ class FrontierModel final : public CognitiveModel {
     // A frontier cell is often too close to a wall for the robot's centre: it counts as reached
     // from any reachable cell within two cells of it.
     double best = std::numeric_limits<double>::infinity();
-    std::optional<Vec2> best_point;
+    std::optional<OdometryPoint> best_point;
     for (const Frontier& f : frontiers) {
       for (const GridCell& c : f.cells) {
         for (int dy = -2; dy <= 2; ++dy) {
@@ -106,7 +113,7 @@ class FrontierModel final : public CognitiveModel {
             if (!grid.contains(n)) continue;
             const double d = distance[index(grid, n)] + grid.resolution() * std::hypot(dx, dy);
             if (d >= best) continue;
-            const Vec2 p = grid.center_of(n);
+            const OdometryPoint p(grid.center_of(n));  // the map is in the odometry frame
             // the front-only sonar ring leaves unknown space just behind the robot: a frontier
             // there is where the robot already is, and would count as reached at once
             if (blacklisted(p) || (p - robot).norm() < min_distance_) continue;
@@ -153,8 +160,8 @@ class FrontierModel final : public CognitiveModel {
   cranium::TimeMs replan_ms_;
   double min_distance_;
   cranium::TimeMs next_plan_ms_ = 0;
-  std::optional<Vec2> target_;
-  std::vector<Vec2> blacklist_;
+  std::optional<OdometryPoint> target_;
+  std::vector<OdometryPoint> blacklist_;
 };
 
 }  // namespace

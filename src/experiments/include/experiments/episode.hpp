@@ -10,6 +10,7 @@
 //   coverage.png   coverage against time (render module)
 //   video.mp4      unless the scenario disables video (render module)
 //   report.html    the episode report, when EpisodeOptions::write_report (report.hpp)
+//   building.yaml, building.png   a generated world's floor plan (world.generate.*)
 //   metrics.json   written last: its presence means the folder is complete (metrics.hpp)
 //
 // Each file is written under a temporary name and renamed when complete (output_files.hpp).
