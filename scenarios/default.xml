@@ -14,11 +14,24 @@
                                                     results/<name>-<model>-seed<N>/; default:
                                                     the file's name without .xml
     <world mjcf="FILE"/>                          REQUIRED, one of: world.mjcf (an MJCF world
-    <world map="FILE"/>                             that includes the robot) or world.map (a ROS
-                                                    map_server YAML floor plan)
-    <start x="" y="" theta=""/>                   start.x, start.y (REQUIRED if <start> is given;
-                                                    metres, world frame), start.theta (radians, 0).
-                                                    Without <start>: the world's default start.
+    <world map="FILE"/>                             that includes the robot), world.map (a ROS
+                                                    map_server YAML floor plan) or world.generate
+    <world>                                         (a seeded building, made when the episode
+      <generate width_m="20" height_m="15"          starts and written into its folder as
+                seed="1" speckle="0"/>              building.yaml and building.png; width_m,
+    </world>                                        height_m in [8, 200]; speckle in [0, 1] adds
+                                                    specks, ragged walls and gaps as in SLAM maps;
+                                                    `cera world generate` writes the same files)
+    <start x="" y="" theta="" random="false" clearance_m="0.5"/>
+                                                  start.x, start.y (metres, world frame),
+                                                    start.theta (radians): each one not given is
+                                                    the world's default start's (so theta alone
+                                                    turns the robot where it stands).
+                                                    start.random: draw x, y and theta uniformly
+                                                    from the free space reachable from that pose,
+                                                    at least start.clearance_m from every wall,
+                                                    with the episode's seeded generator; the
+                                                    episode's scenario.xml gives the pose drawn
     <robot>
       <sonar enabled="true" rays_per_cone="5" cone_aperture_deg="30" min_range_m="0.1"
              max_range_m="5" period_ms="40" specular_loss="false" max_incidence_deg="22.5"/>
@@ -29,7 +42,7 @@
       <sonar range_sd_m="0" bias_m="0" dropout_probability="0"
              spurious_max_range_probability="0" dead="" stuck=""/>
                                                   dead, stuck: transducer indexes 0..7,
-                                                    separated by spaces
+                                                    separated by spaces ("" or "none": none)
       <bumper dead_panels=""/>                    panel indexes 0..9 (0..4 front, 5..9 rear)
       <odometry left_scale_error="0" right_scale_error="0" slip_sd_per_sqrt_rad="0"/>
                                                   scale errors in (-1, 1): a fraction of the

@@ -10,6 +10,8 @@ cera_add_gtest(NAME experiments_test
     cli_test.cpp
     contact_episodes_test.cpp
     coverage_test.cpp
+    map_quality_test.cpp
+    mapping_honesty_test.cpp
     episode_setup_test.cpp
     metrics_json_test.cpp
     output_files_test.cpp
@@ -18,6 +20,7 @@ cera_add_gtest(NAME experiments_test
     scenario_reader_test.cpp
     scenario_test.cpp
     scenario_writer_test.cpp
+    world_command_test.cpp
   LIBS experiments PkgConfig::ZSTD nlohmann_json::nlohmann_json
   LABELS experiments)
 
@@ -28,6 +31,7 @@ cera_add_gtest(NAME experiments_episode_test
     episode_runner_test.cpp
     episode_watchdog_test.cpp
     regression_scenarios_test.cpp
+    report_command_test.cpp
     trace_commands_test.cpp
   LIBS experiments PkgConfig::ZSTD nlohmann_json::nlohmann_json
   LABELS episode experiments threaded)

@@ -17,6 +17,8 @@
 #include "experiments/episode.hpp"
 #include "experiments/output_files.hpp"
 #include "experiments_test_support.hpp"
+#include "robots/building_generator.hpp"
+#include "robots/world.hpp"
 #include "tracing/trace_reader.hpp"
 
 namespace experiments {
@@ -70,9 +72,10 @@ TEST(LockstepEpisode, WritesEveryOutputAndNoTemporaryFile) {
   const EpisodeResult r = run_short(dir.path());
   EXPECT_EQ(r.status, EpisodeStatus::completed);
   EXPECT_EQ(r.out_dir, dir.path());
-  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{".cera-episode", "coverage.csv", "coverage.png", "map.png", "metrics.json",
+  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{".cera-episode", "coverage.csv", "coverage.png", "map.png", "map_error.png", "metrics.json",
                                                             "scenario.xml", "trace.index.json", "trace.jsonl.zst"}));
   EXPECT_TRUE(is_png(dir / "map.png"));
+  EXPECT_TRUE(is_png(dir / "map_error.png"));
   EXPECT_TRUE(is_png(dir / "coverage.png"));
 
   // metrics: present and sane
@@ -102,6 +105,15 @@ TEST(LockstepEpisode, WritesEveryOutputAndNoTemporaryFile) {
   if (!m["reflex_latency_ms"]["max"].is_null()) {
     EXPECT_LT(m["reflex_latency_ms"]["max"].get<double>(), 10.0);  // within a cycle
   }
+  // the map against the ground truth, and dead reckoning (no odometry noise here: small)
+  EXPECT_GT(m["map_accuracy"].get<double>(), 0.8);
+  EXPECT_LE(m["map_accuracy"].get<double>(), 1.0);
+  EXPECT_GE(m["map_false_free_m2"].get<double>(), 0.0);
+  EXPECT_LT(m["map_false_free_m2"].get<double>(), 1.0);
+  EXPECT_GE(m["map_false_occupied_m2"].get<double>(), 0.0);
+  EXPECT_LE(m["odometry_error_m"]["final"].get<double>(), m["odometry_error_m"]["max"].get<double>());
+  EXPECT_LT(m["odometry_error_m"]["max"].get<double>(), 0.2);
+  for (const char* k : {"p50", "p99", "max", "count"}) EXPECT_TRUE(m["avoidance_latency_ms"].contains(k)) << k;
   EXPECT_GT(m["counts"]["core_cycles"].get<int>(), 7.5 * kEpisodeSeconds);  // 10 per second
   EXPECT_GT(m["counts"]["physical"]["posted"].get<int>(), 1000);
   EXPECT_GT(m["counts"]["mission"]["posted"].get<int>(), 10);
@@ -195,7 +207,7 @@ TEST(LockstepEpisode, TheCompressedTraceDecompressesToThePlainTraceOfTheSameEpis
   ASSERT_GT(plain.size(), 100000u);
   EXPECT_EQ(testing::read_trace(dir / "zst"), plain);
   EXPECT_LT(std::filesystem::file_size(dir / "zst/trace.jsonl.zst"), plain.size() / 5);
-  EXPECT_EQ(files_in(dir / "plain"), (std::vector<std::string>{".cera-episode", "coverage.csv", "coverage.png", "map.png", "metrics.json",
+  EXPECT_EQ(files_in(dir / "plain"), (std::vector<std::string>{".cera-episode", "coverage.csv", "coverage.png", "map.png", "map_error.png", "metrics.json",
                                                               "scenario.xml", "trace.index.json", "trace.jsonl"}));
   // the same frames over the same lines; only where they are in the file differs
   const tracing::TraceReader zst(dir / "zst"), raw(dir / "plain");
@@ -208,13 +220,45 @@ TEST(LockstepEpisode, TheCompressedTraceDecompressesToThePlainTraceOfTheSameEpis
   }
 }
 
+TEST(LockstepEpisode, ARandomStartIsDrawnFromTheSeedAndRecordedAndStaysAPureFunction) {
+  testing::TempDir dir;
+  const auto random_start = [](std::uint64_t seed, int workers) {
+    return [=](Scenario& s) {
+      set_parameter(s, "start.random", "true", "test");
+      set_parameter(s, "run.seed", std::to_string(seed), "test");
+      set_parameter(s, "cranium.workers", std::to_string(workers), "test");
+    };
+  };
+  run_short(dir / "seed1", random_start(1, 1));
+  run_short(dir / "seed1_again", random_start(1, 2));
+  run_short(dir / "seed2", random_start(2, 1));
+  const Scenario one = load_scenario(dir / "seed1/scenario.xml");
+  const Scenario again = load_scenario(dir / "seed1_again/scenario.xml");
+  const Scenario two = load_scenario(dir / "seed2/scenario.xml");
+  ASSERT_TRUE(one.start && again.start && two.start);
+  EXPECT_FALSE(one.start_settings.random);  // scenario.xml gives the pose drawn: it reruns as it ran
+  EXPECT_NE(testing::read_file(dir / "seed1/scenario.xml").find("drawn at random"), std::string::npos);
+  EXPECT_EQ(one.start->x, again.start->x);
+  EXPECT_EQ(one.start->y, again.start->y);
+  EXPECT_EQ(one.start->theta, again.start->theta);
+  EXPECT_TRUE(one.start->x != two.start->x || one.start->y != two.start->y);
+  EXPECT_NE(one.start->theta, two.start->theta);
+  const std::string trace = testing::read_trace(dir / "seed1");
+  EXPECT_EQ(trace, testing::read_trace(dir / "seed1_again"));  // 1 and 2 workers
+  EXPECT_NE(trace, testing::read_trace(dir / "seed2"));
+  // the drawn pose is in the office's free space, clear of the walls
+  const nlohmann::json m = metrics_of(dir / "seed2");
+  EXPECT_EQ(m["status"], "completed");
+  EXPECT_GT(m["reachable_area_m2"].get<double>(), 50.0);
+}
+
 TEST(LockstepEpisode, VideoOnOrOffChangesNoMetricAndNoTraceLine) {
   testing::TempDir dir;
   run_short(dir / "without");
   run_short(dir / "with", [](Scenario& s) { set_parameter(s, "video.enabled", "true", "test"); });
   EXPECT_EQ(comparable_metrics(dir / "without"), comparable_metrics(dir / "with"));
   EXPECT_EQ(testing::read_trace(dir / "without"), testing::read_trace(dir / "with"));
-  EXPECT_EQ(files_in(dir / "with"), (std::vector<std::string>{".cera-episode", "coverage.csv", "coverage.png", "map.png", "metrics.json",
+  EXPECT_EQ(files_in(dir / "with"), (std::vector<std::string>{".cera-episode", "coverage.csv", "coverage.png", "map.png", "map_error.png", "metrics.json",
                                                              "scenario.xml", "trace.index.json", "trace.jsonl.zst", "video.mp4"}));
   EXPECT_GT(std::filesystem::file_size(dir / "with/video.mp4"), 1000u);
   const nlohmann::json v = metrics_of(dir / "with");
@@ -223,6 +267,62 @@ TEST(LockstepEpisode, VideoOnOrOffChangesNoMetricAndNoTraceLine) {
   // frames at t = 0, 1/fps, ..., the end: 5 fps of simulated time
   EXPECT_EQ(v["video"]["frames"], static_cast<int>(kEpisodeSeconds * 5) + 1);
   EXPECT_EQ(v["video"]["dropped"], 0);
+}
+
+TEST(LockstepEpisode, AGeneratedWorldIsMadeFromItsSettingsAndWrittenIntoTheFolder) {
+  testing::TempDir dir;
+  const auto generated = [](Scenario& s) {
+    set_parameter(s, "world.generate.seed", "3", "test");
+    set_parameter(s, "world.generate.width_m", "12", "test");
+    set_parameter(s, "world.generate.height_m", "10", "test");
+    set_parameter(s, "world.generate.speckle", "0.01", "test");
+    set_parameter(s, "run.duration_s", "2", "test");
+    set_parameter(s, "trace.level", "none", "test");
+  };
+  const EpisodeResult r = run_short(dir.path(), generated);
+  EXPECT_EQ(r.status, EpisodeStatus::completed);
+  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{".cera-episode", "building.png", "building.yaml", "coverage.csv", "coverage.png",
+                                                            "map.png", "map_error.png", "metrics.json", "scenario.xml", "trace.index.json",
+                                                            "trace.jsonl.zst"}));
+  const nlohmann::json m = metrics_of(dir.path());
+  EXPECT_EQ(m["world"], "building");
+
+  // the files hold the building the episode ran in, and its start
+  robots::BuildingSpec spec;
+  spec.seed = 3;
+  spec.width_m = 12;
+  spec.height_m = 10;
+  spec.speckle = 0.01;
+  const robots::BuildingPlan plan = robots::generate_building(spec);
+  const robots::OccupancyMap map = robots::read_occupancy_map(dir / "building.yaml");
+  EXPECT_EQ(map.cells, plan.map.cells);
+  const Scenario written = load_scenario(dir / "scenario.xml");
+  EXPECT_EQ(written.world_format, WorldFormat::generated);
+  EXPECT_EQ(written.building.seed, 3u);
+  EXPECT_EQ(written.building.speckle, 0.01);
+  ASSERT_TRUE(written.start.has_value());
+  EXPECT_EQ(written.start->x, plan.start.x);
+  const robots::World world = robots::World::from_map_yaml(dir / "building.yaml");
+  EXPECT_NEAR(m["reachable_area_m2"].get<double>(), world.ground_truth(plan.start).reachable_area(), 1e-9);
+
+  // rerun from its scenario.xml: the same episode
+  EpisodeOptions o;
+  o.out_dir = dir / "again";
+  run_episode(written, o);
+  EXPECT_EQ(comparable_metrics(dir.path()), comparable_metrics(dir / "again"));
+  EXPECT_EQ(testing::read_file(dir / "building.png"), testing::read_file(dir / "again/building.png"));
+}
+
+TEST(LockstepEpisode, ABadBuildingIsBadInputAndWritesNothing) {
+  testing::TempDir dir;
+  Scenario s = short_office();
+  set_parameter(s, "world.generate.width_m", "12", "test.xml:9");
+  s.building.width_m = 5;  // past what the file's reader lets through
+  EpisodeOptions o;
+  o.out_dir = dir / "out";
+  EXPECT_EQ(testing::scenario_error([&] { run_episode(s, o); }),
+            "test.xml:9: world.generate.width_m: expected metres in [8, 200], got 5");
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
 }
 
 // --- free-running modes ----------------------------------------------------------------
@@ -243,7 +343,7 @@ TEST(FreeRunningEpisode, FastModeRunsCeraBesideThePhysicsOnAThreadPool) {
   EXPECT_LE(r.metrics.cycles, 300u);  // at most one per frame; CERA skips frames it is too slow for
   EXPECT_EQ(r.metrics.cycles_due, 300u);  // one frame every 10 ms of 3 s
   EXPECT_GT(r.metrics.counts->physical.posted, 0u);
-  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{".cera-episode", "coverage.csv", "coverage.png", "map.png", "metrics.json",
+  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{".cera-episode", "coverage.csv", "coverage.png", "map.png", "map_error.png", "metrics.json",
                                                             "scenario.xml", "trace.index.json", "trace.jsonl.zst"}));
 }
 
@@ -417,6 +517,21 @@ TEST(EpisodeRunner, AnEarlierEpisodesFilesAreNotLeftBehind) {
   EXPECT_FALSE(std::filesystem::exists(dir / "video.mp4"));
   EXPECT_FALSE(std::filesystem::exists(dir / "metrics.tmp.json"));
   EXPECT_EQ(testing::read_file(dir / "notes.txt"), "the user's");
+}
+
+// Trace level none writes no trace at all (an empty .zst is not even a valid zstd file), and a
+// trace an earlier episode left in the folder goes too.
+TEST(EpisodeRunner, AtTraceLevelNoneNoTraceFileIsWritten) {
+  testing::TempDir dir;
+  testing::write_file(dir / "trace.jsonl.zst", "an earlier episode's");
+  testing::write_file(dir / "trace.index.json", "{}");
+  const EpisodeResult r = run_short(dir.path(), [](Scenario& s) {
+    s.duration_s = 1;
+    s.trace = TraceLevel::none;
+  });
+  EXPECT_EQ(r.status, EpisodeStatus::completed);
+  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{".cera-episode", "coverage.csv", "coverage.png", "map.png",
+                                                            "map_error.png", "metrics.json", "scenario.xml"}));
 }
 
 TEST(EpisodeRunner, BadInputThrowsBeforeAnythingIsWritten) {

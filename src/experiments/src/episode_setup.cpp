@@ -6,11 +6,13 @@
 #include <string_view>
 #include <utility>
 
+#include "building_settings.hpp"
 #include "robots/errors.hpp"
 #include "robots/noise.hpp"
 #include "robots/robot_config.hpp"
 #include "robots/simulation.hpp"
 #include "scenario_values.hpp"
+#include "start_pose.hpp"
 
 namespace experiments::detail {
 
@@ -20,7 +22,36 @@ namespace {
   throw ScenarioError(s.where(path) + ": " + what);
 }
 
-robots::World load_world(const Scenario& s) {
+std::string generated_name(const robots::BuildingSpec& b) {
+  return "generated building (seed " + std::to_string(b.seed) + ", " + format_number(b.width_m) + " m x " +
+         format_number(b.height_m) + " m, speckle " + format_number(b.speckle) + ")";
+}
+
+// The path of the setting a generator message ("speckle: ...") names, where it has an origin.
+std::string building_path(const Scenario& s, std::string_view message) {
+  for (const BuildingSetting& b : building_settings()) {
+    const std::string path = "world.generate." + b.attribute;
+    if (message.starts_with(b.attribute + ":") && s.origins.contains(path)) return path;
+  }
+  return s.origins.contains("world.generate") ? "world.generate" : "world";
+}
+
+robots::World generate_world(const Scenario& s, std::optional<robots::BuildingPlan>& plan) {
+  try {
+    plan = robots::generate_building(s.building);
+  } catch (const std::invalid_argument& e) {
+    bad(s, building_path(s, e.what()), std::string("world.generate.") + e.what());
+  }
+  plan->map.yaml_path = generated_name(s.building);
+  try {
+    return robots::World::from_occupancy_map(plan->map);
+  } catch (const std::exception& e) {
+    bad(s, "world.generate", std::string("world.generate: ") + e.what());
+  }
+}
+
+robots::World load_world(const Scenario& s, std::optional<robots::BuildingPlan>& plan) {
+  if (s.world_format == WorldFormat::generated) return generate_world(s, plan);
   const char* path = s.world_format == WorldFormat::mjcf ? "world.mjcf" : "world.map";
   if (s.world_file.empty()) bad(s, "world", "the scenario names no world (world.mjcf or world.map)");
   try {
@@ -32,6 +63,7 @@ robots::World load_world(const Scenario& s) {
 }
 
 constexpr double kGroundTruthCellM = 0.1;
+constexpr double kFineGroundTruthCellM = 0.025;  // a quarter of the robot's map cells
 
 // True when `truth` holds a room the robot fits in: a free cell enclosed by walls (not connected,
 // 4-neighbours through cells that are not occupied, to the grid's border, which lies outside
@@ -277,22 +309,24 @@ EpisodeSetup prepare_episode(const Scenario& scenario, const cera::ModelRegistry
   ScriptedModel* scripted = nullptr;
   std::unique_ptr<cera::CognitiveModel> model = build_model(s, models, scripted);
 
-  robots::World world = load_world(s);
-  const bool start_given = s.start.has_value();
-  if (s.start) {
-    try {
-      world.check_start_pose(*s.start);
-    } catch (const std::exception& e) {
-      bad(s, "start", e.what());
-    }
-  } else {
-    s.start = world.default_start();
+  std::optional<robots::BuildingPlan> building;
+  robots::World world = load_world(s, building);
+  const bool start_given = s.start.has_value() || s.start_settings.x || s.start_settings.y;
+  const robots::Pose2D start = resolve_start(s, world);
+  if (s.start_settings.random) {  // the resolved scenario gives the pose drawn, and says so
+    s.start_settings.drawn_around = s.start.value_or(robots::Pose2D{s.start_settings.x.value_or(world.default_start().x),
+                                                                     s.start_settings.y.value_or(world.default_start().y),
+                                                                     s.start_settings.theta.value_or(world.default_start().theta)});
+    s.start_settings.random = false;
   }
+  s.start = start;
   check_timing(s, world);
   robots::GroundTruthGrid truth = enclosed_free_space(s, world, start_given);
   const int steps = steps_per_cycle(s, world);
   check_lists(s, world);
-  return EpisodeSetup{std::move(s), std::move(world), steps, std::move(truth), std::move(model), scripted};
+  robots::GroundTruthGrid fine_truth = world.ground_truth(*s.start, kFineGroundTruthCellM);
+  return EpisodeSetup{std::move(s),     std::move(world),      std::move(building), steps,
+                      std::move(truth), std::move(fine_truth), std::move(model),    scripted};
 }
 
 void check_model(const Scenario& scenario, const cera::ModelRegistry& models) {

@@ -86,8 +86,8 @@ EpisodeTrace::EpisodeTrace(const std::filesystem::path& dir, TraceLevel level, T
       name_(trace_file_name(format)),
       record_(level != TraceLevel::none),
       episode_lines_(level == TraceLevel::standard || level == TraceLevel::full),
-      file_(temporary_path(dir / name_), name_, file_options(format)),
       posts_(expectations) {
+  if (record_) file_.emplace(temporary_path(dir / name_), name_, file_options(format));
 } catch (const std::runtime_error&) {
   throw OutputError((dir / trace_file_name(format)).string() + ": cannot write the file: " + std::strerror(errno));
 }
@@ -122,28 +122,29 @@ void EpisodeTrace::write_line(std::string_view line) {
     }
   }
   posts_.observe(line);
-  if (!record_ || failed_.load()) return;
+  if (!file_ || failed_.load()) return;
   try {
-    file_.write_line(line);
+    file_->write_line(line);
   } catch (const std::exception& e) {  // the writer's thread could not write a frame
     write_failed(e.what());
   }
 }
 
 void EpisodeTrace::flush() {
-  if (failed_.load()) return;
+  if (!file_ || failed_.load()) return;
   try {
-    file_.flush();
+    file_->flush();
   } catch (const std::exception& e) {
     write_failed(e.what());
   }
 }
 
 void EpisodeTrace::commit(bool close) {
+  if (!file_) return;  // trace level none: an empty zstd file would not even decompress
   std::optional<tracing::TraceIndex> index;
   if (!failed_.load()) {
     try {
-      index = close ? file_.close() : file_.seal();
+      index = close ? file_->close() : file_->seal();
     } catch (const std::exception& e) {
       write_failed(e.what());
     }
