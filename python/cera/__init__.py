@@ -20,6 +20,8 @@ from dataclasses import dataclass
 from ._cera import OutputError, ScenarioError, default_scenario_path
 from ._cera import run_episode as _run_episode
 
+ScenarioError.__module__ = OutputError.__module__ = "cera"  # as users name them
+
 __all__ = ["Episode", "OutputError", "Result", "ScenarioError", "default_scenario_path", "load", "run"]
 
 

@@ -119,6 +119,14 @@ def test_a_bad_scenario_names_the_file_and_line(tmp_path):
     assert not (tmp_path / "ep").exists()
 
 
+def test_a_folder_holding_other_files_is_refused_untouched(tmp_path):
+    (tmp_path / "notes.txt").write_text("mine\n")
+    with pytest.raises(cera.ScenarioError, match=r"the folder holds files that cera did not write \('notes.txt'\)"):
+        cera.run(scenario_xml(), out_dir=tmp_path, **QUICK)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt"]
+    assert cera.ScenarioError.__module__ == "cera" and issubclass(cera.ScenarioError, ValueError)
+
+
 def test_load_reads_a_finished_episode(tmp_path):
     r = cera.run(scenario_xml(), out_dir=tmp_path / "ep", **QUICK)
     e = cera.load(r.out_dir)
