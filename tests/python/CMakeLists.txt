@@ -3,11 +3,15 @@
 # CERA_BINARY: the program, for tests that compare cera.run with `cera run`
 set(python_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "CERA_BINARY=$<TARGET_FILE:cera_cli>")
 if(CERA_SANITIZER STREQUAL "address")
-  # The extension is instrumented, python3 is not: ASan's runtime must be loaded first. Python's
-  # own allocations are still live at its exit, which LeakSanitizer would report as leaks.
+  # The extension is instrumented, python3 is not: ASan's runtime must be loaded first, and
+  # libstdc++ with it (else ASan's __cxa_throw interceptor finds no real one and aborts at the
+  # first C++ exception). Python's own allocations are still live at its exit, which
+  # LeakSanitizer would report as leaks.
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
                   OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
-  list(APPEND python_env "LD_PRELOAD=${asan_runtime}" "ASAN_OPTIONS=detect_leaks=0")
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so.6
+                  OUTPUT_VARIABLE cxx_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+  list(APPEND python_env "LD_PRELOAD=${asan_runtime} ${cxx_runtime}" "ASAN_OPTIONS=detect_leaks=0:strict_string_checks=1")
 endif()
 file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
 foreach(file ${python_tests})
