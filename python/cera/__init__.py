@@ -5,6 +5,8 @@
     r.status, r.metrics["coverage_final"], r.out_dir
     e = cera.load(r.out_dir)
     e.coverage            # pandas DataFrame: time_s, coverage
+    s = cera.load_sweep("results/sweep-sonar_noise")
+    s.summary, s.aggregate  # pandas DataFrames of summary.csv and aggregate.csv
 
 Settings are the scenario's parameter paths (`cera run --help` lists them), with the values a
 scenario file would hold. An episode runs in this process, as `cera run` runs it, and writes the
@@ -22,7 +24,8 @@ from ._cera import run_episode as _run_episode
 
 ScenarioError.__module__ = OutputError.__module__ = "cera"  # as users name them
 
-__all__ = ["Episode", "OutputError", "Result", "ScenarioError", "default_scenario_path", "load", "run"]
+__all__ = ["Episode", "OutputError", "Result", "ScenarioError", "Sweep", "default_scenario_path", "load", "load_sweep",
+           "run"]
 
 
 @dataclass(frozen=True)
@@ -99,9 +102,40 @@ class Episode:
         return pandas.read_csv(self.out_dir / "coverage.csv")
 
 
-def load(out_dir):
-    """Reads a finished episode's folder (one with metrics.json, which an episode writes last)."""
+def _folder(out_dir):
     folder = pathlib.Path(out_dir)
     if not folder.is_dir():
         raise FileNotFoundError(f"{folder}: not a folder")
+    return folder
+
+
+def load(out_dir):
+    """Reads a finished episode's folder (one with metrics.json, which an episode writes last)."""
+    folder = _folder(out_dir)
     return Episode(folder, _read_metrics(folder))
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """A sweep's or a comparison's folder read back: summary.csv (one row per episode) and
+    aggregate.csv (one row per condition: each metric's n, mean, sd and 95% interval)."""
+
+    out_dir: pathlib.Path
+    summary: object  # pandas.DataFrame
+    aggregate: object  # pandas.DataFrame
+
+
+def load_sweep(out_dir):
+    """Reads the folder of `cera sweep` or `cera compare` once its tables are written."""
+    import pandas
+
+    folder = _folder(out_dir)
+    tables = {}
+    for name in ("summary", "aggregate"):
+        table = folder / f"{name}.csv"
+        if not table.is_file():
+            raise FileNotFoundError(f"{table}: missing (the sweep did not finish, or this is not a sweep folder)")
+        # only an empty field is a missing value: pandas' default list takes "null", the null
+        # model's name, for one
+        tables[name] = pandas.read_csv(table, keep_default_na=False, na_values=[""])
+    return Sweep(folder, **tables)
