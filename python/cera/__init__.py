@@ -5,6 +5,7 @@
     r.status, r.metrics["coverage_final"], r.out_dir
     e = cera.load(r.out_dir)
     e.coverage            # pandas DataFrame: time_s, coverage
+    next(e.trace())       # the trace's first line as a dict
     s = cera.load_sweep("results/sweep-sonar_noise")
     s.summary, s.aggregate  # pandas DataFrames of summary.csv and aggregate.csv
 
@@ -19,12 +20,13 @@ import numbers
 import pathlib
 from dataclasses import dataclass
 
-from ._cera import OutputError, ScenarioError, default_scenario_path
+from ._cera import OutputError, ScenarioError, TraceError, default_scenario_path
+from ._cera import TraceReader as _TraceReader
 from ._cera import run_episode as _run_episode
 
-ScenarioError.__module__ = OutputError.__module__ = "cera"  # as users name them
+ScenarioError.__module__ = OutputError.__module__ = TraceError.__module__ = "cera"  # as users name them
 
-__all__ = ["Episode", "OutputError", "Result", "ScenarioError", "Sweep", "default_scenario_path", "load", "load_sweep",
+__all__ = ["Episode", "OutputError", "Result", "ScenarioError", "Sweep", "TraceError", "default_scenario_path", "load", "load_sweep",
            "run"]
 
 
@@ -100,6 +102,15 @@ class Episode:
         import pandas  # only when asked: importing pandas takes longer than most short episodes
 
         return pandas.read_csv(self.out_dir / "coverage.csv")
+
+    def trace(self):
+        """The trace's lines as dicts, in file order, read a frame at a time through
+        trace.index.json (compressed or not). Raises TraceError, naming the file, for a trace
+        that is missing (trace.level none) or does not match its index."""
+        reader = _TraceReader(self.out_dir)
+        for i in range(reader.frames()):
+            for line in reader.frame(i).splitlines():
+                yield json.loads(line)
 
 
 def _folder(out_dir):

@@ -5,6 +5,7 @@
 // KeyboardInterrupt is raised once the folder is written.
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include <atomic>
 #include <chrono>
@@ -19,6 +20,7 @@
 #include "experiments/episode.hpp"
 #include "experiments/output_files.hpp"
 #include "experiments/scenario.hpp"
+#include "tracing/trace_reader.hpp"
 
 namespace py = pybind11;
 
@@ -81,4 +83,14 @@ PYBIND11_MODULE(_cera, m) {
   m.def("run_episode", &cera_python::run_episode, py::arg("scenario"), py::arg("settings"), py::arg("out_dir"),
         "Runs one episode; returns (status, out_dir). Raises ScenarioError for bad input.");
   m.def("default_scenario_path", [] { return experiments::default_scenario_path().string(); });
+
+  // An episode's trace through its index, a frame at a time (Episode.trace in __init__.py).
+  py::register_exception<tracing::TraceError>(m, "TraceError", PyExc_ValueError);
+  py::class_<tracing::TraceReader>(m, "TraceReader")
+      .def(py::init<const std::filesystem::path&>(), py::arg("out_dir"))
+      .def("frames", [](const tracing::TraceReader& r) { return r.index().frames.size(); })
+      .def("frame", [](const tracing::TraceReader& r, std::size_t i) {
+        if (i >= r.index().frames.size()) throw py::index_error("trace frame " + std::to_string(i) + " out of range");
+        return py::bytes(*r.frame(i));  // checked against the index
+      });
 }

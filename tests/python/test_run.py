@@ -138,6 +138,24 @@ def test_load_reads_a_finished_episode(tmp_path):
     assert coverage["coverage"].is_monotonic_increasing
 
 
+def test_load_iterates_the_trace_compressed_or_not(tmp_path):
+    settings = dict(QUICK, **{"trace.level": "standard"})
+    zst = cera.run(scenario_xml(), out_dir=tmp_path / "zst", **settings)
+    plain = cera.run(scenario_xml(), out_dir=tmp_path / "plain", **settings, **{"trace.format": "jsonl"})
+    expected = [json.loads(line) for line in (plain.out_dir / "trace.jsonl").read_text().splitlines()]
+    assert len(expected) > 100
+    assert list(cera.load(zst.out_dir).trace()) == expected
+    assert list(cera.load(plain.out_dir).trace()) == expected
+    quiet = cera.run(scenario_xml(), out_dir=tmp_path / "none", **QUICK)
+    with pytest.raises(cera.TraceError, match=str(tmp_path / "none")):
+        next(cera.load(quiet.out_dir).trace())
+    # a trace cut short no longer matches its index
+    trace = zst.out_dir / "trace.jsonl.zst"
+    trace.write_bytes(trace.read_bytes()[:-10])
+    with pytest.raises(cera.TraceError, match="trace.jsonl.zst"):
+        list(cera.load(zst.out_dir).trace())
+
+
 def test_load_refuses_what_is_no_finished_episode(tmp_path):
     with pytest.raises(FileNotFoundError, match="not a folder"):
         cera.load(tmp_path / "nowhere")
