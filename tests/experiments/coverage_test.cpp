@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "map_evidence.hpp"
 #include "experiments/metrics.hpp"
 
 namespace experiments {
@@ -25,27 +26,16 @@ robots::GroundTruthGrid truth_at(double x0, double y0) {
   return g;
 }
 
-// The robot's map: 20 m square around the odometry origin, every cell unknown.
-cera::OccupancyGrid empty_map() { return cera::OccupancyGrid({-10.0, -10.0}, 200, 200, 0.1); }
 
-// Marks the map's cells whose centres lie in [x0, x1) x [y0, y1) (odometry frame).
-void mark(cera::OccupancyGrid& map, double x0, double x1, double y0, double y1, float evidence) {
-  for (int iy = 0; iy < map.height(); ++iy) {
-    for (int ix = 0; ix < map.width(); ++ix) {
-      const cera::Vec2 c = map.center_of({ix, iy});
-      if (c.x() >= x0 && c.x() < x1 && c.y() >= y0 && c.y() < y1) map.add_evidence({ix, iy}, evidence);
-    }
-  }
-}
-
-constexpr float kFree = -3.0f;
-constexpr float kOccupied = 3.0f;
+using testing::kFree;
+using testing::kOccupied;
+using testing::mark;
 
 TEST(CoverageMeter, AMapKnownFreeEverywhereCoversAllTheReachableArea) {
   const CoverageMeter meter(truth_at(0.0, 0.0), {0.0, 0.0, 0.0});
   EXPECT_EQ(meter.reachable_cells(), 50u);
   EXPECT_NEAR(meter.reachable_area_m2(), 0.5, 1e-12);
-  cera::OccupancyGrid map = empty_map();
+  cera::OccupancyGrid map = testing::unknown_map(-10.0, 200);
   EXPECT_EQ(meter.measure(map), 0.0);
   mark(map, -10, 10, -10, 10, kFree);
   EXPECT_EQ(meter.measure(map), 1.0);
@@ -58,7 +48,7 @@ TEST(CoverageMeter, OnlyReachableCellsCount) {
   truth.reachable_count = 30;
   const CoverageMeter meter(truth, {0.0, 0.0, 0.0});
   EXPECT_EQ(meter.reachable_cells(), 30u);
-  cera::OccupancyGrid map = empty_map();
+  cera::OccupancyGrid map = testing::unknown_map(-10.0, 200);
   mark(map, 0.0, 1.0, 0.3, 0.5, kFree);  // the wall row and the unreachable row, as the map believes
   EXPECT_EQ(meter.measure(map), 0.0);
   mark(map, 0.0, 0.5, 0.0, 0.3, kFree);  // half of the reachable rows
@@ -67,7 +57,7 @@ TEST(CoverageMeter, OnlyReachableCellsCount) {
 
 TEST(CoverageMeter, UnknownAndOccupiedCellsOfTheMapDoNotCount) {
   const CoverageMeter meter(truth_at(0.0, 0.0), {0.0, 0.0, 0.0});
-  cera::OccupancyGrid map = empty_map();
+  cera::OccupancyGrid map = testing::unknown_map(-10.0, 200);
   mark(map, 0.0, 0.2, 0.0, 0.5, kOccupied);       // 10 cells occupied
   mark(map, 0.2, 0.4, 0.0, 0.5, -0.1f);           // 10 cells with too little evidence: unknown
   mark(map, 0.4, 0.6, 0.0, 0.5, kFree);           // 10 cells free
@@ -78,7 +68,7 @@ TEST(CoverageMeter, TheMapIsAnchoredAtTheStartPose) {
   // the reachable area is world x in [2, 3], y in [1, 1.5]; the robot starts at (2, 1) facing +y,
   // so in its odometry frame that area is x in [0, 0.5], y in [-1, 0]
   const robots::GroundTruthGrid truth = truth_at(2.0, 1.0);
-  cera::OccupancyGrid map = empty_map();
+  cera::OccupancyGrid map = testing::unknown_map(-10.0, 200);
   mark(map, 0.0, 0.5, -1.0, 0.0, kFree);
   EXPECT_DOUBLE_EQ(CoverageMeter(truth, {2.0, 1.0, std::numbers::pi / 2}).measure(map), 1.0);
   EXPECT_DOUBLE_EQ(CoverageMeter(truth, {2.0, 1.0, 0.0}).measure(map), 0.0);
@@ -87,7 +77,7 @@ TEST(CoverageMeter, TheMapIsAnchoredAtTheStartPose) {
 
 TEST(CoverageMeter, CellsOutsideTheRobotsMapAreNotCovered) {
   const CoverageMeter meter(truth_at(9.5, 0.0), {0.0, 0.0, 0.0});  // x in [9.5, 10.5]; the map ends at 10
-  cera::OccupancyGrid map = empty_map();
+  cera::OccupancyGrid map = testing::unknown_map(-10.0, 200);
   mark(map, -10, 10, -10, 10, kFree);
   EXPECT_DOUBLE_EQ(meter.measure(map), 0.5);
 }
@@ -97,7 +87,7 @@ TEST(CoverageMeter, NothingReachableIsZeroCoverage) {
   truth.cells.assign(50, Cell::occupied);
   truth.reachable_count = 0;
   const CoverageMeter meter(truth, {0.0, 0.0, 0.0});
-  cera::OccupancyGrid map = empty_map();
+  cera::OccupancyGrid map = testing::unknown_map(-10.0, 200);
   mark(map, -10, 10, -10, 10, kFree);
   EXPECT_EQ(meter.measure(map), 0.0);
   EXPECT_EQ(meter.reachable_area_m2(), 0.0);

@@ -282,8 +282,7 @@ TEST(LockstepEpisode, AGeneratedWorldIsMadeFromItsSettingsAndWrittenIntoTheFolde
   const EpisodeResult r = run_short(dir.path(), generated);
   EXPECT_EQ(r.status, EpisodeStatus::completed);
   EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{".cera-episode", "building.png", "building.yaml", "coverage.csv", "coverage.png",
-                                                            "map.png", "map_error.png", "metrics.json", "scenario.xml", "trace.index.json",
-                                                            "trace.jsonl.zst"}));
+                                                            "map.png", "map_error.png", "metrics.json", "scenario.xml"}));
   const nlohmann::json m = metrics_of(dir.path());
   EXPECT_EQ(m["world"], "building");
 
@@ -519,12 +518,12 @@ TEST(EpisodeRunner, AnEarlierEpisodesFilesAreNotLeftBehind) {
   EXPECT_EQ(testing::read_file(dir / "notes.txt"), "the user's");
 }
 
-// Trace level none writes no trace at all (an empty .zst is not even a valid zstd file), and a
+// Trace level none writes no trace at all (an empty .zst is not even a valid zstd file), and the
 // trace an earlier episode left in the folder goes too.
 TEST(EpisodeRunner, AtTraceLevelNoneNoTraceFileIsWritten) {
   testing::TempDir dir;
-  testing::write_file(dir / "trace.jsonl.zst", "an earlier episode's");
-  testing::write_file(dir / "trace.index.json", "{}");
+  run_short(dir.path(), [](Scenario& s) { s.duration_s = 1; });
+  ASSERT_TRUE(std::filesystem::exists(dir / "trace.jsonl.zst"));
   const EpisodeResult r = run_short(dir.path(), [](Scenario& s) {
     s.duration_s = 1;
     s.trace = TraceLevel::none;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "map_evidence.hpp"
 #include "experiments/metrics.hpp"
 
 namespace experiments {
@@ -35,23 +36,14 @@ robots::GroundTruthGrid room_with_a_wall() {
   return g;
 }
 
-cera::OccupancyGrid empty_map() { return cera::OccupancyGrid({-5.0, -5.0}, 100, 100, 0.1); }
 
-void mark(cera::OccupancyGrid& map, double x0, double x1, double y0, double y1, float evidence) {
-  for (int iy = 0; iy < map.height(); ++iy) {
-    for (int ix = 0; ix < map.width(); ++ix) {
-      const cera::Vec2 c = map.center_of({ix, iy});
-      if (c.x() >= x0 && c.x() < x1 && c.y() >= y0 && c.y() < y1) map.add_evidence({ix, iy}, evidence);
-    }
-  }
-}
-
-constexpr float kFree = -3.0f;
-constexpr float kOccupied = 3.0f;
+using testing::kFree;
+using testing::kOccupied;
+using testing::mark;
 
 TEST(MapQualityMeter, AnUnknownMapHasNoErrorsAndNoAccuracy) {
   const MapQualityMeter meter(room_with_a_wall(), {0.0, 0.0, 0.0});
-  const MapQuality q = meter.measure(empty_map());
+  const MapQuality q = meter.measure(testing::unknown_map(-5.0, 100));
   EXPECT_EQ(q.known_cells, 0u);
   EXPECT_EQ(q.false_free_m2, 0.0);
   EXPECT_EQ(q.false_occupied_m2, 0.0);
@@ -60,7 +52,7 @@ TEST(MapQualityMeter, AnUnknownMapHasNoErrorsAndNoAccuracy) {
 
 TEST(MapQualityMeter, FreeCellsInAWallOrBeyondItAreFalseFree) {
   const MapQualityMeter meter(room_with_a_wall(), {0.0, 0.0, 0.0});
-  cera::OccupancyGrid map = empty_map();
+  cera::OccupancyGrid map = testing::unknown_map(-5.0, 100);
   mark(map, 0.0, 1.0, 0.0, 1.0, kFree);  // the room: 100 right cells
   EXPECT_DOUBLE_EQ(*meter.measure(map).accuracy, 1.0);
   mark(map, 1.0, 1.1, 0.0, 1.0, kFree);  // the wall: 10 cells
@@ -75,7 +67,7 @@ TEST(MapQualityMeter, FreeCellsInAWallOrBeyondItAreFalseFree) {
 
 TEST(MapQualityMeter, OccupiedCellsCountAsRightWithinOneCellOfAnObstacle) {
   const MapQualityMeter meter(room_with_a_wall(), {0.0, 0.0, 0.0});
-  cera::OccupancyGrid map = empty_map();
+  cera::OccupancyGrid map = testing::unknown_map(-5.0, 100);
   mark(map, 1.0, 1.1, 0.0, 1.0, kOccupied);  // on the wall
   mark(map, 0.9, 1.0, 0.0, 1.0, kOccupied);  // its face's arc, a cell in front of it
   EXPECT_DOUBLE_EQ(*meter.measure(map).accuracy, 1.0);
@@ -90,7 +82,7 @@ TEST(MapQualityMeter, TheMapIsAnchoredAtTheStartPoseAndGivesEachCellsVerdict) {
   // The robot started at world (0.5, 0.5) facing +x rotated by 90 degrees: odometry x points
   // along world +y. The wall at world x in [1, 1.1) is odometry y in (-0.6, -0.5].
   const MapQualityMeter meter(room_with_a_wall(), {0.5, 0.5, std::numbers::pi / 2});
-  cera::OccupancyGrid map = empty_map();
+  cera::OccupancyGrid map = testing::unknown_map(-5.0, 100);
   mark(map, -0.3, 0.3, -0.4, 0.4, kFree);     // world x in (0.1, 0.9): the room
   mark(map, -0.3, 0.3, -0.6, -0.5, kFree);    // world x in [1.0, 1.1): the wall
   std::vector<MapCellVerdict> verdicts;

@@ -59,8 +59,9 @@ TEST(OutputErrors, ATracePastTheFileSizeLimitEndsTheEpisodeAsIoError) {
   expect_no_partial_file(ep);
 }
 
-// OpenCV's video writer says nothing when its writes fail: the file is checked before it is named
-// video.mp4. The video is dropped as a renderer failure is; the episode's data is complete.
+// A video the writer could not finish (here the file-size limit) is never named video.mp4: the
+// writer's own error, or the check of the file's MP4 boxes before it is renamed, drops it as a
+// renderer failure is; the episode's data is complete.
 TEST(OutputErrors, AVideoCutShortIsNeverNamedVideoMp4) {
   if (!std::filesystem::exists("/usr/bin/prlimit")) GTEST_SKIP() << "SKIPPED: no /usr/bin/prlimit (util-linux)";
   testing::TempDir dir;
@@ -73,7 +74,9 @@ TEST(OutputErrors, AVideoCutShortIsNeverNamedVideoMp4) {
   EXPECT_EQ(m["status"], "completed");
   EXPECT_FALSE(m["video"]["written"].get<bool>());
   const std::string video_error = m["video_error"].is_string() ? m["video_error"].get<std::string>() : "";
-  EXPECT_NE(video_error.find("is incomplete"), std::string::npos) << video_error;
+  EXPECT_TRUE(video_error.find("is incomplete") != std::string::npos ||
+              video_error.find("File too large") != std::string::npos)
+      << video_error;
   EXPECT_FALSE(std::filesystem::exists(ep / "video.mp4"));
   expect_no_partial_file(ep);
 }

@@ -266,7 +266,7 @@ TEST_F(EpisodeReport, AnUnwritablePageIsOneLineAndExitCode3) {
   std::filesystem::create_symlink("/dev/full", full / "report.tmp.html");
   CliRun r = report_cli({"report", full.string()});
   EXPECT_EQ(r.code, 3) << r.err;
-  EXPECT_EQ(r.err, "cera: " + (full / "report.tmp.html").string() + ": cannot write the file\n");
+  EXPECT_EQ(r.err, "cera: " + (full / "report.html").string() + ": cannot write the file: No space left on device\n");
   EXPECT_FALSE(std::filesystem::exists(full / "report.html"));
   EXPECT_FALSE(std::filesystem::is_symlink(full / "report.tmp.html"));  // what was written is gone
 
@@ -317,7 +317,7 @@ TEST(EpisodeReportFlags, AReportThatCannotBeWrittenIsAWarningNotTheEpisodesFailu
   EXPECT_EQ(metrics["status"], "completed");
   bool warned = false;
   for (const json& w : metrics["warnings"]) {
-    warned = warned || w.get<std::string>().starts_with("report.html was not written: " + (dir / "report.tmp.html").string());
+    warned = warned || w.get<std::string>().starts_with("report.html was not written: " + (dir / "report.html").string());
   }
   EXPECT_TRUE(warned) << metrics["warnings"].dump();
   EXPECT_FALSE(std::filesystem::exists(dir / "report.html"));

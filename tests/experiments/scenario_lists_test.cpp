@@ -13,7 +13,7 @@ using testing::scenario_error;
 
 const std::string kHead = "<scenario name=\"lists\">\n  <world mjcf=\"../models/mjcf/worlds/office.xml\"/>\n";
 
-std::string error_of(const std::string& body) {
+std::string list_error(const std::string& body) {
   return scenario_error([&] { parse(kHead + body + "</scenario>"); });
 }
 
@@ -113,57 +113,57 @@ TEST(ScenarioLists, TheResolvedScenarioWritesBothListsBackWithTheirDefaults) {
 }
 
 TEST(ScenarioLists, MalformedEventsNameTheirLine) {
-  EXPECT_EQ(error_of("  <events>\n    <teleport at_s=\"1\"/>\n  </events>\n"),
+  EXPECT_EQ(list_error("  <events>\n    <teleport at_s=\"1\"/>\n  </events>\n"),
             "test.xml:4: unknown element <teleport> in <events> (expected one of: set, kill_sonar, stick_sonar, "
             "revive_sonar, kill_bumper, revive_bumper, drop_obstacle, park_obstacle, push)");
-  EXPECT_EQ(error_of("  <events>\n    <kill_sonar index=\"1\"/>\n  </events>\n"),
+  EXPECT_EQ(list_error("  <events>\n    <kill_sonar index=\"1\"/>\n  </events>\n"),
             "test.xml:4: <kill_sonar> needs attribute 'at_s'");
-  EXPECT_EQ(error_of("  <events>\n    <kill_sonar at_s=\"1\" index=\"8\"/>\n  </events>\n"),
+  EXPECT_EQ(list_error("  <events>\n    <kill_sonar at_s=\"1\" index=\"8\"/>\n  </events>\n"),
             "test.xml:4: events.kill_sonar.index: expected a transducer index in [0, 7], got '8'");
-  EXPECT_EQ(error_of("  <events>\n    <kill_bumper at_s=\"1\" index=\"10\"/>\n  </events>\n"),
+  EXPECT_EQ(list_error("  <events>\n    <kill_bumper at_s=\"1\" index=\"10\"/>\n  </events>\n"),
             "test.xml:4: events.kill_bumper.index: expected a bumper panel index in [0, 9], got '10'");
-  EXPECT_EQ(error_of("  <events>\n    <kill_sonar at_s=\"-1\" index=\"1\"/>\n  </events>\n"),
+  EXPECT_EQ(list_error("  <events>\n    <kill_sonar at_s=\"-1\" index=\"1\"/>\n  </events>\n"),
             "test.xml:4: events.kill_sonar.at_s: expected a number in [0, 10000000000], got '-1'");
-  EXPECT_EQ(error_of("  <events>\n    <kill_sonar at_s=\"1.0005\" index=\"1\"/>\n  </events>\n"),
+  EXPECT_EQ(list_error("  <events>\n    <kill_sonar at_s=\"1.0005\" index=\"1\"/>\n  </events>\n"),
             "test.xml:4: events.kill_sonar.at_s: expected a whole number of milliseconds, got '1.0005'");
-  EXPECT_EQ(error_of("  <events>\n    <push at_s=\"1\" fx=\"1\" fy=\"2\" duration_ms=\"5\" fz=\"3\"/>\n  </events>\n"),
+  EXPECT_EQ(list_error("  <events>\n    <push at_s=\"1\" fx=\"1\" fy=\"2\" duration_ms=\"5\" fz=\"3\"/>\n  </events>\n"),
             "test.xml:4: unknown attribute 'fz' of <push> (expected one of: at_s, fx, fy, duration_ms)");
-  EXPECT_EQ(error_of("  <events>\n    <set at_s=\"1\" path=\"robot.sonar.max_range_m\" value=\"3\"/>\n  </events>\n"),
+  EXPECT_EQ(list_error("  <events>\n    <set at_s=\"1\" path=\"robot.sonar.max_range_m\" value=\"3\"/>\n  </events>\n"),
             "test.xml:4: events.set: path: expected a noise.* parameter or model.params.<name> (what can change "
             "during an episode), got 'robot.sonar.max_range_m'");
-  EXPECT_EQ(error_of("  <events>\n    <set at_s=\"1\" path=\"noise.sonar.dropout_probability\" value=\"2\"/>\n  </events>\n"),
+  EXPECT_EQ(list_error("  <events>\n    <set at_s=\"1\" path=\"noise.sonar.dropout_probability\" value=\"2\"/>\n  </events>\n"),
             "test.xml:4: events.set: value: noise.sonar.dropout_probability: expected a number in [0, 1], got '2'");
-  EXPECT_EQ(error_of("  <events>\n    <set at_s=\"1\" path=\"model.params.gain\" value=\"high\"/>\n  </events>\n"),
+  EXPECT_EQ(list_error("  <events>\n    <set at_s=\"1\" path=\"model.params.gain\" value=\"high\"/>\n  </events>\n"),
             "test.xml:4: events.set: expected a number, got 'high'");
-  EXPECT_EQ(error_of("  <events at=\"1\">\n  </events>\n"), "test.xml:3: unknown attribute 'at' of <events> (it has none)");
-  EXPECT_EQ(error_of("  <events>\n    <push at_s=\"1\" fx=\"1\" fy=\"2\" duration_ms=\"5\">hard</push>\n  </events>\n"),
+  EXPECT_EQ(list_error("  <events at=\"1\">\n  </events>\n"), "test.xml:3: unknown attribute 'at' of <events> (it has none)");
+  EXPECT_EQ(list_error("  <events>\n    <push at_s=\"1\" fx=\"1\" fy=\"2\" duration_ms=\"5\">hard</push>\n  </events>\n"),
             "test.xml:4: <push> takes attributes only, no content");
-  EXPECT_EQ(error_of("  <events/>\n  <events/>\n"), "test.xml:4: duplicate element <events> (first given at test.xml:3)");
+  EXPECT_EQ(list_error("  <events/>\n  <events/>\n"), "test.xml:4: duplicate element <events> (first given at test.xml:3)");
 }
 
 TEST(ScenarioLists, MalformedExpectationsNameTheirLine) {
-  const std::string bad_path = error_of("  <expectations>\n    <metric path=\"coverage\" min=\"1\"/>\n  </expectations>\n");
+  const std::string bad_path = list_error("  <expectations>\n    <metric path=\"coverage\" min=\"1\"/>\n  </expectations>\n");
   EXPECT_EQ(bad_path.rfind("test.xml:4: expectations.metric: path: expected a number of metrics.json (one of: ", 0), 0u)
       << bad_path;
   EXPECT_NE(bad_path.find("reflex_latency_ms.max"), std::string::npos) << bad_path;
   EXPECT_NE(bad_path.find("counts.physical.evicted"), std::string::npos) << bad_path;
   EXPECT_NE(bad_path.find("time_to_coverage_s.0.5"), std::string::npos) << bad_path;
   EXPECT_EQ(bad_path.find("wall_time_s"), std::string::npos) << bad_path;  // depends on the wall clock
-  EXPECT_EQ(error_of("  <expectations>\n    <metric path=\"bumper_events\"/>\n  </expectations>\n"),
+  EXPECT_EQ(list_error("  <expectations>\n    <metric path=\"bumper_events\"/>\n  </expectations>\n"),
             "test.xml:4: expectations.metric: expected attribute 'min' or 'max' (or both)");
-  EXPECT_EQ(error_of("  <expectations>\n    <metric path=\"bumper_events\" min=\"3\" max=\"1\"/>\n  </expectations>\n"),
+  EXPECT_EQ(list_error("  <expectations>\n    <metric path=\"bumper_events\" min=\"3\" max=\"1\"/>\n  </expectations>\n"),
             "test.xml:4: expectations.metric: expected min <= max");
-  EXPECT_EQ(error_of("  <expectations>\n    <coverage by_s=\"3\"/>\n  </expectations>\n"),
+  EXPECT_EQ(list_error("  <expectations>\n    <coverage by_s=\"3\"/>\n  </expectations>\n"),
             "test.xml:4: <coverage> needs attribute 'at_least'");
-  EXPECT_EQ(error_of("  <expectations>\n    <coverage at_least=\"60%\"/>\n  </expectations>\n"),
+  EXPECT_EQ(list_error("  <expectations>\n    <coverage at_least=\"60%\"/>\n  </expectations>\n"),
             "test.xml:4: expectations.coverage.at_least: expected a number in [0, 1], got '60%'");
-  EXPECT_EQ(error_of("  <expectations>\n    <bump_reflex after_s=\"5\" before_s=\"5\"/>\n  </expectations>\n"),
+  EXPECT_EQ(list_error("  <expectations>\n    <bump_reflex after_s=\"5\" before_s=\"5\"/>\n  </expectations>\n"),
             "test.xml:4: expectations.bump_reflex: expected before_s > after_s");
-  EXPECT_EQ(error_of("  <expectations>\n    <post ws=\"mission\"/>\n  </expectations>\n"),
+  EXPECT_EQ(list_error("  <expectations>\n    <post ws=\"mission\"/>\n  </expectations>\n"),
             "test.xml:4: expectations.post: expected attribute 'type' or 'signal' (or both)");
-  EXPECT_EQ(error_of("  <expectations>\n    <post signal=\"surprise\"/>\n  </expectations>\n"),
+  EXPECT_EQ(list_error("  <expectations>\n    <post signal=\"surprise\"/>\n  </expectations>\n"),
             "test.xml:4: expectations.post: signal: expected match, mismatch or novelty, got 'surprise'");
-  EXPECT_EQ(error_of("  <expectations>\n    <post signal=\"match\" ws=\"core\"/>\n  </expectations>\n"),
+  EXPECT_EQ(list_error("  <expectations>\n    <post signal=\"match\" ws=\"core\"/>\n  </expectations>\n"),
             "test.xml:4: expectations.post: ws: expected physical or mission, got 'core'");
 }
 

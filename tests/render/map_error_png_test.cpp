@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "expect_error.hpp"
+#include "pixel_checks.hpp"
 #include "png_file.hpp"
 #include "temp_dir.hpp"
 
@@ -26,7 +27,7 @@ MapErrorGrid verdicts() {
   return g;
 }
 
-cv::Vec3b bgr(const Rgb& c) { return {c.b, c.g, c.r}; }
+using testing::bgr;
 
 TEST(MapErrorPng, PaintsEachVerdictInItsColourBelowTheBanner) {
   TempDir dir;

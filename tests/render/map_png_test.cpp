@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "expect_error.hpp"
+#include "pixel_checks.hpp"
 #include "png_file.hpp"
 #include "temp_dir.hpp"
 
@@ -31,7 +32,7 @@ MapOverlay room_map() {
   return map;
 }
 
-cv::Vec3b bgr(const Rgb& c) { return {c.b, c.g, c.r}; }
+using testing::bgr;
 
 int max_channel_difference(const cv::Vec3b& a, const cv::Vec3b& b) {
   int worst = 0;

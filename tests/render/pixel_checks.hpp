@@ -2,6 +2,8 @@
 // Counting pixels by colour in rendered frames (BGR).
 #include <opencv2/core.hpp>
 
+#include "render/map_style.hpp"
+
 namespace render::testing {
 
 // Pixels matching `test(b, g, r)`.
@@ -21,5 +23,8 @@ int count_pixels(const cv::Mat& image, Test test) {
 inline int reddish_pixels(const cv::Mat& image) {
   return count_pixels(image, [](int b, int g, int r) { return r > g + 60 && r > b + 60; });
 }
+
+// A style colour as the pixel OpenCV reads back from a PNG.
+inline cv::Vec3b bgr(const Rgb& c) { return {c.b, c.g, c.r}; }
 
 }  // namespace render::testing
