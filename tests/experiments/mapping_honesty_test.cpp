@@ -97,7 +97,7 @@ robots::GroundTruthGrid truth(double cell) {
 struct Faults {
   bool enabled = true;
   double dropout = 0.0;
-  std::vector<int> dead;
+  std::vector<int> dead = {};  // an initializer, so that designated initializers may leave it out
 };
 
 // The robot's map after driving the path (a loop through both rooms, 0.4 m/s, one scan every
