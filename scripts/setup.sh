@@ -6,11 +6,11 @@ packages=(
   cmake g++ make pkg-config
   libmujoco-dev libmujoco-samples libqhull-dev
   libosmesa6-dev libeigen3-dev libopencv-dev libpng-dev libtinyxml2-dev
-  zlib1g-dev                # generated floor plans (PNG) in src/robots
   libavformat-dev libavcodec-dev libavutil-dev libswscale-dev  # the video writer (libx264)
   libgtest-dev nlohmann-json3-dev
   ffmpeg
-  libzstd-dev zstd zlib1g-dev  # the compressed trace, zstdcat; MCAP export (zstd chunks, CRC32)
+  libzstd-dev zstd zlib1g-dev  # the compressed trace, zstdcat; MCAP export (zstd chunks, CRC32);
+                               # zlib also for generated floor plans (PNG) in src/robots
   clang libclang-rt-14-dev  # the fuzz targets (libFuzzer)
   lld                       # the linker the build uses where installed
   slurm-wlm munge           # the Slurm test (label slurm) starts a one-node cluster
