@@ -311,7 +311,7 @@ EpisodeSetup prepare_episode(const Scenario& scenario, const cera::ModelRegistry
 
   std::optional<robots::BuildingPlan> building;
   robots::World world = load_world(s, building);
-  const bool start_given = s.start.has_value() || s.start_settings.x || s.start_settings.y;
+  const bool start_given = start_position_given(s);
   const robots::Pose2D start = resolve_start(s, world);
   if (s.start_settings.random) {  // the resolved scenario gives the pose drawn, and says so
     s.start_settings.drawn_around = s.start.value_or(robots::Pose2D{s.start_settings.x.value_or(world.default_start().x),

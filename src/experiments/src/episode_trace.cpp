@@ -84,10 +84,9 @@ EpisodeTrace::EpisodeTrace(const std::filesystem::path& dir, TraceLevel level, T
                            const std::vector<Expectation>& expectations) try
     : dir_(dir),
       name_(trace_file_name(format)),
-      record_(level != TraceLevel::none),
       episode_lines_(level == TraceLevel::standard || level == TraceLevel::full),
       posts_(expectations) {
-  if (record_) file_.emplace(temporary_path(dir / name_), name_, file_options(format));
+  if (level != TraceLevel::none) file_.emplace(temporary_path(dir / name_), name_, file_options(format));
 } catch (const std::runtime_error&) {
   throw OutputError((dir / trace_file_name(format)).string() + ": cannot write the file: " + std::strerror(errno));
 }

@@ -76,7 +76,6 @@ class EpisodeTrace final : public cranium::TraceSink {
 
   std::filesystem::path dir_;
   std::string name_;
-  bool record_;
   bool episode_lines_;
   std::optional<tracing::TraceFileWriter> file_;  // none at trace level none: no trace files at all
   PostWatch posts_;

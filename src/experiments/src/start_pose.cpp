@@ -50,6 +50,8 @@ std::optional<robots::Pose2D> draw_start_pose(const robots::GroundTruthGrid& g, 
   return pose;
 }
 
+bool start_position_given(const Scenario& s) { return s.start || s.start_settings.x || s.start_settings.y; }
+
 robots::Pose2D resolve_start(const Scenario& s, const robots::World& world) {
   robots::Pose2D base = world.default_start();
   if (s.start) {
@@ -59,10 +61,9 @@ robots::Pose2D resolve_start(const Scenario& s, const robots::World& world) {
     if (s.start_settings.y) base.y = *s.start_settings.y;
     if (s.start_settings.theta) base.theta = *s.start_settings.theta;
   }
-  const bool given = s.start || s.start_settings.x || s.start_settings.y || s.start_settings.theta;
   if (!s.start_settings.random) {
     // The world's own start is judged with the world (a world without a room says so first).
-    if (!given) return base;
+    if (!start_position_given(s)) return base;
     try {
       world.check_start_pose(base);
     } catch (const std::exception& e) {

@@ -7,6 +7,10 @@
 
 namespace experiments::detail {
 
+// Whether the scenario places the robot (a whole pose, or x or y); otherwise it starts where
+// the world's own start is (theta alone turns it there), which is judged with the world.
+bool start_position_given(const Scenario& s);
+
 // The pose `s` asks for in `world`; throws ScenarioError naming the start element's line when
 // it cannot be had (inside a wall, no free cell with the clearance asked for).
 robots::Pose2D resolve_start(const Scenario& s, const robots::World& world);

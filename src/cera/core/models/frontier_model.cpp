@@ -68,10 +68,7 @@ class FrontierModel final : public CognitiveModel {
       const MissionStatus& s = v->as<MissionStatus>();
       if (s.outcome != BehaviorOutcome::failed && s.outcome != BehaviorOutcome::completed) continue;
       blacklist_.push_back(s.target);
-      if (target_ && (*target_ - s.target).norm() < blacklist_radius_) {
-        target_.reset();
-        next_plan_ms_ = in.now_ms;
-      }
+      if (target_ && (*target_ - s.target).norm() < blacklist_radius_) target_.reset();
     }
   }
 
