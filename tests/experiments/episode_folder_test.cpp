@@ -159,6 +159,14 @@ TEST(EpisodeFolder, AReadOnlyFolderIsBadInput) {
   if (geteuid() == 0) {
     // root writes anywhere: run as nobody, as a user would be
     if (!std::filesystem::exists("/usr/bin/setpriv")) GTEST_SKIP() << "SKIPPED: running as root and no setpriv to drop to nobody";
+    // nobody must reach the scenario's world in the checkout (a clone inside mktemp -d's 0700
+    // folder it cannot): else the run ends on the world's path before it looks at --out
+    for (std::filesystem::path p = testing::source_dir(); p != p.parent_path(); p = p.parent_path()) {
+      struct stat st {};
+      if (::stat(p.c_str(), &st) == 0 && (st.st_mode & S_IXOTH) == 0) {
+        GTEST_SKIP() << "SKIPPED: nobody cannot enter " << p << ", which holds the checkout";
+      }
+    }
     args.insert(args.begin(), {"--reuid=65534", "--regid=65534", "--clear-groups", CERA_BINARY});
     p = testing::start_program("/usr/bin/setpriv", args, dir / "cera.out", dir / "cera.err");
   } else {
