@@ -605,10 +605,18 @@ TEST(FreeRunning, SlowProcessorsRunOnEveryWorkerAtOnce) {
   EXPECT_GT(late_overlaps.load(), 0);
 }
 
+// A loop in one workspace keeps the pool's one worker busy; an item posted to another
+// workspace on the same pool is served within a few of the loop's drain batches (a drain makes
+// way after 64 invocations when other tasks wait), not when the loop ends. Hops are counted
+// from the post's return, when the other's task is on the pool: the test thread itself may be
+// descheduled for milliseconds by a busy machine before it posts (with a loop of fixed length,
+// that alone ended the loop first, in 70 runs of 100). The loop goes on until the other has run,
+// or for kMaxHops, where a scheduler that starves the other would let it run.
 TEST(FreeRunning, ABusyWorkspaceDoesNotStarveAnotherOnTheSamePool) {
   AgentClock clock;
   ThreadPoolExecutor pool(1);
-  constexpr int kHops = 20000;
+  constexpr int kMaxHops = 1000000;
+  constexpr int kFairHops = 1000;
   std::atomic<int> hops{0};
   std::atomic<int> hops_when_other_ran{-1};
   auto busy = WorkspaceBuilder("busy", clock, pool)
@@ -618,7 +626,7 @@ TEST(FreeRunning, ABusyWorkspaceDoesNotStarveAnotherOnTheSamePool) {
                                  [&](ProcessorContext& ctx, std::span<const ItemView> in) {
                                    ++hops;
                                    const int n = in[0]->as<Ping>().n;
-                                   if (n < kHops) ctx.post(Ping(n + 1));
+                                   if (n < kMaxHops && hops_when_other_ran.load() < 0) ctx.post(Ping(n + 1));
                                  }))
                   .build();
   auto other = WorkspaceBuilder("other", clock, pool)
@@ -630,11 +638,13 @@ TEST(FreeRunning, ABusyWorkspaceDoesNotStarveAnotherOnTheSamePool) {
   busy->post(Ping(1));
   while (hops.load() < 100) std::this_thread::yield();
   other->post(Ping());
+  const int hops_after_post = hops.load();
   other->wait_idle();
   busy->wait_idle();
-  EXPECT_EQ(hops.load(), kHops);
-  EXPECT_GE(hops_when_other_ran.load(), 100);
-  EXPECT_LT(hops_when_other_ran.load(), kHops / 2);  // it did not wait for the loop to end
+  ASSERT_GE(hops_when_other_ran.load(), 100);  // the loop was running
+  EXPECT_LT(hops.load(), kMaxHops);            // it ended because the other ran
+  EXPECT_LT(hops_when_other_ran.load() - hops_after_post, kFairHops)
+      << "posted at hop " << hops_after_post << ", served at hop " << hops_when_other_ran.load();
 }
 
 TEST(FreeRunning, LinksForwardFromWorkerThreads) {
