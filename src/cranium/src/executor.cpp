@@ -34,6 +34,7 @@ namespace {
 struct Batch {
   std::span<const Task> tasks;
   std::size_t helpers_wanted = 0;       // under the pool's mutex: workers that may still join
+  std::size_t threads = 1;              // that may run its tasks, the caller among them
   std::atomic<std::size_t> next{0};     // the next unclaimed task
   std::atomic<std::size_t> helping{0};  // workers that joined and have not left
   bool caller_waits = false;            // under the pool's mutex
@@ -71,17 +72,29 @@ struct ThreadPoolExecutor::State {
   bool stopping = false;
   std::vector<std::thread> workers;
 
-  // Claims and runs tasks of `batch` until none is left; returns the first error.
+  // Claims and runs tasks of `batch` until none is left; returns the first error. Tasks are
+  // claimed a share of what is left at a time (guided: a 1/(2 * threads) share, at least one),
+  // so that the claims, each a cache line taken from the other threads, are few in a batch of
+  // many short tasks, while the last claims, of one task each, keep the threads' ends together.
   static std::exception_ptr run_tasks_of(Batch& batch) {
     std::exception_ptr first;
+    const std::size_t n = batch.tasks.size();
+    const std::size_t divisor = 2 * batch.threads;
+    std::size_t i = batch.next.load(std::memory_order_relaxed);
     for (;;) {
-      const std::size_t i = batch.next.fetch_add(1, std::memory_order_relaxed);
-      if (i >= batch.tasks.size()) return first;
-      try {
-        batch.tasks[i].owner->run_task(batch.tasks[i].slot);
-      } catch (...) {
-        if (!first) first = std::current_exception();
+      std::size_t take = 0;
+      do {
+        if (i >= n) return first;
+        take = std::max<std::size_t>(1, (n - i) / divisor);
+      } while (!batch.next.compare_exchange_weak(i, i + take, std::memory_order_relaxed));
+      for (const std::size_t end = i + take; i < end; ++i) {
+        try {
+          batch.tasks[i].owner->run_task(batch.tasks[i].slot);
+        } catch (...) {
+          if (!first) first = std::current_exception();
+        }
       }
+      i = batch.next.load(std::memory_order_relaxed);
     }
   }
 
@@ -175,6 +188,7 @@ void ThreadPoolExecutor::run_batch(std::span<const Task> tasks) {
   // the caller is one of the worker_count() threads that run a batch
   const std::size_t helpers = std::min(state_->workers.size(), tasks.size()) - 1;
   batch.helpers_wanted = helpers;
+  batch.threads = helpers + 1;
   if (helpers > 0) {
     std::lock_guard lock(state_->mutex);
     state_->batches.push_back(&batch);

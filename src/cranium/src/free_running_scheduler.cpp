@@ -13,7 +13,9 @@
 // mostly the critical section, which drains take in turn, and each turn moves the
 // workspace's data to the other core's cache. The drains keep an average of an invocation's
 // time; more than one runs at once only while it is at least kParallelInvocationNs, and a
-// drain beyond that number stops at the end of its batch.
+// drain beyond that number stops at the end of its batch. A batch's time counts for at most
+// kMaxRise times the average (which so rises by 3/8 at most a batch): invocations that have
+// become long raise it within a few batches, one preempted batch does not.
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
@@ -63,6 +65,7 @@ class FreeRunningScheduler final : public Scheduler {
   static constexpr std::chrono::milliseconds kDrainSlice{1};
   static constexpr std::size_t kMaxTake = 8;
   static constexpr double kParallelInvocationNs = 1000.0;
+  static constexpr double kMaxRise = 4.0;
 
   struct Runnable {
     double activation;
@@ -248,7 +251,10 @@ void FreeRunningScheduler::run_drain() {
     const double ns = std::chrono::duration<double, std::nano>(batch_ended - batch_started).count() /
                       static_cast<double>(batch.size());
     lock_soon(lock);
-    invocation_ns_ += (ns - invocation_ns_) / 8.0;
+    // a batch counts for at most kMaxRise times the average: a drain's thread descheduled
+    // mid-batch (a busy machine) made short invocations look long for a while, and a second
+    // drain start only to take the lock in turn with the first
+    invocation_ns_ += (std::min(ns, kMaxRise * invocation_ns_) - invocation_ns_) / 8.0;
   }
   // fx is empty and nothing is running: the workspace may be destroyed once drains_ is 0
   if (--drains_ == 0) idle_.notify_all();

@@ -73,13 +73,45 @@ ItemPtr ItemStore::erase(std::uint32_t slot) {
 }
 
 std::uint32_t ItemStore::lowest() {
-  return *first_of(
-      kActivationCursor, [&](std::uint32_t slot) { return slots_[slot].activation_fifo; },
-      [&](std::uint32_t slot) {
-        const StoredItem& s = slots_[slot];
-        return Ranked{s.key, s.sequence, slot, s.generation};
+  // the lowest of three: the FIFO's, the heap's and the last rekey's
+  std::optional<std::uint32_t> slot = first_of(
+      kActivationCursor, [&](std::uint32_t i) { return slots_[i].activation_fifo; },
+      [&](std::uint32_t i) {
+        const StoredItem& s = slots_[i];
+        return Ranked{s.key, s.sequence, i, s.generation};
       },
       activation_heap_);
+  const Ranked* rekeyed = first_rekeyed();
+  if (rekeyed == nullptr) return *slot;
+  if (slot) {
+    const StoredItem& s = slots_[*slot];
+    if (Ranked{s.key, s.sequence, *slot, s.generation} < *rekeyed) return *slot;
+  }
+  return rekeyed->slot;
+}
+
+const ItemStore::Ranked* ItemStore::first_rekeyed() {
+  while (!rekeyed_blocks_.empty()) {
+    RekeyedBlock& top = rekeyed_blocks_.front();
+    if (!stale(top.best)) return &top.best;  // no entry of the block is lower, nor of the others
+    // its lowest has gone: the block's lowest live entry takes its place, or the block goes
+    const std::size_t begin = std::size_t{top.block} * kRekeyBlock;
+    const std::size_t end = std::min(begin + kRekeyBlock, rekeyed_.size());
+    const Ranked* best = nullptr;
+    for (std::size_t i = begin; i < end; ++i) {
+      const Ranked& e = rekeyed_[i];
+      if (!stale(e) && (best == nullptr || e < *best)) best = &e;
+    }
+    std::pop_heap(rekeyed_blocks_.begin(), rekeyed_blocks_.end(), BlockLater{});
+    if (best != nullptr) {
+      rekeyed_blocks_.back().best = *best;
+      std::push_heap(rekeyed_blocks_.begin(), rekeyed_blocks_.end(), BlockLater{});
+    } else {
+      rekeyed_blocks_.pop_back();
+    }
+  }
+  rekeyed_.clear();  // every entry has gone
+  return nullptr;
 }
 
 std::optional<std::uint32_t> ItemStore::find_expired(TimeMs now) {

@@ -16,6 +16,7 @@
 // one that leaves is taken out), and scans every item only when the set can no longer answer
 // (more left it than remain, or a context command changed every key): at most one scan per
 // competition, as before, and in steady state none.
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -108,25 +109,47 @@ class ItemStore {
   }
 
   // set(StoredItem&, std::span<const Referent>, TimeMs index_time) gives every item a new base
-  // and growth; then the items are re-ordered by activation.
+  // and growth; then the items are re-ordered by activation. The new order is not a heap of
+  // every item (building one was as long as the pass itself): the pass leaves each item's
+  // entry in slot order, in blocks of kRekeyBlock, and notes each block's lowest entry as it
+  // goes; only the blocks make a heap (see first_rekeyed()).
   template <class Set>
   void rekey(Set&& set) {
-    // every item goes to the heap; the FIFO starts again empty
-    activation_heap_.rebuild([&](std::vector<Ranked>& ranked) {
-      ranked.reserve(size_);
-      for (std::uint32_t slot = 0; slot < used_; ++slot) {
-        StoredItem& s = slots_[slot];
-        if (!s.item) continue;
-        const Place& place = places_[slot];
-        const std::span<const Referent> referents =
-            place.count <= Place::kInline ? std::span<const Referent>(place.referents.data(), place.count)
-                                          : s.item->index.referents();
-        set(s, referents, place.time);
-        s.key = s.base * s.growth;
-        s.activation_fifo = false;
-        ranked.push_back({s.key, s.sequence, slot, s.generation});
+    // every item goes to the blocks; the FIFO and the heap start again empty
+    activation_heap_.clear();
+    rekeyed_.clear();
+    rekeyed_blocks_.clear();
+    rekeyed_.reserve(size_);
+    rekeyed_blocks_.reserve(size_ / kRekeyBlock + 1);
+    Ranked block_best{};
+    for (std::uint32_t slot = 0; slot < used_; ++slot) {
+      // the pass waits on memory (the slots of a large store are not in cache): the lines a few
+      // slots ahead are asked for now, so that several are on their way at once
+      if (slot + kRekeyPrefetch < used_) {
+        __builtin_prefetch(&slots_[slot + kRekeyPrefetch], 1);
+        __builtin_prefetch(&places_[slot + kRekeyPrefetch], 0);
       }
-    });
+      StoredItem& s = slots_[slot];
+      if (!s.item) continue;
+      const Place& place = places_[slot];
+      const std::span<const Referent> referents =
+          place.count <= Place::kInline ? std::span<const Referent>(place.referents.data(), place.count)
+                                        : s.item->index.referents();
+      set(s, referents, place.time);
+      s.key = s.base * s.growth;
+      s.activation_fifo = false;
+      const Ranked entry{s.key, s.sequence, slot, s.generation};
+      const std::size_t in_block = rekeyed_.size() % kRekeyBlock;
+      if (in_block == 0 || entry < block_best) block_best = entry;
+      rekeyed_.push_back(entry);
+      if (in_block == kRekeyBlock - 1) {
+        rekeyed_blocks_.push_back({block_best, static_cast<std::uint32_t>(rekeyed_.size() / kRekeyBlock - 1)});
+      }
+    }
+    if (rekeyed_.size() % kRekeyBlock != 0) {
+      rekeyed_blocks_.push_back({block_best, static_cast<std::uint32_t>(rekeyed_.size() / kRekeyBlock)});
+    }
+    std::make_heap(rekeyed_blocks_.begin(), rekeyed_blocks_.end(), BlockLater{});
     activation_fifo_.clear();
     all_.skip_all(kActivationCursor);
     for (const Best& b : top_) slots_[b.slot].in_top = false;  // every key has changed
@@ -180,6 +203,19 @@ class ItemStore {
       return expires < o.expires || (expires == o.expires && sequence < o.sequence);
     }
   };
+  // A block of the last rekey's entries with its lowest entry (at the time it was noted: it
+  // may have gone since, and then the block's lowest live entry is found again).
+  static constexpr std::size_t kRekeyBlock = 8;
+  static constexpr std::uint32_t kRekeyPrefetch = 16;
+  struct RekeyedBlock {
+    Ranked best;
+    std::uint32_t block;
+  };
+  struct BlockLater {  // std::*_heap's order: the block with the lowest entry on top
+    bool operator()(const RekeyedBlock& a, const RekeyedBlock& b) const { return b.best < a.best; }
+  };
+  // The lowest live entry of the last rekey's, if any is left.
+  const Ranked* first_rekeyed();
   template <class Entry>
   bool stale(const Entry& e) const {
     const StoredItem& s = slots_[e.slot];
@@ -250,7 +286,9 @@ class ItemStore {
   std::vector<CommitOrder> by_type_;      // of the kept types
   std::vector<std::uint8_t> type_kept_;  // by type index
   Fifo<Ranked> activation_fifo_;
-  LazyHeap<Ranked> activation_heap_;
+  LazyHeap<Ranked> activation_heap_;  // items that joined since the last rekey, out of order
+  std::vector<Ranked> rekeyed_;       // the last rekey's entries, in blocks (see rekey())
+  std::vector<RekeyedBlock> rekeyed_blocks_;  // a heap (BlockLater) of the blocks that have live entries
   Fifo<Expiring> expiry_fifo_;
   LazyHeap<Expiring> expiry_heap_;
   TimeMs no_expiry_before_ = 0;  // a lower bound of the live items' expiry times

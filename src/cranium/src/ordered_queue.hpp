@@ -41,14 +41,6 @@ class LazyHeap {
     std::make_heap(heap_.begin(), heap_.end(), Later{});
   }
   void clear() { heap_.clear(); }
-  // Replaces the contents with what fill(std::vector<Entry>&) appends, in O(n); the storage
-  // is reused, so a rebuild does not allocate.
-  template <class Fill>
-  void rebuild(Fill&& fill) {
-    heap_.clear();
-    fill(heap_);
-    std::make_heap(heap_.begin(), heap_.end(), Later{});
-  }
 
  private:
   struct Later {

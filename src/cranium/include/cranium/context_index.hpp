@@ -51,7 +51,9 @@ class ContextIndex {
   static constexpr std::size_t kMaxReferents = 4;
   static constexpr std::size_t kMaxDimensions = 6;
 
-  ContextIndex() = default;
+  // user-provided, so that a value-initialised index (PostOptions{}, a post with no options)
+  // is not zeroed whole, only its counts set (its entries are never read past them)
+  ContextIndex() noexcept {}
   ContextIndex(const ContextIndex& other) noexcept { copy_from(other); }
   ContextIndex& operator=(const ContextIndex& other) noexcept {
     copy_from(other);
