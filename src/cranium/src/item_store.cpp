@@ -81,7 +81,7 @@ std::uint32_t ItemStore::lowest() {
         return Ranked{s.key, s.sequence, i, s.generation};
       },
       activation_heap_);
-  const Ranked* rekeyed = first_rekeyed();
+  const Ranked* rekeyed = rekeyed_blocks_.empty() ? nullptr : first_rekeyed();
   if (rekeyed == nullptr) return *slot;
   if (slot) {
     const StoredItem& s = slots_[*slot];

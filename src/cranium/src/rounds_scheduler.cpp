@@ -8,7 +8,9 @@
 // sleeps) and moves the tasks' data between caches, more than a few short invocations take,
 // and a round takes at least as long as its longest invocation. The expectation comes from
 // each processor's average invocation time, timed in shared rounds and in every
-// kTimedEvery-th round (timing every invocation would cost a short one a fifth of its time).
+// kTimedEvery-th round (timing every invocation would cost a short one a fifth of its time);
+// a timing counts for at most kMaxRise times the processor's average (which so rises by 3/4
+// at most a timing), so that one descheduled invocation does not make a processor look long.
 // Shared rounds are watched too: when they have stopped saving time (their invocations' time
 // less their wall time, on average: a worker descheduled by a busy machine holds up the round
 // it took a task of), only every kProbeEvery-th round that qualifies is shared, to see whether
@@ -53,6 +55,7 @@ class RoundsScheduler final : public Scheduler {
   static constexpr double kParallelGainNs = 20000.0;
   static constexpr std::uint32_t kTimedEvery = 8;
   static constexpr std::uint32_t kProbeEvery = 16;
+  static constexpr double kMaxRise = 4.0;
   // Runs the round's tasks, on the executor's workers when that pays.
   void run_round(std::span<const Task> tasks);
 
@@ -187,8 +190,10 @@ void RoundsScheduler::run_round(std::span<const Task> tasks) {
     saving_ns_ += (work - wall - saving_ns_) / 4.0;
   }
   for (const Task& task : tasks) {
-    const double ns = timed_ns_[task.slot];
     double& average = processor_ns_[task.slot];
+    // a timing counts for at most kMaxRise times the average: a thread descheduled mid-task
+    // (a busy machine) made a short invocation look long, and rounds of it worth sharing
+    const double ns = average < 0.0 ? timed_ns_[task.slot] : std::min(timed_ns_[task.slot], kMaxRise * average);
     average = average < 0.0 ? ns : average + (ns - average) / 4.0;
     invocation_ns_ += (ns - invocation_ns_) / 16.0;
   }

@@ -51,9 +51,7 @@ class ContextIndex {
   static constexpr std::size_t kMaxReferents = 4;
   static constexpr std::size_t kMaxDimensions = 6;
 
-  // user-provided, so that a value-initialised index (PostOptions{}, a post with no options)
-  // is not zeroed whole, only its counts set (its entries are never read past them)
-  ContextIndex() noexcept {}
+  ContextIndex() = default;
   ContextIndex(const ContextIndex& other) noexcept { copy_from(other); }
   ContextIndex& operator=(const ContextIndex& other) noexcept {
     copy_from(other);
