@@ -29,8 +29,8 @@ void SequentialExecutor::run_batch(std::span<const Task> tasks) {
 
 namespace {
 
-// A run_batch() call in progress: the caller and the workers that join it claim its tasks one
-// by one, without a lock.
+// A run_batch() call in progress: the caller and the workers that join it claim its tasks
+// without a lock (see run_tasks_of()).
 struct Batch {
   std::span<const Task> tasks;
   std::size_t helpers_wanted = 0;       // under the pool's mutex: workers that may still join

@@ -9,7 +9,9 @@
 // salience and relevance, later items have higher activation keys). Each of those two orders
 // is a FIFO of the items that arrived in order (not before the last such one), which is the
 // commit order read by a cursor that passes the others, and a LazyHeap of the others. So an
-// insert touches neither order in the common case, and an erase only the commit orders.
+// insert touches neither order in the common case, and an erase only the commit orders. A
+// context command's recompute leaves the activation order as a third part: the items'
+// entries in blocks with a heap of the blocks (see rekey()).
 //
 // The competition asks each cycle for the highest keys among the competing types. The store
 // keeps the best kTop of them as items come and go (a newcomer enters when it beats the last;
