@@ -270,7 +270,8 @@ void latency(int samples) {
 
 // (c)
 void recompute(int repeats, Figures& figures) {
-  std::printf("\n(c) recompute after a context command (median of %d, milliseconds)\n", repeats);
+  std::printf("\n(c) recompute after a context command (median of %d, milliseconds; the thread's CPU time beside:\n"
+              "    on a busy machine the wall time counts the time the thread waited for a core)\n", repeats);
   for (const std::size_t n : {1000u, 10000u, 100000u}) {
     ThreadPoolExecutor pool(1);
     AgentClock clock;
@@ -290,16 +291,18 @@ void recompute(int repeats, Figures& figures) {
       ws->post(types[0], std::make_shared<const Token>(0, Clock::time_point{}), std::move(o));
     }
     clock.advance_to(500);
-    std::vector<double> ms;
+    std::vector<double> ms, cpu_ms;
     for (int r = 0; r < repeats; ++r) {
       ContextCommand c;
       c.target.add_referent({rng.uniform(-5, 5), rng.uniform(-5, 5), 0.0});
       c.kernel = Kernel{r % 2 ? Kernel::Shape::gaussian : Kernel::Shape::inverse, 2.0};
+      const double cpu_start = thread_cpu_seconds();
       const Clock::time_point start = Clock::now();
       ws->command(c);
       ms.push_back(seconds_since(start) * 1e3);
+      cpu_ms.push_back((thread_cpu_seconds() - cpu_start) * 1e3);
     }
-    std::printf("    %7zu items: %8.3f ms\n", n, median(ms));
+    std::printf("    %7zu items: %8.3f ms   (thread cpu %.3f ms)\n", n, median(ms), median(cpu_ms));
     if (n == 100000) figures.recompute_100k_ms = median(ms);
   }
 }

@@ -22,6 +22,7 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start);
 double process_cpu_seconds();
+double thread_cpu_seconds();  // the calling thread's
 double median(std::vector<double> v);
 
 struct Token : Payload {

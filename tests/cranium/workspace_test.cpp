@@ -162,6 +162,45 @@ TEST_F(WorkspaceTest, ContextCommandRaisesNearItemsAndLowersFarOnes) {
   EXPECT_EQ(ws->stats().context_commands, 1u);
 }
 
+// The recompute after a command (with its shortcut for a command that weighs a place alone)
+// gives an item exactly the activation that a commit under the command gives its twin: for
+// items with no referent, one, two and more than the store copies for the recompute (three),
+// under each kernel, and under the same command with a dimension weight no item has (which
+// takes the recompute's general way).
+TEST_F(WorkspaceTest, ARecomputeGivesTheActivationACommitUnderTheCommandGives) {
+  Random rng(17);
+  for (const Kernel::Shape shape : {Kernel::Shape::inverse, Kernel::Shape::gaussian, Kernel::Shape::linear}) {
+    for (const bool general : {false, true}) {
+      auto ws = pings();
+      std::vector<PostOptions> places;
+      for (int i = 0; i < 40; ++i) {
+        PostOptions o;
+        for (int k = 0; k < i % 4; ++k) o.index.add_referent({rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-1, 1)});
+        o.salience = rng.uniform();
+        places.push_back(o);
+      }
+      for (int i = 0; i < 40; ++i) ws->post(Ping(i), places[static_cast<std::size_t>(i)]);
+      ws->run_cycle();  // the first forty committed with no context
+      ContextCommand c = focus_on(rng.uniform(-5, 5), rng.uniform(-5, 5), Kernel{shape, rng.uniform(0.5, 4)});
+      c.weights.location = rng.uniform(0.2, 3);  // not 1, where more ways of reckoning agree
+      if (general) c.weights.dimensions.push_back({Dimension("absent"), 1.0});
+      ws->command(c);
+      for (int i = 0; i < 40; ++i) ws->post(Ping(100 + i), places[static_cast<std::size_t>(i)]);
+      ws->run_cycle();  // the command, then their twins, committed under it
+      std::vector<std::optional<double>> recomputed(40), committed(40);
+      for (const ItemView& v : ws->items()) {
+        const int n = v->as<Ping>().n;
+        (n < 100 ? recomputed[static_cast<std::size_t>(n)] : committed[static_cast<std::size_t>(n - 100)]) = v.activation;
+      }
+      for (std::size_t i = 0; i < 40; ++i) {
+        ASSERT_TRUE(recomputed[i] && committed[i]) << i;
+        EXPECT_EQ(*recomputed[i], *committed[i]) << "item " << i << ", kernel " << static_cast<int>(shape)
+                                                 << (general ? ", general way" : "");
+      }
+    }
+  }
+}
+
 TEST_F(WorkspaceTest, ItemsCommittedUnderAContextGetTheirRelevanceAtOnce) {
   auto ws = pings();
   ws->command(focus_on(0, 0, Kernel{Kernel::Shape::gaussian, 1.0}));

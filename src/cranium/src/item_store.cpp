@@ -96,7 +96,7 @@ const ItemStore::Ranked* ItemStore::first_rekeyed() {
     if (!stale(top.best)) return &top.best;  // no entry of the block is lower, nor of the others
     // its lowest has gone: the block's lowest live entry takes its place, or the block goes
     const std::size_t begin = std::size_t{top.block} * kRekeyBlock;
-    const std::size_t end = std::min(begin + kRekeyBlock, rekeyed_.size());
+    const std::size_t end = std::min(begin + kRekeyBlock, rekeyed_count_);
     const Ranked* best = nullptr;
     for (std::size_t i = begin; i < end; ++i) {
       const Ranked& e = rekeyed_[i];
@@ -110,7 +110,7 @@ const ItemStore::Ranked* ItemStore::first_rekeyed() {
       rekeyed_blocks_.pop_back();
     }
   }
-  rekeyed_.clear();  // every entry has gone
+  rekeyed_count_ = 0;  // every entry has gone
   return nullptr;
 }
 

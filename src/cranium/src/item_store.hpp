@@ -119,11 +119,14 @@ class ItemStore {
   void rekey(Set&& set) {
     // every item goes to the blocks; the FIFO and the heap start again empty
     activation_heap_.clear();
-    rekeyed_.clear();
     rekeyed_blocks_.clear();
-    rekeyed_.reserve(size_);
     rekeyed_blocks_.reserve(size_ / kRekeyBlock + 1);
+    // entries are written in place (room made once, as the store grows: a push_back a slot
+    // was a call of its own in the pass)
+    if (rekeyed_.size() < size_) rekeyed_.resize(size_);
+    Ranked* const entries = rekeyed_.data();
     Ranked block_best{};
+    std::size_t count = 0;  // entries so far
     for (std::uint32_t slot = 0; slot < used_; ++slot) {
       // the pass waits on memory (the slots of a large store are not in cache): the lines a few
       // slots ahead are asked for now, so that several are on their way at once
@@ -141,16 +144,16 @@ class ItemStore {
       s.key = s.base * s.growth;
       s.activation_fifo = false;
       const Ranked entry{s.key, s.sequence, slot, s.generation};
-      const std::size_t in_block = rekeyed_.size() % kRekeyBlock;
+      const std::size_t in_block = count % kRekeyBlock;
       if (in_block == 0 || entry < block_best) block_best = entry;
-      rekeyed_.push_back(entry);
+      entries[count] = entry;
       if (in_block == kRekeyBlock - 1) {
-        rekeyed_blocks_.push_back({block_best, static_cast<std::uint32_t>(rekeyed_.size() / kRekeyBlock - 1)});
+        rekeyed_blocks_.push_back({block_best, static_cast<std::uint32_t>(count / kRekeyBlock)});
       }
+      ++count;
     }
-    if (rekeyed_.size() % kRekeyBlock != 0) {
-      rekeyed_blocks_.push_back({block_best, static_cast<std::uint32_t>(rekeyed_.size() / kRekeyBlock)});
-    }
+    if (count % kRekeyBlock != 0) rekeyed_blocks_.push_back({block_best, static_cast<std::uint32_t>(count / kRekeyBlock)});
+    rekeyed_count_ = count;
     std::make_heap(rekeyed_blocks_.begin(), rekeyed_blocks_.end(), BlockLater{});
     activation_fifo_.clear();
     all_.skip_all(kActivationCursor);
@@ -289,7 +292,8 @@ class ItemStore {
   std::vector<std::uint8_t> type_kept_;  // by type index
   Fifo<Ranked> activation_fifo_;
   LazyHeap<Ranked> activation_heap_;  // items that joined since the last rekey, out of order
-  std::vector<Ranked> rekeyed_;       // the last rekey's entries, in blocks (see rekey())
+  std::vector<Ranked> rekeyed_;       // the last rekey's entries, in blocks (see rekey()) ...
+  std::size_t rekeyed_count_ = 0;     // ... the first rekeyed_count_ of them
   std::vector<RekeyedBlock> rekeyed_blocks_;  // a heap (BlockLater) of the blocks that have live entries
   Fifo<Expiring> expiry_fifo_;
   LazyHeap<Expiring> expiry_heap_;
