@@ -2,7 +2,7 @@
 # Debian's /usr/bin/python3 whatever python3 comes first on PATH. The package is assembled in
 # <build>/python/cera, so `PYTHONPATH=<build>/python` imports it from a build tree.
 set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the cera package is built for")
-find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module Development.Embed)
 find_package(pybind11 2.10 CONFIG REQUIRED)
 
 # The extension is a shared object: every static library it links must be position-independent.
@@ -10,8 +10,21 @@ set_target_properties(cranium tracing mcap_writer cera_content cera_physical cer
                       robots experiments PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 set(CERA_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/cera)
+
+# Cognitive models in Python (src/python_models.hpp): in the extension, and in the program, which
+# embeds the interpreter (libpython) for `--model python:FILE.py:CLASS`.
+add_library(cera_python_models STATIC src/python_models.cpp)
+target_include_directories(cera_python_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(cera_python_models PUBLIC cera pybind11::headers Python3::Module)
+set_target_properties(cera_python_models PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden)
+# the program finds the package where the build assembles it
+target_compile_definitions(cera_python_models PRIVATE CERA_PYTHON_PACKAGE_PARENT="${CMAKE_CURRENT_BINARY_DIR}")
+target_link_libraries(cera_cli PRIVATE cera_python_models pybind11::embed)
+target_compile_definitions(cera_cli PRIVATE CERA_WITH_PYTHON)
+add_dependencies(cera_cli cera_python_files)  # the package the program's Python models import
+
 pybind11_add_module(cera_python MODULE src/cera_module.cpp)
-target_link_libraries(cera_python PRIVATE experiments)
+target_link_libraries(cera_python PRIVATE experiments cera_python_models)
 set_target_properties(cera_python PROPERTIES OUTPUT_NAME _cera LIBRARY_OUTPUT_DIRECTORY ${CERA_PYTHON_PACKAGE_DIR})
 
 # the package's Python files beside the extension (copied at build time: an edit needs a build)

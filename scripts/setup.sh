@@ -16,6 +16,7 @@ packages=(
   slurm-wlm munge           # the Slurm test (label slurm) starts a one-node cluster
   chromium                  # the report pages' tests (tests/browser, headless)
   pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest  # the Python package, its tests
+  python3-matplotlib        # python/examples/compare.py draws with it
 )
 
 # The MCAP test's independent reader (tests/mcap, npm package @mcap/core) needs node and npm. A

@@ -12,6 +12,16 @@
 Settings are the scenario's parameter paths (`cera run --help` lists them), with the values a
 scenario file would hold. An episode runs in this process, as `cera run` runs it, and writes the
 same folder.
+
+Cognitive models in Python (cera.model: CognitiveModel, CoreInput, CoreCommands, ...):
+
+    r = cera.run("scenarios/default.xml", model=MyModel)        # a cera.CognitiveModel subclass
+    env = cera.Env("scenarios/default.xml")                     # stepped from Python
+    obs, info = env.reset(seed=1)
+    obs, reward, terminated, truncated, info = env.step(cera.CoreCommands())
+
+The episode extension (cera._cera) is loaded on first use: `cera run --model python:FILE:CLASS`
+imports the model's types into the interpreter the program embeds, without it.
 """
 
 import json
@@ -20,14 +30,34 @@ import numbers
 import pathlib
 from dataclasses import dataclass
 
-from ._cera import OutputError, ScenarioError, TraceError, default_scenario_path
-from ._cera import TraceReader as _TraceReader
-from ._cera import run_episode as _run_episode
+import importlib
+import inspect
+import os
+import sys
 
-ScenarioError.__module__ = OutputError.__module__ = TraceError.__module__ = "cera"  # as users name them
+from . import model
+from .model import *  # noqa: F403 (the model's view and answer: cera.CognitiveModel, cera.CoreCommands, ...)
+from .model import __all__ as _model_names
 
-__all__ = ["Episode", "OutputError", "Result", "ScenarioError", "Sweep", "TraceError", "default_scenario_path", "load", "load_sweep",
-           "run"]
+_EXTENSION_NAMES = ("OutputError", "ScenarioError", "TraceError", "default_scenario_path")
+
+__all__ = ["Env", "Episode", "Result", "Sweep", "load", "load_sweep", "run", *_EXTENSION_NAMES, *_model_names]
+
+
+def _extension():
+    """cera._cera, loaded on first use (the episode runner: the project's C++ libraries)."""
+    ext = sys.modules.get(__name__ + "._cera")
+    if ext is None:
+        ext = importlib.import_module("._cera", __name__)
+        for name in ("ScenarioError", "OutputError", "TraceError"):
+            getattr(ext, name).__module__ = "cera"  # as users name them
+    return ext
+
+
+def __getattr__(name):
+    if name in _EXTENSION_NAMES:
+        return getattr(_extension(), name)
+    raise AttributeError(f"module 'cera' has no attribute {name!r}")
 
 
 @dataclass(frozen=True)
@@ -48,7 +78,7 @@ def _setting_text(path, value):
     if isinstance(value, numbers.Real):
         value = float(value)
         if not math.isfinite(value):
-            raise ScenarioError(f"cera.run({path}): expected a finite number, got {value!r}")
+            raise _extension().ScenarioError(f"cera.run({path}): expected a finite number, got {value!r}")
         return repr(value)
     if isinstance(value, (str, pathlib.PurePath)):
         return str(value)
@@ -67,26 +97,138 @@ def _read_metrics(out_dir):
         raise ValueError(f"{metrics_file}:{e.lineno}: expected JSON ({e.msg})") from None
 
 
-def run(scenario=None, *, out_dir=None, **settings):
+def _scenario_text(scenario, caller):
+    if scenario is None:
+        return ""
+    if isinstance(scenario, pathlib.PurePath):
+        return str(scenario)
+    if not isinstance(scenario, str):
+        raise TypeError(f"{caller}: expected a scenario path or XML text, got {type(scenario).__name__}")
+    return scenario
+
+
+def _model_name(cls):
+    """model.name for a Python class: python:FILE:CLASS when its file defines it at the top
+    (`cera run --model` can then run the resolved scenario.xml), else python:CLASS."""
+    try:
+        file = inspect.getsourcefile(cls)
+    except TypeError:
+        file = None
+    module = sys.modules.get(cls.__module__)
+    if file and os.path.isfile(file) and getattr(module, cls.__qualname__, None) is cls:
+        return f"python:{os.path.abspath(file)}:{cls.__qualname__}"
+    return f"python:{cls.__qualname__}"
+
+
+def run(scenario=None, *, out_dir=None, model=None, **settings):
     """Runs one episode and returns its Result.
 
     scenario: a scenario file's path, or its XML text; None runs scenarios/default.xml.
     out_dir: the episode's folder; by default results/<scenario>-<model>-seed<N> here.
+    model: a cera.CognitiveModel subclass (it runs in the core layer; its parameters are the
+        scenario's <params>), or a model's name; None keeps the scenario's model.
     settings: parameter paths and values, e.g. **{"run.seed": 3, "model.name": "null"}.
 
     Raises ScenarioError (one line naming the file and line, or the setting) for bad input,
     before anything is written. Ctrl-C stops the episode at its next cycle; its folder is
-    written (status interrupted) before KeyboardInterrupt is raised.
+    written (status interrupted) before KeyboardInterrupt is raised. A model that raises ends
+    the episode as model_error (the traceback on sys.stderr); one that blocks for longer than
+    run.watchdog_ms ends as model_hung, and that ends this process, as it ends `cera run`.
     """
-    if scenario is None:
-        scenario = ""
-    elif isinstance(scenario, pathlib.PurePath):
-        scenario = str(scenario)
-    elif not isinstance(scenario, str):
-        raise TypeError(f"cera.run: expected a scenario path or XML text, got {type(scenario).__name__}")
+    scenario = _scenario_text(scenario, "cera.run")
     pairs = [(path, _setting_text(path, value)) for path, value in settings.items()]
-    status, folder = _run_episode(scenario, pairs, "" if out_dir is None else str(out_dir))
+    given = None
+    if isinstance(model, type):
+        if not issubclass(model, CognitiveModel):  # noqa: F405
+            raise TypeError(f"cera.run(model=...): {model.__qualname__} is not a cera.CognitiveModel subclass")
+        given = (_model_name(model), model)
+    elif isinstance(model, str):
+        pairs.append(("model.name", model))
+    elif model is not None:
+        raise TypeError(f"cera.run(model=...): expected a cera.CognitiveModel subclass or a model's name, "
+                        f"got {type(model).__name__}")
+    status, folder = _extension().run_episode(scenario, pairs, "" if out_dir is None else str(out_dir), given)
     return Result(status, _read_metrics(folder), pathlib.Path(folder))
+
+
+class Env:
+    """An episode stepped from Python, Gymnasium-style (without depending on Gymnasium).
+
+        env = cera.Env("scenarios/default.xml", **{"run.duration_s": 20})
+        obs, info = env.reset(seed=1)
+        while True:
+            obs, reward, terminated, truncated, info = env.step(cera.CoreCommands())
+            if terminated or truncated:
+                break
+
+    One step is one core-layer period (model.period_ms): `obs` is the cera.CoreInput a model
+    would see, the commands are what a model would answer, and `reward` is the coverage gained
+    since the last step (the fraction of the reachable free area the robot's map marks free, as
+    metrics.json measures it). The episode ends `truncated` when it ran for its duration and
+    `terminated` when it ended otherwise (info["status"]: diverged, physics_error, ...); info
+    then holds its metrics. Each reset starts an episode that writes its folder as `cera run`
+    does (out_dir, or results/<scenario>-env-seed<N> here); the scenario's model is replaced,
+    and the mode must be lockstep. Python calls into the episode for each step; the episode
+    waits, without the hang watchdog, until it does.
+    """
+
+    def __init__(self, scenario=None, *, out_dir=None, **settings):
+        self._out_dir = out_dir
+        pairs = [(path, _setting_text(path, value)) for path, value in settings.items()]
+        self._env = _extension().Env(_scenario_text(scenario, "cera.Env"), pairs)
+        self._coverage = 0.0
+        self._obs = None
+        self._done = True
+
+    def _info(self, coverage, status, folder):
+        info = {"coverage": coverage, "out_dir": pathlib.Path(folder)}
+        if self._obs is not None:
+            info["time_s"] = self._obs.now_ms / 1000.0
+        if status is not None:
+            info["status"] = status
+            info["metrics"] = _read_metrics(folder)
+        return info
+
+    def reset(self, *, seed=None, options=None):
+        """Starts an episode (ending the one running): returns (obs, info). seed: run.seed;
+        options: {"out_dir": ...} for this episode's folder."""
+        out_dir = (options or {}).get("out_dir", self._out_dir)
+        if seed is not None and (not isinstance(seed, numbers.Integral) or isinstance(seed, bool) or seed < 0):
+            raise ValueError(f"cera.Env.reset: seed: expected a non-negative integer, got {seed!r}")
+        self._env.reset(None if seed is None else int(seed), "" if out_dir is None else str(out_dir))
+        obs, coverage, status, folder = self._env.first()
+        self._obs, self._coverage, self._done = obs, coverage, status is not None
+        return obs, self._info(coverage, status, folder)
+
+    def step(self, commands):
+        """Answers the current core input with `commands` (a cera.CoreCommands) and runs to the
+        next core step: returns (obs, reward, terminated, truncated, info)."""
+        if self._done:
+            raise RuntimeError("cera.Env.step: no episode is running (reset() starts one)")
+        obs, coverage, status, folder = self._env.step(commands)
+        if status is not None:  # the episode ended: the last input stays the observation
+            self._done = True
+            info = self._info(self._coverage, status, folder)
+            coverage = info["metrics"]["coverage_final"]
+            info["coverage"] = coverage
+            reward = coverage - self._coverage
+            self._coverage = coverage
+            truncated = status in ("completed", "failed_expectations")
+            return self._obs, reward, not truncated, truncated, info
+        reward = coverage - self._coverage
+        self._obs, self._coverage = obs, coverage
+        return obs, reward, False, False, self._info(coverage, None, folder)
+
+    def close(self):
+        """Ends the running episode (it stops at its next cycle and writes its folder)."""
+        self._env.close()
+        self._done = True
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
 
 
 @dataclass(frozen=True)
@@ -107,7 +249,7 @@ class Episode:
         """The trace's lines as dicts, in file order, read a frame at a time through
         trace.index.json (compressed or not). Raises TraceError, naming the file, for a trace
         that is missing (trace.level none) or does not match its index."""
-        reader = _TraceReader(self.out_dir)
+        reader = _extension().TraceReader(self.out_dir)
         for i in range(reader.frames()):
             for line in reader.frame(i).splitlines():
                 yield json.loads(line)

@@ -16,9 +16,33 @@ ModelRegistry& ModelRegistry::builtin_for_registration() {
 
 const ModelRegistry& ModelRegistry::builtin() { return builtin_for_registration(); }
 
+void ModelRegistry::add_builtin_family(std::string prefix, std::string description, ModelResolver resolve,
+                                       ModelRebaser rebase) {
+  builtin_for_registration().add_family(std::move(prefix), std::move(description), std::move(resolve), std::move(rebase));
+}
+
+void ModelRegistry::add_family(std::string prefix, std::string description, ModelResolver resolve, ModelRebaser rebase) {
+  if (prefix.empty()) throw std::invalid_argument("a model family needs a prefix");
+  for (const Family& f : families_) {
+    if (f.prefix == prefix) throw std::invalid_argument("model family '" + prefix + "' is added twice");
+  }
+  families_.push_back({std::move(prefix), std::move(description), std::move(resolve), std::move(rebase)});
+}
+
+std::string ModelRegistry::rebased(std::string_view name, const std::string& base) const {
+  for (const ModelInfo& m : models_) {
+    if (m.name == name) return m.name;
+  }
+  for (const Family& f : families_) {
+    if (name.starts_with(f.prefix) && f.rebase) return f.rebase(name, base);
+  }
+  return std::string(name);
+}
+
 void ModelRegistry::add(std::string name, std::string description, ModelFactory factory, std::string source_file) {
-  if (const ModelInfo* first = find(name)) {
-    const std::string where = source_file.empty() ? "" : " (" + first->source_file + " and " + source_file + ")";
+  for (const ModelInfo& first : models_) {  // (a family's member of that name gives way to it)
+    if (first.name != name) continue;
+    const std::string where = source_file.empty() ? "" : " (" + first.source_file + " and " + source_file + ")";
     throw std::invalid_argument("cognitive model '" + name + "' is registered twice" + where);
   }
   models_.push_back({std::move(name), std::move(description), std::move(factory), std::move(source_file)});
@@ -27,6 +51,19 @@ void ModelRegistry::add(std::string name, std::string description, ModelFactory 
 const ModelInfo* ModelRegistry::find(std::string_view name) const {
   for (const ModelInfo& m : models_) {
     if (m.name == name) return &m;
+  }
+  for (const Family& f : families_) {
+    if (!name.starts_with(f.prefix)) continue;
+    {
+      const std::lock_guard lock(resolved_->mutex);
+      if (const auto it = resolved_->models.find(name); it != resolved_->models.end()) return it->second.get();
+    }
+    // resolved outside the lock: the Python family takes the GIL, which a thread waiting for
+    // this lock may hold; two threads resolving one name at once keep the first's
+    auto info = std::make_unique<ModelInfo>(f.resolve(name));
+    info->name = std::string(name);
+    const std::lock_guard lock(resolved_->mutex);
+    return resolved_->models.emplace(std::string(name), std::move(info)).first->second.get();
   }
   return nullptr;
 }

@@ -109,6 +109,9 @@ class Episode {
       if (setup_.scripted_model) setup_.scripted_model->set_trace(&trace_);
       detail::schedule_events(s_.events, loop_, trace_);
       if (options_.before_run) options_.before_run(loop_);
+      if (options_.coverage_probe) {
+        options_.coverage_probe([this](const cera::OccupancyGrid& map) { return coverage_.measure(map); });
+      }
       result = loop_.run([this](TimeMs now) { cera_cycle(now); });
       try {
         look_at_agent(result.end_ms, true);
@@ -486,8 +489,18 @@ EpisodeResult run_episode(const Scenario& scenario, const EpisodeOptions& option
   return episode.run();
 }
 
+std::string model_label(const std::string& model) {
+  std::string label = model.substr(model.find_last_of('/') + 1);  // python:/x/wanderlust.py:Wanderlust
+  if (const std::size_t py = label.find(".py:"); py != std::string::npos) label.erase(py, 3);
+  for (char& c : label) {
+    const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+    if (!plain) c = '.';
+  }
+  return label;  // wanderlust.Wanderlust
+}
+
 std::filesystem::path default_out_dir(const Scenario& scenario, const std::filesystem::path& base) {
-  return base / "results" / (scenario.name + "-" + scenario.model + "-seed" + std::to_string(scenario.seed));
+  return base / "results" / (scenario.name + "-" + model_label(scenario.model) + "-seed" + std::to_string(scenario.seed));
 }
 
 }  // namespace experiments

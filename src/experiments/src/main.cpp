@@ -9,6 +9,9 @@
 #include <iostream>
 
 #include "experiments/cli.hpp"
+#ifdef CERA_WITH_PYTHON
+#include "python_models.hpp"  // python/src: models named python:FILE.py:CLASS
+#endif
 
 namespace {
 
@@ -35,6 +38,13 @@ void install_stop_handlers() {
 
 int main(int argc, char** argv) {
   install_stop_handlers();
+#ifdef CERA_WITH_PYTHON
+  cera_python::add_python_family(true);  // the interpreter starts when a Python model is first named
+#endif
   const std::vector<std::string> args(argv + 1, argv + argc);
-  return experiments::run_cli(args, std::cout, std::cerr, &stop_requested, &hurry_requested);
+  const int code = experiments::run_cli(args, std::cout, std::cerr, &stop_requested, &hurry_requested);
+#ifdef CERA_WITH_PYTHON
+  cera_python::finish_embedded();
+#endif
+  return code;
 }

@@ -210,7 +210,9 @@ std::vector<Parameter> make_parameters() {
                      [](Scenario& s) -> double& { return s.noise.odometry.slip_sd_per_sqrt_rad; }));
 
   p.push_back({"model", "name",
-               [](Scenario& s, std::string_view text, const SetContext& ctx) {
+               [](Scenario& s, std::string_view given, const SetContext& ctx) {
+                 // a model named by its file (python:FILE:CLASS): the file as this scenario means it
+                 const std::string text = ctx.models.rebased(given, ctx.base_dir.string());
                  if (!ctx.models.find(text)) {
                    std::string known;
                    for (const cera::ModelInfo* m : ctx.models.list()) known += (known.empty() ? "" : ", ") + m->name;

@@ -12,6 +12,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <source_location>
 #include <string>
@@ -96,10 +97,23 @@ struct ModelInfo {
   std::string source_file;                      // where a built-in model registered itself
 };
 
+// A family of models named by a prefix and built from the rest of their name when first asked
+// for: the Python models, "python:FILE:CLASS" (python/src/python_models.hpp). Returns the
+// model's info, or throws std::invalid_argument with a one-line reason naming what is wrong
+// (the file, the class).
+using ModelResolver = std::function<ModelInfo(std::string_view name)>;
+// A family member's name with the file it names made absolute against `base` (a scenario's
+// folder, or the current one for --model), so that it means the same file from anywhere.
+using ModelRebaser = std::function<std::string(std::string_view name, const std::string& base)>;
+
 class ModelRegistry {
  public:
-  // The registry with every built-in model: those whose files registered themselves.
+  // The registry with every built-in model: those whose files registered themselves, and the
+  // families added with add_builtin_family().
   static const ModelRegistry& builtin();
+  // Adds a family to the built-in registry; for a program's start, before any thread asks it.
+  static void add_builtin_family(std::string prefix, std::string description, ModelResolver resolve,
+                                 ModelRebaser rebase = nullptr);
 
   // Throws std::invalid_argument for a name already registered (naming both files).
   void add(std::string name, std::string description, ModelFactory factory, std::string source_file = {});
@@ -109,8 +123,23 @@ class ModelRegistry {
         [](ModelContext& ctx) { return std::make_unique<Model>(ctx); });
   }
 
+  void add_family(std::string prefix, std::string description, ModelResolver resolve, ModelRebaser rebase = nullptr);
+  // The name as its family rebases it against `base` (the name itself for a built-in model).
+  std::string rebased(std::string_view name, const std::string& base) const;
+
+  // A model's info by its name; a family's member is resolved on first use (once per name,
+  // also when two threads ask at once; a copy of the registry shares what was resolved). Nothing
+  // for an unknown name; a family's reason for a name it cannot resolve is thrown
+  // (std::invalid_argument).
   const ModelInfo* find(std::string_view name) const;
-  std::vector<const ModelInfo*> list() const;  // sorted by name
+  std::vector<const ModelInfo*> list() const;  // sorted by name (not families' members)
+  struct Family {
+    std::string prefix;
+    std::string description;
+    ModelResolver resolve;
+    ModelRebaser rebase;
+  };
+  const std::vector<Family>& families() const { return families_; }
   // Builds a model; throws std::invalid_argument naming an unknown model (and the known ones)
   // or a parameter the model does not read.
   std::unique_ptr<CognitiveModel> create(std::string_view name, ModelParams& params,
@@ -122,6 +151,12 @@ class ModelRegistry {
   static ModelRegistry& builtin_for_registration();
 
   std::vector<ModelInfo> models_;
+  std::vector<Family> families_;
+  struct Resolved {
+    std::mutex mutex;
+    std::map<std::string, std::unique_ptr<ModelInfo>, std::less<>> models;
+  };
+  std::shared_ptr<Resolved> resolved_ = std::make_shared<Resolved>();
 };
 
 // A built-in model's registration, at namespace scope in the model's own file:

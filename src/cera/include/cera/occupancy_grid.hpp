@@ -51,6 +51,9 @@ class OccupancyGrid {
   bool is_occupied(GridCell c) const { return log_odds(c) > occupied_log_odds_; }
   bool is_unknown(GridCell c) const { return !is_free(c) && !is_occupied(c); }
   void set_thresholds(double free_probability, double occupied_probability, float clamp);
+  // The thresholds as log-odds: free below the first, occupied above the second.
+  float free_log_odds() const { return free_log_odds_; }
+  float occupied_log_odds() const { return occupied_log_odds_; }
 
   // Every cell outside this box has never had evidence (log-odds 0: unknown), so every free
   // and occupied cell lies inside it: the searches look no further. Empty for a grid without

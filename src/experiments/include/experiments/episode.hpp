@@ -67,6 +67,10 @@ struct EpisodeOptions {
   // Called once the physics loop exists, before it runs: schedule events on it (fault
   // injection, scripted disturbances, tests).
   std::function<void(robots::PhysicsLoop&)> before_run;
+  // Called once on the CERA thread before the first cycle with a function that measures a map's
+  // coverage as the metrics do, against the ground truth: cera.Env's reward. Never for a model
+  // (models do not see ground truth).
+  std::function<void(std::function<double(const cera::OccupancyGrid&)>)> coverage_probe;
   // Write report.html (experiments/report.hpp) before metrics.json; a report that fails is a
   // warning in metrics.json, never the episode's failure. `cera run` does unless --no-report.
   bool write_report = false;
@@ -98,7 +102,12 @@ Scenario resolve_scenario(const Scenario& scenario,
 // model_hung) and ends the process with exit_code(model_hung), from inside run_episode.
 EpisodeResult run_episode(const Scenario& scenario, const EpisodeOptions& options);
 
-// results/<scenario name>-<model>-seed<N> under `base`.
+// A model's name as a piece of a folder name: a built-in model's name as it is; a model named
+// by its file (python:/x/wanderlust.py:Wanderlust) by the file's stem and its class
+// (wanderlust.Wanderlust).
+std::string model_label(const std::string& model);
+
+// results/<scenario name>-<model label>-seed<N> under `base`.
 std::filesystem::path default_out_dir(const Scenario& scenario,
                                       const std::filesystem::path& base = std::filesystem::current_path());
 
