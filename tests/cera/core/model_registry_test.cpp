@@ -114,6 +114,47 @@ TEST(ModelRegistry, RegisteringANameTwiceIsAnErrorNamingBothFiles) {
   }
 }
 
+TEST(ModelRegistry, AFamilysMembersAreResolvedOnFirstUseOnceEach) {
+  ModelRegistry registry;
+  registry.add<Fixed>("fixed", "a test model");
+  int resolved = 0;
+  registry.add_family(
+      "file:", "a model named by its file",
+      [&](std::string_view name) {
+        ++resolved;
+        if (name == "file:missing") throw std::invalid_argument("missing: no such file");
+        ModelInfo info;
+        info.description = "from " + std::string(name);
+        info.factory = [](ModelContext& ctx) { return std::make_unique<Fixed>(ctx); };
+        return info;
+      },
+      [](std::string_view name, const std::string& base) { return "file:" + base + "/" + std::string(name.substr(5)); });
+  const ModelInfo* a = registry.find("file:a");
+  ASSERT_NE(a, nullptr);
+  EXPECT_EQ(a->name, "file:a");
+  EXPECT_EQ(a->description, "from file:a");
+  EXPECT_EQ(registry.find("file:a"), a);
+  EXPECT_EQ(resolved, 1);
+  const ModelRegistry copy = registry;  // shares what was resolved
+  EXPECT_EQ(copy.find("file:a"), a);
+  EXPECT_EQ(resolved, 1);
+  try {
+    registry.find("file:missing");
+    ADD_FAILURE() << "an unresolvable member was found";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "missing: no such file");
+  }
+  EXPECT_EQ(registry.find("fil"), nullptr);
+  EXPECT_EQ(registry.rebased("file:a", "/x"), "file:/x/a");
+  EXPECT_EQ(registry.rebased("fixed", "/x"), "fixed");
+  // a model registered by a family member's name is that model; its family is not asked
+  registry.add<Fixed>("file:b", "registered");
+  EXPECT_EQ(registry.find("file:b")->description, "registered");
+  EXPECT_EQ(resolved, 2);
+  EXPECT_EQ(registry.list().size(), 2u);  // the registered models, not the resolved members
+  EXPECT_THROW(registry.add_family("file:", "again", nullptr), std::invalid_argument);
+}
+
 TEST(ModelParams, RecordsWhatTheModelRunsWith) {
   ModelParams params({{"a", 1.0}, {"b", 2.0}});
   EXPECT_DOUBLE_EQ(params.get("a", 9.0), 1.0);
