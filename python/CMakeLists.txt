@@ -39,3 +39,14 @@ foreach(file ${cera_python_files})
 endforeach()
 add_custom_target(cera_python_files ALL DEPENDS ${cera_python_copies})
 add_dependencies(cera_python cera_python_files)
+
+# `cmake --install BUILD [--prefix P]`: the package into P/${CERA_PYTHON_INSTALL_DIR}/cera (by
+# default Debian's layout, lib/python3/dist-packages, which /usr/bin/python3 searches under
+# /usr and /usr/local), with the video module beside the extension (the package points
+# CERA_RENDER_VIDEO_MODULE at it). The scenarios and worlds stay where the build found them
+# (this checkout's scenarios/ and models/), as for the program.
+set(CERA_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
+    "Where `cmake --install` puts the cera package, under the prefix")
+install(FILES ${cera_python_files} DESTINATION ${CERA_PYTHON_INSTALL_DIR}/cera COMPONENT python)
+install(TARGETS cera_python LIBRARY DESTINATION ${CERA_PYTHON_INSTALL_DIR}/cera COMPONENT python)
+install(TARGETS render_video_module LIBRARY DESTINATION ${CERA_PYTHON_INSTALL_DIR}/cera COMPONENT python)

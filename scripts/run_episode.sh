@@ -9,5 +9,6 @@ bash "$root/scripts/setup.sh"
 build="$root/build"
 # the same configuration as the test command's plain and program stages (build/), so neither
 # rebuilds the other's work
-BUILD_TARGETS=cera_cli bash "$root/scripts/build.sh" "$build"
+# the program, and the Python package beside it (README: Episodes from Python)
+BUILD_TARGETS="cera_cli cera_python" bash "$root/scripts/build.sh" "$build"
 exec "$build/src/experiments/cera" run --out "$root/results/default" "$@"

@@ -48,6 +48,11 @@ def _extension():
     """cera._cera, loaded on first use (the episode runner: the project's C++ libraries)."""
     ext = sys.modules.get(__name__ + "._cera")
     if ext is None:
+        # an installed package carries the video module beside the extension (the build tree's
+        # is where the extension was built to look)
+        video_module = pathlib.Path(__file__).with_name("libcera_render_video.so")
+        if video_module.is_file():
+            os.environ.setdefault("CERA_RENDER_VIDEO_MODULE", str(video_module))
         ext = importlib.import_module("._cera", __name__)
         for name in ("ScenarioError", "OutputError", "TraceError"):
             getattr(ext, name).__module__ = "cera"  # as users name them

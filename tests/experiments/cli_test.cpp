@@ -57,8 +57,9 @@ TEST(CommandLine, FlagsOverrideTheScenarioInOrder) {
   EXPECT_EQ(s.where("model.name"), "--model");
   EXPECT_EQ(default_out_dir(s, "/b"), "/b/results/default-null-seed8");
   // a model named by its file: by the file's stem and its class, no path in the folder's name
-  s.model = "python:/x/y/wanderlust.py:Wanderlust";
-  EXPECT_EQ(default_out_dir(s, "/b"), "/b/results/default-wanderlust.Wanderlust-seed8");
+  Scenario python = s;
+  python.model = "python:/x/y/wanderlust.py:Wanderlust";
+  EXPECT_EQ(default_out_dir(python, "/b"), "/b/results/default-wanderlust.Wanderlust-seed8");
   EXPECT_EQ(model_label("python:Wanderlust"), "python.Wanderlust");
 }
 

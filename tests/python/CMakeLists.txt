@@ -1,7 +1,9 @@
 # The Python package's pytest suites (label python): one CTest test per file, run by the Python
 # the package is built for, importing the package from this build tree.
 # CERA_BINARY: the program, for tests that compare cera.run with `cera run`
-set(python_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "CERA_BINARY=$<TARGET_FILE:cera_cli>")
+# CERA_BUILD_DIR, CERA_CMAKE: for the test of `cmake --install` (test_install.py)
+set(python_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "CERA_BINARY=$<TARGET_FILE:cera_cli>"
+    "CERA_BUILD_DIR=${CMAKE_BINARY_DIR}" "CERA_CMAKE=${CMAKE_COMMAND}")
 if(CERA_SANITIZER STREQUAL "address")
   # The extension is instrumented, python3 is not: ASan's runtime must be loaded first, and
   # libstdc++ with it (else ASan's __cxa_throw interceptor finds no real one and aborts at the
