@@ -57,5 +57,8 @@ class MapFrontier(cera.CognitiveModel):
 
 
 if __name__ == "__main__":
-    r = cera.run(None, model=MapFrontier, **{"run.duration_s": 30, "video.enabled": False})
+    import sys
+
+    seconds = float(sys.argv[1]) if len(sys.argv) > 1 else 30.0
+    r = cera.run(None, model=MapFrontier, **{"run.duration_s": seconds, "video.enabled": False})
     print(r.status, r.metrics["coverage_final"], r.out_dir)

@@ -1,7 +1,7 @@
 """The README's wanderlust model in Python: attends to the first novelty it sees.
 
     cera run --model python:python/examples/wanderlust.py:Wanderlust
-    python3 python/examples/wanderlust.py          # a 30 s episode from Python
+    python3 python/examples/wanderlust.py [SECONDS]   # an episode (30 s) from Python
 
 Everything a model sees is in the odometry frame; a NoveltyPercept's target is an
 OdometryPoint, as an Attention's target must be.
@@ -26,5 +26,8 @@ class Wanderlust(cera.CognitiveModel):
 
 
 if __name__ == "__main__":
-    r = cera.run(None, model=Wanderlust, **{"run.duration_s": 30, "video.enabled": False})
+    import sys
+
+    seconds = float(sys.argv[1]) if len(sys.argv) > 1 else 30.0
+    r = cera.run(None, model=Wanderlust, **{"run.duration_s": seconds, "video.enabled": False})
     print(r.status, r.metrics["coverage_final"], r.out_dir)

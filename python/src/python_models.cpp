@@ -565,7 +565,7 @@ std::string report_python_error(py::error_already_set& e, const std::string& hea
 void add_python_family(bool embed) {
   embed_wanted = embed;
   cera::ModelRegistry::add_builtin_family(std::string(kPythonPrefix),
-                                          "a Python model: python:FILE.py:CLASS (a cera.CognitiveModel subclass)", resolve,
+                                          "python:FILE.py:CLASS  a Python model: the cera.CognitiveModel subclass CLASS in FILE.py", resolve,
                                           absolute_model_name);
 }
 

@@ -65,7 +65,10 @@ TEST(CeraProgram, ModelsListsTheModelOfEveryModelFile) {
   ASSERT_EQ(p.wait(), 0) << testing::read_file(p.err);
   std::istringstream lines(testing::read_file(p.out));
   std::set<std::string> listed;
-  for (std::string line; std::getline(lines, line);) listed.insert(line.substr(0, line.find(' ')));
+  for (std::string line; std::getline(lines, line);) {
+    if (line.starts_with("python:")) continue;  // the program's family of Python models (python_models.hpp)
+    listed.insert(line.substr(0, line.find(' ')));
+  }
   std::set<std::string> files, registered;
   for (const auto& entry : std::filesystem::directory_iterator(testing::source_dir() / "src/cera/core/models"))
     if (entry.path().extension() == ".cpp") files.insert(entry.path().filename().string());

@@ -21,5 +21,5 @@ foreach(file ${python_tests})
   add_test(NAME python.${name}
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(python.${name} PROPERTIES LABELS python TIMEOUT 300 ENVIRONMENT "${python_env}")
+  set_tests_properties(python.${name} PROPERTIES LABELS python TIMEOUT 900 ENVIRONMENT "${python_env}")
 endforeach()

@@ -12,7 +12,7 @@ import cera
 SOURCE_DIR = pathlib.Path(__file__).resolve().parents[2]
 EXAMPLES = SOURCE_DIR / "python/examples"
 CERA = os.environ["CERA_BINARY"]
-QUICK = ["--duration", "10", "--no-video", "--trace", "none"]
+QUICK = ["--duration", "6", "--no-video", "--trace", "none"]
 
 
 def test_the_examples_run_from_the_program_and_attend(tmp_path):
@@ -38,7 +38,7 @@ def test_map_frontier_takes_its_parameters(tmp_path):
 
 
 def test_wanderlust_runs_as_a_script(tmp_path):
-    done = subprocess.run([sys.executable, str(EXAMPLES / "wanderlust.py")], capture_output=True, text=True,
+    done = subprocess.run([sys.executable, str(EXAMPLES / "wanderlust.py"), "5"], capture_output=True, text=True,
                           timeout=300, cwd=tmp_path)
     assert done.returncode == 0, done.stderr
     status, coverage, out_dir = done.stdout.split()

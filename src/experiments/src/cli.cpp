@@ -327,6 +327,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     std::size_t width = 0;
     for (const cera::ModelInfo* m : models) width = std::max(width, m->name.size());
     for (const cera::ModelInfo* m : models) out << std::left << std::setw(static_cast<int>(width) + 2) << m->name << m->description << "\n";
+    // a family's line: its prefix and what follows it in a member's name (python:FILE.py:CLASS)
     for (const cera::ModelRegistry::Family& f : cera::ModelRegistry::builtin().families()) out << f.description << "\n";
     return 0;
   }

@@ -135,7 +135,7 @@ class ModelRegistry {
   std::vector<const ModelInfo*> list() const;  // sorted by name (not families' members)
   struct Family {
     std::string prefix;
-    std::string description;
+    std::string description;  // `cera models` prints it as the family's line
     ModelResolver resolve;
     ModelRebaser rebase;
   };
