@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <mutex>
@@ -36,7 +37,20 @@ std::once_flag embedded_once;
 void ensure_interpreter() {
   if (!embed_wanted || Py_IsInitialized()) return;
   std::call_once(embedded_once, [] {
-    py::initialize_interpreter(false);
+    // configured as python3 is (PYTHONPATH and the like count), but for two things: Python
+    // installs no signal handler, and str hashes are fixed unless PYTHONHASHSEED chooses, so
+    // that a model iterating a set of names does so in the same order in every episode and a
+    // lockstep episode stays a pure function of its scenario and seed
+    PyConfig config;
+    PyConfig_InitPythonConfig(&config);
+    config.install_signal_handlers = 0;
+    config.parse_argv = 0;
+    const char* hash_seed = std::getenv("PYTHONHASHSEED");
+    if (hash_seed == nullptr || *hash_seed == '\0') {
+      config.use_hash_seed = 1;
+      config.hash_seed = 0;
+    }
+    py::initialize_interpreter(&config, 0, nullptr, false);
     {
       py::list path = py::module_::import("sys").attr("path");
       path.insert(0, CERA_PYTHON_PACKAGE_PARENT);  // where the build assembles the cera package

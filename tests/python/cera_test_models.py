@@ -149,3 +149,15 @@ class NotACommand(cera.CognitiveModel):
 class NotAModel:
     def step(self, core_input):
         return cera.CoreCommands()
+
+
+class SetOrder(cera.CognitiveModel):
+    """names its focus after the order of a set of strings (which str hashing decides)"""
+
+    NAMES = {"alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta"}
+
+    def step(self, core_input):
+        if core_input.now_ms % 1000:
+            return cera.CoreCommands()
+        return cera.CoreCommands(attention=cera.Attention(target=core_input.pose.position + (1.0, 0.0),
+                                                          reason=",".join(self.NAMES)))

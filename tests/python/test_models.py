@@ -191,6 +191,27 @@ def test_lockstep_is_deterministic_with_a_python_model(tmp_path):
     assert trace_of(other_seed.out_dir) != runs["a"]
 
 
+def test_the_program_fixes_str_hashing_so_that_set_order_repeats(tmp_path):
+    def traces(hash_seed):
+        env = {k: v for k, v in os.environ.items() if k != "PYTHONHASHSEED"}
+        if hash_seed:
+            env["PYTHONHASHSEED"] = hash_seed
+        out = []
+        for i in range(3):
+            folder = tmp_path / f"{hash_seed}{i}"
+            done = subprocess.run([CERA, "run", "--model", model_arg("SetOrder"), "--out", str(folder),
+                                   *quick_flags(**{"trace.level": "standard", "trace.format": "jsonl"})],
+                                  capture_output=True, text=True, timeout=300, env=env)
+            assert done.returncode == 0, done.stderr
+            out.append(trace_of(folder))
+        return out
+
+    fixed = traces(None)
+    assert b'"reason":"' in fixed[0] and fixed[0] == fixed[1] == fixed[2]
+    chosen = traces("random")  # what the caller chooses stays: then the order is str hashing's
+    assert len(set(chosen)) > 1
+
+
 def test_an_exception_ends_the_episode_as_model_error_with_the_traceback_on_stderr(tmp_path, capfd):
     r = cera.run(scenario_xml(), out_dir=tmp_path / "ep", model=models.Raises, **QUICK)
     assert r.status == "model_error"
