@@ -155,6 +155,16 @@ def test_parameters_come_from_the_scenario_and_unknown_ones_are_bad_input(tmp_pa
     assert not (tmp_path / "bad").exists()
 
 
+def test_a_scripted_parameter_change_rebuilds_the_python_model(tmp_path):
+    name = f"python:{MODELS_FILE}:Watcher"
+    xml = scenario_xml(name, '<params gain="2.5"/>').replace(
+        "</scenario>", '  <events>\n    <set at_s="1" path="model.params.gain" value="4"/>\n  </events>\n</scenario>')
+    r = cera.run(xml, out_dir=tmp_path / "ep", **QUICK)
+    assert r.status == "completed", r.metrics["message"]
+    assert models.Watcher.params["gain"] == 4.0  # the model built again at t = 1 s, with the new value
+    assert models.Watcher.seen[0].now_ms == 1000
+
+
 def test_randomness_is_the_episodes_seeded_stream(tmp_path):
     cera.run(scenario_xml(), out_dir=tmp_path / "a", model=models.Watcher, **QUICK)
     first = (models.Watcher.seed, models.Watcher.draws)
