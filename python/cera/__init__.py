@@ -125,13 +125,14 @@ def _model_name(cls):
     return f"python:{cls.__qualname__}"
 
 
-def run(scenario=None, *, out_dir=None, model=None, **settings):
+def run(scenario=None, *, out_dir=None, model=None, report=True, **settings):
     """Runs one episode and returns its Result.
 
     scenario: a scenario file's path, or its XML text; None runs scenarios/default.xml.
     out_dir: the episode's folder; by default results/<scenario>-<model>-seed<N> here.
     model: a cera.CognitiveModel subclass (it runs in the core layer; its parameters are the
         scenario's <params>), or a model's name; None keeps the scenario's model.
+    report: write report.html, as `cera run` does (False: as `cera run --no-report`).
     settings: parameter paths and values, e.g. **{"run.seed": 3, "model.name": "null"}.
 
     Raises ScenarioError (one line naming the file and line, or the setting) for bad input,
@@ -152,7 +153,8 @@ def run(scenario=None, *, out_dir=None, model=None, **settings):
     elif model is not None:
         raise TypeError(f"cera.run(model=...): expected a cera.CognitiveModel subclass or a model's name, "
                         f"got {type(model).__name__}")
-    status, folder = _extension().run_episode(scenario, pairs, "" if out_dir is None else str(out_dir), given)
+    status, folder = _extension().run_episode(scenario, pairs, "" if out_dir is None else str(out_dir), given,
+                                              bool(report))
     return Result(status, _read_metrics(folder), pathlib.Path(folder))
 
 
@@ -172,15 +174,16 @@ class Env:
     metrics.json measures it). The episode ends `truncated` when it ran for its duration and
     `terminated` when it ended otherwise (info["status"]: diverged, physics_error, ...); info
     then holds its metrics. Each reset starts an episode that writes its folder as `cera run`
-    does (out_dir, or results/<scenario>-env-seed<N> here); the scenario's model is replaced,
+    does (out_dir, or results/<scenario>-env-seed<N> here; report=False leaves report.html
+    out, as --no-report does); the scenario's model is replaced,
     and the mode must be lockstep. Python calls into the episode for each step; the episode
     waits, without the hang watchdog, until it does.
     """
 
-    def __init__(self, scenario=None, *, out_dir=None, **settings):
+    def __init__(self, scenario=None, *, out_dir=None, report=True, **settings):
         self._out_dir = out_dir
         pairs = [(path, _setting_text(path, value)) for path, value in settings.items()]
-        self._env = _extension().Env(_scenario_text(scenario, "cera.Env"), pairs)
+        self._env = _extension().Env(_scenario_text(scenario, "cera.Env"), pairs, bool(report))
         self._coverage = 0.0
         self._obs = None
         self._done = True

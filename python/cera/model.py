@@ -129,7 +129,7 @@ WorldFrame.point = WorldPoint
 _FRAMES = {f.code: f for f in (RobotFrame, OdometryFrame, WorldFrame)}
 
 
-@dataclass(slots=True)
+@dataclass(slots=True, frozen=True)
 class Pose2:
     """The robot's pose in the odometry frame (X_OR): moves points between the two frames."""
 
@@ -157,10 +157,12 @@ class Pose2:
 
 # --- content items -----------------------------------------------------------------------------
 
-@dataclass(slots=True)
+@dataclass(slots=True, frozen=True)
 class JIndex:
     """A context index (J, CJ, I or CI): referents (x, y, z) (the first is the primary one), a
-    timestamp in ms or None, and named dimensions (among them "frame")."""
+    timestamp in ms or None, and named dimensions (among them "frame"). Read-only, as items
+    and their payloads are: an item that stays among the winners shows the same index and
+    payload objects step after step (only the Item, with its activation, is new)."""
 
     referents: tuple = ()
     time_ms: Optional[int] = None
@@ -200,7 +202,7 @@ class Item:
     payload: object        # one of the payload classes below
 
 
-@dataclass(slots=True)
+@dataclass(slots=True, frozen=True)
 class NoveltyPercept:
     """An unexplored direction found by scanning the map. J: towards it."""
     target: OdometryPoint
@@ -210,7 +212,7 @@ class NoveltyPercept:
     robot: OdometryPoint
 
 
-@dataclass(slots=True)
+@dataclass(slots=True, frozen=True)
 class WallPercept:
     """A wall seen by the sonars. J: midpoint; left/right referents: the endpoints."""
     a: OdometryPoint
@@ -218,14 +220,14 @@ class WallPercept:
     support: int
 
 
-@dataclass(slots=True)
+@dataclass(slots=True, frozen=True)
 class CorridorPercept:
     axis_a: OdometryPoint
     axis_b: OdometryPoint
     width_m: float
 
 
-@dataclass(slots=True)
+@dataclass(slots=True, frozen=True)
 class NearestObstacle:
     point: RobotPoint      # in the robot frame of sensed_from
     distance_m: float
@@ -233,7 +235,7 @@ class NearestObstacle:
     sensed_from: Pose2
 
 
-@dataclass(slots=True)
+@dataclass(slots=True, frozen=True)
 class PossibleImpact:
     point: RobotPoint      # in the robot frame of sensed_from
     distance_m: float
@@ -242,7 +244,7 @@ class PossibleImpact:
     sensed_from: Pose2
 
 
-@dataclass(slots=True)
+@dataclass(slots=True, frozen=True)
 class MismatchPercept:
     """A sensory predictor's signal: a sonar reading differs from its prediction."""
     transducer: int
@@ -251,7 +253,7 @@ class MismatchPercept:
     sensed_from: Pose2
 
 
-@dataclass(slots=True)
+@dataclass(slots=True, frozen=True)
 class BumperComplexPercept:
     panels: tuple
     front: bool
@@ -260,7 +262,7 @@ class BumperComplexPercept:
     sensed_from: Pose2
 
 
-@dataclass(slots=True)
+@dataclass(slots=True, frozen=True)
 class ObstacleComplexPercept:
     points: tuple          # RobotPoints in the robot frame of sensed_from
     transducers: tuple
@@ -268,14 +270,14 @@ class ObstacleComplexPercept:
     sensed_from: Pose2
 
 
-@dataclass(slots=True)
+@dataclass(slots=True, frozen=True)
 class SonarScanPercept:
     ranges_m: tuple        # per transducer; inf: nothing seen
     sensed_from: Pose2
     scan: int
 
 
-@dataclass(slots=True)
+@dataclass(slots=True, frozen=True)
 class BodyState:
     pose: Pose2
     v: float
@@ -283,14 +285,14 @@ class BodyState:
     time_ms: int
 
 
-@dataclass(slots=True)
+@dataclass(slots=True, frozen=True)
 class MissionBehavior:
     kind: str              # "explore_towards"
     target: OdometryPoint
     from_attention: bool
 
 
-@dataclass(slots=True)
+@dataclass(slots=True, frozen=True)
 class SimpleBehavior:
     kind: str              # "go_to", "evade_bump", "avoid_obstacle", "stop"
     priority: str          # "mission", "avoidance", "reflex"
@@ -303,7 +305,7 @@ class SimpleBehavior:
     planned_from: Pose2
 
 
-@dataclass(slots=True)
+@dataclass(slots=True, frozen=True)
 class BehaviorStatus:
     behavior: int
     mission_behavior: int
@@ -312,7 +314,7 @@ class BehaviorStatus:
     planned_from: Pose2
 
 
-@dataclass(slots=True)
+@dataclass(slots=True, frozen=True)
 class MissionStatus:
     """The mission's progress (goal accomplishment): outcome "started", "completed", "aborted",
     "preempted" or "failed"."""
@@ -322,7 +324,7 @@ class MissionStatus:
     known_area_m2: float
 
 
-@dataclass(slots=True)
+@dataclass(slots=True, frozen=True)
 class OtherPayload:
     """A type with no class of its own here: its traced fields."""
     fields: dict

@@ -91,13 +91,14 @@ void wait_watching_signals(Done&& done, std::atomic<bool>& stop, std::atomic<boo
 // Returns (status, out_dir); the caller reads metrics.json from out_dir. `model`: a Python class
 // and the name it runs under (model.name), else the scenario's model.
 py::tuple run_episode(const std::string& path_or_xml, Settings settings, const std::string& out_dir,
-                      std::optional<std::pair<std::string, py::object>> model) {
+                      std::optional<std::pair<std::string, py::object>> model, bool report) {
   const cera::ModelRegistry registry = registry_with(model);
   if (model) settings.emplace_back("model.name", model->first);
   const experiments::Scenario scenario = scenario_of(path_or_xml, settings, registry);
   experiments::EpisodeOptions options;
   options.out_dir = out_dir.empty() ? experiments::default_out_dir(scenario) : std::filesystem::path(out_dir);
   options.models = &registry;
+  options.write_report = report;
   std::atomic<bool> stop{false}, hurry{false};
   options.stop = &stop;
   options.hurry = &hurry;
@@ -153,7 +154,8 @@ constexpr const char* kEnvModel = "env";
 
 class Env {
  public:
-  Env(std::string path_or_xml, Settings settings) : path_or_xml_(std::move(path_or_xml)), settings_(std::move(settings)) {
+  Env(std::string path_or_xml, Settings settings, bool report)
+      : path_or_xml_(std::move(path_or_xml)), settings_(std::move(settings)), report_(report) {
     registry_ = cera::ModelRegistry::builtin();
     registry_.add(kEnvModel, "driven step by step from Python (cera.Env)", [this](cera::ModelContext&) {
       return std::make_unique<EnvModel>(channel_);
@@ -183,6 +185,7 @@ class Env {
       options.models = &registry_;
       options.stop = &stop_;
       options.hurry = &hurry_;
+      options.write_report = report_;
       options.coverage_probe = [channel](std::function<double(const cera::OccupancyGrid&)> probe) {
         const std::lock_guard lock(channel->mutex);
         channel->coverage_of = std::move(probe);
@@ -282,6 +285,7 @@ class Env {
 
   std::string path_or_xml_;
   Settings settings_;
+  bool report_;
   cera::ModelRegistry registry_;
   std::optional<experiments::Scenario> scenario_;
   std::filesystem::path out_dir_;
@@ -302,10 +306,11 @@ PYBIND11_MODULE(_cera, m) {
   py::register_exception<experiments::OutputError>(m, "OutputError", PyExc_OSError);
   cera_python::add_python_family(false);
   m.def("run_episode", &cera_python::run_episode, py::arg("scenario"), py::arg("settings"), py::arg("out_dir"),
-        py::arg("model") = py::none(),
+        py::arg("model") = py::none(), py::arg("report") = true,
         "Runs one episode; returns (status, out_dir). Raises ScenarioError for bad input.");
   py::class_<cera_python::Env>(m, "Env")
-      .def(py::init<std::string, cera_python::Settings>(), py::arg("scenario"), py::arg("settings"))
+      .def(py::init<std::string, cera_python::Settings, bool>(), py::arg("scenario"), py::arg("settings"),
+           py::arg("report") = true)
       .def("reset", &cera_python::Env::reset, py::arg("seed"), py::arg("out_dir"))
       .def("first", &cera_python::Env::first)
       .def("step", &cera_python::Env::step, py::arg("commands"))

@@ -11,6 +11,7 @@
 #include <functional>
 #include <mutex>
 #include <stdexcept>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -193,14 +194,21 @@ class Converter {
     return c_.OtherPayload(c_.json_loads(w.str()));
   }
 
-  py::object item(const cranium::ItemView& v, py::object payload) const {
-    const ContentItem& i = *v.item;
+  // What an item shows that never changes (items are immutable once committed).
+  struct Fixed {
+    py::object type, signal, producer, provenance, index, payload;
+  };
+  Fixed fixed(const ContentItem& i) const {
     py::tuple provenance(i.provenance.size());
     for (std::size_t k = 0; k < i.provenance.size(); ++k) provenance[k] = py::int_(i.provenance[k]);
-    return c_.Item(i.id, text(i.type->name), text(cranium::to_string(i.signal)), v.activation, i.salience, i.created_ms,
-                   i.expires_ms, text(i.producer), provenance, index(i.index), std::move(payload));
+    return {text(i.type->name), text(cranium::to_string(i.signal)), text(i.producer), provenance, index(i.index),
+            payload(i)};
   }
-  py::object item(const cranium::ItemView& v) const { return item(v, payload(*v.item)); }
+  py::object item(const cranium::ItemView& v, const Fixed& f) const {
+    const ContentItem& i = *v.item;
+    return c_.Item(i.id, f.type, f.signal, v.activation, i.salience, i.created_ms, i.expires_ms, f.producer,
+                   f.provenance, f.index, f.payload);
+  }
 
  private:
   const Classes& c_;
@@ -509,6 +517,23 @@ struct InputView::Impl {
   Converter convert{classes};
   std::shared_ptr<const cera::OccupancyGrid> grid;  // the map last shown
   py::object map;                                    // and its Python object
+  // The items of the last step and of this one, by id, converted: a winner that stays one is
+  // converted once, and only its activation is new (an id names one item: the simple behavior
+  // shown in the odometry frame is only ever shown so).
+  std::unordered_map<cranium::ItemId, Converter::Fixed> last, current;
+
+  py::object item(const cranium::ItemView& v) {
+    auto known = current.find(v->id);
+    if (known == current.end()) {
+      auto before = last.find(v->id);
+      known = current.emplace(v->id, before != last.end() ? std::move(before->second) : convert.fixed(*v.item)).first;
+    }
+    return convert.item(v, known->second);
+  }
+  void step_done() {
+    last.swap(current);
+    current.clear();
+  }
 
   py::object map_of(const cera::MapPercept& percept) {
     if (percept.grid != grid || map.is_none()) {
@@ -535,7 +560,7 @@ py::object InputView::operator()(const cera::CoreInput& in) {
   // explicit content first; the signals are some of the same items, shown as the same objects
   py::list content, signals, behaviors, goals;
   for (const cranium::ItemView& item : in.explicit_content) {
-    py::object o = v.convert.item(item);
+    py::object o = v.item(item);
     content.append(o);
     for (const cranium::ItemView& s : in.signals) {
       if (s.item == item.item) {
@@ -544,8 +569,9 @@ py::object InputView::operator()(const cera::CoreInput& in) {
       }
     }
   }
-  for (const cranium::ItemView& item : in.behaviors) behaviors.append(v.convert.item(item));
-  for (const cranium::ItemView& item : in.goal_reports) goals.append(v.convert.item(item));
+  for (const cranium::ItemView& item : in.behaviors) behaviors.append(v.item(item));
+  for (const cranium::ItemView& item : in.goal_reports) goals.append(v.item(item));
+  v.step_done();
   py::object map = py::none();
   if (in.map && in.map->grid) map = v.map_of(*in.map);
   return v.classes.CoreInput(in.now_ms, v.convert.pose(in.pose), content, signals, behaviors, goals, map);

@@ -49,8 +49,11 @@ def test_env_steps_reproduce_cera_runs_trace_for_the_same_commands(tmp_path):
     assert first_coverage + sum(rewards) == pytest.approx(info["metrics"]["coverage_final"])  # reward: coverage gained
     assert info["metrics"]["coverage_final"] == json.loads((tmp_path / "env/metrics.json").read_text())["coverage_final"]
     # the folder as `cera run` writes it, and the same trace, byte for byte
-    for name in ("scenario.xml", "coverage.csv", "map.png", "trace.jsonl", "trace.index.json", "metrics.json"):
-        assert (tmp_path / "env" / name).is_file(), name
+    written = sorted(p.name for p in (tmp_path / "env").iterdir())
+    assert written == sorted(p.name for p in (tmp_path / "cli").iterdir())
+    for name in ("scenario.xml", "coverage.csv", "map.png", "trace.jsonl", "trace.index.json", "report.html",
+                 "metrics.json"):
+        assert name in written, name
     env_trace = (tmp_path / "env/trace.jsonl").read_bytes()
     assert b'"reason":"scripted"' in env_trace and b'"physical_params":true' in env_trace
     assert env_trace == (tmp_path / "cli/trace.jsonl").read_bytes()

@@ -34,9 +34,11 @@ def test_run_completes_an_episode_and_returns_its_metrics(tmp_path):
     assert r.metrics["sim_time_s"] == pytest.approx(2.0)
     assert r.metrics["scenario"] == "py"
     assert 0.0 < r.metrics["coverage_final"] <= 1.0
-    for name in ("scenario.xml", "coverage.csv", "map.png"):
+    for name in ("scenario.xml", "coverage.csv", "map.png", "report.html"):  # as `cera run` writes them
         assert (r.out_dir / name).is_file(), name
     assert not (r.out_dir / "video.mp4").exists()
+    quiet = cera.run(scenario_xml(), out_dir=tmp_path / "quiet", report=False, **QUICK)
+    assert quiet.status == "completed" and not (quiet.out_dir / "report.html").exists()
 
 
 def test_settings_use_the_scenario_parameter_paths(tmp_path):
