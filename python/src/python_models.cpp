@@ -292,9 +292,13 @@ std::vector<std::pair<std::string, double>> state_of(py::handle state) {
 
 class PythonModel final : public cera::CognitiveModel {
  public:
+  // GIL held. The view is made here, numpy imported with it, so that the first step (timed by
+  // the hang watchdog) does not pay for the imports.
   PythonModel(py::object instance, std::string label)
       : label_(std::move(label)), instance_(std::move(instance)), step_(instance_.attr("step")),
-        state_(instance_.attr("state")) {}
+        state_(instance_.attr("state")), classes_(std::make_unique<Classes>()), view_(std::make_unique<InputView>()) {
+    py::module_::import("numpy");
+  }
 
   ~PythonModel() override {
     py::gil_scoped_acquire gil;
@@ -308,10 +312,6 @@ class PythonModel final : public cera::CognitiveModel {
   cera::CoreCommands step(const cera::CoreInput& in) override {
     py::gil_scoped_acquire gil;
     try {
-      if (!view_) {
-        classes_ = std::make_unique<Classes>();
-        view_ = std::make_unique<InputView>();
-      }
       py::object out = step_((*view_)(in));
       cera::CoreCommands commands = commands_with(*classes_, out);
       state_cache_ = state_of(state_());
