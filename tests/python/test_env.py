@@ -4,7 +4,11 @@ Python, one core-layer period a step, that writes the folder and the trace `cera
 import json
 import os
 import pathlib
+import signal
 import subprocess
+import sys
+import textwrap
+import time
 
 import pytest
 
@@ -107,3 +111,29 @@ def test_env_refuses_bad_input_and_bad_commands(tmp_path):
     obs, reward, terminated, truncated, info = env.step(cera.CoreCommands())  # the episode waited
     assert obs.now_ms == 100 and not (terminated or truncated)
     env.close()
+
+
+def test_ctrl_c_while_stepping_ends_the_episode_as_interrupted_with_its_folder(tmp_path):
+    script = textwrap.dedent(f"""
+        import sys, cera
+        try:
+            with cera.Env({scenario_xml()!r}, **{{"run.duration_s": 300, "video.enabled": False, "trace.level": "none"}}) as env:
+                obs, _ = env.reset(seed=1, options={{"out_dir": {str(tmp_path / "ep")!r}}})
+                print("stepping", flush=True)
+                while True:
+                    env.step(cera.CoreCommands())
+        except KeyboardInterrupt:
+            print("interrupted", flush=True)
+            sys.exit(0)
+        sys.exit(1)
+    """)
+    child = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert child.stdout.readline() == "stepping\n", child.stderr.read()
+    time.sleep(0.5)
+    child.send_signal(signal.SIGINT)
+    out, err = child.communicate(timeout=120)
+    assert child.returncode == 0, err
+    assert out == "interrupted\n"
+    metrics = json.loads((tmp_path / "ep/metrics.json").read_text())
+    assert metrics["status"] == "interrupted"
+    assert 0 < metrics["sim_time_s"] < 300
