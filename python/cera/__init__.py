@@ -35,8 +35,8 @@ import inspect
 import os
 import sys
 
-from . import model
 from .model import *  # noqa: F403 (the model's view and answer: cera.CognitiveModel, cera.CoreCommands, ...)
+from .model import CognitiveModel
 from .model import __all__ as _model_names
 
 _EXTENSION_NAMES = ("OutputError", "ScenarioError", "TraceError", "default_scenario_path")
@@ -145,7 +145,7 @@ def run(scenario=None, *, out_dir=None, model=None, report=True, **settings):
     pairs = [(path, _setting_text(path, value)) for path, value in settings.items()]
     given = None
     if isinstance(model, type):
-        if not issubclass(model, CognitiveModel):  # noqa: F405
+        if not issubclass(model, CognitiveModel):
             raise TypeError(f"cera.run(model=...): {model.__qualname__} is not a cera.CognitiveModel subclass")
         given = (_model_name(model), model)
     elif isinstance(model, str):

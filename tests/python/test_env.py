@@ -4,16 +4,14 @@ Python, one core-layer period a step, that writes the folder and the trace `cera
 import json
 import os
 import pathlib
-import signal
 import subprocess
-import sys
 import textwrap
-import time
 
 import pytest
 
 import cera
 import cera_test_models as models
+from interrupting import interrupt_once_started
 
 SOURCE_DIR = pathlib.Path(__file__).resolve().parents[2]
 OFFICE = SOURCE_DIR / "models/mjcf/worlds/office.xml"
@@ -119,7 +117,6 @@ def test_ctrl_c_while_stepping_ends_the_episode_as_interrupted_with_its_folder(t
         try:
             with cera.Env({scenario_xml()!r}, **{{"run.duration_s": 300, "video.enabled": False, "trace.level": "none"}}) as env:
                 obs, _ = env.reset(seed=1, options={{"out_dir": {str(tmp_path / "ep")!r}}})
-                print("stepping", flush=True)
                 while True:
                     env.step(cera.CoreCommands())
         except KeyboardInterrupt:
@@ -127,12 +124,9 @@ def test_ctrl_c_while_stepping_ends_the_episode_as_interrupted_with_its_folder(t
             sys.exit(0)
         sys.exit(1)
     """)
-    child = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    assert child.stdout.readline() == "stepping\n", child.stderr.read()
-    time.sleep(0.5)
-    child.send_signal(signal.SIGINT)
-    out, err = child.communicate(timeout=120)
-    assert child.returncode == 0, err
+    # scenario.xml is written as the episode starts, before its first step
+    returncode, out, err = interrupt_once_started(script, (tmp_path / "ep/scenario.xml").exists)
+    assert returncode == 0, err
     assert out == "interrupted\n"
     metrics = json.loads((tmp_path / "ep/metrics.json").read_text())
     assert metrics["status"] == "interrupted"

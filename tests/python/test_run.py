@@ -5,16 +5,14 @@ import concurrent.futures
 import json
 import os
 import pathlib
-import signal
 import subprocess
-import sys
 import textwrap
-import time
 
 import numpy
 import pytest
 
 import cera
+from interrupting import interrupt_once_started
 
 SOURCE_DIR = pathlib.Path(__file__).resolve().parents[2]
 OFFICE = SOURCE_DIR / "models/mjcf/worlds/office.xml"
@@ -182,16 +180,9 @@ def test_ctrl_c_stops_the_episode_and_keeps_its_data(tmp_path):
             sys.exit(0)
         sys.exit(1)
     """)
-    child = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                             env=dict(os.environ), text=True)
-    deadline = time.monotonic() + 120
-    while not (tmp_path / "ep/scenario.xml").exists():  # written as the episode starts
-        assert child.poll() is None, child.communicate()
-        assert time.monotonic() < deadline
-        time.sleep(0.05)
-    child.send_signal(signal.SIGINT)
-    out, err = child.communicate(timeout=120)
-    assert child.returncode == 0, err
+    # scenario.xml is written as the episode starts
+    returncode, out, err = interrupt_once_started(script, (tmp_path / "ep/scenario.xml").exists)
+    assert returncode == 0, err
     assert out == "interrupted\n"
     metrics = json.loads((tmp_path / "ep/metrics.json").read_text())
     assert metrics["status"] == "interrupted"
