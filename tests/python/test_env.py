@@ -5,13 +5,12 @@ import json
 import os
 import pathlib
 import subprocess
-import textwrap
 
 import pytest
 
 import cera
 import cera_test_models as models
-from interrupting import interrupt_once_started
+from interrupting import interrupt_episode
 
 SOURCE_DIR = pathlib.Path(__file__).resolve().parents[2]
 OFFICE = SOURCE_DIR / "models/mjcf/worlds/office.xml"
@@ -112,22 +111,11 @@ def test_env_refuses_bad_input_and_bad_commands(tmp_path):
 
 
 def test_ctrl_c_while_stepping_ends_the_episode_as_interrupted_with_its_folder(tmp_path):
-    script = textwrap.dedent(f"""
-        import sys, cera
-        try:
-            with cera.Env({scenario_xml()!r}, **{{"run.duration_s": 300, "video.enabled": False, "trace.level": "none"}}) as env:
-                obs, _ = env.reset(seed=1, options={{"out_dir": {str(tmp_path / "ep")!r}}})
-                while True:
-                    env.step(cera.CoreCommands())
-        except KeyboardInterrupt:
-            print("interrupted", flush=True)
-            sys.exit(0)
-        sys.exit(1)
-    """)
-    # scenario.xml is written as the episode starts, before its first step
-    returncode, out, err = interrupt_once_started(script, (tmp_path / "ep/scenario.xml").exists)
-    assert returncode == 0, err
-    assert out == "interrupted\n"
-    metrics = json.loads((tmp_path / "ep/metrics.json").read_text())
+    metrics = interrupt_episode(f"""
+        with cera.Env({scenario_xml()!r}, **{{"run.duration_s": 300, "video.enabled": False, "trace.level": "none"}}) as env:
+            obs, _ = env.reset(seed=1, options={{"out_dir": {str(tmp_path / "ep")!r}}})
+            while True:
+                env.step(cera.CoreCommands())
+    """, tmp_path / "ep")
     assert metrics["status"] == "interrupted"
     assert 0 < metrics["sim_time_s"] < 300

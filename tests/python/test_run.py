@@ -6,13 +6,12 @@ import json
 import os
 import pathlib
 import subprocess
-import textwrap
 
 import numpy
 import pytest
 
 import cera
-from interrupting import interrupt_once_started
+from interrupting import interrupt_episode
 
 SOURCE_DIR = pathlib.Path(__file__).resolve().parents[2]
 OFFICE = SOURCE_DIR / "models/mjcf/worlds/office.xml"
@@ -170,20 +169,9 @@ def test_load_refuses_what_is_no_finished_episode(tmp_path):
 
 def test_ctrl_c_stops_the_episode_and_keeps_its_data(tmp_path):
     # a long episode in a child python; SIGINT once it has started
-    script = textwrap.dedent(f"""
-        import sys, cera
-        try:
-            cera.run({str(SOURCE_DIR / "scenarios/default.xml")!r}, out_dir={str(tmp_path / "ep")!r},
-                     **{{"run.duration_s": 300, "video.enabled": False, "trace.level": "none"}})
-        except KeyboardInterrupt:
-            print("interrupted")
-            sys.exit(0)
-        sys.exit(1)
-    """)
-    # scenario.xml is written as the episode starts
-    returncode, out, err = interrupt_once_started(script, (tmp_path / "ep/scenario.xml").exists)
-    assert returncode == 0, err
-    assert out == "interrupted\n"
-    metrics = json.loads((tmp_path / "ep/metrics.json").read_text())
+    metrics = interrupt_episode(f"""
+        cera.run({str(SOURCE_DIR / "scenarios/default.xml")!r}, out_dir={str(tmp_path / "ep")!r},
+                 **{{"run.duration_s": 300, "video.enabled": False, "trace.level": "none"}})
+    """, tmp_path / "ep")
     assert metrics["status"] == "interrupted"
     assert metrics["sim_time_s"] < 300
