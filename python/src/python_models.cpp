@@ -292,13 +292,11 @@ std::vector<std::pair<std::string, double>> state_of(py::handle state) {
 
 class PythonModel final : public cera::CognitiveModel {
  public:
-  // GIL held. The view is made here, numpy imported with it, so that the first step (timed by
-  // the hang watchdog) does not pay for the imports.
+  // GIL held. The view is made here, so that the first step (timed by the hang watchdog) does
+  // not pay for its imports.
   PythonModel(py::object instance, std::string label)
       : label_(std::move(label)), instance_(std::move(instance)), step_(instance_.attr("step")),
-        state_(instance_.attr("state")), classes_(std::make_unique<Classes>()), view_(std::make_unique<InputView>()) {
-    py::module_::import("numpy");
-  }
+        state_(instance_.attr("state")), classes_(std::make_unique<Classes>()), view_(std::make_unique<InputView>()) {}
 
   ~PythonModel() override {
     py::gil_scoped_acquire gil;
@@ -552,7 +550,12 @@ struct InputView::Impl {
   }
 };
 
-InputView::InputView() : impl_(std::make_unique<Impl>()) { impl_->map = py::none(); }
+// numpy imported here, not on the first map: the first step does no import (which a model's
+// hang watchdog would time, and a Ctrl-C could cut in half)
+InputView::InputView() : impl_(std::make_unique<Impl>()) {
+  py::module_::import("numpy");
+  impl_->map = py::none();
+}
 InputView::~InputView() = default;
 
 py::object InputView::operator()(const cera::CoreInput& in) {
