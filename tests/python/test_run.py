@@ -5,16 +5,13 @@ import concurrent.futures
 import json
 import os
 import pathlib
-import signal
 import subprocess
-import sys
-import textwrap
-import time
 
 import numpy
 import pytest
 
 import cera
+from interrupting import interrupt_episode
 
 SOURCE_DIR = pathlib.Path(__file__).resolve().parents[2]
 OFFICE = SOURCE_DIR / "models/mjcf/worlds/office.xml"
@@ -34,9 +31,11 @@ def test_run_completes_an_episode_and_returns_its_metrics(tmp_path):
     assert r.metrics["sim_time_s"] == pytest.approx(2.0)
     assert r.metrics["scenario"] == "py"
     assert 0.0 < r.metrics["coverage_final"] <= 1.0
-    for name in ("scenario.xml", "coverage.csv", "map.png"):
+    for name in ("scenario.xml", "coverage.csv", "map.png", "report.html"):  # as `cera run` writes them
         assert (r.out_dir / name).is_file(), name
     assert not (r.out_dir / "video.mp4").exists()
+    quiet = cera.run(scenario_xml(), out_dir=tmp_path / "quiet", report=False, **QUICK)
+    assert quiet.status == "completed" and not (quiet.out_dir / "report.html").exists()
 
 
 def test_settings_use_the_scenario_parameter_paths(tmp_path):
@@ -170,27 +169,9 @@ def test_load_refuses_what_is_no_finished_episode(tmp_path):
 
 def test_ctrl_c_stops_the_episode_and_keeps_its_data(tmp_path):
     # a long episode in a child python; SIGINT once it has started
-    script = textwrap.dedent(f"""
-        import sys, cera
-        try:
-            cera.run({str(SOURCE_DIR / "scenarios/default.xml")!r}, out_dir={str(tmp_path / "ep")!r},
-                     **{{"run.duration_s": 300, "video.enabled": False, "trace.level": "none"}})
-        except KeyboardInterrupt:
-            print("interrupted")
-            sys.exit(0)
-        sys.exit(1)
-    """)
-    child = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                             env=dict(os.environ), text=True)
-    deadline = time.monotonic() + 120
-    while not (tmp_path / "ep/scenario.xml").exists():  # written as the episode starts
-        assert child.poll() is None, child.communicate()
-        assert time.monotonic() < deadline
-        time.sleep(0.05)
-    child.send_signal(signal.SIGINT)
-    out, err = child.communicate(timeout=120)
-    assert child.returncode == 0, err
-    assert out == "interrupted\n"
-    metrics = json.loads((tmp_path / "ep/metrics.json").read_text())
+    metrics = interrupt_episode(f"""
+        cera.run({str(SOURCE_DIR / "scenarios/default.xml")!r}, out_dir={str(tmp_path / "ep")!r},
+                 **{{"run.duration_s": 300, "video.enabled": False, "trace.level": "none"}})
+    """, tmp_path / "ep")
     assert metrics["status"] == "interrupted"
     assert metrics["sim_time_s"] < 300
