@@ -133,10 +133,15 @@ TEST(MapWorld, ThePhysicsModelHoldsWallSlotsInsteadOfTheWalls) {
   EXPECT_EQ(physics->ngeom, full->ngeom - full->body_geomnum[walls] + slots);
   EXPECT_EQ(physics->nq, full->nq);
   EXPECT_EQ(physics->nmocap, full->nmocap);
-  // an MJCF world is stepped as it is
+  // an MJCF world is stepped with every geom it has, its walls and furniture as slots of its
+  // world body (wall_pool_test.cpp), or as it is if asked
   const World office = World::from_mjcf(testing::world_file("office"));
-  EXPECT_EQ(office.physics_model(), office.model());
-  EXPECT_EQ(office.map_physics(), nullptr);
+  EXPECT_NE(office.map_physics(), nullptr);
+  EXPECT_NE(office.physics_model(), office.model());
+  EXPECT_EQ(office.physics_model()->ngeom, office.model()->ngeom);
+  const World as_written = World::from_mjcf(testing::world_file("office"), StaticGeoms::all);
+  EXPECT_EQ(as_written.physics_model(), as_written.model());
+  EXPECT_EQ(as_written.map_physics(), nullptr);
 }
 
 class MapWorldFiles : public MapFiles {};

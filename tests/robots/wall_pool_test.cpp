@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "cranium/random.hpp"
@@ -115,6 +116,76 @@ int compare_side_by_side(const World& pooled_world, double seconds, std::uint64_
     full.advance();
   }
   return compared;
+}
+
+// An MJCF world's window on its world body: stepped beside the same file with every geom, from
+// the same start and with the same commands (no state copied over), the trajectory, contacts,
+// echoes and bumps are the same to the bit, through bumps into walls and furniture.
+void expect_same_as_every_geom(const std::string& name, double seconds, std::uint64_t seed,
+                               const std::vector<std::pair<int, Pose2D>>& obstacles = {}) {
+  SCOPED_TRACE(name);
+  const World windowed = World::from_mjcf(testing::world_file(name));
+  const World all = World::from_mjcf(testing::world_file(name), StaticGeoms::all);
+  ASSERT_NE(windowed.map_physics(), nullptr);
+  EXPECT_EQ(all.map_physics(), nullptr);
+  EXPECT_EQ(all.physics_model(), all.model());
+  Simulation a(windowed, windowed.default_start(), {}, {}, seed), b(all, all.default_start(), {}, {}, seed);
+  for (const char* body : {"obstacle0", "obstacle1", "obstacle2", "obstacle3"}) {
+    EXPECT_EQ(windowed.model()->body_weldid[mj_name2id(windowed.model(), mjOBJ_BODY, body)], 0) << body;
+  }
+  cranium::Random random(seed);
+  int wall_contact_steps = 0, most_world_geoms = 0;
+  for (const auto& [index, pose] : obstacles) {
+    a.place_obstacle(index, pose);
+    b.place_obstacle(index, pose);
+  }
+  const auto steps = static_cast<long>(seconds / a.timestep());
+  for (long step = 0; step < steps; ++step) {
+    if (step % 250 == 0) {
+      const bool turn = step % 1000 == 0;
+      cera::MotorCommand command;
+      command.v = turn ? 0.0 : 0.9;
+      command.w = turn ? random.uniform(-3.0, 3.0) : 0.0;
+      command.issued_ms = a.time_ms();
+      a.set_motor_command(command);
+      b.set_motor_command(command);
+    }
+    a.sense();
+    b.sense();
+    a.advance();
+    b.advance();
+    ASSERT_EQ(a.health(), SimulationHealth::running);
+    ASSERT_EQ(b.health(), SimulationHealth::running);
+    const mjData *da = a.data(), *db = b.data();
+    ASSERT_EQ(da->ncon, db->ncon) << "step " << step;
+    for (int i = 0; i < da->ncon; ++i) {
+      ASSERT_EQ(std::memcmp(da->contact[i].pos, db->contact[i].pos, sizeof da->contact[i].pos), 0) << "step " << step;
+      ASSERT_EQ(da->contact[i].dist, db->contact[i].dist) << "step " << step;
+    }
+    ASSERT_EQ(std::memcmp(da->qpos, db->qpos, sizeof(mjtNum) * a.model()->nq), 0) << "step " << step;
+    ASSERT_EQ(std::memcmp(da->qvel, db->qvel, sizeof(mjtNum) * a.model()->nv), 0) << "step " << step;
+    ASSERT_EQ(std::memcmp(da->sensordata, db->sensordata, sizeof(mjtNum) * a.model()->nsensordata), 0) << "step " << step;
+    ASSERT_EQ(a.sonar_scan().range_m, b.sonar_scan().range_m) << "step " << step;
+    ASSERT_EQ(a.bumper_pressed(), b.bumper_pressed()) << "step " << step;
+    // contacts of the robot with the world body's walls and furniture
+    const mjModel* m = all.model();
+    const auto static_geom = [&](int g) { return m->geom_bodyid[g] == 0 && m->geom_type[g] != mjGEOM_PLANE; };
+    bool robot_wall = false;
+    for (int i = 0; i < db->ncon; ++i) robot_wall = robot_wall || static_geom(db->contact[i].geom1) || static_geom(db->contact[i].geom2);
+    wall_contact_steps += robot_wall;
+    most_world_geoms = std::max(most_world_geoms, a.model()->body_geomnum[0]);
+  }
+  // it did bump, and the window was a small part of the world body
+  EXPECT_GT(wall_contact_steps, 100);
+  EXPECT_LT(most_world_geoms, all.model()->body_geomnum[0] / 2);
+}
+
+TEST(WallPool, AnMjcfWorldsWindowStepsAsEveryGeomBitForBit) {
+  // obstacle 1 pressed into the office's east wall (a mocap body is welded to the world, as
+  // the walls are: MuJoCo never makes their contacts, so the window needs no room for them),
+  // obstacle 2 in the corridor
+  expect_same_as_every_geom("office", 60.0, 3, {{1, Pose2D{5.86, -2.0, 0.0}}, {2, Pose2D{2.0, 0.3, 0.5}}});
+  expect_same_as_every_geom("maze", 30.0, 4);
 }
 
 TEST(WallPool, ASpeckledBuildingCollidesAndEchoesAsItsFullModel) {

@@ -337,6 +337,31 @@ class Extractor {
     return out;
   }
 
+  // The posts the walk below reads, read a generation at a time (the roots, their sources, the
+  // sources' sources, ...), each generation in one pass over the frames it touches. The walk
+  // takes generations in the same order (breadth first), so every post it reads before it stops
+  // at kMaxReportItems is in a generation read here: the generations are read until as many
+  // posts are found, or none is left.
+  std::unordered_map<std::uint64_t, tracing::ItemPost> prefetch(const std::deque<std::uint64_t>& roots) const {
+    std::unordered_map<std::uint64_t, tracing::ItemPost> posts;
+    std::unordered_set<std::uint64_t> asked(roots.begin(), roots.end());
+    std::vector<std::uint64_t> generation(roots.begin(), roots.end());
+    while (!generation.empty() && posts.size() < kMaxReportItems) {
+      std::unordered_map<std::uint64_t, tracing::ItemPost> found = tracing::read_posts(trace_, generation);
+      std::vector<std::uint64_t> next;
+      for (const std::uint64_t id : generation) {
+        const auto it = found.find(id);
+        if (it == found.end()) continue;
+        for (const std::uint64_t f : it->second.from) {
+          if (asked.insert(f).second) next.push_back(f);
+        }
+      }
+      posts.merge(found);
+      generation.swap(next);
+    }
+    return posts;
+  }
+
   // The winners' posts and, transitively, their sources' (provenance.hpp's walk, every branch),
   // column by column per workspace in id order (report_data.hpp); the explicit content's
   // winners also with their signal and referent.
@@ -347,6 +372,7 @@ class Extractor {
     for (const std::uint64_t id : roots) {
       if (seen.insert(id).second) queue.push_back(id);
     }
+    std::unordered_map<std::uint64_t, tracing::ItemPost> posts = prefetch(queue);
     std::size_t stored = 0;
     while (!queue.empty()) {
       const std::uint64_t id = queue.front();
@@ -355,8 +381,9 @@ class Extractor {
         complete = false;
         break;
       }
-      std::optional<tracing::ItemPost> p = tracing::read_post(trace_, id);
-      if (!p) continue;  // the page says so, as `cera trace --why` does
+      const auto found = posts.find(id);
+      if (found == posts.end()) continue;  // the page says so, as `cera trace --why` does
+      std::optional<tracing::ItemPost> p = std::move(found->second);
       for (const std::uint64_t f : p->from) {
         if (seen.insert(f).second) queue.push_back(f);
       }

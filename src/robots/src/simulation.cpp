@@ -72,11 +72,13 @@ struct Simulation::Impl {
       : world(w),
         own_model(own_physics_model(w)),
         m(own_model ? own_model.get() : w.model()),
+        window(w.map_physics() && w.map_physics()->world_body_window),
         robot(w.robot()),
         config(robot_config),
         noise(std::move(noise_config)),
         seed(episode_seed),
-        sonar(m, robot, config.sonar, w.map_physics() ? &w.map_physics()->walls : nullptr),
+        sonar(window ? w.model() : m, robot, config.sonar,
+              w.map_physics() && !window ? &w.map_physics()->walls : nullptr),
         sonar_noise(cranium::Random(episode_seed).stream("sonar_noise")),
         odometry_noise(cranium::Random(episode_seed).stream("odometry_noise")),
         bumpers(robot, config.bumper),
@@ -84,12 +86,19 @@ struct Simulation::Impl {
         start(start_pose),
         dt(m->opt.timestep) {
     if (own_model) pool.emplace(own_model.get(), *w.map_physics(), w.model());
+    if (window) {
+      echo_data.reset(mj_makeData(w.model()));
+      if (!echo_data) throw std::runtime_error(w.name() + ": cannot allocate mjData");
+      mj_kinematics(w.model(), echo_data.get());  // the static geoms, where they stay
+    }
   }
 
   const World& world;
   detail::ModelPtr own_model;    // floor plans: the physics model with this episode's wall slots
   const mjModel* m;              // what is stepped: own_model, or the world's model
   std::optional<detail::WallPool> pool;
+  bool window;                   // an MJCF world's window: the sonar casts in the world's model
+  detail::DataPtr echo_data;     // the world's model at this state, for the sonar (window only)
   const detail::RobotModel& robot;
   detail::DataPtr d;
   RobotConfig config;
@@ -167,6 +176,25 @@ struct Simulation::Impl {
     pool->update(root[0], root[1]);
   }
 
+  // The data the sonar casts in: the physics' own, or for a window the world's full model with
+  // the physics' sites and geoms (as this step's kinematics placed them: computing them again
+  // from qpos could differ in the last bit) but the static geoms where the world has them.
+  const mjData* echo_state() {
+    if (!window) return d.get();
+    const mjModel* full = world.model();
+    const detail::MapPhysics& physics = *world.map_physics();
+    mjData* e = echo_data.get();
+    std::copy_n(d->site_xpos, 3 * full->nsite, e->site_xpos);
+    std::copy_n(d->site_xmat, 9 * full->nsite, e->site_xmat);
+    const auto copy_geoms = [&](int begin, int end) {
+      std::copy(d->geom_xpos + 3 * begin, d->geom_xpos + 3 * end, e->geom_xpos + 3 * begin);
+      std::copy(d->geom_xmat + 9 * begin, d->geom_xmat + 9 * end, e->geom_xmat + 9 * begin);
+    };
+    copy_geoms(0, physics.first_slot);
+    copy_geoms(physics.first_slot + physics.slots, full->ngeom);
+    return e;
+  }
+
   // Runs a MuJoCo stage; a MuJoCo error ends the simulation and propagates.
   template <typename Stage>
   void run_stage(Stage stage) {
@@ -198,7 +226,7 @@ struct Simulation::Impl {
     if (!scanned) return;
     scan.range_m.resize(sonar_count);
     if (config.sonar.enabled) {
-      sonar.cast(d.get(), true_ranges, cones);
+      sonar.cast(echo_state(), true_ranges, cones);
       sonar_noise.apply(true_ranges, noise.sonar, config.sonar, scan.range_m);
     } else {
       std::fill(scan.range_m.begin(), scan.range_m.end(), std::numeric_limits<double>::infinity());

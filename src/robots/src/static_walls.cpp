@@ -34,18 +34,29 @@ std::optional<double> ray_box(const StaticWall& w, const mjtNum origin[3], const
 
 }  // namespace
 
-StaticWalls::StaticWalls(const mjModel* m, const mjData* d, int body, double cell_size) : cell_(cell_size) {
-  for (int g = m->body_geomadr[body]; g < m->body_geomadr[body] + m->body_geomnum[body]; ++g) {
-    if (m->geom_type[g] != mjGEOM_BOX) throw std::logic_error("StaticWalls: a wall geom that is not a box");
+StaticWalls::StaticWalls(const mjModel* m, const mjData* d, int body, double cell_size)
+    : StaticWalls(m, d, m->body_geomadr[body], m->body_geomnum[body], cell_size) {
+  if (std::any_of(walls_.begin(), walls_.end(), [&](const StaticWall& w) { return m->geom_type[w.geom] != mjGEOM_BOX; })) {
+    throw std::logic_error("StaticWalls: a wall geom that is not a box");
+  }
+}
+
+StaticWalls::StaticWalls(const mjModel* m, const mjData* d, int first, int geoms, double cell_size) : cell_(cell_size) {
+  for (int g = first; g < first + geoms; ++g) {
     StaticWall w;
     w.geom = g;
     std::copy_n(d->geom_xpos + 3 * g, 3, w.pos.begin());
     std::copy_n(m->geom_quat + 4 * g, 4, w.quat.begin());
     std::copy_n(d->geom_xmat + 9 * g, 9, w.mat.begin());
     std::copy_n(m->geom_size + 3 * g, 3, w.size.begin());
-    // footprint: the box's corners projected on the floor
-    const double ex = std::abs(w.mat[0]) * w.size[0] + std::abs(w.mat[1]) * w.size[1] + std::abs(w.mat[2]) * w.size[2];
-    const double ey = std::abs(w.mat[3]) * w.size[0] + std::abs(w.mat[4]) * w.size[1] + std::abs(w.mat[5]) * w.size[2];
+    double ex = m->geom_rbound[g], ey = m->geom_rbound[g];
+    if (m->geom_type[g] == mjGEOM_BOX) {
+      // footprint: the box's corners projected on the floor
+      ex = std::abs(w.mat[0]) * w.size[0] + std::abs(w.mat[1]) * w.size[1] + std::abs(w.mat[2]) * w.size[2];
+      ey = std::abs(w.mat[3]) * w.size[0] + std::abs(w.mat[4]) * w.size[1] + std::abs(w.mat[5]) * w.size[2];
+    }
+    ex += m->geom_margin[g];
+    ey += m->geom_margin[g];
     w.xmin = w.pos[0] - ex;
     w.xmax = w.pos[0] + ex;
     w.ymin = w.pos[1] - ey;

@@ -35,6 +35,10 @@ class StaticWalls {
   // The box geoms of `body` (static, at the world's origin) at `data`'s kinematics.
   StaticWalls() = default;
   StaticWalls(const mjModel* model, const mjData* data, int body, double cell_size = 1.0);
+  // Geoms [first, first + geoms), static: boxes by their footprint, other shapes (an MJCF
+  // world's furniture) by their bounding sphere; each grown by its contact margin. cast() is
+  // for walls that are all boxes.
+  StaticWalls(const mjModel* model, const mjData* data, int first, int geoms, double cell_size);
 
   std::size_t size() const { return walls_.size(); }
   const StaticWall& operator[](std::size_t i) const { return walls_[i]; }

@@ -15,6 +15,7 @@ void WallPool::fill(int slot, std::size_t wall) {
   std::copy(w.pos.begin(), w.pos.end(), m_->geom_pos + 3 * g);
   std::copy(w.quat.begin(), w.quat.end(), m_->geom_quat + 4 * g);
   std::copy(w.size.begin(), w.size.end(), m_->geom_size + 3 * g);
+  m_->geom_type[g] = full_->geom_type[src];
   m_->geom_rbound[g] = full_->geom_rbound[src];
   m_->geom_contype[g] = full_->geom_contype[src];
   m_->geom_conaffinity[g] = full_->geom_conaffinity[src];
@@ -48,9 +49,14 @@ void WallPool::update(double x, double y) {
     const std::size_t i = static_cast<std::size_t>(slot);
     if (i < near_.size()) {
       if (!started_ || i >= held_.size() || held_[i] != near_[i]) fill(slot, near_[i]);
+    } else if (physics_.world_body_window) {
+      break;  // outside the world body: no slot to turn off
     } else if (!started_ || i < held_.size()) {
       clear(slot);
     }
+  }
+  if (physics_.world_body_window) {
+    m_->body_geomnum[0] = physics_.first_slot - m_->body_geomadr[0] + static_cast<int>(near_.size());
   }
   held_.swap(near_);
   started_ = true;

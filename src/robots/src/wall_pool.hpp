@@ -16,13 +16,20 @@
 
 namespace robots::detail {
 
-// What a World made from a floor plan keeps for its Simulations.
+// What a World made from a floor plan keeps for its Simulations; or, for an MJCF world, its
+// window on the world body's static geoms (World::add_window_physics).
 struct MapPhysics {
   ModelPtr model;          // robot, scene, obstacles, and `slots` wall slots (geoms, consecutive)
   StaticWalls walls;       // the plan's walls, as in the full model
   int first_slot = -1;     // geom id of slot 0
   int slots = 0;           // at least as many as walls come within `reach` of any point
   double reach = 0.0;      // metres from the robot's origin: its footprint and a margin
+  // An MJCF world's window: `model` is the full model with the world body's last geoms (the
+  // walls, from first_slot on) as slots, one for each; the world body holds its other geoms
+  // and the filled slots only (its geom count follows the walls near), so that MuJoCo's
+  // collision pass, which pairs every world-body geom with every body, tests the walls near
+  // and meets the same contacts in the same order. The sonar casts against the full model.
+  bool world_body_window = false;
 };
 
 // How far the robot may move in one step without leaving its walls' reach (1.2 m/s for 2 ms

@@ -187,7 +187,7 @@ World::World(World&&) noexcept = default;
 World& World::operator=(World&&) noexcept = default;
 World::~World() = default;
 
-World World::from_mjcf(const std::filesystem::path& path) {
+World World::from_mjcf(const std::filesystem::path& path, StaticGeoms static_geoms) {
   const std::string name = path.string();
   try {
     check_input_file(path, kMaxMjcfBytes);
@@ -197,13 +197,15 @@ World World::from_mjcf(const std::filesystem::path& path) {
   Loaded loaded = load_xml(name.c_str(), nullptr, name);
   World world = from_loaded(loaded.model, name, "", name);
   world.impl_->load_warnings = std::move(loaded.warnings);
+  if (static_geoms == StaticGeoms::windowed) world.add_window_physics();
   return world;
 }
 
-World World::from_mjcf_string(std::string_view xml, std::string name) {
+World World::from_mjcf_string(std::string_view xml, std::string name, StaticGeoms static_geoms) {
   Loaded loaded = load_xml_text(xml, vfs_file_name(name), name);
   World world = from_loaded(loaded.model, name, std::string(xml), name);
   world.impl_->load_warnings = std::move(loaded.warnings);
+  if (static_geoms == StaticGeoms::windowed) world.add_window_physics();
   return world;
 }
 
@@ -245,6 +247,39 @@ void World::add_map_physics(const OccupancyMap& map, const MapWorldOptions& opti
               loaded.model->nv == full->nv && loaded.model->nmocap == full->nmocap;
   for (int i = 0; i < sonar_count; ++i) same = same && other.sonars[i].site == robot.sonars[i].site;
   if (!same) throw std::logic_error(impl_->name + ": the physics model's robot differs from the world's");
+  impl_->map_physics = std::move(physics);
+}
+
+void World::add_window_physics() {
+  const mjModel* full = impl_->model.get();
+  const detail::RobotModel& robot = impl_->robot;
+  // only the robot may move: any other body could meet a wall the window leaves out (the
+  // spare obstacles are mocap bodies, welded to the world as the walls are: MuJoCo never
+  // pairs their geoms with the world body's)
+  for (int b = 1; b < full->nbody; ++b) {
+    if (full->body_weldid[b] != 0 && full->body_rootid[b] != robot.root_body) return;
+  }
+  // the windowed geoms: the world body's last ones, each a primitive shape that collides, so
+  // that the geoms kept (the floor first) keep their places before them
+  const int begin = full->body_geomadr[0], end = begin + full->body_geomnum[0];
+  const auto windowed = [&](int g) {
+    const int t = full->geom_type[g];
+    return t != mjGEOM_PLANE && t != mjGEOM_HFIELD && t != mjGEOM_MESH &&
+           (full->geom_contype[g] != 0 || full->geom_conaffinity[g] != 0);
+  };
+  int first = end;
+  while (first > begin && windowed(first - 1)) --first;
+  const int count = end - first;
+  if (count < 2) return;
+  auto physics = std::make_unique<detail::MapPhysics>();
+  const DataPtr d = reference_data(full);
+  physics->walls = detail::StaticWalls(full, d.get(), first, count, 1.0);
+  physics->reach = robot.footprint_radius + detail::kWallReachMargin;
+  physics->first_slot = first;
+  physics->slots = count;
+  physics->world_body_window = true;
+  physics->model.reset(mj_copyModel(nullptr, full));
+  if (!physics->model) throw std::runtime_error(impl_->name + ": cannot copy the model");
   impl_->map_physics = std::move(physics);
 }
 

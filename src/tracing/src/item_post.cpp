@@ -42,4 +42,16 @@ std::optional<ItemPost> read_post(const TraceReader& trace, std::uint64_t id) {
   }
 }
 
+std::unordered_map<std::uint64_t, ItemPost> read_posts(const TraceReader& trace, std::span<const std::uint64_t> ids) {
+  std::unordered_map<std::uint64_t, ItemPost> posts;
+  for (auto& [id, line] : trace.find_posts(ids)) {
+    try {
+      if (std::optional<ItemPost> p = parse_post(line)) posts.emplace(id, std::move(*p));
+    } catch (const TraceError& e) {
+      throw TraceError(trace.trace_path().string() + ": " + e.what());
+    }
+  }
+  return posts;
+}
+
 }  // namespace tracing

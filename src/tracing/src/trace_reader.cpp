@@ -186,6 +186,38 @@ std::optional<std::string> TraceReader::find_post(std::uint64_t id) const {
   return std::nullopt;
 }
 
+std::unordered_map<std::uint64_t, std::string> TraceReader::find_posts(std::span<const std::uint64_t> ids) const {
+  // each id waits at the next frame that may hold it (find_post's order), frames taken in turn
+  const auto& frames = index_.frames;
+  const auto next_candidate = [&](std::uint64_t id, std::size_t from) {
+    std::size_t i = from;
+    while (i < frames.size() && !frames[i].holds_post(id)) ++i;
+    return i;
+  };
+  std::vector<std::vector<std::uint64_t>> waiting(frames.size());
+  for (const std::uint64_t id : ids) {
+    if (const std::size_t i = next_candidate(id, 0); i < frames.size()) waiting[i].push_back(id);
+  }
+  std::unordered_map<std::uint64_t, std::string> found;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (waiting[i].empty()) continue;
+    const auto& posts = posts_of(i);
+    const std::string& text = *cached(i).text;
+    for (const std::uint64_t id : waiting[i]) {
+      if (found.contains(id)) continue;  // asked twice
+      const auto it = posts.find(id);
+      if (it == posts.end()) {
+        if (const std::size_t next = next_candidate(id, i + 1); next < frames.size()) waiting[next].push_back(id);
+        continue;
+      }
+      const std::size_t end = text.find('\n', it->second);
+      found.emplace(id, text.substr(it->second, end - it->second));
+    }
+    std::vector<std::uint64_t>().swap(waiting[i]);
+  }
+  return found;
+}
+
 std::string_view item_type(std::string_view line, const LineHead& head) {
   if (head.ev != "post" && head.ev != "evict" && head.ev != "expire" && head.ev != "forward") return {};
   constexpr std::string_view key = ",\"type\":\"";

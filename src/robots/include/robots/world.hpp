@@ -21,15 +21,28 @@ struct RobotModel;
 struct MapPhysics;
 }
 
+// How a Simulation of an MJCF world steps the static geoms of its world body (walls, furniture).
+enum class StaticGeoms {
+  // Only those near the robot are in the stepped model's world body (physics_model()): MuJoCo
+  // pairs every world-body geom with every body at each step, and the far ones never touch.
+  // The contacts, their order and so the trajectory are the same, bit for bit, as with every
+  // geom; the sonar still casts against all of them. (Worlds whose only moving body is the
+  // robot, and whose world body has at least two such geoms after its others.)
+  windowed,
+  // Every geom stepped as the file has it (for comparisons).
+  all,
+};
+
 class World {
  public:
   // An MJCF file that includes the robot (models/mjcf/worlds/*.xml). Throws
   // std::runtime_error "<file>: <MuJoCo's message, with its line>" if it does not load, or
   // if the robot's named parts (pioneer, sonar0..7, bumper_*, wheels, motors) are missing.
-  static World from_mjcf(const std::filesystem::path& path);
+  static World from_mjcf(const std::filesystem::path& path, StaticGeoms static_geoms = StaticGeoms::windowed);
   // MJCF text; relative include paths resolve against the working directory, so use absolute
   // ones (e.g. World::models_dir() / "pioneer3dx.xml"). `name` is used in messages.
-  static World from_mjcf_string(std::string_view xml, std::string name);
+  static World from_mjcf_string(std::string_view xml, std::string name,
+                                StaticGeoms static_geoms = StaticGeoms::windowed);
   // A floor plan in the ROS map_server format, converted to walls in memory (map_world.hpp).
   static World from_map_yaml(const std::filesystem::path& yaml_path,
                              const MapWorldOptions& options = {});
@@ -43,7 +56,9 @@ class World {
   // Every part of the world: what rendering, ground truth and start-pose checks use.
   const mjModel* model() const noexcept;
   // What a Simulation steps: model() itself, or for a floor plan the robot and the scene with
-  // wall slots instead of the walls (the walls near the robot are copied in as it moves).
+  // wall slots instead of the walls (the walls near the robot are copied in as it moves), or
+  // for an MJCF world with StaticGeoms::windowed its window (same geoms, the world body's
+  // static ones as slots).
   const mjModel* physics_model() const noexcept;
   const std::string& name() const noexcept;
   // The MJCF text of a world built in memory (maps, strings); empty for files.
@@ -66,7 +81,8 @@ class World {
   // The robot's parts as found in the model (the same in physics_model(); for the library's
   // own use).
   const detail::RobotModel& robot() const noexcept;
-  // A floor plan's walls outside the physics model, and its slots; null for other worlds.
+  // A floor plan's walls outside the physics model, and its slots; an MJCF world's window on
+  // its world body; null for other worlds.
   const detail::MapPhysics* map_physics() const noexcept;
 
   // models/mjcf of the source tree this library was built from.
@@ -80,6 +96,8 @@ class World {
                            const std::string& start_pose_source);
   // The physics model and wall index of a World made from `map`.
   void add_map_physics(const OccupancyMap& map, const MapWorldOptions& options);
+  // An MJCF world's window (StaticGeoms::windowed), when it has static geoms to leave out.
+  void add_window_physics();
   std::unique_ptr<Impl> impl_;
 };
 

@@ -4,8 +4,10 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "tracing/trace_reader.hpp"
@@ -30,5 +32,8 @@ std::optional<ItemPost> parse_post(std::string_view line);
 
 // The post of item `id` (TraceReader::find_post), parsed; TraceError names the trace file.
 std::optional<ItemPost> read_post(const TraceReader& trace, std::uint64_t id);
+
+// The posts of those of `ids` that the trace has (TraceReader::find_posts), parsed.
+std::unordered_map<std::uint64_t, ItemPost> read_posts(const TraceReader& trace, std::span<const std::uint64_t> ids);
 
 }  // namespace tracing

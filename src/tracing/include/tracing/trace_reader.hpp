@@ -13,6 +13,7 @@
 #include <list>
 #include <memory>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -58,6 +59,10 @@ class TraceReader {
   void scan(TimeMs t0, TimeMs t1, const LineVisitor& fn) const;
   // The post line of item `id`, if the trace has it.
   std::optional<std::string> find_post(std::uint64_t id) const;
+  // The post lines of those of `ids` that the trace has (as find_post finds each), reading
+  // every frame at most once: a walk over many items' provenance costs a pass over the frames
+  // it touches, not a frame's decompression for each item.
+  std::unordered_map<std::uint64_t, std::string> find_posts(std::span<const std::uint64_t> ids) const;
 
  private:
   struct Cached {
