@@ -64,6 +64,19 @@ BuildingSpec spec(double width_m, double height_m, std::uint64_t seed, double sp
   return s;
 }
 
+// The same command to both at `step`: every 2 s, turn somewhere for 0.5 s, then drive straight
+// on at `speed` into whatever is there.
+void wander(long step, double speed, cranium::Random& random, Simulation& a, Simulation& b) {
+  if (step % 250 != 0) return;
+  const bool turn = step % 1000 == 0;
+  cera::MotorCommand command;
+  command.v = turn ? 0.0 : speed;
+  command.w = turn ? random.uniform(-3.0, 3.0) : 0.0;
+  command.issued_ms = a.time_ms();
+  a.set_motor_command(command);
+  b.set_motor_command(command);
+}
+
 // Drives both with the same random commands for `seconds`, resetting the full model's
 // simulation to the pooled one's state before every step; returns the wall contacts compared.
 int compare_side_by_side(const World& pooled_world, double seconds, std::uint64_t seed) {
@@ -75,16 +88,7 @@ int compare_side_by_side(const World& pooled_world, double seconds, std::uint64_
   int compared = 0;
   const auto steps = static_cast<long>(seconds / pooled.timestep());
   for (long step = 0; step < steps; ++step) {
-    if (step % 250 == 0) {
-      // every 2 s: turn somewhere for 0.5 s, then drive straight on into whatever is there
-      const bool turn = step % 1000 == 0;
-      cera::MotorCommand command;
-      command.v = turn ? 0.0 : 0.8;
-      command.w = turn ? random.uniform(-3.0, 3.0) : 0.0;
-      command.issued_ms = pooled.time_ms();
-      pooled.set_motor_command(command);
-      full.set_motor_command(command);
-    }
+    wander(step, 0.8, random, pooled, full);
     copy_state(pooled, full);
     pooled.sense();
     full.sense();
@@ -141,15 +145,7 @@ void expect_same_as_every_geom(const std::string& name, double seconds, std::uin
   }
   const auto steps = static_cast<long>(seconds / a.timestep());
   for (long step = 0; step < steps; ++step) {
-    if (step % 250 == 0) {
-      const bool turn = step % 1000 == 0;
-      cera::MotorCommand command;
-      command.v = turn ? 0.0 : 0.9;
-      command.w = turn ? random.uniform(-3.0, 3.0) : 0.0;
-      command.issued_ms = a.time_ms();
-      a.set_motor_command(command);
-      b.set_motor_command(command);
-    }
+    wander(step, 0.9, random, a, b);
     a.sense();
     b.sense();
     a.advance();

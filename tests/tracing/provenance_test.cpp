@@ -85,5 +85,69 @@ TEST(Provenance, StopsAtItsNodeLimit) {
   EXPECT_NE(format_provenance(root).find("... 40 more sources left out"), std::string::npos);
 }
 
+// read_sources: the same posts as read_post gives, found by walking "from" by hand.
+void expect_same_posts(const TraceReader& trace, const std::unordered_map<std::uint64_t, ItemPost>& posts,
+                       const std::vector<std::uint64_t>& expected) {
+  EXPECT_EQ(posts.size(), expected.size());
+  for (const std::uint64_t id : expected) {
+    SCOPED_TRACE(id);
+    const auto it = posts.find(id);
+    ASSERT_NE(it, posts.end());
+    const std::optional<ItemPost> one = read_post(trace, id);
+    ASSERT_TRUE(one);
+    EXPECT_EQ(it->second.id, one->id);
+    EXPECT_EQ(it->second.t, one->t);
+    EXPECT_EQ(it->second.workspace, one->workspace);
+    EXPECT_EQ(it->second.type, one->type);
+    EXPECT_EQ(it->second.by, one->by);
+    EXPECT_EQ(it->second.activation, one->activation);
+    EXPECT_EQ(it->second.from, one->from);
+  }
+}
+
+TEST(Provenance, ReadsEverySourceOfItsRootsInOnePass) {
+  TempDir dir;
+  std::vector<std::string> lines = chain();
+  lines.push_back(post(4200, "mission", 11, "simple_behavior", "p", "77,10"));  // 77: not in the trace
+  const TraceIndex index = write_trace(dir.path(), lines);
+  ASSERT_GE(index.frames.size(), 3u);  // posts in three frames (2 s each)
+  const TraceReader trace(dir.path());
+  const std::vector<std::uint64_t> roots = {11, 4};
+  const auto posts = read_sources(trace, roots, 100);
+  ASSERT_TRUE(posts);
+  expect_same_posts(trace, *posts, {11, 10, 9, 5, 4, 3, 2, 1});
+  // no more than the limit: the eight found are too many for seven
+  EXPECT_TRUE(read_sources(trace, roots, 8));
+  EXPECT_FALSE(read_sources(trace, roots, 7));
+}
+
+TEST(Provenance, ReadsSourcesPostedAfterWhatTheyMade) {
+  // a trace out of causal order (hand-made): 20, early, names 21 and 22, posted later
+  TempDir dir;
+  write_trace(dir.path(), {post(0, "physical", 20, "complex", "p", "21,22"),
+                           post(4000, "physical", 21, "single", "q", "23"),
+                           post(4100, "physical", 22, "single", "q", ""),
+                           post(4200, "physical", 23, "raw", "s", "")});
+  const TraceReader trace(dir.path());
+  const std::vector<std::uint64_t> roots = {20};
+  const auto posts = read_sources(trace, roots, 100);
+  ASSERT_TRUE(posts);
+  expect_same_posts(trace, *posts, {20, 21, 22, 23});
+}
+
+TEST(Provenance, FindsManyPostsAsItFindsEach) {
+  TempDir dir;
+  write_trace(dir.path(), chain());
+  const TraceReader trace(dir.path());
+  const std::vector<std::uint64_t> ids = {10, 1, 77, 5, 1, 9};
+  const auto lines = trace.find_posts(ids);
+  EXPECT_EQ(lines.size(), 4u);  // 77 is not there; 1 asked twice
+  for (const std::uint64_t id : ids) {
+    const std::optional<std::string> one = trace.find_post(id);
+    ASSERT_EQ(lines.contains(id), one.has_value()) << id;
+    if (one) EXPECT_EQ(lines.at(id), *one) << id;
+  }
+}
+
 }  // namespace
 }  // namespace tracing

@@ -39,14 +39,6 @@ OccupancyGrid::OccupancyGrid(Vec2 origin, int width, int height, double resoluti
   set_thresholds(0.35, 0.65, 6.0f);
 }
 
-std::optional<GridCell> OccupancyGrid::cell_at(const Vec2& p) const {
-  const double gx = std::floor((p.x() - origin_.x()) / resolution_);
-  const double gy = std::floor((p.y() - origin_.y()) / resolution_);
-  // Comparing in double first keeps NaN and huge coordinates away from the int conversion.
-  if (!(gx >= 0.0 && gy >= 0.0 && gx < width_ && gy < height_)) return std::nullopt;
-  return GridCell{static_cast<int>(gx), static_cast<int>(gy)};
-}
-
 Vec2 OccupancyGrid::center_of(GridCell c) const {
   return {origin_.x() + (c.ix + 0.5) * resolution_, origin_.y() + (c.iy + 0.5) * resolution_};
 }

@@ -42,14 +42,14 @@ std::vector<cranium::ItemView> in_order(std::span<const cranium::ItemView> input
   return sorted;
 }
 
-// The BodyState nearest in time to `t` among the live ones (ties: the later), or none. With
-// sensing times at or after the latest body state this is the latest one.
-inline std::optional<cranium::ItemView> body_state_near(const cranium::ProcessorContext& ctx,
-                                                        cranium::TimeMs t) {
+// The BodyState nearest in time to `t` among `bodies` (the live ones, ctx.items<BodyState>(),
+// newest first; ties: the later time, then the first listed), or none. With sensing times at
+// or after the latest body state this is the latest one.
+inline std::optional<cranium::ItemView> body_state_near(std::span<const cranium::ItemView> bodies, cranium::TimeMs t) {
   std::optional<cranium::ItemView> best;
   cranium::TimeMs best_gap = 0;
   cranium::TimeMs best_time = 0;
-  for (const cranium::ItemView& v : ctx.items<BodyState>()) {
+  for (const cranium::ItemView& v : bodies) {
     const cranium::TimeMs time = v->as<BodyState>().time_ms;
     const cranium::TimeMs gap = std::llabs(time - t);
     if (!best || gap < best_gap || (gap == best_gap && time > best_time)) {
@@ -72,8 +72,8 @@ inline std::optional<cranium::ItemView> latest_body_state(const cranium::Process
 }
 
 // The odometry pose the robot sensed from at time `t` (the origin before any body state).
-inline Pose2 sensing_pose(const cranium::ProcessorContext& ctx, cranium::TimeMs t) {
-  const std::optional<cranium::ItemView> body = body_state_near(ctx, t);
+inline Pose2 sensing_pose(std::span<const cranium::ItemView> bodies, cranium::TimeMs t) {
+  const std::optional<cranium::ItemView> body = body_state_near(bodies, t);
   return body ? (*body)->as<BodyState>().pose : Pose2{};
 }
 

@@ -1,6 +1,7 @@
 #include "physical/proximity.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "physical/physical_support.hpp"
 
@@ -10,11 +11,14 @@ RecentObstacles recent_obstacles(const cranium::ProcessorContext& ctx, const Pos
   std::vector<cranium::ItemView> items = ctx.items<ObstacleComplexPercept>();
   std::sort(items.begin(), items.end(), [](const cranium::ItemView& a, const cranium::ItemView& b) { return a->id < b->id; });
   RecentObstacles out;
+  // here.to_robot(o.sensed_from.to_odometry(p)), each pose's cosine and sine taken once
+  const double here_c = std::cos(here.theta), here_s = std::sin(here.theta);
   for (const cranium::ItemView& v : items) {
     if (ctx.now() - v->created_ms > kRecentObstacleMs) continue;
     const ObstacleComplexPercept& o = v->as<ObstacleComplexPercept>();
+    const double c = std::cos(o.sensed_from.theta), s = std::sin(o.sensed_from.theta);
     for (const RobotPoint& p : o.points) {
-      out.points.push_back(here.to_robot(o.sensed_from.to_odometry(p)));
+      out.points.push_back(RobotPoint(here.from_parent(o.sensed_from.to_parent(p, c, s), here_c, here_s)));
       out.sources.push_back(v);
     }
   }

@@ -50,6 +50,8 @@ void SonarPreprocessor::process(cranium::ProcessorContext& ctx,
     const RawSonarEcho& raw = item.as<RawSonarEcho>();
     return std::pair(raw.time_ms, raw.transducer);
   };
+  // the body states, read once for every input (a round's posts are not seen before its end)
+  const std::vector<cranium::ItemView> bodies = ctx.items<BodyState>();
   for (const cranium::ItemView& v : physical::in_order(inputs, by_time)) {
     const RawSonarEcho& raw = v->as<RawSonarEcho>();
     const std::string source = "raw_sonar_echo #" + std::to_string(v->id);
@@ -71,7 +73,7 @@ void SonarPreprocessor::process(cranium::ProcessorContext& ctx,
     p.sensor_heading = t.heading;
     p.cone_half_angle = t.cone_half_angle;
     p.max_range = t.max_range;
-    p.sensed_from = physical::sensing_pose(ctx, raw.time_ms);
+    p.sensed_from = physical::sensing_pose(bodies, raw.time_ms);
     p.scan = raw.scan;
 
     // J: the echo point (the axis at max range without echo) and the cone's edges there

@@ -20,6 +20,7 @@
 #include "trace_scan.hpp"
 #include "tracing/competition.hpp"
 #include "tracing/item_post.hpp"
+#include "tracing/provenance.hpp"
 #include "tracing/trace_reader.hpp"
 
 namespace experiments::detail {
@@ -372,7 +373,10 @@ class Extractor {
     for (const std::uint64_t id : roots) {
       if (seen.insert(id).second) queue.push_back(id);
     }
-    std::unordered_map<std::uint64_t, tracing::ItemPost> posts = prefetch(queue);
+    // every post of the walk in one pass over the trace, or (too many) a generation at a time
+    const std::vector<std::uint64_t> root_ids(queue.begin(), queue.end());
+    std::optional<std::unordered_map<std::uint64_t, tracing::ItemPost>> all = tracing::read_sources(trace_, root_ids, kMaxReportItems);
+    std::unordered_map<std::uint64_t, tracing::ItemPost> posts = all ? std::move(*all) : prefetch(queue);
     std::size_t stored = 0;
     while (!queue.empty()) {
       const std::uint64_t id = queue.front();

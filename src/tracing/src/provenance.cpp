@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <unordered_set>
+#include <utility>
 
 #include "tracing/item_post.hpp"
 
@@ -76,6 +77,56 @@ void format(const ProvenanceNode& n, int depth, std::string& out) {
 ProvenanceNode provenance(const TraceReader& trace, std::uint64_t id, std::size_t max_nodes) {
   Builder b{trace, max_nodes, 0, {}};
   return b.build(id);
+}
+
+std::optional<std::unordered_map<std::uint64_t, ItemPost>> read_sources(const TraceReader& trace,
+                                                                        std::span<const std::uint64_t> roots,
+                                                                        std::size_t limit) {
+  const auto& frames = trace.index().frames;
+  // the first frame whose post range holds `id` (where find_post looks first)
+  const auto first_frame = [&](std::uint64_t id) {
+    std::size_t i = 0;
+    while (i < frames.size() && !frames[i].holds_post(id)) ++i;
+    return i;
+  };
+  std::unordered_map<std::uint64_t, ItemPost> found;
+  std::unordered_set<std::uint64_t> asked;
+  std::vector<std::vector<std::uint64_t>> waiting(frames.size());
+  std::vector<std::uint64_t> late;  // first looked for in a frame already read
+  const auto ask = [&](std::uint64_t id, std::size_t reading) {
+    if (!asked.insert(id).second) return;
+    const std::size_t i = first_frame(id);
+    if (i == frames.size()) return;  // not in the trace
+    (i <= reading ? waiting[i] : late).push_back(id);
+  };
+  // the posts of `ids` into `found`, their sources asked for as found in frame `reading`
+  const auto read = [&](const std::vector<std::uint64_t>& ids, std::size_t reading) {
+    std::unordered_map<std::uint64_t, ItemPost> posts = read_posts(trace, ids);
+    for (const std::uint64_t id : ids) {
+      const auto it = posts.find(id);
+      if (it == posts.end()) continue;
+      for (const std::uint64_t f : it->second.from) ask(f, reading);
+      found.emplace(id, std::move(it->second));
+    }
+    return found.size() <= limit;
+  };
+  if (frames.empty()) return found;
+  for (const std::uint64_t id : roots) ask(id, frames.size() - 1);
+  for (std::size_t i = frames.size(); i-- > 0;) {
+    while (!waiting[i].empty()) {
+      const std::vector<std::uint64_t> ids = std::exchange(waiting[i], {});
+      if (!read(ids, i)) return std::nullopt;
+    }
+  }
+  while (!late.empty()) {
+    const std::vector<std::uint64_t> ids = std::exchange(late, {});
+    if (!read(ids, frames.size() - 1)) return std::nullopt;
+    for (std::vector<std::uint64_t>& w : waiting) {
+      late.insert(late.end(), w.begin(), w.end());
+      w.clear();
+    }
+  }
+  return found;
 }
 
 std::string format_provenance(const ProvenanceNode& root) {

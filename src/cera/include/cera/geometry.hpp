@@ -92,13 +92,14 @@ struct Pose2 {
 
   Vec2 position() const { return {x, y}; }
   // A point given in this pose's frame, expressed in the parent frame.
-  Vec2 to_parent(const Vec2& p) const {
-    const double c = std::cos(theta), s = std::sin(theta);
+  Vec2 to_parent(const Vec2& p) const { return to_parent(p, std::cos(theta), std::sin(theta)); }
+  // A point given in the parent frame, expressed in this pose's frame.
+  Vec2 from_parent(const Vec2& p) const { return from_parent(p, std::cos(theta), std::sin(theta)); }
+  // The same with c = cos(theta) and s = sin(theta) given, for many points in one pose.
+  Vec2 to_parent(const Vec2& p, double c, double s) const {
     return {x + c * p.x() - s * p.y(), y + s * p.x() + c * p.y()};
   }
-  // A point given in the parent frame, expressed in this pose's frame.
-  Vec2 from_parent(const Vec2& p) const {
-    const double c = std::cos(theta), s = std::sin(theta);
+  Vec2 from_parent(const Vec2& p, double c, double s) const {
     const double dx = p.x() - x, dy = p.y() - y;
     return {c * dx + s * dy, -s * dx + c * dy};
   }

@@ -1,6 +1,7 @@
 #pragma once
 // The robot's own map: a log-odds occupancy grid in the odometry frame (Moravec-Elfes
 // style evidence from sonar cones), plus the grid searches that planners and models share.
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -38,7 +39,13 @@ class OccupancyGrid {
   Vec2 origin() const { return origin_; }
 
   bool contains(GridCell c) const { return c.ix >= 0 && c.iy >= 0 && c.ix < width_ && c.iy < height_; }
-  std::optional<GridCell> cell_at(const Vec2& p) const;
+  std::optional<GridCell> cell_at(const Vec2& p) const {  // inline: the mapper's cone walks call it per step
+    const double gx = std::floor((p.x() - origin_.x()) / resolution_);
+    const double gy = std::floor((p.y() - origin_.y()) / resolution_);
+    // Comparing in double first keeps NaN and huge coordinates away from the int conversion.
+    if (!(gx >= 0.0 && gy >= 0.0 && gx < width_ && gy < height_)) return std::nullopt;
+    return GridCell{static_cast<int>(gx), static_cast<int>(gy)};
+  }
   Vec2 center_of(GridCell c) const;
 
   // Log-odds evidence, clamped to [-clamp, clamp]; 0 is unknown.

@@ -4,9 +4,13 @@
 // from the trace's post lines ("from", cranium/trace.hpp). A copy that came over a link has
 // the original, in the other workspace, as its one source.
 #include <cstdint>
+#include <optional>
+#include <span>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
+#include "tracing/item_post.hpp"
 #include "tracing/trace_reader.hpp"
 
 namespace tracing {
@@ -28,6 +32,14 @@ struct ProvenanceNode {
 
 // Expands at most `max_nodes` nodes; the rest are counted in sources_left_out.
 ProvenanceNode provenance(const TraceReader& trace, std::uint64_t id, std::size_t max_nodes = 1000);
+
+// The posts of `roots` and, transitively, of their sources: each that the trace has (as
+// read_post finds it). A source is posted before what it made, so one pass over the frames,
+// newest first, reads them all, each frame once (sources posted later, which a trace does not
+// hold, are looked for after it). nullopt as soon as more than `limit` are found.
+std::optional<std::unordered_map<std::uint64_t, ItemPost>> read_sources(const TraceReader& trace,
+                                                                        std::span<const std::uint64_t> roots,
+                                                                        std::size_t limit);
 
 // One line per node, indented two spaces a level:
 //   <id> <type> in <workspace> by <producer>, t = <s> s, activation <a>
