@@ -207,6 +207,28 @@ std::optional<NoveltyCandidate> approach_frontier(const OccupancyGrid& grid, con
   return frontier_candidate(grid, f, *nearest, a->distance, min_cells, marks);
 }
 
+// A frontier of any size as a novelty, from as near as the robot can get (its approach): the
+// last resort, when the map shows no opening of min_frontier_cells. Sonar cones smear a
+// doorway's jambs across it, and a corridor's mouth seen from afar, until the opening shows as
+// a cell or two of frontier against a wall of false obstacles, with no open unknown space
+// behind it; only readings from near by open it again.
+std::optional<NoveltyCandidate> small_frontier(const OccupancyGrid& grid, const mission::Reach& reach, const Frontier& f,
+                                        const Vec2& robot) {
+  std::optional<NoveltyCandidate> best;
+  for (GridCell c : f.cells) {  // row-major: ties go to the first
+    const std::optional<Approach> a = approach(grid, reach, c);
+    if (!a || !far_enough(grid, c, robot) || !far_enough(grid, a->via, robot)) continue;
+    if (best && a->distance >= best->percept.path_distance_m) continue;
+    NoveltyCandidate n;
+    n.frontier = true;
+    n.percept.target = OdometryPoint(grid.center_of(c));
+    n.percept.path_distance_m = a->distance;
+    n.percept.unknown_cells = static_cast<int>(f.cells.size());
+    best = n;
+  }
+  return best;
+}
+
 }  // namespace
 
 NoveltyDetector::NoveltyDetector(NoveltyDetectorConfig config)
@@ -250,6 +272,13 @@ void NoveltyDetector::process(cranium::ProcessorContext& ctx, std::span<const cr
       if (std::optional<NoveltyCandidate> c = approach_frontier(grid, reach, f, robot, config_.min_frontier_cells, marks)) {
         candidates.push_back(*c);
       }
+    }
+  }
+  // Still nothing: the opening may be a cell or two of frontier (small_frontier). Without this
+  // the robot parks for good in a room whose door the map has shut.
+  if (candidates.empty()) {
+    for (const Frontier& f : find_frontiers(grid, 1)) {
+      if (std::optional<NoveltyCandidate> c = small_frontier(grid, reach, f, robot)) candidates.push_back(*c);
     }
   }
   for (NoveltyCandidate& c : candidates) {

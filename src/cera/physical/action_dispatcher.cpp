@@ -275,13 +275,13 @@ void ActionDispatcher::process(cranium::ProcessorContext& ctx,
 
   // 2. the control law, from where the robot is now and what is ahead of it
   const Pose2 pose = s.pose();
-  // the nearest recent obstacle in the robot's lane
-  const std::optional<double> obstacle_ahead =
+  // the nearest recent obstacles in the robot's lane and in its own path
+  const physical::ObstaclesAhead ahead =
       physical::obstacle_ahead(config_.footprint, physical::recent_obstacles(ctx, pose).points);
   const auto done = [&](const Running& r) { return r.tracker.done(pose, config_); };
   const auto command_for = [&](const Running& r) {
     return physical::limit(r.tracker.command(pose, config_), r.q.single.action.priority,
-                           obstacle_ahead, config_, limits_);
+                           ahead.lane_m, ahead.path_m, config_, limits_);
   };
 
   // 3. complete, start or abort actions; 4. this tick's motor command

@@ -80,18 +80,25 @@ struct ActionTracker {
 
 // The safety limits: the tighter of the dispatcher's and the motors' speed and turn-rate
 // limits, and the forward speed of non-reflex actions fading from 1 at slow_zone_m to 0 at
-// stop_zone_m of an obstacle ahead. A reflex may have to move towards an obstacle to get away
-// from a contact.
+// stop_zone_m of an obstacle ahead. An obstacle in the lane's side margins, beside the body's
+// own path, slows the robot to a creep (kMinMoveSpeed) but does not stop it: driving on cannot
+// touch it, and stopping there left the robot standing for good beside a wall, with a go_to
+// it could never finish and nothing approaching that would make the avoidance reflex act.
+// A reflex may have to move towards an obstacle to get away from a contact.
 inline Command limit(Command c, BehaviorPriority priority, std::optional<double> obstacle_ahead_m,
-                     const ActionDispatcherConfig& config, const MotorLimits& motors) {
+                     std::optional<double> obstacle_in_path_m, const ActionDispatcherConfig& config,
+                     const MotorLimits& motors) {
   const double v_limit = std::min(config.max_speed, motors.max_speed);
   const double w_limit = std::min(config.max_turn_rate, motors.max_turn_rate);
   double v = std::clamp(c.v, -v_limit, v_limit);
   const double w = std::clamp(c.w, -w_limit, w_limit);
-  if (v > 0.0 && priority != BehaviorPriority::reflex && obstacle_ahead_m) {
-    const double scale =
-        (*obstacle_ahead_m - config.stop_zone_m) / (config.slow_zone_m - config.stop_zone_m);
-    v *= std::clamp(scale, 0.0, 1.0);
+  if (v > 0.0 && priority != BehaviorPriority::reflex) {
+    const auto scale = [&](std::optional<double> d) {
+      if (!d) return 1.0;
+      return std::clamp((*d - config.stop_zone_m) / (config.slow_zone_m - config.stop_zone_m), 0.0, 1.0);
+    };
+    const double in_lane = std::max(v * scale(obstacle_ahead_m), std::min(v, kMinMoveSpeed));
+    v = std::min(in_lane, v * scale(obstacle_in_path_m));
   }
   return {v, w, v != c.v || w != c.w};
 }

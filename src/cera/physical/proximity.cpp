@@ -1,6 +1,7 @@
 #include "physical/proximity.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "physical/physical_support.hpp"
 
@@ -21,14 +22,18 @@ RecentObstacles recent_obstacles(const cranium::ProcessorContext& ctx, const Pos
   return out;
 }
 
-std::optional<double> obstacle_ahead(const RobotFootprint& footprint, std::span<const RobotPoint> points) {
-  std::optional<double> nearest;
+ObstaclesAhead obstacle_ahead(const RobotFootprint& footprint, std::span<const RobotPoint> points) {
+  ObstaclesAhead out;
+  const auto keep = [](std::optional<double>& nearest, double d) {
+    if (!nearest || d < *nearest) nearest = d;
+  };
   for (const RobotPoint& p : points) {
     if (!in_the_way(p)) continue;
     const double d = footprint_distance(footprint, p);
-    if (!nearest || d < *nearest) nearest = d;
+    keep(out.lane_m, d);
+    if (std::abs(p.y()) <= footprint.half_width_m) keep(out.path_m, d);
   }
-  return nearest;
+  return out;
 }
 
 }  // namespace cera::physical

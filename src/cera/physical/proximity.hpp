@@ -44,8 +44,14 @@ struct RecentObstacles {
 };
 RecentObstacles recent_obstacles(const cranium::ProcessorContext& ctx, const Pose2& here);
 
-// The footprint distance of the nearest obstacle point in the lane ahead, if any.
-std::optional<double> obstacle_ahead(const RobotFootprint& footprint, std::span<const RobotPoint> points);
+// The footprint distances of the nearest obstacle points ahead, if any: in the lane (the body
+// and a margin on each side, kLaneHalfWidthM) and in the body's own path (what driving straight
+// on would touch).
+struct ObstaclesAhead {
+  std::optional<double> lane_m;
+  std::optional<double> path_m;
+};
+ObstaclesAhead obstacle_ahead(const RobotFootprint& footprint, std::span<const RobotPoint> points);
 
 // The signed rotation that turns the robot away from something at `bearing` (robot frame):
 // something on the left (bearing > 0) makes it turn right (clockwise, negative), something on

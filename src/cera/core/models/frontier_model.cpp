@@ -1,10 +1,22 @@
 // frontier: not a machine-consciousness model at all, but the classical baseline the models are
 // compared against (Yamauchi 1997): go to the nearest reachable frontier between known-free and
-// unknown space; blacklist frontiers that turn out unreachable, and those the robot went to that
-// stayed frontiers (the front-only sonar ring cannot see them from there). It reads the map
-// mission percept and points attention at the chosen frontier; the mission layer drives there.
+// unknown space, re-planning as the map changes; blacklist frontiers that turn out unreachable,
+// and those the robot went to that stayed frontiers (the front-only sonar ring cannot see them
+// from there). A blacklisted place is forgotten when the map around it changes or after
+// blacklist_s. It reads the map mission percept and points attention at the chosen frontier;
+// the mission layer drives there.
+//
+// Sonar cones smear a doorway's jambs across it: seen from a few metres, a 1.5 m doorway reads
+// as a wall with a gap of a cell or two, or a gap too narrow for the robot. So when no frontier
+// of min_frontier_cells is reachable, any frontier counts (the gap's few cells), and when none
+// is reachable at all, the model goes as near as the map lets it to the nearest one: closer
+// readings of the doorway are what open it in the map. Without this the robot parks for good
+// in a room whose door the map has shut while the building is still unexplored.
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "cera/cognitive_model.hpp"
@@ -21,10 +33,15 @@ class FrontierModel final : public CognitiveModel {
         reached_m_(ctx.params.get("reached_m", 0.6)),
         blacklist_radius_(ctx.params.get("blacklist_radius_m", 1.0)),
         replan_ms_(cranium::AgentClock::from_seconds(ctx.params.get("replan_period_s", 1.0))),
-        min_distance_(ctx.params.get("min_distance_m", 1.0)) {
-    if (robot_radius_ < 0 || reached_m_ <= 0 || replan_ms_ <= 0 || min_distance_ < 0)
+        min_distance_(ctx.params.get("min_distance_m", 1.0)),
+        blacklist_ms_(cranium::AgentClock::from_seconds(ctx.params.get("blacklist_s", 60.0))),
+        forget_cells_(static_cast<int>(ctx.params.get("forget_changed_cells", 5))),
+        approach_m_(ctx.params.get("approach_m", 1.5)) {
+    if (robot_radius_ < 0 || reached_m_ <= 0 || replan_ms_ <= 0 || min_distance_ < 0 || blacklist_ms_ <= 0 ||
+        forget_cells_ < 1 || approach_m_ < 0)
       throw std::invalid_argument(
-          "frontier model: need robot_radius_m >= 0, reached_m > 0, replan_period_s > 0, min_distance_m >= 0");
+          "frontier model: need robot_radius_m >= 0, reached_m > 0, replan_period_s > 0, min_distance_m >= 0, "
+          "blacklist_s > 0, forget_changed_cells >= 1, approach_m >= 0");
   }
 
   CoreCommands step(const CoreInput& in) override {
@@ -36,11 +53,20 @@ class FrontierModel final : public CognitiveModel {
     next_plan_ms_ = in.now_ms + replan_ms_;
 
     const OccupancyGrid& grid = *in.map->grid;
+    forget(grid, in.now_ms);
     const std::vector<Frontier> frontiers = find_frontiers(grid, min_cells_);
     // Go to the frontier, then pick the next (Yamauchi): switching to whichever is nearest
     // as the robot moves makes it zigzag between frontiers and reach none.
     if (target_ && !reached && still_a_frontier(grid, frontiers, *target_)) return out;
-    const std::optional<OdometryPoint> next = nearest_frontier(grid, frontiers, in.pose.position());
+    std::optional<OdometryPoint> next = nearest_frontier(grid, frontiers, in.pose.position(), 2);
+    if (!next) {
+      // No opening of min_frontier_cells within reach: a doorway the sonar smeared shows as a
+      // few frontier cells, or lies beyond a gap the robot cannot pass yet. Go to the nearest
+      // frontier of any size, reached from as near as the map allows (approach_m).
+      const std::vector<Frontier> any = min_cells_ > 1 ? find_frontiers(grid, 1) : frontiers;
+      next = nearest_frontier(grid, any, in.pose.position(), 2);
+      if (!next) next = nearest_frontier(grid, any, in.pose.position(), approach_cells(grid));
+    }
     if (!next) return out;
     if (target_ && (*next - *target_).norm() < 0.3) return out;  // same frontier: nothing new to say
     target_ = next;
@@ -57,6 +83,12 @@ class FrontierModel final : public CognitiveModel {
   }
 
  private:
+  struct Blacklisted {
+    OdometryPoint place;
+    cranium::TimeMs at_ms = 0;
+    std::optional<int> known_cells;  // known cells within the radius on the first map after it
+  };
+
   // A mission behavior that failed went to an unreachable frontier; one that completed went where
   // the robot has now been, and a frontier still there cannot be seen from it. Either way the
   // place is blacklisted (the mission layer too passes over a focus where a behavior just ended:
@@ -67,16 +99,46 @@ class FrontierModel final : public CognitiveModel {
       if (!v->is<MissionStatus>()) continue;
       const MissionStatus& s = v->as<MissionStatus>();
       if (s.outcome != BehaviorOutcome::failed && s.outcome != BehaviorOutcome::completed) continue;
-      blacklist_.push_back(s.target);
+      blacklist_.push_back({s.target, in.now_ms, std::nullopt});
       if (target_ && (*target_ - s.target).norm() < blacklist_radius_) target_.reset();
     }
   }
 
   bool blacklisted(const OdometryPoint& p) const {
-    for (const OdometryPoint& b : blacklist_) {
-      if ((p - b).norm() < blacklist_radius_) return true;
+    for (const Blacklisted& b : blacklist_) {
+      if ((p - b.place).norm() < blacklist_radius_) return true;
     }
     return false;
+  }
+
+  // A blacklisted place is tried again once the map around it has changed (the way may have
+  // opened, or the frontier may show from elsewhere) or after blacklist_s: a blacklist that never
+  // forgets parks the robot once every frontier it can reach has been on it.
+  void forget(const OccupancyGrid& grid, cranium::TimeMs now) {
+    std::erase_if(blacklist_, [&](Blacklisted& b) {
+      if (now - b.at_ms >= blacklist_ms_) return true;
+      const int known = known_cells_around(grid, b.place);
+      if (!b.known_cells) b.known_cells = known;
+      return std::abs(known - *b.known_cells) >= forget_cells_;
+    });
+  }
+
+  int known_cells_around(const OccupancyGrid& grid, const Vec2& p) const {
+    const std::optional<GridCell> c = grid.cell_at(p);
+    if (!c) return 0;
+    const int r = static_cast<int>(std::ceil(blacklist_radius_ / grid.resolution()));
+    int known = 0;
+    for (int dy = -r; dy <= r; ++dy) {
+      for (int dx = -r; dx <= r; ++dx) {
+        const GridCell n{c->ix + dx, c->iy + dy};
+        if (dx * dx + dy * dy <= r * r && grid.contains(n) && !grid.is_unknown(n)) ++known;
+      }
+    }
+    return known;
+  }
+
+  int approach_cells(const OccupancyGrid& grid) const {
+    return std::max(2, static_cast<int>(std::ceil(approach_m_ / grid.resolution())));
   }
 
   // The target was a cell within two cells of a frontier cell: it still is, unless the map
@@ -91,23 +153,26 @@ class FrontierModel final : public CognitiveModel {
     return false;
   }
 
+  // The reachable cell nearest (path plus straight gap) to a frontier cell within `reach` cells
+  // of it, among those not blacklisted and at least min_distance_m from the robot.
   std::optional<OdometryPoint> nearest_frontier(const OccupancyGrid& grid, const std::vector<Frontier>& frontiers,
-                                       const Vec2& robot) const {
+                                       const Vec2& robot, int reach) const {
     const std::vector<std::uint8_t> traversable = traversable_cells(grid, robot_radius_, false);
     const std::optional<GridCell> start = nearest_traversable(grid, traversable, robot);
     if (!start) return std::nullopt;
     const std::vector<double> distance = path_distances(grid, traversable, *start);
 
     // A frontier cell is often too close to a wall for the robot's centre: it counts as reached
-    // from any reachable cell within two cells of it.
+    // from any reachable cell within two cells of it (`reach`: 2), or, when none is, as near as
+    // the robot can get.
     double best = std::numeric_limits<double>::infinity();
     std::optional<OdometryPoint> best_point;
     for (const Frontier& f : frontiers) {
       for (const GridCell& c : f.cells) {
-        for (int dy = -2; dy <= 2; ++dy) {
-          for (int dx = -2; dx <= 2; ++dx) {
+        for (int dy = -reach; dy <= reach; ++dy) {
+          for (int dx = -reach; dx <= reach; ++dx) {
             const GridCell n{c.ix + dx, c.iy + dy};
-            if (!grid.contains(n)) continue;
+            if (dx * dx + dy * dy > std::max(8, reach * reach) || !grid.contains(n)) continue;
             const double d = distance[index(grid, n)] + grid.resolution() * std::hypot(dx, dy);
             if (d >= best) continue;
             const OdometryPoint p(grid.center_of(n));  // the map is in the odometry frame
@@ -156,9 +221,12 @@ class FrontierModel final : public CognitiveModel {
   double blacklist_radius_;
   cranium::TimeMs replan_ms_;
   double min_distance_;
+  cranium::TimeMs blacklist_ms_;
+  int forget_cells_;
+  double approach_m_;
   cranium::TimeMs next_plan_ms_ = 0;
   std::optional<OdometryPoint> target_;
-  std::vector<OdometryPoint> blacklist_;
+  std::vector<Blacklisted> blacklist_;
 };
 
 }  // namespace
