@@ -207,8 +207,9 @@ std::optional<NoveltyCandidate> approach_frontier(const OccupancyGrid& grid, con
   return frontier_candidate(grid, f, *nearest, a->distance, min_cells, marks);
 }
 
-// A frontier of any size as a novelty, from as near as the robot can get (its approach): the
-// last resort, when the map shows no opening of min_frontier_cells. Sonar cones smear a
+// A frontier smaller than min_frontier_cells, or with no open unknown space behind it, as a
+// novelty, from as near as the robot can get (its approach): the last resort, when the map
+// shows no other opening. Sonar cones smear a
 // doorway's jambs across it, and a corridor's mouth seen from afar, until the opening shows as
 // a cell or two of frontier against a wall of false obstacles, with no open unknown space
 // behind it; only readings from near by open it again.
@@ -274,10 +275,14 @@ void NoveltyDetector::process(cranium::ProcessorContext& ctx, std::span<const cr
       }
     }
   }
-  // Still nothing: the opening may be a cell or two of frontier (small_frontier). Without this
+  // Still nothing: the opening may be a cell or two of frontier, or a frontier with no open
+  // unknown space behind it (small_frontier). Without this
   // the robot parks for good in a room whose door the map has shut.
   if (candidates.empty()) {
+    const int min_cells = static_cast<int>(std::max<std::size_t>(config_.min_frontier_cells, 1));
     for (const Frontier& f : find_frontiers(grid, 1)) {
+      // a frontier with open unknown space behind it was weighed above
+      if (static_cast<int>(f.cells.size()) >= min_cells && unknown_region(grid, f, marks) >= min_cells) continue;
       if (std::optional<NoveltyCandidate> c = small_frontier(grid, reach, f, robot)) candidates.push_back(*c);
     }
   }

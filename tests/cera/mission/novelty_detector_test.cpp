@@ -172,6 +172,26 @@ TEST_F(NoveltyTest, WithNothingWithinReachTheNearestApproachToAFrontierIsNovel) 
   EXPECT_TRUE(beside.items<NoveltyPercept>().empty());
 }
 
+TEST_F(NoveltyTest, WithNoOpeningOfMinFrontierCellsAGapOfOneCellIsNovel) {
+  // The corridor's east end shut by false obstacles (sonar cones smear a doorway's jambs across
+  // it) but for one cell, with unknown space beyond; no scan from the robot runs through the gap.
+  Sketch s(45, 40);
+  s.fill(2, 10, 30, 20, '.').fill(31, 15, 31, 15, '.').fill(32, 12, 40, 18, '?');
+  const OccupancyGrid grid = s.grid();
+  const Vec2 robot = centre(5, 12);
+  const std::vector<cranium::ItemView> out = detect(grid, {robot.x(), robot.y(), 0.0});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(grid.cell_at(out[0]->as<NoveltyPercept>().target), (GridCell{31, 15}));
+  // shut all round: nothing
+  Sketch shut(45, 40);
+  shut.fill(2, 10, 30, 20, '.').fill(32, 12, 40, 18, '?');
+  MissionBench other({type_of<MapPercept>()});
+  other.add(std::make_unique<NoveltyDetector>());
+  other.post(test::map_percept(shut.grid(), {robot.x(), robot.y(), 0.0}), test::at_index(robot, 500));
+  other.run_at(500);
+  EXPECT_TRUE(other.items<NoveltyPercept>().empty());
+}
+
 TEST_F(NoveltyTest, PerceptsArePostedCounterClockwiseFromTheHeading) {
   const Vec2 robot = centre(40, 40);
   const std::vector<cranium::ItemView> out = detect(plus_map(), {robot.x(), robot.y(), deg_to_rad(45)});

@@ -289,6 +289,23 @@ TEST_F(ActionDispatcherTest, AWallAlongsideDoesNotSlowTheRobot) {
   EXPECT_DOUBLE_EQ(motor.last().v, 0.4);
 }
 
+// A wall corner in the lane's margin, beside the body's path and within the stop zone: the
+// robot creeps on past it (stopping there left it standing for good: the go_to could never
+// finish, and nothing approaching made the avoidance reflex act). In its path, it stops.
+TEST_F(ActionDispatcherTest, AnObstacleBesideThePathSlowsTheRobotToACreepButDoesNotStopIt) {
+  behave(go_to({5.0, 0.0}, 0.4));
+  tick();
+  obstacle(0.05, 38.9);  // (0.31, 0.25): 0.07 m from the outline, 0.05 m outside its side
+  tick();
+  EXPECT_NEAR(motor.last().v, 0.05, 1e-12);  // kMinMoveSpeed
+  const double x = base.pose.x;
+  ticks(4);
+  EXPECT_GT(base.pose.x, x + 0.009);
+  obstacle(0.05, 0);  // and straight ahead as well
+  tick();
+  EXPECT_EQ(motor.last().v, 0.0);
+}
+
 TEST_F(ActionDispatcherTest, ReflexIsNotSlowedNearObstacles) {
   obstacle(0.15, 0);
   tick();

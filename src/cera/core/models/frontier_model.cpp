@@ -169,6 +169,7 @@ class FrontierModel final : public CognitiveModel {
     std::optional<OdometryPoint> best_point;
     for (const Frontier& f : frontiers) {
       for (const GridCell& c : f.cells) {
+        if (blacklisted(OdometryPoint(grid.center_of(c)))) continue;  // nor approached from elsewhere
         for (int dy = -reach; dy <= reach; ++dy) {
           for (int dx = -reach; dx <= reach; ++dx) {
             const GridCell n{c.ix + dx, c.iy + dy};

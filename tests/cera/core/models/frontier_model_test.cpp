@@ -1,6 +1,7 @@
 // The frontier baseline (src/cera/core/models/frontier_model.cpp): attention goes to the
 // nearest reachable frontier of the robot's map; a frontier whose mission behavior failed, or
-// ended there with the frontier still in place, is blacklisted.
+// ended there with the frontier still in place, is blacklisted until the map around it changes
+// or blacklist_s has passed; with no opening of min_frontier_cells in reach, a smaller one does.
 #include <gtest/gtest.h>
 
 #include "core/core_test_support.hpp"
@@ -88,6 +89,127 @@ TEST(FrontierModel, AFrontierStillThereWhenItsBehaviorCompletedIsPassedOver) {
   EXPECT_EQ(model->state()[0].second, 1.0);
 }
 
+// The corridor of corridor_map with both ends walled shut (the sonar smeared its doorways),
+// except `gap` cells of the east end, left unknown: a frontier of `gap` cells.
+std::shared_ptr<const MapPercept> shut_corridor_map(Pose2 robot, int gap) {
+  auto grid = std::make_shared<OccupancyGrid>(Vec2{-5, -5}, 100, 100, 0.1);
+  for (int iy = 0; iy < 100; ++iy) {
+    for (int ix = 0; ix < 100; ++ix) {
+      const Vec2 c = grid->center_of({ix, iy});
+      const bool in_gap = c.x() > 0 && iy >= 50 - gap / 2 && iy < 50 - gap / 2 + gap;
+      if (std::abs(c.x()) > 4.2) continue;
+      if (std::abs(c.x()) > 4.0) {
+        if (std::abs(c.y()) < 0.7 && !in_gap) grid->add_evidence({ix, iy}, 3.0f);
+      } else if (std::abs(c.y()) < 0.5) {
+        grid->add_evidence({ix, iy}, -3.0f);
+      } else if (std::abs(c.y()) < 0.7) {
+        grid->add_evidence({ix, iy}, 3.0f);
+      }
+    }
+  }
+  auto map = std::make_shared<MapPercept>();
+  map->grid = grid;
+  map->robot = robot;
+  map->known_free_m2 = grid->known_free_area_m2();
+  return map;
+}
+
+// Seen from afar, a doorway's jambs smear across it until a cell or two of frontier is left:
+// fewer than min_frontier_cells (4), and still the way out of the room.
+TEST(FrontierModel, WithNoLargerFrontierInReachAGapOfTwoCellsIsWhereItGoes) {
+  const Pose2 robot{1.5, 0.0, 0.0};
+  std::unique_ptr<CognitiveModel> model = make_model("frontier");
+  CoreInput in = input_at(0, robot);
+  in.map = shut_corridor_map(robot, 2);
+  const CoreCommands out = model->step(in);
+  ASSERT_TRUE(out.attention);
+  EXPECT_GT(out.attention->target.x(), 3.5);
+  EXPECT_LT(std::abs(out.attention->target.y()), 0.3);
+
+  // with the room shut all round there is nothing to go to
+  std::unique_ptr<CognitiveModel> shut = make_model("frontier");
+  CoreInput closed = input_at(0, robot);
+  closed.map = shut_corridor_map(robot, 0);
+  EXPECT_FALSE(shut->step(closed).attention);
+}
+
+// Both ends failed: before, the robot parked for the rest of the episode. A blacklisted place
+// is tried again after blacklist_s.
+TEST(FrontierModel, ABlacklistedFrontierIsTriedAgainAfterBlacklistS) {
+  const Pose2 robot{1.5, 0.0, 0.0};
+  std::unique_ptr<CognitiveModel> model = make_model("frontier", {{"blacklist_s", 10.0}});
+  CoreInput in = input_at(0, robot);
+  in.map = corridor_map(robot);
+  const CoreCommands first = model->step(in);
+  ASSERT_TRUE(first.attention);
+  const OdometryPoint east = first.attention->target;
+  ASSERT_GT(east.x(), 3.5);
+
+  CoreInput later = input_at(200, robot);
+  later.map = in.map;
+  later.goal_reports.push_back(failed_goal(10, east));
+  const CoreCommands second = model->step(later);
+  ASSERT_TRUE(second.attention);
+  const OdometryPoint west = second.attention->target;
+  ASSERT_LT(west.x(), -3.5);
+
+  CoreInput both = input_at(400, robot);
+  both.map = in.map;
+  both.goal_reports.push_back(failed_goal(11, west));
+  EXPECT_FALSE(model->step(both).attention);  // everything reachable is blacklisted
+  EXPECT_EQ(model->state()[0].second, 2.0);
+
+  CoreInput still = input_at(10100, robot);  // 9.9 s after the east end failed
+  still.map = in.map;
+  EXPECT_FALSE(model->step(still).attention);
+
+  CoreInput expired = input_at(10300, robot);  // 10.1 s: the east end is forgotten
+  expired.map = in.map;
+  const CoreCommands again = model->step(expired);
+  ASSERT_TRUE(again.attention);
+  EXPECT_GT(again.attention->target.x(), 3.5);
+  EXPECT_EQ(model->state()[0].second, 1.0);
+}
+
+// The map changing around a blacklisted place (the way may have opened) forgets it at once.
+TEST(FrontierModel, ABlacklistedFrontierIsTriedAgainWhenTheMapAroundItChanges) {
+  const Pose2 robot{1.5, 0.0, 0.0};
+  std::unique_ptr<CognitiveModel> model = make_model("frontier", {{"blacklist_s", 1000.0}});
+  CoreInput in = input_at(0, robot);
+  in.map = corridor_map(robot);
+  const OdometryPoint east = model->step(in).attention.value().target;
+
+  CoreInput later = input_at(200, robot);
+  later.map = in.map;
+  later.goal_reports.push_back(failed_goal(10, east));
+  const OdometryPoint west = model->step(later).attention.value().target;
+  CoreInput both = input_at(400, robot);
+  both.map = in.map;
+  both.goal_reports.push_back(failed_goal(11, west));
+  EXPECT_FALSE(model->step(both).attention);
+
+  // the corridor turns out to go on east by 0.4 m (and the same map again changes nothing)
+  CoreInput same = input_at(1500, robot);
+  same.map = in.map;
+  EXPECT_FALSE(model->step(same).attention);
+  auto grid = std::make_shared<OccupancyGrid>(*in.map->grid);
+  for (int iy = 0; iy < 100; ++iy) {
+    for (int ix = 0; ix < 100; ++ix) {
+      const Vec2 c = grid->center_of({ix, iy});
+      if (c.x() <= 4.0 || c.x() > 4.4) continue;
+      if (std::abs(c.y()) < 0.5) grid->add_evidence({ix, iy}, -3.0f);
+      else if (std::abs(c.y()) < 0.7) grid->add_evidence({ix, iy}, 3.0f);
+    }
+  }
+  auto grown = std::make_shared<MapPercept>(*in.map);
+  grown->grid = grid;
+  CoreInput changed = input_at(2600, robot);
+  changed.map = grown;
+  const CoreCommands again = model->step(changed);
+  ASSERT_TRUE(again.attention);
+  EXPECT_GT(again.attention->target.x(), 3.9);
+}
+
 TEST(FrontierModel, HoldsItsTargetUntilTheReplanPeriod) {
   const Pose2 robot{1.5, 0.0, 0.0};
   std::unique_ptr<CognitiveModel> model = make_model("frontier", {{"replan_period_s", 2.0}});
@@ -101,6 +223,9 @@ TEST(FrontierModel, HoldsItsTargetUntilTheReplanPeriod) {
 TEST(FrontierModel, RejectsBadParameters) {
   EXPECT_THROW(make_model("frontier", {{"reached_m", 0.0}}), std::invalid_argument);
   EXPECT_THROW(make_model("frontier", {{"replan_period_s", -1.0}}), std::invalid_argument);
+  EXPECT_THROW(make_model("frontier", {{"blacklist_s", 0.0}}), std::invalid_argument);
+  EXPECT_THROW(make_model("frontier", {{"forget_changed_cells", 0.0}}), std::invalid_argument);
+  EXPECT_THROW(make_model("frontier", {{"approach_m", -1.0}}), std::invalid_argument);
 }
 
 }  // namespace
