@@ -56,9 +56,16 @@ class FrontierModel final : public CognitiveModel {
     forget(grid, in.now_ms);
     const std::vector<Frontier> frontiers = find_frontiers(grid, min_cells_);
     // Go to the frontier, then pick the next (Yamauchi): switching to whichever is nearest
-    // as the robot moves makes it zigzag between frontiers and reach none.
-    if (target_ && !reached && still_a_frontier(grid, frontiers, *target_)) return out;
-    std::optional<OdometryPoint> next = nearest_frontier(grid, frontiers, in.pose.position(), 2);
+    // as the robot moves makes it zigzag between frontiers and reach none. A fallback target
+    // (below) is held while the frontier it leads to is still one, of any size.
+    if (target_ && !reached) {
+      const bool held = target_frontier_
+                            ? still_a_frontier(grid, find_frontiers(grid, 1), *target_frontier_)
+                            : still_a_frontier(grid, frontiers, *target_);
+      if (held) return out;
+    }
+    std::optional<Choice> next = nearest_frontier(grid, frontiers, in.pose.position(), 2);
+    bool fallback = false;
     if (!next) {
       // No opening of min_frontier_cells within reach: a doorway the sonar smeared shows as a
       // few frontier cells, or lies beyond a gap the robot cannot pass yet. Go to the nearest
@@ -66,12 +73,18 @@ class FrontierModel final : public CognitiveModel {
       const std::vector<Frontier> any = min_cells_ > 1 ? find_frontiers(grid, 1) : frontiers;
       next = nearest_frontier(grid, any, in.pose.position(), 2);
       if (!next) next = nearest_frontier(grid, any, in.pose.position(), approach_cells(grid));
+      fallback = true;
     }
     if (!next) return out;
-    if (target_ && (*next - *target_).norm() < 0.3) return out;  // same frontier: nothing new to say
-    target_ = next;
+    if (fallback) {
+      target_frontier_ = next->frontier_cell;
+    } else {
+      target_frontier_.reset();
+    }
+    if (target_ && (next->target - *target_).norm() < 0.3) return out;  // same frontier: nothing new to say
+    target_ = next->target;
     Attention a;
-    a.target = *next;
+    a.target = next->target;
     a.kernel_scale_m = 1.0;
     a.reason = "nearest_frontier";
     out.attention = a;
@@ -141,8 +154,8 @@ class FrontierModel final : public CognitiveModel {
     return std::max(2, static_cast<int>(std::ceil(approach_m_ / grid.resolution())));
   }
 
-  // The target was a cell within two cells of a frontier cell: it still is, unless the map
-  // around it has become known.
+  // The target was a cell within two cells of a frontier cell (or, for a fallback target, the
+  // frontier cell it leads to): it still is, unless the map around it has become known.
   static bool still_a_frontier(const OccupancyGrid& grid, const std::vector<Frontier>& frontiers, const Vec2& target) {
     const double reach = 2.5 * std::sqrt(2.0) * grid.resolution();
     for (const Frontier& f : frontiers) {
@@ -154,8 +167,13 @@ class FrontierModel final : public CognitiveModel {
   }
 
   // The reachable cell nearest (path plus straight gap) to a frontier cell within `reach` cells
-  // of it, among those not blacklisted and at least min_distance_m from the robot.
-  std::optional<OdometryPoint> nearest_frontier(const OccupancyGrid& grid, const std::vector<Frontier>& frontiers,
+  // of it, among those not blacklisted and at least min_distance_m from the robot, and that
+  // frontier cell.
+  struct Choice {
+    OdometryPoint target;
+    Vec2 frontier_cell;
+  };
+  std::optional<Choice> nearest_frontier(const OccupancyGrid& grid, const std::vector<Frontier>& frontiers,
                                        const Vec2& robot, int reach) const {
     const std::vector<std::uint8_t> traversable = traversable_cells(grid, robot_radius_, false);
     const std::optional<GridCell> start = nearest_traversable(grid, traversable, robot);
@@ -166,7 +184,7 @@ class FrontierModel final : public CognitiveModel {
     // from any reachable cell within two cells of it (`reach`: 2), or, when none is, as near as
     // the robot can get.
     double best = std::numeric_limits<double>::infinity();
-    std::optional<OdometryPoint> best_point;
+    std::optional<Choice> best_choice;
     for (const Frontier& f : frontiers) {
       for (const GridCell& c : f.cells) {
         if (blacklisted(OdometryPoint(grid.center_of(c)))) continue;  // nor approached from elsewhere
@@ -181,12 +199,12 @@ class FrontierModel final : public CognitiveModel {
             // there is where the robot already is, and would count as reached at once
             if (blacklisted(p) || (p - robot).norm() < min_distance_) continue;
             best = d;
-            best_point = p;
+            best_choice = Choice{p, grid.center_of(c)};
           }
         }
       }
     }
-    return best_point;
+    return best_choice;
   }
 
   static std::size_t index(const OccupancyGrid& grid, GridCell c) {
@@ -227,6 +245,7 @@ class FrontierModel final : public CognitiveModel {
   double approach_m_;
   cranium::TimeMs next_plan_ms_ = 0;
   std::optional<OdometryPoint> target_;
+  std::optional<Vec2> target_frontier_;  // a fallback target's frontier cell
   std::vector<Blacklisted> blacklist_;
 };
 

@@ -90,13 +90,14 @@ TEST(FrontierModel, AFrontierStillThereWhenItsBehaviorCompletedIsPassedOver) {
 }
 
 // The corridor of corridor_map with both ends walled shut (the sonar smeared its doorways),
-// except `gap` cells of the east end, left unknown: a frontier of `gap` cells.
-std::shared_ptr<const MapPercept> shut_corridor_map(Pose2 robot, int gap) {
+// except `gap` cells of the east end (and of the west end too if `both`), left unknown: a
+// frontier of `gap` cells.
+std::shared_ptr<const MapPercept> shut_corridor_map(Pose2 robot, int gap, bool both = false) {
   auto grid = std::make_shared<OccupancyGrid>(Vec2{-5, -5}, 100, 100, 0.1);
   for (int iy = 0; iy < 100; ++iy) {
     for (int ix = 0; ix < 100; ++ix) {
       const Vec2 c = grid->center_of({ix, iy});
-      const bool in_gap = c.x() > 0 && iy >= 50 - gap / 2 && iy < 50 - gap / 2 + gap;
+      const bool in_gap = (both || c.x() > 0) && iy >= 50 - gap / 2 && iy < 50 - gap / 2 + gap;
       if (std::abs(c.x()) > 4.2) continue;
       if (std::abs(c.x()) > 4.0) {
         if (std::abs(c.y()) < 0.7 && !in_gap) grid->add_evidence({ix, iy}, 3.0f);
@@ -131,6 +132,20 @@ TEST(FrontierModel, WithNoLargerFrontierInReachAGapOfTwoCellsIsWhereItGoes) {
   CoreInput closed = input_at(0, robot);
   closed.map = shut_corridor_map(robot, 0);
   EXPECT_FALSE(shut->step(closed).attention);
+}
+
+// A gap chosen as the fallback is held while it is still a frontier, as any target is: the
+// robot does not zigzag between two gaps as it moves between them.
+TEST(FrontierModel, AGapItGoesToIsHeldWhileTheOtherBecomesNearer) {
+  std::unique_ptr<CognitiveModel> model = make_model("frontier");
+  CoreInput in = input_at(0, {0.3, 0.0, 0.0});
+  in.map = shut_corridor_map({0.3, 0.0, 0.0}, 2, true);
+  const CoreCommands first = model->step(in);
+  ASSERT_TRUE(first.attention);
+  EXPECT_GT(first.attention->target.x(), 3.5);  // east is nearer
+  CoreInput moved = input_at(2000, {-0.3, 0.0, 0.0});  // now west is
+  moved.map = shut_corridor_map({-0.3, 0.0, 0.0}, 2, true);
+  EXPECT_FALSE(model->step(moved).attention);
 }
 
 // Both ends failed: before, the robot parked for the rest of the episode. A blacklisted place
