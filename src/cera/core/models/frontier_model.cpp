@@ -35,7 +35,7 @@ class FrontierModel final : public CognitiveModel {
         replan_ms_(cranium::AgentClock::from_seconds(ctx.params.get("replan_period_s", 1.0))),
         min_distance_(ctx.params.get("min_distance_m", 1.0)),
         blacklist_ms_(cranium::AgentClock::from_seconds(ctx.params.get("blacklist_s", 60.0))),
-        forget_cells_(static_cast<int>(ctx.params.get("forget_changed_cells", 5))),
+        forget_cells_(static_cast<int>(ctx.params.get("forget_changed_cells", 30))),
         approach_m_(ctx.params.get("approach_m", 1.5)) {
     if (robot_radius_ < 0 || reached_m_ <= 0 || replan_ms_ <= 0 || min_distance_ < 0 || blacklist_ms_ <= 0 ||
         forget_cells_ < 1 || approach_m_ < 0)
@@ -127,12 +127,18 @@ class FrontierModel final : public CognitiveModel {
   // A blacklisted place is tried again once the map around it has changed (the way may have
   // opened, or the frontier may show from elsewhere) or after blacklist_s: a blacklist that never
   // forgets parks the robot once every frontier it can reach has been on it.
+  // "Changed" is forget_changed_cells known cells more or fewer within the blacklist radius (30 of
+  // the 1 m disc's 317 cells), not before kMinForgetMs: the robot's own visit keeps changing the
+  // map there for a while, and the mission layer passes over a focus within 1 m of a behavior
+  // that ended in the last 30 s anyway (ExplorationBehaviorGenerator), so a target there sooner
+  // leaves the robot standing.
+  static constexpr cranium::TimeMs kMinForgetMs = 30000;
   void forget(const OccupancyGrid& grid, cranium::TimeMs now) {
     std::erase_if(blacklist_, [&](Blacklisted& b) {
       if (now - b.at_ms >= blacklist_ms_) return true;
       const int known = known_cells_around(grid, b.place);
       if (!b.known_cells) b.known_cells = known;
-      return std::abs(known - *b.known_cells) >= forget_cells_;
+      return now - b.at_ms >= kMinForgetMs && std::abs(known - *b.known_cells) >= forget_cells_;
     });
   }
 

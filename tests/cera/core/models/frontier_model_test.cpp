@@ -186,7 +186,8 @@ TEST(FrontierModel, ABlacklistedFrontierIsTriedAgainAfterBlacklistS) {
   EXPECT_EQ(model->state()[0].second, 1.0);
 }
 
-// The map changing around a blacklisted place (the way may have opened) forgets it at once.
+// The map changing around a blacklisted place (the way may have opened) forgets it, once the
+// mission layer no longer passes over it (30 s), long before blacklist_s.
 TEST(FrontierModel, ABlacklistedFrontierIsTriedAgainWhenTheMapAroundItChanges) {
   const Pose2 robot{1.5, 0.0, 0.0};
   std::unique_ptr<CognitiveModel> model = make_model("frontier", {{"blacklist_s", 1000.0}});
@@ -218,7 +219,10 @@ TEST(FrontierModel, ABlacklistedFrontierIsTriedAgainWhenTheMapAroundItChanges) {
   }
   auto grown = std::make_shared<MapPercept>(*in.map);
   grown->grid = grid;
-  CoreInput changed = input_at(2600, robot);
+  CoreInput soon = input_at(20000, robot);  // not within 30 s of its end, when the mission layer passes over it
+  soon.map = grown;
+  EXPECT_FALSE(model->step(soon).attention);
+  CoreInput changed = input_at(30300, robot);
   changed.map = grown;
   const CoreCommands again = model->step(changed);
   ASSERT_TRUE(again.attention);
