@@ -145,7 +145,9 @@ TEST(Provenance, FindsManyPostsAsItFindsEach) {
   for (const std::uint64_t id : ids) {
     const std::optional<std::string> one = trace.find_post(id);
     ASSERT_EQ(lines.contains(id), one.has_value()) << id;
-    if (one) EXPECT_EQ(lines.at(id), *one) << id;
+    if (one) {
+      EXPECT_EQ(lines.at(id), *one) << id;
+    }
   }
 }
 

@@ -66,11 +66,11 @@ struct EpisodeOptions {
   std::function<void(const EpisodeResult&)> on_hang = nullptr;
   // Called once the physics loop exists, before it runs: schedule events on it (fault
   // injection, scripted disturbances, tests).
-  std::function<void(robots::PhysicsLoop&)> before_run;
+  std::function<void(robots::PhysicsLoop&)> before_run = nullptr;
   // Called once on the CERA thread before the first cycle with a function that measures a map's
   // coverage as the metrics do, against the ground truth: cera.Env's reward. Never for a model
   // (models do not see ground truth).
-  std::function<void(std::function<double(const cera::OccupancyGrid&)>)> coverage_probe;
+  std::function<void(std::function<double(const cera::OccupancyGrid&)>)> coverage_probe = nullptr;
   // Write report.html (experiments/report.hpp) before metrics.json; a report that fails is a
   // warning in metrics.json, never the episode's failure. `cera run` does unless --no-report.
   bool write_report = false;
