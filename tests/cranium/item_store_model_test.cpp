@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "test_support.hpp"
 
@@ -61,6 +62,18 @@ class Model {
     for (std::size_t i = 0; i < k && i < ranked.size(); ++i) out.push_back(ranked[i].second);
     return out;
   }
+  // The competition record's candidates of the competing type: how many there are, and the
+  // n most active of them whatever the threshold, ties oldest first.
+  std::pair<std::size_t, std::vector<std::uint64_t>> candidates(std::size_t n, TimeMs now) const {
+    std::vector<std::pair<double, std::uint64_t>> ranked;
+    for (const auto& [seq, item] : items_) {
+      if (item.competes) ranked.emplace_back(-activation(item, now), seq);
+    }
+    std::sort(ranked.begin(), ranked.end());
+    std::vector<std::uint64_t> out;
+    for (std::size_t i = 0; i < n && i < ranked.size(); ++i) out.push_back(ranked[i].second);
+    return {ranked.size(), out};
+  }
 
  private:
   double base(double x, double y, double salience, TimeMs now) const {
@@ -78,8 +91,8 @@ class Model {
 };
 
 // Random posts of two types (Ping competes, Pong does not), context commands and changes of
-// winners_per_cycle; after every cycle the live items, their activations and the winners must
-// be the model's.
+// winners_per_cycle; after every cycle the live items, their activations, the winners and the
+// competition record's candidates must be the model's.
 void run_against_model(std::uint64_t seed, std::size_t capacity, double decay, int steps = 300,
                        std::uint64_t max_posts = 5) {
   AgentClock clock;
@@ -88,8 +101,10 @@ void run_against_model(std::uint64_t seed, std::size_t capacity, double decay, i
   p.capacity = capacity;
   p.decay_rate_per_s = decay;
   p.item_ttl_ms = 700;
+  MemoryTraceSink sink;
   auto ws = WorkspaceBuilder("physical", clock, executor)
                 .set_params(p)
+                .set_trace(&sink, kTraceCompetition)
                 .accept_external<Ping>()
                 .accept_external<Pong>()
                 .compete_over({type_of<Ping>()})
@@ -135,6 +150,25 @@ void run_against_model(std::uint64_t seed, std::size_t capacity, double decay, i
     std::vector<std::uint64_t> winners;
     for (const ItemView& v : report.winners) winners.push_back(sequence_of(v->id));
     ASSERT_EQ(winners, model.winners(winners_per_cycle, now)) << "seed " << seed << ", step " << step;
+    {
+      // the record lists the best two pings, more when more of them won, and how many there are
+      const std::vector<std::string> lines = sink.lines();
+      ASSERT_FALSE(lines.empty());
+      const nlohmann::json record = nlohmann::json::parse(lines.back());
+      ASSERT_EQ(record["ev"], "competition");
+      sink.clear();
+      const auto [n, best] = model.candidates(std::max<std::size_t>(2, winners.size()), now);
+      if (n == 0 || winners_per_cycle == 0) {
+        ASSERT_FALSE(record["candidates"].contains("ping")) << "seed " << seed << ", step " << step;
+      } else {
+        const nlohmann::json& pings = record["candidates"]["ping"];
+        ASSERT_EQ(pings["n"].get<std::size_t>(), n) << "seed " << seed << ", step " << step;
+        std::vector<std::uint64_t> listed;
+        for (const nlohmann::json& e : pings["best"]) listed.push_back(sequence_of(e[0].get<ItemId>()));
+        ASSERT_EQ(listed, best) << "seed " << seed << ", step " << step;
+      }
+      ASSERT_FALSE(record["candidates"].contains("pong")) << "pongs do not compete";
+    }
 
     std::vector<std::uint64_t> live;
     for (const ItemView& v : ws->items()) live.push_back(sequence_of(v->id));

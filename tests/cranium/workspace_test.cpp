@@ -791,6 +791,67 @@ TEST_F(WorkspaceTest, NewestIsTheNewestLiveQueryableItemAboveThreshold) {
   EXPECT_EQ(front, expected);
 }
 
+TEST_F(WorkspaceTest, ItemsSinceAreTheQueryableItemsCommittedFromThatTimeOn) {
+  WorkspaceParams p;
+  p.item_threshold = 0.3;
+  p.item_ttl_ms = 100;
+  std::vector<std::vector<int>> since;  // what items_since<Pong>(now - 30) said at each invocation
+  auto ws = builder()
+                .set_params(p)
+                .accept_external<Ping>()
+                .accept_external<Pong>()
+                .add(processor("reader", {.inputs = {type_of<Ping>()}, .queries = {type_of<Pong>()}},
+                               [&](ProcessorContext& ctx, auto) {
+                                 std::vector<int> ns;
+                                 for (const ItemView& v : ctx.items_since<Pong>(ctx.now() - 30)) {
+                                   ns.push_back(v->as<Pong>().n);
+                                 }
+                                 // the same as the newest items() committed from then on
+                                 std::vector<int> want;
+                                 for (const ItemView& v : ctx.items<Pong>()) {
+                                   if (v->created_ms >= ctx.now() - 30) want.push_back(v->as<Pong>().n);
+                                 }
+                                 EXPECT_EQ(ns, want);
+                                 since.push_back(ns);
+                               }))
+                .build();
+  ws->post(Pong(1));  // committed at 0
+  ws->run_cycle();
+  clock.advance_to(20);
+  ws->post(Pong(2));
+  ws->post(Pong(3), with_salience(0.0));  // at 0.25 under the threshold
+  ws->run_cycle();
+  clock.advance_to(40);
+  ws->post(Pong(4));
+  ws->post(Ping());  // at 40: 2 and 4 (1 is older than 10)
+  ws->run_cycle();
+  clock.advance_to(50);
+  ws->post(Ping());  // at 50: still 2 and 4 (20 is the first time in the window)
+  ws->run_cycle();
+  clock.advance_to(110);
+  ws->post(Pong(5));
+  ws->run_cycle();
+  clock.advance_to(125);  // 2 and 3 expired at 120; 4 (at 40, lives until 140) is too old
+  ws->post(Ping());
+  ws->run_cycle();
+  clock.advance_to(200);  // 5 is too old
+  ws->post(Ping());
+  ws->run_cycle();
+  const std::vector<std::vector<int>> expected{{4, 2}, {4, 2}, {5}, {}};
+  EXPECT_EQ(since, expected);
+}
+
+TEST_F(WorkspaceTest, ItemsSinceOfAnUndeclaredTypeIsAPortViolation) {
+  auto ws = builder()
+                .accept_external<Ping>()
+                .accept_external<Pong>()
+                .add(processor("nosy", {.inputs = {type_of<Ping>()}},
+                               [](ProcessorContext& ctx, auto) { (void)ctx.items_since<Pong>(0); }))
+                .build();
+  ws->post(Ping());
+  EXPECT_THROW(ws->run_cycle(), PortViolation);
+}
+
 TEST_F(WorkspaceTest, NewestOfAnUndeclaredTypeIsAPortViolation) {
   auto ws = builder()
                 .accept_external<Ping>()

@@ -8,13 +8,15 @@
 namespace cera::physical {
 
 RecentObstacles recent_obstacles(const cranium::ProcessorContext& ctx, const Pose2& here) {
-  std::vector<cranium::ItemView> items = ctx.items<ObstacleComplexPercept>();
-  std::sort(items.begin(), items.end(), [](const cranium::ItemView& a, const cranium::ItemView& b) { return a->id < b->id; });
+  // only the recent ones are copied out (newest first), then taken oldest first (ids grow
+  // with commit order)
+  const cranium::TimeMs now = ctx.now();
+  std::vector<cranium::ItemView> items = ctx.items_since<ObstacleComplexPercept>(now - kRecentObstacleMs);
+  std::reverse(items.begin(), items.end());
   RecentObstacles out;
   // here.to_robot(o.sensed_from.to_odometry(p)), each pose's cosine and sine taken once
   const double here_c = std::cos(here.theta), here_s = std::sin(here.theta);
   for (const cranium::ItemView& v : items) {
-    if (ctx.now() - v->created_ms > kRecentObstacleMs) continue;
     const ObstacleComplexPercept& o = v->as<ObstacleComplexPercept>();
     const double c = std::cos(o.sensed_from.theta), s = std::sin(o.sensed_from.theta);
     for (const RobotPoint& p : o.points) {

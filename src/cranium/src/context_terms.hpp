@@ -48,6 +48,7 @@ std::optional<double> weighted_distance(std::span<const Referent> referents,
   const ContextIndex& target = command.target;
   double sum = 0.0;
   bool any_term = false;
+  std::optional<double> location;  // the location term's distance, while it is the only term
 
   if (w.location > 0.0 && target.primary()) {
     // the smallest distance from the target's primary referent to any of the item's
@@ -70,12 +71,14 @@ std::optional<double> weighted_distance(std::span<const Referent> referents,
     if (best) {
       sum += w.location * *best * *best;
       any_term = true;
+      location = best;
     }
   }
   if (w.time > 0.0 && time && target.time()) {
     const double d = static_cast<double>(*time - *target.time()) / 1000.0;
     sum += w.time * d * d;
     any_term = true;
+    location.reset();
   }
   for (const auto& [dim, weight] : w.dimensions) {
     if (!(weight > 0.0)) continue;
@@ -85,8 +88,15 @@ std::optional<double> weighted_distance(std::span<const Referent> referents,
     const double d = *a - *b;
     sum += weight * d * d;
     any_term = true;
+    location.reset();
   }
   if (!any_term) return std::nullopt;
+  // the common command, a place at weight 1: sum is 0 + 1 * b * b and its root is b itself
+  // (in binary floating point sqrt(b * b) == b for b >= 0 whose square neither overflows nor
+  // underflows), so the second root is not taken
+  if (location && w.location == 1.0 && (*location == 0.0 || (*location >= 0x1p-500 && *location <= 0x1p500))) {
+    return *location;
+  }
   return std::sqrt(sum);
 }
 

@@ -49,8 +49,12 @@ ItemRef ItemStore::insert(ItemPtr item, std::uint32_t type_index, double base, d
   no_expiry_before_ = std::min(no_expiry_before_, item->expires_ms);
   s.item = std::move(item);
   s.in_top = false;
+  s.in_type_top = false;
   ++size_;
-  if (competes_[type_index]) top_insert(slot);
+  if (competes_[type_index]) {
+    top_insert(slot);
+    if (type_tops_kept_) type_top_insert(slot);
+  }
   sweep_if_needed();
   return {slot, s.generation};
 }
@@ -65,7 +69,10 @@ ItemPtr ItemStore::erase(std::uint32_t slot) {
   }
   if (s.activation_fifo) --activation_fifo_.live;
   if (s.expiry_fifo) --expiry_fifo_.live;
-  if (competes_[s.type_index]) top_erase(slot);
+  if (competes_[s.type_index]) {
+    top_erase(slot);
+    if (type_tops_kept_) type_top_erase(slot);
+  }
   ++s.generation;  // the heaps' entries for it are stale from now on
   --size_;
   free_.push_back(slot);
@@ -157,6 +164,70 @@ void ItemStore::top_erase(std::uint32_t slot) {
   if (!s.in_top) return;
   s.in_top = false;
   top_.erase(std::find_if(top_.begin(), top_.end(), [&](const Best& b) { return b.slot == slot; }));
+}
+
+void ItemStore::type_top_insert(std::uint32_t slot) {
+  StoredItem& s = slots_[slot];
+  TypeTop& t = type_tops_[s.type_index];
+  const std::size_t outside = t.live - t.best.size();  // before this one
+  ++t.live;
+  if (!t.valid) return;
+  const Best b{s.key, s.sequence, slot};
+  // as top_insert(): it joins when it beats the last, or when the set holds every item of the
+  // type and has room
+  const bool joins = t.best.empty() ? outside == 0
+                                    : b < t.best.back() || (outside == 0 && t.best.size() < type_top_size_);
+  if (!joins) return;
+  t.best.insert(std::upper_bound(t.best.begin(), t.best.end(), b), b);
+  s.in_type_top = true;
+  if (t.best.size() > type_top_size_) {
+    slots_[t.best.back().slot].in_type_top = false;
+    t.best.pop_back();
+  }
+}
+
+void ItemStore::type_top_erase(std::uint32_t slot) {
+  StoredItem& s = slots_[slot];
+  TypeTop& t = type_tops_[s.type_index];
+  --t.live;
+  if (!s.in_type_top) return;
+  s.in_type_top = false;
+  t.best.erase(std::find_if(t.best.begin(), t.best.end(), [&](const Best& b) { return b.slot == slot; }));
+}
+
+void ItemStore::keep_type_tops() {
+  type_tops_kept_ = true;
+  for (TypeTop& t : type_tops_) t.live = 0;
+  for (std::uint32_t slot = 0; slot < used_; ++slot) {
+    const StoredItem& s = slots_[slot];
+    if (s.item && competes_[s.type_index]) ++type_tops_[s.type_index].live;
+  }
+}
+
+void ItemStore::rebuild_type_tops(std::size_t k) {
+  std::vector<std::uint8_t> rebuild(type_tops_.size(), 0);
+  for (std::size_t i = 0; i < type_tops_.size(); ++i) {
+    TypeTop& t = type_tops_[i];
+    if (!competes_[i] || (t.valid && !(t.best.size() < k && t.live > t.best.size()))) continue;
+    rebuild[i] = 1;
+    for (const Best& b : t.best) slots_[b.slot].in_type_top = false;
+    t.best.clear();
+  }
+  // one pass for every set rebuilt, each kept sorted as in scan_best()
+  for (std::uint32_t slot = 0; slot < used_; ++slot) {
+    StoredItem& s = slots_[slot];
+    if (!s.item || !rebuild[s.type_index]) continue;
+    std::vector<Best>& out = type_tops_[s.type_index].best;
+    const Best b{s.key, s.sequence, slot};
+    if (out.size() == type_top_size_ && !(b < out.back())) continue;
+    if (out.size() == type_top_size_) out.pop_back();
+    out.insert(std::upper_bound(out.begin(), out.end(), b), b);
+  }
+  for (std::size_t i = 0; i < type_tops_.size(); ++i) {
+    if (!rebuild[i]) continue;
+    type_tops_[i].valid = true;
+    for (const Best& b : type_tops_[i].best) slots_[b.slot].in_type_top = true;
+  }
 }
 
 void ItemStore::scan_best(std::size_t k, std::vector<Best>& out) const {

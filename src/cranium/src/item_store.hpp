@@ -17,7 +17,8 @@
 // keeps the best kTop of them as items come and go (a newcomer enters when it beats the last;
 // one that leaves is taken out), and scans every item only when the set can no longer answer
 // (more left it than remain, or a context command changed every key): at most one scan per
-// competition, as before, and in steady state none.
+// competition, as before, and in steady state none. The competition record (each competing
+// type's best few and how many there are) is kept the same way, a set per type.
 #include <algorithm>
 #include <array>
 #include <cstddef>
@@ -62,6 +63,7 @@ struct alignas(64) StoredItem {
   std::uint32_t type_index = 0;
   std::uint32_t all_position = 0;
   std::uint32_t type_position = 0;  // in its type's commit order, if that is kept
+  bool in_type_top = false;         // in its type's set of best items (competing types)
 };
 
 // A reference that stays safe after its item is gone (get() then returns nullptr).
@@ -74,7 +76,8 @@ class ItemStore {
  public:
   // competes[t]: whether items of type t take part in the competition
   explicit ItemStore(std::vector<bool> competes)
-      : by_type_(competes.size()), type_kept_(competes.size(), 0), competes_(std::move(competes)) {}
+      : by_type_(competes.size()), type_kept_(competes.size(), 0), competes_(std::move(competes)),
+        type_tops_(competes_.size()) {}
 
   // Makes the slots of a workspace of this capacity up front (it holds one more item for a
   // moment before evicting), so that slots are never moved and a commit, under the
@@ -160,6 +163,11 @@ class ItemStore {
     for (const Best& b : top_) slots_[b.slot].in_top = false;  // every key has changed
     top_.clear();
     top_valid_ = false;
+    for (TypeTop& t : type_tops_) {
+      for (const Best& b : t.best) slots_[b.slot].in_type_top = false;
+      t.best.clear();
+      t.valid = false;
+    }
   }
 
   // f(slot) for the k competing items with the highest keys (ties: the oldest first), best
@@ -175,6 +183,27 @@ class ItemStore {
     if (!top_valid_ || (top_.size() < k && competing_ > top_.size())) rebuild_top();
     for (std::size_t i = 0; i < k && i < top_.size(); ++i) f(top_[i].slot);
   }
+
+  // f(slot) for the k items of a competing type with the highest keys (ties: the oldest
+  // first), best first; fewer when fewer are live. The sets (and each competing type's count)
+  // are kept from the first call on (so that a workspace whose competition is not recorded
+  // does not pay for them); one pass over the slots rebuilds every set that can no longer
+  // answer.
+  template <class F>
+  void best_of_type(std::uint32_t type_index, std::size_t k, F&& f) {
+    if (k == 0) return;
+    if (!type_tops_kept_) keep_type_tops();
+    if (k > type_top_size_) {
+      type_top_size_ = k;
+      for (TypeTop& t : type_tops_) t.valid = false;
+    }
+    TypeTop& t = type_tops_[type_index];
+    if (!t.valid || (t.best.size() < k && t.live > t.best.size())) rebuild_type_tops(k);
+    for (std::size_t i = 0; i < k && i < t.best.size(); ++i) f(t.best[i].slot);
+  }
+
+  // How many live items of a competing type there are; only after a best_of_type().
+  std::size_t live_of_type(std::uint32_t type_index) const { return type_tops_[type_index].live; }
 
   template <class F>
   void newest_first(F&& f) const { all_.newest_first(f); }
@@ -277,6 +306,18 @@ class ItemStore {
   };
   void top_insert(std::uint32_t slot);
   void top_erase(std::uint32_t slot);
+  // the per-type sets: a live count for every type, the best type_top_size_ for competing
+  // types once kept
+  struct TypeTop {
+    std::vector<Best> best;  // while valid: the type's best best.size(), best first
+    std::size_t live = 0;
+    bool valid = false;
+  };
+  void keep_type_tops();  // counts the live items of each competing type; every set invalid
+  void type_top_insert(std::uint32_t slot);
+  void type_top_erase(std::uint32_t slot);
+  // rebuilds every competing type's set that is invalid or has fewer than k of more live
+  void rebuild_type_tops(std::size_t k);
   // the best k competing items, best first, into `out` (one pass over the slots)
   void scan_best(std::size_t k, std::vector<Best>& out) const;
   void rebuild_top();
@@ -305,6 +346,9 @@ class ItemStore {
   std::vector<Best> top_;
   bool top_valid_ = false;  // kept only once the competition has asked
   std::vector<Best> wide_;  // scan_best's answer for k > kTop
+  std::vector<TypeTop> type_tops_;  // by type index
+  bool type_tops_kept_ = false;     // from the first best_of_type() on
+  std::size_t type_top_size_ = 8;   // the sets' size: at least the largest k asked for
 };
 
 }  // namespace cranium::detail

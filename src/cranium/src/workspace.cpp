@@ -375,12 +375,13 @@ void WorkspaceCore::wait_idle() { scheduler_->wait_idle(); }
 
 // --- reads ------------------------------------------------------------------------------
 
-std::vector<ItemView> WorkspaceCore::items(ItemType type, bool above_threshold_only) const {
+std::vector<ItemView> WorkspaceCore::items(ItemType type, bool above_threshold_only, TimeMs since) const {
   std::vector<ItemView> out;
   std::lock_guard lock(mutex_);
   const TimeMs now = clock_.now();
   const auto visit = [&](std::uint32_t slot) {
     const StoredItem& s = store_.at(slot);
+    if (s.created_ms < since) return false;  // and so is every older one
     if (s.expires_ms <= now) return true;
     const double a = activation_locked(s, now);
     if (!above_threshold_only || a >= params_.item_threshold) out.push_back(ItemView{s.item, a});
@@ -475,6 +476,11 @@ void ProcessorSlot::check_query(ItemType type) const {
 std::vector<ItemView> ProcessorSlot::items(ItemType type) const {
   check_query(type);
   return ws.items(type, true);
+}
+
+std::vector<ItemView> ProcessorSlot::items_since(ItemType type, TimeMs since) const {
+  check_query(type);
+  return ws.items(type, true, since);
 }
 
 std::optional<ItemView> ProcessorSlot::newest(ItemType type) const {

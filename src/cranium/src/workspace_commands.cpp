@@ -19,17 +19,6 @@ void check_in_unit_range(double v, const char* field, const std::string& workspa
   }
 }
 
-// Whether the command weighs a place (euclidean) and nothing else: then an item's relevance
-// depends on its referents alone.
-bool location_only(const std::optional<ContextCommand>& c) {
-  if (!c || c->metric != LocationMetric::euclidean || !(c->weights.location > 0.0) || !c->target.primary()) return false;
-  if (c->weights.time > 0.0 && c->target.time()) return false;
-  for (const auto& [dimension, weight] : c->weights.dimensions) {
-    if (weight > 0.0) return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 void check_params(const WorkspaceParams& p, const std::string& workspace) {
@@ -118,32 +107,14 @@ void WorkspaceCore::rekey_locked(bool relevance_changed, bool growth_changed) {
   const double neutral = params_.neutral_relevance;
   const double decay = params_.decay_rate_per_s;
   if (growth_changed) growth_memo_valid_ = false;  // it used the old rate or epoch
-  if (relevance_changed && !growth_changed && location_only(context_)) {
-    // the common command, a place alone: relevance() as it would reckon it (the same
-    // operations in the same order, so the same numbers), without its general case's lookups
-    const ContextCommand& c = *context_;
-    const Referent target = *c.target.primary();
-    const double w = c.weights.location;
-    store_.rekey([&](StoredItem& s, std::span<const Referent> referents, TimeMs) {
-      double r = neutral;
-      if (!referents.empty()) {
-        double best = squared_distance(referents[0], target);
-        for (std::size_t i = 1; i < referents.size(); ++i) {
-          const double d2 = squared_distance(referents[i], target);
-          if (d2 < best) best = d2;
-        }
-        best = std::sqrt(best);
-        r = kernel_value(c.kernel, std::sqrt(0.0 + w * best * best));
-      }
-      s.base = base_activation(s.salience, r, weight);
-    });
-    return;
-  }
+  // the command is read through a local copy: the pass writes doubles, and a command read
+  // through the member would be read again for every item
+  const std::optional<ContextCommand> command = relevance_changed ? context_ : std::nullopt;
   store_.rekey([&](StoredItem& s, std::span<const Referent> referents, TimeMs index_time) {
     if (relevance_changed) {
       // only a command with dimension weights reads the item itself
       const double r = relevance(referents, index_time,
-                                 [&](Dimension d) { return s.item->index.get(d); }, context_, neutral);
+                                 [&](Dimension d) { return s.item->index.get(d); }, command, neutral);
       s.base = base_activation(s.salience, r, weight);
     }
     if (growth_changed) s.growth = growth_since(epoch_, s.created_ms, decay);

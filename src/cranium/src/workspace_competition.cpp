@@ -43,7 +43,7 @@ std::vector<ItemView> WorkspaceCore::compete_locked(TimeMs now, Effects& fx) {
       });
     } else {
       // the competition record: the best of each competing type, and how many there were
-      // (a scan of every item, which only a recording competition pays)
+      // (the store keeps both as items come and go)
       const auto before = [](const Candidate& a, const Candidate& b) {
         return a.key > b.key || (a.key == b.key && a.sequence < b.sequence);
       };
@@ -53,15 +53,15 @@ std::vector<ItemView> WorkspaceCore::compete_locked(TimeMs now, Effects& fx) {
         list.insert(std::upper_bound(list.begin(), list.end(), c, before), c);
       };
       const std::size_t per_type = std::max(k, kListedPerType);
-      store_.oldest_first([&](std::uint32_t slot) {
-        const StoredItem& s = store_.at(slot);
-        if (!types_[s.type_index].competes) return true;
-        const Candidate c{s.key, s.sequence, slot};
-        TypeCandidates& t = by_type[s.type_index];
-        ++t.count;
-        if (t.best.size() < per_type || before(c, t.best.back())) keep_best(t.best, per_type, c);
-        return true;
-      });
+      for (std::uint32_t type = 0; type < types_.size(); ++type) {
+        if (!types_[type].competes) continue;
+        TypeCandidates& t = by_type[type];
+        store_.best_of_type(type, per_type, [&](std::uint32_t slot) {
+          const StoredItem& s = store_.at(slot);
+          t.best.push_back(Candidate{s.key, s.sequence, slot});
+        });
+        t.count = store_.live_of_type(type);
+      }
       // the best k overall are among the best per_type >= k of each type
       for (const TypeCandidates& t : by_type) {
         for (const Candidate& c : t.best) keep_best(best, k, c);

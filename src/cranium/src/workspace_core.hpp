@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <exception>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -105,6 +106,7 @@ class ProcessorSlot final : public ProcessorContext {
   const std::string& processor_name() const override { return processor->name(); }
   void post(ItemType type, std::shared_ptr<const Payload> payload, PostOptions options) override;
   std::vector<ItemView> items(ItemType type) const override;
+  std::vector<ItemView> items_since(ItemType type, TimeMs since) const override;
   std::optional<ItemView> newest(ItemType type) const override;
   std::optional<ContextCommand> context() const override;
   // Throws PortViolation unless the processor declared `type` as an input or query.
@@ -161,7 +163,10 @@ class WorkspaceCore {
   void link(WorkspaceCore& target, const std::vector<ItemType>& types, LinkPolicy policy, Workspace::Reindex reindex);
   void on_winners(std::function<void(std::span<const ItemView>)> listener);
   void observe(ItemType type, Observer observer);
-  std::vector<ItemView> items(ItemType type, bool above_threshold_only) const;
+  // since: only items committed at or after it (commit order is creation order: commits read
+  // the monotonic clock under the lock, so the newest-first walk stops at the first older one)
+  std::vector<ItemView> items(ItemType type, bool above_threshold_only,
+                              TimeMs since = std::numeric_limits<TimeMs>::min()) const;
   std::optional<ItemView> find(ItemId id) const;
   double processor_activation(std::string_view processor);
   std::optional<ContextCommand> context() const;

@@ -74,6 +74,16 @@ class ProcessorContext {
   template <class T>
   std::vector<ItemView> items() const { return items(type_of<T>()); }
 
+  // The items(type) committed at or after `since` (agent time, ms), newest first (same rules),
+  // without copying the older ones: for processors that look only at recent content.
+  virtual std::vector<ItemView> items_since(ItemType type, TimeMs since) const {
+    std::vector<ItemView> all = items(type);
+    std::erase_if(all, [&](const ItemView& v) { return v->created_ms < since; });
+    return all;
+  }
+  template <class T>
+  std::vector<ItemView> items_since(TimeMs since) const { return items_since(type_of<T>(), since); }
+
   // The newest of items(type) (same rules: a declared input or query type, else
   // PortViolation; items under the item threshold left out), without copying the others.
   virtual std::optional<ItemView> newest(ItemType type) const {
