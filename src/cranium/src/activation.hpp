@@ -35,13 +35,48 @@ constexpr double kMaxGrowthExponent = 300.0;
 
 // Contextual relevance in [0, 1] under the command in force (neutral when there is none or
 // it says nothing about the item). The command's kernel was checked when it was received.
-// dimension_of(Dimension) -> std::optional<double>.
-template <class DimensionOf>
-double relevance(std::span<const Referent> referents, TimeMs time, DimensionOf&& dimension_of,
-                 const std::optional<ContextCommand>& command, double neutral_relevance) {
-  if (!command) return neutral_relevance;
-  const std::optional<double> d = weighted_distance(referents, time, dimension_of, *command);
-  return d ? kernel_value(command->kernel, *d) : neutral_relevance;
-}
+// Made once for many items (a commit, a context command's recompute): what the command
+// weighs is looked at once. The common command weighs a place (euclidean) and nothing else;
+// then an item's relevance is its nearest referent's, without the general case's lookups (the
+// same numbers: weighted_distance() comes to nearest_euclidean() and location_only_distance()
+// too). The command must outlive it.
+class Relevance {
+ public:
+  Relevance(const std::optional<ContextCommand>& command, double neutral_relevance)
+      : command_(command ? &*command : nullptr), neutral_(neutral_relevance) {
+    if (command_ == nullptr) return;
+    const ContextCommand& c = *command_;
+    kernel_ = c.kernel;
+    location_weight_ = c.weights.location;
+    location_only_ = c.metric == LocationMetric::euclidean && c.weights.location > 0.0 && c.target.primary() &&
+                     !(c.weights.time > 0.0 && c.target.time());
+    for (const auto& [dimension, weight] : c.weights.dimensions) {
+      if (weight > 0.0) location_only_ = false;
+    }
+    if (location_only_) target_ = *c.target.primary();
+  }
+
+  // dimension_of(Dimension) -> std::optional<double>; read only for commands with dimension
+  // weights.
+  template <class DimensionOf>
+  [[gnu::always_inline]] double operator()(std::span<const Referent> referents, TimeMs time,
+                                           DimensionOf&& dimension_of) const {
+    if (command_ == nullptr) return neutral_;
+    if (location_only_) {
+      const std::optional<double> d = nearest_euclidean(referents, target_);
+      return d ? kernel_value(kernel_, location_only_distance(location_weight_, *d)) : neutral_;
+    }
+    const std::optional<double> d = weighted_distance(referents, time, dimension_of, *command_);
+    return d ? kernel_value(kernel_, *d) : neutral_;
+  }
+
+ private:
+  const ContextCommand* command_;
+  double neutral_;
+  bool location_only_ = false;
+  double location_weight_ = 0.0;
+  Referent target_{};
+  Kernel kernel_{};
+};
 
 }  // namespace cranium::detail

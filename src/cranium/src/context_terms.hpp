@@ -39,6 +39,38 @@ inline double kernel_value(const Kernel& k, double d) {
   return 0.0;
 }
 
+// The smallest distance from `target` to any of the referents, if there are any: euclidean,
+// the root of the smallest square (the same number as the smallest root, as the square root
+// is correctly rounded and never decreasing). Inlined: it is most of a recompute's work.
+[[gnu::always_inline]] inline std::optional<double> nearest_euclidean(std::span<const Referent> referents,
+                                                                      const Referent& target) {
+  if (referents.empty()) return std::nullopt;
+  double best = squared_distance(referents[0], target);
+  for (std::size_t i = 1; i < referents.size(); ++i) {
+    const double d2 = squared_distance(referents[i], target);
+    if (d2 < best) best = d2;
+  }
+  return std::sqrt(best);
+}
+
+// The same by bearing: referents at the origin have none.
+inline std::optional<double> nearest_bearing(std::span<const Referent> referents, const Referent& target) {
+  std::optional<double> best;
+  for (const Referent& r : referents) {
+    const std::optional<double> d = bearing_distance(r, target);
+    if (d && (!best || *d < *best)) best = d;
+  }
+  return best;
+}
+
+// The weighted distance when the location term, at weight w and distance d, is the only one:
+// sqrt(0 + w * d * d). At w = 1 that is d itself (in binary floating point sqrt(d * d) == d
+// for d >= 0 whose square neither overflows nor underflows), and the root is not taken.
+[[gnu::always_inline]] inline double location_only_distance(double w, double d) {
+  if (w == 1.0 && (d == 0.0 || (d >= 0x1p-500 && d <= 0x1p500))) return d;
+  return std::sqrt(0.0 + w * d * d);
+}
+
 // dimension_of(Dimension) -> std::optional<double>
 template <class DimensionOf>
 std::optional<double> weighted_distance(std::span<const Referent> referents,
@@ -52,26 +84,11 @@ std::optional<double> weighted_distance(std::span<const Referent> referents,
 
   if (w.location > 0.0 && target.primary()) {
     // the smallest distance from the target's primary referent to any of the item's
-    // (euclidean: the root of the smallest square, the same number as the smallest root, as
-    // the square root is correctly rounded and never decreasing)
-    const Referent& t = *target.primary();
-    std::optional<double> best;
-    if (command.metric == LocationMetric::euclidean) {
-      for (const Referent& r : referents) {
-        const double d2 = squared_distance(r, t);
-        if (!best || d2 < *best) best = d2;
-      }
-      if (best) best = std::sqrt(*best);
-    } else {
-      for (const Referent& r : referents) {
-        const std::optional<double> d = bearing_distance(r, t);
-        if (d && (!best || *d < *best)) best = d;
-      }
-    }
-    if (best) {
-      sum += w.location * *best * *best;
+    location = command.metric == LocationMetric::euclidean ? nearest_euclidean(referents, *target.primary())
+                                                           : nearest_bearing(referents, *target.primary());
+    if (location) {
+      sum += w.location * *location * *location;
       any_term = true;
-      location = best;
     }
   }
   if (w.time > 0.0 && time && target.time()) {
@@ -91,12 +108,7 @@ std::optional<double> weighted_distance(std::span<const Referent> referents,
     location.reset();
   }
   if (!any_term) return std::nullopt;
-  // the common command, a place at weight 1: sum is 0 + 1 * b * b and its root is b itself
-  // (in binary floating point sqrt(b * b) == b for b >= 0 whose square neither overflows nor
-  // underflows), so the second root is not taken
-  if (location && w.location == 1.0 && (*location == 0.0 || (*location >= 0x1p-500 && *location <= 0x1p500))) {
-    return *location;
-  }
+  if (location) return location_only_distance(w.location, *location);  // the same number
   return std::sqrt(sum);
 }
 

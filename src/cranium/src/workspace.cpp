@@ -263,9 +263,8 @@ void WorkspaceCore::commit_locked(Submission& submission, TimeMs now, Effects& f
   if (!item.index.time()) item.index.set_time(now);
 
   const ContextIndex& index = item.index;
-  const double r = relevance(index.referents(), *index.time(),
-                             [&](Dimension d) { return index.get(d); }, context_,
-                             params_.neutral_relevance);
+  const double r = Relevance(context_, params_.neutral_relevance)(
+      index.referents(), *index.time(), [&](Dimension d) { return index.get(d); });
   const double base = base_activation(item.salience, r, params_.salience_weight);
   const ContentItem& committed = item;
   const ItemRef ref = store_.insert(std::move(submission.item), type_index, base, growth_locked(now));

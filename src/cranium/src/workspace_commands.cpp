@@ -107,14 +107,11 @@ void WorkspaceCore::rekey_locked(bool relevance_changed, bool growth_changed) {
   const double neutral = params_.neutral_relevance;
   const double decay = params_.decay_rate_per_s;
   if (growth_changed) growth_memo_valid_ = false;  // it used the old rate or epoch
-  // the command is read through a local copy: the pass writes doubles, and a command read
-  // through the member would be read again for every item
-  const std::optional<ContextCommand> command = relevance_changed ? context_ : std::nullopt;
+  const Relevance relevance(context_, neutral);
   store_.rekey([&](StoredItem& s, std::span<const Referent> referents, TimeMs index_time) {
     if (relevance_changed) {
       // only a command with dimension weights reads the item itself
-      const double r = relevance(referents, index_time,
-                                 [&](Dimension d) { return s.item->index.get(d); }, command, neutral);
+      const double r = relevance(referents, index_time, [&](Dimension d) { return s.item->index.get(d); });
       s.base = base_activation(s.salience, r, weight);
     }
     if (growth_changed) s.growth = growth_since(epoch_, s.created_ms, decay);
