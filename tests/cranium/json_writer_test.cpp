@@ -63,6 +63,33 @@ TEST(JsonWriter, EscapesStrings) {
   EXPECT_EQ(parsed["k\"ey"].get<std::string>(), "a\"b\\c\nd\te\x01\x1f\r\b\f \xc3\xa9/");
 }
 
+TEST(JsonWriter, StringsAfterACommaShortLongAndEscapedAlike) {
+  // short plain strings are written in one piece with their comma and colon; long or escaped
+  // ones in parts: the bytes are the same
+  const std::string long_name(100, 'n');
+  const std::string exactly_short(64, 's');
+  JsonWriter w;
+  w.begin_object()
+      .field("a", std::string_view("x"))
+      .field("b\\", std::string_view("y\n"))
+      .field(long_name, std::string_view(exactly_short))
+      .field(exactly_short, std::string_view(long_name))
+      .key("")
+      .begin_array()
+      .value(std::string_view(""))
+      .value(std::string_view("\\"))
+      .value(std::string_view(long_name + "\""))
+      .end_array()
+      .end_object();
+  EXPECT_EQ(w.str(), "{\"a\":\"x\",\"b\\\\\":\"y\\n\",\"" + long_name + "\":\"" + exactly_short + "\",\"" +
+                         exactly_short + "\":\"" + long_name + "\",\"\":[\"\",\"\\\\\",\"" + long_name +
+                         "\\\"\"]}");
+  const nlohmann::json parsed = nlohmann::json::parse(w.str());
+  EXPECT_EQ(parsed["b\\"].get<std::string>(), "y\n");
+  EXPECT_EQ(parsed[long_name].get<std::string>(), exactly_short);
+  EXPECT_EQ(parsed[""][2].get<std::string>(), long_name + "\"");
+}
+
 TEST(JsonWriter, WritesIntegersExactly) {
   JsonWriter w;
   w.begin_array()

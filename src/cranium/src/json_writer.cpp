@@ -2,8 +2,10 @@
 
 #include <stdexcept>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 
 namespace cranium {
 
@@ -40,8 +42,25 @@ void append_escaped(std::string& out, char c) {
 }
 
 // Trace strings (names, types) almost never need escaping: copy runs of plain characters
-// in one append each. UTF-8 passes through unchanged.
-void append_string(std::string& out, std::string_view s) {
+// in one append each. UTF-8 passes through unchanged. `before` and `after` (0: none) are
+// characters written around the string (the comma before a key or value, the colon after a
+// key): a short plain string (every key, most values) and those go in with one append, as a
+// trace line has a dozen of them.
+void append_string(std::string& out, std::string_view s, char before = 0, char after = 0) {
+  constexpr std::size_t kShort = 64;
+  if (s.size() <= kShort && std::none_of(s.begin(), s.end(), needs_escape)) {
+    char buf[kShort + 4];
+    std::size_t n = 0;
+    if (before != 0) buf[n++] = before;
+    buf[n++] = '"';
+    std::memcpy(buf + n, s.data(), s.size());
+    n += s.size();
+    buf[n++] = '"';
+    if (after != 0) buf[n++] = after;
+    out.append(buf, n);
+    return;
+  }
+  if (before != 0) out += before;
   out += '"';
   std::size_t plain = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -52,6 +71,7 @@ void append_string(std::string& out, std::string_view s) {
   }
   out.append(s.data() + plain, s.size() - plain);
   out += '"';
+  if (after != 0) out += after;
 }
 
 }  // namespace
@@ -87,16 +107,13 @@ JsonWriter& JsonWriter::end_array() {
 }
 
 JsonWriter& JsonWriter::key(std::string_view k) {
-  comma();
-  append_string(out_, k);
-  out_ += ':';
+  append_string(out_, k, need_comma_ ? ',' : 0, ':');
   need_comma_ = false;
   return *this;
 }
 
 JsonWriter& JsonWriter::value(std::string_view s) {
-  comma();
-  append_string(out_, s);
+  append_string(out_, s, need_comma_ ? ',' : 0);
   need_comma_ = true;
   return *this;
 }
