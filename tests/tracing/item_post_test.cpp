@@ -1,6 +1,9 @@
 #include "tracing/item_post.hpp"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "tracing_test_support.hpp"
 
@@ -27,6 +30,101 @@ TEST(ItemPost, ReadsTheDocumentedFields) {
   ASSERT_EQ(p->j.size(), 2u);
   EXPECT_EQ(p->j[0], (std::array<double, 3>{1.5, -2.25, 0.0}));
   EXPECT_EQ(p->j[1], (std::array<double, 3>{3.0, 4.0, 0.0}));
+}
+
+// What parse_post answered before it read lines itself: nlohmann's document, field by field.
+// nullopt for a line whose fields that reading refuses.
+std::optional<ItemPost> reference_reading(const std::string& text) {
+  using nlohmann::json;
+  ItemPost p;
+  try {
+    const json j = json::parse(text);
+    p.t = j.at("t").get<TimeMs>();
+    p.workspace = j.at("ws").get<std::string>();
+    p.id = j.at("id").get<std::uint64_t>();
+    p.type = j.at("type").get<std::string>();
+    p.by = j.at("by").get<std::string>();
+    p.activation = j.at("activation").is_number() ? j.at("activation").get<double>() : 0.0;
+    if (const auto s = j.find("signal"); s != j.end()) p.signal = s->get<std::string>();
+    for (const json& f : j.at("from")) p.from.push_back(f.get<std::uint64_t>());
+    for (const json& r : j.at("j")) {
+      std::array<double, 3> ref{};
+      for (std::size_t k = 0; k < 3 && k < r.size(); ++k) ref[k] = r.at(k).is_number() ? r.at(k).get<double>() : 0.0;
+      p.j.push_back(ref);
+    }
+  } catch (const json::exception&) {
+    return std::nullopt;
+  }
+  return p;
+}
+
+// The same bits, signs of zero included.
+bool same(double a, double b) { return std::signbit(a) == std::signbit(b) && (a == b || (std::isnan(a) && std::isnan(b))); }
+
+void expect_as_reference(const std::string& text) {
+  SCOPED_TRACE(text);
+  const std::optional<ItemPost> want = reference_reading(text);
+  std::optional<ItemPost> got;
+  bool threw = false;
+  try {
+    got = parse_post(text);
+  } catch (const TraceError&) {
+    threw = true;
+  }
+  if (!want) {
+    EXPECT_TRUE(threw) << "a line that nlohmann's reading refuses was read";
+    return;
+  }
+  ASSERT_FALSE(threw);
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->id, want->id);
+  EXPECT_EQ(got->t, want->t);
+  EXPECT_EQ(got->workspace, want->workspace);
+  EXPECT_EQ(got->type, want->type);
+  EXPECT_EQ(got->by, want->by);
+  EXPECT_TRUE(same(got->activation, want->activation)) << got->activation << " vs " << want->activation;
+  EXPECT_EQ(got->signal, want->signal);
+  EXPECT_EQ(got->from, want->from);
+  ASSERT_EQ(got->j.size(), want->j.size());
+  for (std::size_t i = 0; i < got->j.size(); ++i) {
+    for (std::size_t k = 0; k < 3; ++k) EXPECT_TRUE(same(got->j[i][k], want->j[i][k])) << i << "," << k;
+  }
+}
+
+TEST(ItemPost, ReadsEveryLineAsNlohmannsDocumentDoes) {
+  const std::string head = R"({"t":70,"ws":"mission","ev":"post","id":12,)";
+  for (const std::string rest : {
+           // the plain shape, a payload with keys of the same names, nested arrays and literals
+           R"("type":"a","by":"b","activation":0.1,"from":[3,4],"j":[[1,2,3]],"data":{"from":[9],"j":[[7]],"signal":"x","ok":true,"n":null,"f":false}})",
+           // numbers as nlohmann stores them: integers, "-0", exponents, long fractions
+           R"("type":"a","by":"b","activation":-0,"from":[],"j":[[-0,0.0,-0.0]]})",
+           R"("type":"a","by":"b","activation":1,"from":[18446744073709551615],"j":[[1e2,-2.5E-3,12345678901234567890]]})",
+           R"("type":"a","by":"b","activation":0.30000000000000004441,"from":[],"j":[[9007199254740993,-9223372036854775808,1e-320]]})",
+           R"("type":"a","by":"b","activation":-9223372036854775809,"from":[],"j":[[0.1,0.2]]})",
+           // a referent longer than three, an empty one, a null in one, a non-number activation
+           R"("type":"a","by":"b","activation":"high","from":[],"j":[[1,2,3,4],[],[null,5]]})",
+           R"("type":"a","by":"b","activation":{"x":[1,{"y":2}]},"signal":"novelty","from":[1],"j":[]})",
+           // escapes and non-ASCII text (read by the fallback), whitespace
+           R"("type":"a\"q","by":"b\u00e9","activation":0.5,"from":[],"j":[]})",
+           "\"type\":\"caf\xc3\xa9\",\"by\":\"b\",\"activation\":0.5,\"from\":[],\"j\":[]}",
+           R"("type":"a", "by" : "b" ,"activation": 0.5 ,"from":[ 1 , 2 ],"j":[ [ 1 , 2 ] ] } )",
+           // a key twice: the last one counts
+           R"("type":"a","by":"b","activation":0.5,"from":[1],"from":[2],"j":[]})",
+           // what nlohmann refuses: bad numbers, missing fields, wrong types, trailing text
+           R"("type":"a","by":"b","activation":01,"from":[],"j":[]})",
+           R"("type":"a","by":"b","activation":0.5,"from":[-1],"j":[]})",
+           R"("type":"a","by":"b","activation":0.5,"from":[1.5],"j":[]})",
+           R"("type":"a","by":"b","activation":0.5,"from":[],"j":[1]})",
+           R"("type":"a","by":"b","activation":0.5,"from":[],"j":[]}x)",
+           R"("type":"a","by":"b","activation":0.5,"from":[],"j":[],"data":{"k":tru}})",
+           R"("type":"a","by":"b","activation":0.5,"from":[],"j":[],"data":"open})",
+           R"("type":"a","by":"b","from":[],"j":[]})",
+           R"("type":"a","by":7,"activation":0.5,"from":[],"j":[]})",
+           R"("type":"a","by":"b","activation":0.5,"signal":1,"from":[],"j":[]})",
+           R"("type":"a","by":"b","activation":1e999,"from":[],"j":[]})",
+       }) {
+    expect_as_reference(head + rest);
+  }
 }
 
 TEST(ItemPost, ANullActivationIsZeroAndNoSignalIsEmpty) {

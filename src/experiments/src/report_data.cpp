@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <deque>
 #include <fstream>
 #include <map>
@@ -56,10 +57,12 @@ std::string read_text(const std::filesystem::path& path) {
 
 // A string field's value in a line, found by its key (the first occurrence: the documented
 // fields come before any payload); empty if absent.
-std::string_view string_field(std::string_view line, std::string_view key) {
-  const std::string pattern = "\"" + std::string(key) + "\":\"";
-  const std::size_t at = line.find(pattern);
-  if (at == std::string_view::npos) return {};
+// `pattern` is the key as the line has it: "\"by\":\"". memmem, not string_view::find: most
+// lines lack "signal", and find stops at every quote of a long line to compare.
+std::string_view string_field(std::string_view line, std::string_view pattern) {
+  const void* hit = memmem(line.data(), line.size(), pattern.data(), pattern.size());
+  if (!hit) return {};
+  const std::size_t at = static_cast<std::size_t>(static_cast<const char*>(hit) - line.data());
   const std::size_t begin = at + pattern.size();
   const std::size_t end = line.find('"', begin);
   return end == std::string_view::npos ? std::string_view() : line.substr(begin, end - begin);
@@ -153,9 +156,9 @@ class Extractor {
 
   void post(std::string_view text, const LineHead& h) {
     const std::string_view type = tracing::item_type(text, h);
-    const std::string_view by = string_field(text, "by");
+    const std::string_view by = string_field(text, R"("by":")");
     if (by.starts_with("link:")) return;  // a copy: the original tells it
-    if (const std::string_view signal = string_field(text, "signal"); signal == "mismatch" || signal == "novelty") {
+    if (const std::string_view signal = string_field(text, R"("signal":")"); signal == "mismatch" || signal == "novelty") {
       std::vector<int>& counts = signals_[std::string(signal)];
       const auto second = static_cast<std::size_t>(std::max<TimeMs>(0, h.t / 1000));
       if (counts.size() <= second) counts.resize(second + 1, 0);
