@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <future>
 #include <sstream>
 
 #include <zstd.h>
@@ -70,6 +71,7 @@ TraceReader::TraceReader(const std::filesystem::path& dir) : index_path_(dir / k
     throw TraceError(index_path_.string() + ": " + e.what());
   }
   trace_path_ = dir / index_.trace;
+  posts_.resize(index_.frames.size());
   const std::uintmax_t size = regular_file_size(trace_path_, "the trace its index " + index_path_.string() + " names");
   if (size < index_.bytes()) {
     throw TraceError(trace_path_.string() + ": truncated: " + std::to_string(size) + " bytes, its index expects " +
@@ -88,6 +90,10 @@ const TraceReader::Cached& TraceReader::cached(std::size_t i) const {
     recent_.push_front(i);
     return it->second;
   }
+  return keep(i, load(i));
+}
+
+std::string TraceReader::load(std::size_t i) const {
   const FrameInfo& f = index_.frames[i];
   const std::string where = trace_path_.string() + ": frame " + std::to_string(i) + " at byte " + std::to_string(f.offset);
   std::string stored(f.bytes, '\0');
@@ -107,12 +113,16 @@ const TraceReader::Cached& TraceReader::cached(std::size_t i) const {
     text = std::move(stored);
   }
   if (!text.empty() && text.back() != '\n') throw TraceError(where + ": expected whole lines");
+  return text;
+}
+
+const TraceReader::Cached& TraceReader::keep(std::size_t i, std::string text) const {
   if (cache_.size() >= kCachedFrames) {
     cache_.erase(recent_.back());
     recent_.pop_back();
   }
   recent_.push_front(i);
-  return cache_[i] = Cached{std::make_shared<const std::string>(std::move(text)), nullptr};
+  return cache_[i] = Cached{std::make_shared<const std::string>(std::move(text))};
 }
 
 std::shared_ptr<const std::string> TraceReader::frame(std::size_t i) const { return cached(i).text; }
@@ -139,9 +149,30 @@ std::optional<TraceReader::Position> TraceReader::seek(TimeMs t) const {
 }
 
 void TraceReader::scan_from(Position from, const LineVisitor& fn) const {
+  // the next frame is read and decompressed on another thread while fn takes this one's lines
+  std::future<std::string> next;
+  const auto prefetch = [&](std::size_t i) {
+    if (i < index_.frames.size() && !cache_.contains(i)) next = std::async(std::launch::async, [this, i] { return load(i); });
+  };
+  prefetch(from.frame);
   for (std::size_t i = from.frame; i < index_.frames.size(); ++i) {
-    const std::shared_ptr<const std::string> text = frame(i);
-    if (!each_line(*text, i == from.frame ? from.offset : 0, trace_path_, fn)) return;
+    const std::shared_ptr<const std::string> text = next.valid() ? keep(i, next.get()).text : frame(i);
+    prefetch(i + 1);
+    const std::size_t start = i == from.frame ? from.offset : 0;
+    if (start != 0 || posts_[i]) {
+      if (!each_line(*text, start, trace_path_, fn)) return;
+      continue;
+    }
+    // a whole frame: its posts are noted on the way
+    auto posts = std::make_shared<PostOffsets>();
+    std::size_t offset = 0;
+    const bool go_on = each_line(*text, 0, trace_path_, [&](std::string_view line, const LineHead& h) {
+      if (h.id) posts->emplace(*h.id, offset);
+      offset += line.size() + 1;
+      return fn(line, h);
+    });
+    if (!go_on) return;
+    posts_[i] = std::move(posts);
   }
 }
 
@@ -158,19 +189,19 @@ void TraceReader::scan(TimeMs t0, TimeMs t1, const LineVisitor& fn) const {
   }
 }
 
-const std::unordered_map<std::uint64_t, std::size_t>& TraceReader::posts_of(std::size_t i) const {
-  const Cached& c = cached(i);
-  if (!c.posts) {
-    auto posts = std::make_shared<std::unordered_map<std::uint64_t, std::size_t>>();
+const TraceReader::PostOffsets& TraceReader::posts_of(std::size_t i) const {
+  if (!posts_[i]) {
+    const Cached& c = cached(i);
+    auto posts = std::make_shared<PostOffsets>();
     std::size_t offset = 0;
     each_line(*c.text, 0, trace_path_, [&](std::string_view line, const LineHead& h) {
       if (h.id) posts->emplace(*h.id, offset);
       offset += line.size() + 1;
       return true;
     });
-    cache_[i].posts = std::move(posts);
+    posts_[i] = std::move(posts);
   }
-  return *cache_[i].posts;
+  return *posts_[i];
 }
 
 std::optional<std::string> TraceReader::find_post(std::uint64_t id) const {

@@ -65,18 +65,24 @@ class TraceReader {
   std::unordered_map<std::uint64_t, std::string> find_posts(std::span<const std::uint64_t> ids) const;
 
  private:
+  using PostOffsets = std::unordered_map<std::uint64_t, std::size_t>;  // id -> offset in its frame
   struct Cached {
     std::shared_ptr<const std::string> text;
-    std::shared_ptr<const std::unordered_map<std::uint64_t, std::size_t>> posts;  // id -> offset
   };
   const Cached& cached(std::size_t i) const;
-  const std::unordered_map<std::uint64_t, std::size_t>& posts_of(std::size_t i) const;
+  const Cached& keep(std::size_t i, std::string text) const;  // into the cache
+  // Frame i's lines, read and decompressed; touches nothing mutable (a prefetch thread calls it).
+  std::string load(std::size_t i) const;
+  const PostOffsets& posts_of(std::size_t i) const;
 
   std::filesystem::path index_path_;
   std::filesystem::path trace_path_;
   TraceIndex index_;
   mutable std::unordered_map<std::size_t, Cached> cache_;
   mutable std::list<std::size_t> recent_;  // most recently used first
+  // Each frame's posts, kept once found (a few bytes a post): a provenance walk after a scan
+  // (the report's) does not walk every line again.
+  mutable std::vector<std::shared_ptr<const PostOffsets>> posts_;
 };
 
 // The "type" field of a post, evict, expire or forward line (the item's type); empty if none.
