@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "tracing_test_support.hpp"
 
@@ -32,50 +31,28 @@ TEST(ItemPost, ReadsTheDocumentedFields) {
   EXPECT_EQ(p->j[1], (std::array<double, 3>{3.0, 4.0, 0.0}));
 }
 
-// What parse_post answered before it read lines itself: nlohmann's document, field by field.
-// nullopt for a line whose fields that reading refuses.
-std::optional<ItemPost> reference_reading(const std::string& text) {
-  using nlohmann::json;
-  ItemPost p;
-  try {
-    const json j = json::parse(text);
-    p.t = j.at("t").get<TimeMs>();
-    p.workspace = j.at("ws").get<std::string>();
-    p.id = j.at("id").get<std::uint64_t>();
-    p.type = j.at("type").get<std::string>();
-    p.by = j.at("by").get<std::string>();
-    p.activation = j.at("activation").is_number() ? j.at("activation").get<double>() : 0.0;
-    if (const auto s = j.find("signal"); s != j.end()) p.signal = s->get<std::string>();
-    for (const json& f : j.at("from")) p.from.push_back(f.get<std::uint64_t>());
-    for (const json& r : j.at("j")) {
-      std::array<double, 3> ref{};
-      for (std::size_t k = 0; k < 3 && k < r.size(); ++k) ref[k] = r.at(k).is_number() ? r.at(k).get<double>() : 0.0;
-      p.j.push_back(ref);
-    }
-  } catch (const json::exception&) {
-    return std::nullopt;
-  }
-  return p;
-}
-
 // The same bits, signs of zero included.
 bool same(double a, double b) { return std::signbit(a) == std::signbit(b) && (a == b || (std::isnan(a) && std::isnan(b))); }
 
 void expect_as_reference(const std::string& text) {
   SCOPED_TRACE(text);
-  const std::optional<ItemPost> want = reference_reading(text);
+  // what parse_post answered before it read lines itself: nlohmann's document, field by field
+  std::optional<ItemPost> want;
+  std::string refused;
+  try {
+    want = detail::parse_post_json(text);
+  } catch (const TraceError& e) {
+    refused = e.what();
+  }
   std::optional<ItemPost> got;
-  bool threw = false;
   try {
     got = parse_post(text);
-  } catch (const TraceError&) {
-    threw = true;
-  }
-  if (!want) {
-    EXPECT_TRUE(threw) << "a line that nlohmann's reading refuses was read";
+  } catch (const TraceError& e) {
+    EXPECT_EQ(e.what(), refused) << "read otherwise than by nlohmann's document";
     return;
   }
-  ASSERT_FALSE(threw);
+  ASSERT_TRUE(refused.empty()) << "a line that nlohmann's reading refuses was read";
+  ASSERT_TRUE(want);
   ASSERT_TRUE(got);
   EXPECT_EQ(got->id, want->id);
   EXPECT_EQ(got->t, want->t);

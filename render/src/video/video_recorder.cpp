@@ -25,6 +25,20 @@ double stage_median(std::vector<double> values) {
   return *middle;
 }
 
+// Runs `make`, a render thread's set-up; a failure goes to `ready` as a RenderError.
+template <class Make>
+bool set_up(std::promise<void>& ready, Make&& make) {
+  try {
+    make();
+    return true;
+  } catch (const RenderError&) {
+    ready.set_exception(std::current_exception());
+  } catch (const std::exception& e) {
+    ready.set_exception(std::make_exception_ptr(RenderError(std::string("render: ") + e.what())));
+  }
+  return false;
+}
+
 }  // namespace
 
 VideoRecorder::VideoRecorder(const mjModel& model, const RecorderOptions& options, ModelBindings bindings)
@@ -66,7 +80,7 @@ VideoRecorder::~VideoRecorder() {
 void VideoRecorder::run(std::vector<ModelPtr> models, ModelBindings bindings, std::promise<void>& ready) {
   std::optional<SceneRenderer> renderer;
   std::optional<EncodeThread> encoder;
-  try {
+  const bool made = set_up(ready, [&] {
     renderer.emplace(std::move(models.front()), bindings, options_);
     if (!options_.video_path.empty()) {
       encoder.emplace(std::make_unique<VideoFile>(options_.video_path, options_.width, options_.height, options_.fps),
@@ -75,13 +89,8 @@ void VideoRecorder::run(std::vector<ModelPtr> models, ModelBindings bindings, st
                         if (frame < times_.size()) times_[frame].encode_ms = ms;
                       });
     }
-  } catch (const RenderError&) {
-    ready.set_exception(std::current_exception());
-    return;
-  } catch (const std::exception& e) {
-    ready.set_exception(std::make_exception_ptr(RenderError(std::string("render: ") + e.what())));
-    return;
-  }
+  });
+  if (!made) return;
   EncodeThread* const sink = encoder ? &*encoder : nullptr;
   std::vector<std::thread> helpers;
   std::vector<std::future<void>> helpers_started;
@@ -135,15 +144,7 @@ void VideoRecorder::run(std::vector<ModelPtr> models, ModelBindings bindings, st
 
 void VideoRecorder::help(ModelPtr model, ModelBindings bindings, EncodeThread* encoder, std::promise<void>& ready) {
   std::optional<SceneRenderer> renderer;
-  try {
-    renderer.emplace(std::move(model), std::move(bindings), options_);
-  } catch (const RenderError&) {
-    ready.set_exception(std::current_exception());
-    return;
-  } catch (const std::exception& e) {
-    ready.set_exception(std::make_exception_ptr(RenderError(std::string("render: ") + e.what())));
-    return;
-  }
+  if (!set_up(ready, [&] { renderer.emplace(std::move(model), std::move(bindings), options_); })) return;
   ready.set_value();
   work(*renderer, encoder);
 }

@@ -168,50 +168,45 @@ class FastPost {
     return skip_value(0);
   }
 
-  bool id_list(std::vector<std::uint64_t>& out) {
+  // [e, e, ...]: `element` reads each (from its first character).
+  template <class Element>
+  bool array(Element&& element) {
     if (!eat('[')) return false;
     space();
     if (eat(']')) return true;
     while (true) {
       space();
-      std::uint64_t id = 0;
-      if (!unsigned_integer(id)) return false;
-      out.push_back(id);
+      if (!element()) return false;
       space();
       if (eat(',')) continue;
       return eat(']');
     }
   }
 
+  bool id_list(std::vector<std::uint64_t>& out) {
+    return array([&] {
+      std::uint64_t id = 0;
+      if (!unsigned_integer(id)) return false;
+      out.push_back(id);
+      return true;
+    });
+  }
+
   // [[x, y, z], ...]: each referent's first three numbers (shorter ones padded with zeros)
   bool referents(std::vector<std::array<double, 3>>& out) {
-    if (!eat('[')) return false;
-    space();
-    if (eat(']')) return true;
-    while (true) {
-      space();
-      if (!eat('[')) return false;
+    return array([&] {
       std::array<double, 3> r{};
       std::size_t k = 0;
-      space();
-      if (!eat(']')) {
-        while (true) {
-          space();
-          double v = 0.0;
-          if (!number(v)) return false;
-          if (k < 3) r[k] = v;
-          ++k;
-          space();
-          if (eat(',')) continue;
-          if (eat(']')) break;
-          return false;
-        }
-      }
-      out.push_back(r);
-      space();
-      if (eat(',')) continue;
-      return eat(']');
-    }
+      const bool ok = array([&] {
+        double v = 0.0;
+        if (!number(v)) return false;
+        if (k < 3) r[k] = v;
+        ++k;
+        return true;
+      });
+      if (ok) out.push_back(r);
+      return ok;
+    });
   }
 
   bool skip_value(int depth) {
@@ -228,18 +223,7 @@ class FastPost {
     if (c == 't') return literal("true");
     if (c == 'f') return literal("false");
     if (c == 'n') return literal("null");
-    if (c == '[') {
-      ++at_;
-      space();
-      if (eat(']')) return true;
-      while (true) {
-        space();
-        if (!skip_value(depth + 1)) return false;
-        space();
-        if (eat(',')) continue;
-        return eat(']');
-      }
-    }
+    if (c == '[') return array([&] { return skip_value(depth + 1); });
     if (c == '{') {
       ++at_;
       space();
@@ -264,8 +248,12 @@ class FastPost {
   std::size_t at_ = 0;
 };
 
-// nlohmann's reading of the fields (and its errors), for every line the fast reader declines.
-ItemPost parse_post_json(std::string_view line, const LineHead& head) {
+}  // namespace
+
+namespace detail {
+namespace {
+
+ItemPost read_with_nlohmann(std::string_view line, const LineHead& head) {
   using nlohmann::json;
   ItemPost p;
   p.t = head.t;
@@ -293,11 +281,19 @@ ItemPost parse_post_json(std::string_view line, const LineHead& head) {
 
 }  // namespace
 
+std::optional<ItemPost> parse_post_json(std::string_view line) {
+  const std::optional<LineHead> head = read_head(line);
+  if (!head || head->ev != "post") return std::nullopt;
+  return read_with_nlohmann(line, *head);
+}
+
+}  // namespace detail
+
 std::optional<ItemPost> parse_post(std::string_view line) {
   const std::optional<LineHead> head = read_head(line);
   if (!head || head->ev != "post") return std::nullopt;
   if (std::optional<ItemPost> fast = FastPost(line).read(*head)) return fast;
-  return parse_post_json(line, *head);
+  return detail::read_with_nlohmann(line, *head);  // nlohmann's reading of the fields, and its errors
 }
 
 std::optional<ItemPost> read_post(const TraceReader& trace, std::uint64_t id) {

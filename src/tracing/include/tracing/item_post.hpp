@@ -30,6 +30,12 @@ struct ItemPost {
 // ...") when it is one but lacks a documented field.
 std::optional<ItemPost> parse_post(std::string_view line);
 
+namespace detail {
+// parse_post through nlohmann's JSON document, field by field: what parse_post does for a line
+// outside the trace writer's plain form, and the reading its own must agree with (tests).
+std::optional<ItemPost> parse_post_json(std::string_view line);
+}  // namespace detail
+
 // The post of item `id` (TraceReader::find_post), parsed; TraceError names the trace file.
 std::optional<ItemPost> read_post(const TraceReader& trace, std::uint64_t id);
 
