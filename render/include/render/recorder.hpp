@@ -65,10 +65,10 @@ struct RecorderOptions {
   bool reflections = false;          // floor reflections (a second scene pass)
   std::size_t queue_capacity = 8;    // frames waiting for the render threads, >= 1
   // Render threads, each with its own GL context, drawing successive frames side by side (1 to
-  // 8). Frames still leave in order and look the same with any number: the chase camera steps
-  // through them in order. Two: on two cores the thread that draws was the episode's critical
-  // path, half of its time spent outside llvmpipe's rasterizer threads.
-  int render_threads = 2;
+  // 8); frames still leave in order, and the chase camera steps through them in order. One by
+  // default: with two, the default episode's video came out faster but 404 of its 9001 frames
+  // differed slightly from one thread's (render/README.md), and the picture must not change.
+  int render_threads = 1;
   QueueFullPolicy when_full = QueueFullPolicy::block;
   ChaseCameraOptions camera;
   unsigned geom_groups = 0b000111;   // bit g: draw geom group g (0 floor etc., 1 walls, 2 robot)
