@@ -26,7 +26,6 @@ void validate_options(const RecorderOptions& o) {
   if (!(o.fps > 0.0) || !std::isfinite(o.fps)) bad("fps must be finite and > 0");
   if (o.shadow_size < 0 || o.multisamples < 0) bad("shadow_size and multisamples must be >= 0");
   if (o.queue_capacity < 1) bad("queue_capacity must be >= 1");
-  if (o.render_threads < 1 || o.render_threads > 8) bad("render_threads must be 1 to 8");
   if (o.geom_groups >= (1u << mjNGROUP)) bad("geom_groups has bits beyond MuJoCo's 6 geom groups");
   if (!o.video_path.empty()) {
     if (o.video_path.extension() != ".mp4") {

@@ -80,11 +80,6 @@ TEST(Recorder, RejectsBadOptions) {
   options = small_frames();
   options.queue_capacity = 0;
   rejects(options, "queue_capacity");
-  for (const int threads : {0, 9}) {
-    options = small_frames();
-    options.render_threads = threads;
-    rejects(options, "render_threads must be 1 to 8");
-  }
   options = small_frames();
   options.video_path = dir / "video.avi";
   rejects(options, "must end in .mp4");
@@ -175,7 +170,6 @@ TEST(Recorder, DropPolicyRefusesAndCountsFramesWhileTheQueueIsFull) {
   RecorderOptions options = small_frames(64, 48);
   options.queue_capacity = 1;
   options.when_full = QueueFullPolicy::drop;
-  options.render_threads = 1;  // a second one would take the queued frame while the first is held
   options.on_frame = [&](const FrameImage&) {
     if (taps++ == 0) {
       first_frame_entered.set_value();
@@ -209,68 +203,6 @@ TEST(Recorder, ReportsStageMedians) {
   EXPECT_GT(stats.median.overlay_ms, 0.0);
   EXPECT_GT(stats.median.encode_ms, 0.0);
   EXPECT_GE(stats.median.total_ms, stats.median.render_ms);
-}
-
-// Several render threads draw frames side by side; the frames come out in order, and each is the
-// picture one thread alone draws: the chase camera still steps through them one by one.
-TEST(Recorder, FramesAreTheSameAndInOrderWithAnyNumberOfRenderThreads) {
-  const auto model = load_test_world();
-  const auto record = [&](int threads) {
-    RecorderOptions options = small_frames();
-    options.render_threads = threads;
-    std::vector<std::pair<double, cv::Mat>> frames;
-    options.on_frame = [&frames](const FrameImage& f) {
-      const cv::Mat view(f.height, f.width, CV_8UC3, const_cast<std::uint8_t*>(f.bgr.data()));
-      frames.emplace_back(f.sim_time, view.clone());
-    };
-    Recorder recorder(*model, std::move(options));
-    // a drive with turns, so that the camera's smoothing shows in every frame
-    for (int i = 0; i < 24; ++i) recorder.submit(robot_at(*model, i / 30.0, 0.05 * i, 0.02 * i, 0.15 * i));
-    const RecorderStats stats = recorder.close();
-    EXPECT_EQ(stats.rendered, 24);
-    return frames;
-  };
-  const auto one = record(1);
-  ASSERT_EQ(one.size(), 24u);
-  for (const int threads : {2, 3}) {
-    const auto many = record(threads);
-    ASSERT_EQ(many.size(), one.size()) << threads << " threads";
-    for (std::size_t i = 0; i < one.size(); ++i) {
-      EXPECT_EQ(many[i].first, one[i].first) << threads << " threads, frame " << i;
-      EXPECT_EQ(cv::norm(many[i].second, one[i].second, cv::NORM_INF), 0.0) << threads << " threads, frame " << i;
-    }
-  }
-  // the camera lags: a frame drawn with a camera that snapped to the robot would differ
-  EXPECT_GT(testing::mean_difference(one[23].second, one[22].second), 0.0);
-}
-
-// A frame that fails on one render thread stops the others too: the error reaches close().
-TEST(Recorder, AFailureOnOneRenderThreadStopsThemAll) {
-  const auto model = load_test_world();
-  RecorderOptions options = small_frames(64, 48);
-  options.render_threads = 3;
-  std::atomic<int> calls{0};
-  options.on_frame = [&calls](const FrameImage&) {
-    if (calls++ == 4) throw std::runtime_error("the fifth frame failed");
-  };
-  Recorder recorder(*model, std::move(options));
-  bool refused = false;
-  for (int i = 0; i < 40 && !refused; ++i) {
-    try {
-      recorder.submit(robot_at(*model, i / 30.0, 0.01 * i, 0, 0));
-    } catch (const RenderError& e) {
-      refused = true;
-      EXPECT_NE(std::string(e.what()).find("the fifth frame failed"), std::string::npos) << e.what();
-    }
-  }
-  try {
-    recorder.close();
-    FAIL() << "close() after a failed frame did not throw";
-  } catch (const RenderError& e) {
-    EXPECT_NE(std::string(e.what()).find("the fifth frame failed"), std::string::npos) << e.what();
-  }
-  EXPECT_EQ(calls.load(), 5);
-  EXPECT_EQ(recorder.stats().rendered, 4);
 }
 
 TEST(Recorder, TwoRecordersRenderAtTheSameTime) {

@@ -63,12 +63,7 @@ struct RecorderOptions {
   int shadow_size = 0;               // shadow map texture size; 0 turns shadows off
   int multisamples = 0;              // off-screen multisampling (0: none)
   bool reflections = false;          // floor reflections (a second scene pass)
-  std::size_t queue_capacity = 8;    // frames waiting for the render threads, >= 1
-  // Render threads, each with its own GL context, drawing successive frames side by side (1 to
-  // 8); frames still leave in order, and the chase camera steps through them in order. One by
-  // default: with two, the default episode's video came out faster but 404 of its 9001 frames
-  // differed slightly from one thread's (render/README.md), and the picture must not change.
-  int render_threads = 1;
+  std::size_t queue_capacity = 8;    // frames waiting for the render thread, >= 1
   QueueFullPolicy when_full = QueueFullPolicy::block;
   ChaseCameraOptions camera;
   unsigned geom_groups = 0b000111;   // bit g: draw geom group g (0 floor etc., 1 walls, 2 robot)
@@ -82,8 +77,8 @@ struct RecorderOptions {
   std::vector<std::string> bumper_sites = {
       "bumper_front_0", "bumper_front_1", "bumper_front_2", "bumper_front_3", "bumper_front_4",
       "bumper_rear_0",  "bumper_rear_1",  "bumper_rear_2",  "bumper_rear_3",  "bumper_rear_4"};
-  // Called on a render thread with every composed frame, one call at a time, in frame order
-  // (tests, previews). Keep it short: it holds up rendering.
+  // Called on the render thread with every composed frame (tests, previews). Keep it short:
+  // it holds up rendering.
   std::function<void(const FrameImage&)> on_frame;
 };
 

@@ -83,7 +83,8 @@ SceneRenderer::SceneRenderer(ModelPtr model, ModelBindings bindings, const Recor
     : model_(std::move(model)),
       bindings_(std::move(bindings)),
       options_(options),
-      layout_(frame_layout(options.width, options.height)) {
+      layout_(frame_layout(options.width, options.height)),
+      chase_(options.camera) {
   model_->vis.global.offwidth = options.width;
   model_->vis.global.offheight = options.height;
   model_->vis.quality.offsamples = options.multisamples;
@@ -150,10 +151,10 @@ void SceneRenderer::load_state(const FrameState& frame) {
   forward_kinematics(*model_, *data_);
 }
 
-void SceneRenderer::aim_chase_camera(const CameraAim& aim) {
+void SceneRenderer::aim_chase_camera(double sim_time) {
   const mjtNum* pos = data_->xpos + 3 * bindings_.robot_body;
   const mjtNum* mat = data_->xmat + 9 * bindings_.robot_body;
-  const CameraPose pose = aim(pos[0], pos[1], pos[2], std::atan2(mat[3], mat[0]));
+  const CameraPose pose = chase_.update(sim_time, pos[0], pos[1], pos[2], std::atan2(mat[3], mat[0]));
   std::copy(pose.lookat, pose.lookat + 3, camera_.lookat);
   camera_.distance = pose.distance;
   camera_.azimuth = pose.azimuth_deg;
@@ -175,11 +176,11 @@ void SceneRenderer::draw_topdown(std::vector<AlphaChange>& see_through) {
   scene_.flags[mjRND_REFLECTION] = reflection;
 }
 
-RenderTimes SceneRenderer::render(const FrameState& frame, const CameraAim& aim, cv::Mat& bgr) {
+RenderTimes SceneRenderer::render(const FrameState& frame, cv::Mat& bgr) {
   RenderTimes times;
   const auto start = std::chrono::steady_clock::now();
   load_state(frame);
-  aim_chase_camera(aim);
+  aim_chase_camera(frame.sim_time);
   mjv_updateScene(model_.get(), data_.get(), &vis_option_, nullptr, &camera_, mjCAT_ALL, &scene_);
 
   mjtNum eye[3];

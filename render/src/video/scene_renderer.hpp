@@ -33,16 +33,12 @@ class SceneRenderer {
   SceneRenderer(const SceneRenderer&) = delete;
   SceneRenderer& operator=(const SceneRenderer&) = delete;
 
-  // The camera for a robot at (x, y, z) heading `heading` (radians) in the frame being drawn:
-  // the recorder's chase camera, which follows the frames in their order.
-  using CameraAim = std::function<CameraPose(double x, double y, double z, double heading)>;
-
   // Draws `frame` into `bgr` (resized to the frame size if needed), top row first.
-  RenderTimes render(const FrameState& frame, const CameraAim& aim, cv::Mat& bgr);
+  RenderTimes render(const FrameState& frame, cv::Mat& bgr);
 
  private:
   void load_state(const FrameState& frame);
-  void aim_chase_camera(const CameraAim& aim);
+  void aim_chase_camera(double sim_time);
   void draw_topdown(std::vector<AlphaChange>& see_through);
   void release_gl();  // MuJoCo's GL resources, then the context; with the GL set-up lock held
 
@@ -52,6 +48,7 @@ class SceneRenderer {
   ModelBindings bindings_;
   RecorderOptions options_;
   FrameLayout layout_;
+  ChaseCamera chase_;
   mjvScene scene_;
   mjvOption vis_option_;
   mjrContext context_;

@@ -25,38 +25,20 @@ double stage_median(std::vector<double> values) {
   return *middle;
 }
 
-// Runs `make`, a render thread's set-up; a failure goes to `ready` as a RenderError.
-template <class Make>
-bool set_up(std::promise<void>& ready, Make&& make) {
-  try {
-    make();
-    return true;
-  } catch (const RenderError&) {
-    ready.set_exception(std::current_exception());
-  } catch (const std::exception& e) {
-    ready.set_exception(std::make_exception_ptr(RenderError(std::string("render: ") + e.what())));
-  }
-  return false;
-}
-
 }  // namespace
 
 VideoRecorder::VideoRecorder(const mjModel& model, const RecorderOptions& options, ModelBindings bindings)
-    : options_(options), layout_(frame_layout(options_.width, options_.height)), chase_(options_.camera) {
+    : options_(options), layout_(frame_layout(options_.width, options_.height)) {
   ensure_mujoco_handlers();
-  std::vector<ModelPtr> copies;
-  for (int i = 0; i < std::max(1, options_.render_threads); ++i) {
-    ModelPtr copy(mj_copyModel(nullptr, &model));
-    if (!copy) throw RenderError("render: mj_copyModel failed");
-    copies.push_back(std::move(copy));
-  }
+  ModelPtr copy(mj_copyModel(nullptr, &model));
+  if (!copy) throw RenderError("render: mj_copyModel failed");
 
   // the promise belongs to the thread, so it outlives its own set_value()
   std::promise<void> ready;
   std::future<void> started = ready.get_future();
-  thread_ = std::thread([this, ready = std::move(ready), models = std::move(copies),
+  thread_ = std::thread([this, ready = std::move(ready), model = std::move(copy),
                          bindings = std::move(bindings)]() mutable {
-    run(std::move(models), std::move(bindings), ready);
+    run(std::move(model), std::move(bindings), ready);
   });
   try {
     started.get();
@@ -73,15 +55,14 @@ VideoRecorder::~VideoRecorder() {
     abandon_ = true;
   }
   frame_ready_.notify_all();
-  turn_.notify_all();
   thread_.join();
 }
 
-void VideoRecorder::run(std::vector<ModelPtr> models, ModelBindings bindings, std::promise<void>& ready) {
+void VideoRecorder::run(ModelPtr model, ModelBindings bindings, std::promise<void>& ready) {
   std::optional<SceneRenderer> renderer;
   std::optional<EncodeThread> encoder;
-  const bool made = set_up(ready, [&] {
-    renderer.emplace(std::move(models.front()), bindings, options_);
+  try {
+    renderer.emplace(std::move(model), std::move(bindings), options_);
     if (!options_.video_path.empty()) {
       encoder.emplace(std::make_unique<VideoFile>(options_.video_path, options_.width, options_.height, options_.fps),
                       kEncoderDepth, [this](std::size_t frame, double ms) {
@@ -89,51 +70,26 @@ void VideoRecorder::run(std::vector<ModelPtr> models, ModelBindings bindings, st
                         if (frame < times_.size()) times_[frame].encode_ms = ms;
                       });
     }
-  });
-  if (!made) return;
-  EncodeThread* const sink = encoder ? &*encoder : nullptr;
-  std::vector<std::thread> helpers;
-  std::vector<std::future<void>> helpers_started;
-  for (std::size_t i = 1; i < models.size(); ++i) {
-    std::promise<void> started;
-    helpers_started.push_back(started.get_future());
-    helpers.emplace_back([this, started = std::move(started), model = std::move(models[i]), bindings, sink]() mutable {
-      help(std::move(model), std::move(bindings), sink, started);
-    });
-  }
-  std::exception_ptr setup_error;
-  for (std::future<void>& started : helpers_started) {
-    try {
-      started.get();
-    } catch (...) {
-      if (!setup_error) setup_error = std::current_exception();
-    }
-  }
-  const auto join_helpers = [&helpers] {
-    for (std::thread& helper : helpers) helper.join();
-  };
-  if (setup_error) {
-    {
-      std::lock_guard lock(mutex_);
-      abandon_ = true;
-    }
-    frame_ready_.notify_all();
-    turn_.notify_all();
-    join_helpers();
-    ready.set_exception(setup_error);
+  } catch (const RenderError&) {
+    ready.set_exception(std::current_exception());
+    return;
+  } catch (const std::exception& e) {
+    ready.set_exception(std::make_exception_ptr(RenderError(std::string("render: ") + e.what())));
     return;
   }
   ready.set_value();
 
-  work(*renderer, sink);
-  join_helpers();
-  bool finish_file;
-  {
-    std::lock_guard lock(mutex_);
-    finish_file = !abandon_ && failure_.empty();
-  }
   try {
-    if (encoder && finish_file) encoder->finish();
+    cv::Mat image(options_.height, options_.width, CV_8UC3);
+    while (std::optional<FrameState> frame = next_frame()) {
+      draw(*renderer, encoder ? &*encoder : nullptr, *frame, image);
+    }
+    bool abandoned;
+    {
+      std::lock_guard lock(mutex_);
+      abandoned = abandon_;
+    }
+    if (encoder && !abandoned) encoder->finish();
   } catch (const std::exception& e) {
     fail(e.what());
   }
@@ -142,58 +98,21 @@ void VideoRecorder::run(std::vector<ModelPtr> models, ModelBindings bindings, st
   room_.notify_all();
 }
 
-void VideoRecorder::help(ModelPtr model, ModelBindings bindings, EncodeThread* encoder, std::promise<void>& ready) {
-  std::optional<SceneRenderer> renderer;
-  if (!set_up(ready, [&] { renderer.emplace(std::move(model), std::move(bindings), options_); })) return;
-  ready.set_value();
-  work(*renderer, encoder);
-}
-
-void VideoRecorder::work(SceneRenderer& renderer, EncodeThread* encoder) {
-  try {
-    cv::Mat image(options_.height, options_.width, CV_8UC3);
-    while (std::optional<Job> job = next_frame()) draw(renderer, encoder, *job, image);
-  } catch (const Stopped&) {
-  } catch (const std::exception& e) {
-    fail(e.what());
-  }
-}
-
-std::optional<VideoRecorder::Job> VideoRecorder::next_frame() {
+std::optional<FrameState> VideoRecorder::next_frame() {
   std::unique_lock lock(mutex_);
-  frame_ready_.wait(lock, [this] { return abandon_ || closing_ || !failure_.empty() || !queue_.empty(); });
-  if (abandon_ || !failure_.empty() || queue_.empty()) return std::nullopt;
-  Job job{taken_++, std::move(queue_.front())};
+  frame_ready_.wait(lock, [this] { return abandon_ || closing_ || !queue_.empty(); });
+  if (abandon_ || queue_.empty()) return std::nullopt;
+  FrameState frame = std::move(queue_.front());
   queue_.pop_front();
   room_.notify_one();
-  return job;
+  return frame;
 }
 
-void VideoRecorder::wait_turn(const std::int64_t& turn, std::int64_t number) {
-  std::unique_lock lock(mutex_);
-  turn_.wait(lock, [&] { return turn == number || abandon_ || !failure_.empty(); });
-  if (turn != number) throw Stopped{};
-}
-
-void VideoRecorder::draw(SceneRenderer& renderer, EncodeThread* encoder, const Job& job, cv::Mat& image) {
-  const FrameState& frame = job.frame;
-  const auto aim = [&](double x, double y, double z, double heading) {
-    wait_turn(camera_turn_, job.number);
-    CameraPose pose;
-    {
-      std::lock_guard lock(mutex_);
-      pose = chase_.update(frame.sim_time, x, y, z, heading);
-      ++camera_turn_;
-    }
-    turn_.notify_all();
-    return pose;
-  };
-  const RenderTimes gl = renderer.render(frame, aim, image);
+void VideoRecorder::draw(SceneRenderer& renderer, EncodeThread* encoder, const FrameState& frame, cv::Mat& image) {
+  const RenderTimes gl = renderer.render(frame, image);
   const auto overlay_start = std::chrono::steady_clock::now();
   draw_overlays(image, frame, layout_, options_);
   const double overlay_ms = ms_since(overlay_start);
-
-  wait_turn(emit_turn_, job.number);  // the frames before this one have gone on
   if (options_.on_frame) {
     options_.on_frame(FrameImage{image.cols, image.rows, frame.sim_time,
                                  std::span<const std::uint8_t>(image.data, image.total() * image.elemSize())});
@@ -203,11 +122,6 @@ void VideoRecorder::draw(SceneRenderer& renderer, EncodeThread* encoder, const J
     times_.push_back({gl.render_ms, gl.readback_ms, overlay_ms, 0.0});  // the encoder fills in its time
   }
   if (encoder) encoder->write(image);
-  {
-    std::lock_guard lock(mutex_);
-    ++emit_turn_;
-  }
-  turn_.notify_all();
 }
 
 void VideoRecorder::fail(const std::string& message) {
@@ -215,8 +129,6 @@ void VideoRecorder::fail(const std::string& message) {
   if (failure_.empty()) failure_ = message.rfind("render", 0) == 0 ? message : "render: " + message;
   queue_.clear();
   room_.notify_all();
-  frame_ready_.notify_all();
-  turn_.notify_all();
 }
 
 void VideoRecorder::throw_if_failed() const {
