@@ -54,6 +54,28 @@ TEST_P(TraceReaderTest, SeekLandsOnTheFirstLineAtOrAfterTheTime) {
   EXPECT_FALSE(trace.seek(8996));  // after the last line (8995)
 }
 
+// scan_from reads the next frame on another thread while the visitor takes this one's lines: every
+// line comes once and in order across more frames than the cache holds, also when the visitor
+// itself reads frames meanwhile, and the posts it passed are found afterwards.
+TEST_P(TraceReaderTest, ScanFromGivesEveryLaterLineOnceAndInOrderAcrossFrames) {
+  TempDir dir;
+  std::vector<std::string> lines = lines_until(30000);
+  lines.insert(lines.begin() + 2000, post(14000, "physical", 281474976710700u, "ping", "sonar", ""));
+  write_trace(dir.path(), lines, options());
+  const TraceReader trace(dir.path());
+  ASSERT_GE(trace.index().frames.size(), 12u);  // more than the 8 frames the reader caches
+  const std::optional<TraceReader::Position> at = trace.seek(0);
+  ASSERT_TRUE(at);
+  std::vector<std::string> got;
+  trace.scan_from(*at, [&](std::string_view l, const LineHead& h) {
+    got.emplace_back(l);
+    if (h.t % 1000 == 0) trace.frame(std::min<std::size_t>(trace.index().frames.size() - 1, h.t / 2000 + 1));
+    return true;
+  });
+  EXPECT_EQ(got, lines);
+  EXPECT_EQ(trace.find_post(281474976710700u), lines[2000]);
+}
+
 TEST_P(TraceReaderTest, ScanGivesTheLinesOfATimeRangeInOrder) {
   TempDir dir;
   const std::vector<std::string> lines = lines_until(9000);
