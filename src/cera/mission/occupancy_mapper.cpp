@@ -303,13 +303,20 @@ void MapperMemory::integrate_reading(const Pose2& robot_pose, const SonarScanPer
     }
   }
   if (arc.empty()) return;
-  // Known-free cells on the arc did not echo (other readings saw through them), unless the
-  // whole arc is known free: then the map is out of date and every cell takes its share.
+  // An arc that holds cells the map already holds occupied is explained by them: the echo is
+  // the nearest hit, and they are at its range, so it came from one of them and says nothing of
+  // the arc's other cells (a cone aimed into a doorway from a few metres hears a jamb; blaming
+  // the opening beside it would paint the doorway shut). Otherwise known-free cells on the arc
+  // did not echo (other readings saw through them), unless the whole arc is known free: then
+  // the map is out of date and every cell takes its share.
+  const auto occupied = [&](const auto& a) { return grid.is_occupied(a.first); };
+  const bool explained = std::any_of(arc.begin(), arc.end(), occupied);
   const bool all_free = std::all_of(arc.begin(), arc.end(), [&](const auto& a) { return grid.is_free(a.first); });
   const double arc_cells = 2.0 * alpha * r.range_m / res;
   const double share = config.occupied_log_odds * std::min(1.0, kArcFullCells / std::max(arc_cells, 1.0));
-  for (const auto& [cell, weight] : arc) {
-    if (all_free || !grid.is_free(cell)) grid.add_evidence(cell, static_cast<float>(share * weight));
+  for (const auto& a : arc) {
+    const bool blamed = explained ? occupied(a) : all_free || !grid.is_free(a.first);
+    if (blamed) grid.add_evidence(a.first, static_cast<float>(share * a.second));
   }
   arc.clear();
 }

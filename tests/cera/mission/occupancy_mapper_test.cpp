@@ -160,6 +160,27 @@ TEST_F(MapperTest, KnownFreeCellsOnAnArcAreNotBlamedForItsEcho) {
   EXPECT_GT(at(*g, along({}, 4, 2.0)), 0.1f);      // the unknown part of the arc takes the blame
 }
 
+TEST_F(MapperTest, AnEchoThatCellsKnownOccupiedExplainBlamesNoOtherCellOnItsArc) {
+  // A jamb seen head-on, 2 m along transducer 3...
+  scans(5, {}, {sonar_reading(3, 2.0)});
+  const GridCell jamb = *latest_map()->cell_at(along({}, 3, 2.0));
+  ASSERT_TRUE(latest_map()->is_occupied(jamb));
+  // ...then, the robot turned 12 degrees right, the same transducer aimed past it into the
+  // opening beside it: the jamb, near the cone's edge, is the nearest echo.
+  const Pose2 turned{0.0, 0.0, deg_to_rad(-12)};
+  const SonarScanPercept::Reading mount = sonar_reading(3, 1.0);
+  const Pose2 sensor = turned.compose({mount.sensor_position.x(), mount.sensor_position.y(), mount.sensor_heading});
+  const double range = (latest_map()->center_of(jamb) - sensor.position()).norm();
+  const Vec2 opening = sensor.position() + range * unit(sensor.theta - deg_to_rad(5));  // on the arc
+  ASSERT_FLOAT_EQ(at(*latest_map(), opening), 0.0f);
+  const float jamb_before = latest_map()->log_odds(jamb);
+  scans(10, turned, {sonar_reading(3, range)});
+  const auto g = latest_map();
+  EXPECT_FLOAT_EQ(at(*g, opening), 0.0f);  // the opening stays unknown: the jamb explains the echo
+  EXPECT_GT(g->log_odds(jamb), jamb_before);  // and takes the evidence
+  EXPECT_LT(at(*g, sensor.position() + 1.0 * unit(sensor.theta - deg_to_rad(5))), -3.0f);  // in front: free
+}
+
 TEST_F(MapperTest, AnEchoFromAnArcKnownToBeFreeUpdatesTheMap) {
   // Everything on the arc was free; now something is there (a door closed): all of it takes a share.
   scans(10, {}, {sonar_reading(3, 4.6)});
@@ -169,7 +190,7 @@ TEST_F(MapperTest, AnEchoFromAnArcKnownToBeFreeUpdatesTheMap) {
 }
 
 TEST_F(MapperTest, RepeatedReadingsConvergeToKnownCells) {
-  scans(30, {}, {sonar_reading(3, 2.0), sonar_reading(4, 2.0)});
+  scans(30, {}, {sonar_reading(3, 2.0)});
   const auto g = latest_map();
   const GridCell wall = *g->cell_at(along({}, 3, 2.0));
   const GridCell space = *g->cell_at(along({}, 3, 1.0));
