@@ -462,4 +462,55 @@ std::vector<Frontier> find_frontiers(const OccupancyGrid& grid, std::size_t min_
   return groups;
 }
 
+namespace {
+
+bool open_unknown(const OccupancyGrid& grid, GridCell c) {
+  if (!grid.contains(c) || !grid.is_unknown(c)) return false;
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      const GridCell n{c.ix + dx, c.iy + dy};
+      if (grid.contains(n) && grid.is_occupied(n)) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+std::size_t open_unknown_cells(const OccupancyGrid& grid, const std::vector<GridCell>& frontier, std::size_t max_cells,
+                               std::vector<std::uint8_t>& marks, Vec2 around, double radius_m) {
+  if (marks.empty()) marks.assign(cell_count(grid), 0);
+  if (marks.size() != cell_count(grid)) {
+    throw std::invalid_argument("open_unknown_cells: the scratch has " + std::to_string(marks.size()) +
+                                " cells, the grid " + std::to_string(cell_count(grid)));
+  }
+  const bool bounded = std::isfinite(radius_m);
+  const double r2 = radius_m * radius_m;
+  std::vector<std::size_t> seen;
+  std::vector<GridCell> stack;
+  const auto visit = [&](GridCell c) {
+    if (seen.size() >= max_cells || !open_unknown(grid, c)) return;
+    if (bounded && (grid.center_of(c) - around).squaredNorm() > r2) return;
+    const std::size_t i = static_cast<std::size_t>(c.iy) * grid.width() + c.ix;
+    if (marks[i]) return;
+    marks[i] = 1;
+    seen.push_back(i);
+    stack.push_back(c);
+  };
+  const auto visit_neighbours = [&](GridCell c) {
+    for (GridCell n : {GridCell{c.ix + 1, c.iy}, GridCell{c.ix - 1, c.iy}, GridCell{c.ix, c.iy + 1},
+                       GridCell{c.ix, c.iy - 1}}) {
+      visit(n);
+    }
+  };
+  for (GridCell c : frontier) visit_neighbours(c);
+  while (!stack.empty()) {
+    const GridCell c = stack.back();
+    stack.pop_back();
+    visit_neighbours(c);
+  }
+  for (std::size_t i : seen) marks[i] = 0;
+  return seen.size();
+}
+
 }  // namespace cera

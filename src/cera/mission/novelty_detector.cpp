@@ -5,6 +5,7 @@
 // least min_frontier_cells unknown cells: a lone unknown cell against a wall is no opening.
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -71,48 +72,9 @@ double reach_distance(const OccupancyGrid& grid, const mission::Reach& reach, Gr
   return a ? a->distance : kInf;
 }
 
-// Unknown space worth exploring: an unknown cell with no occupied cell around it. Unknown
-// cells against a wall are slivers that oblique sonar views leave along it; driving to them
-// shows nothing new, so they do not count as space behind a novelty.
-bool open_unknown(const OccupancyGrid& grid, GridCell c) {
-  if (!grid.contains(c) || !grid.is_unknown(c)) return false;
-  for (int dy = -1; dy <= 1; ++dy) {
-    for (int dx = -1; dx <= 1; ++dx) {
-      const GridCell n{c.ix + dx, c.iy + dy};
-      if (grid.contains(n) && grid.is_occupied(n)) return false;
-    }
-  }
-  return true;
-}
-
-// The open unknown region behind a frontier: flooded (4-connected) from its cells' open
-// unknown neighbours, up to kRegionBudgetCells. `marks` is a grid-sized scratch of zeros, left
-// as it was found.
+// The open unknown region behind a frontier (open_unknown_cells), up to kRegionBudgetCells.
 int unknown_region(const OccupancyGrid& grid, const Frontier& f, std::vector<std::uint8_t>& marks) {
-  std::vector<std::size_t> seen;
-  std::vector<GridCell> stack;
-  const auto visit = [&](GridCell c) {
-    if (static_cast<int>(seen.size()) >= kRegionBudgetCells || !open_unknown(grid, c)) return;
-    const std::size_t i = static_cast<std::size_t>(c.iy) * grid.width() + c.ix;
-    if (marks[i]) return;
-    marks[i] = 1;
-    seen.push_back(i);
-    stack.push_back(c);
-  };
-  const auto visit_neighbours = [&](GridCell c) {
-    for (GridCell n : {GridCell{c.ix + 1, c.iy}, GridCell{c.ix - 1, c.iy}, GridCell{c.ix, c.iy + 1},
-                       GridCell{c.ix, c.iy - 1}}) {
-      visit(n);
-    }
-  };
-  for (GridCell c : f.cells) visit_neighbours(c);
-  while (!stack.empty()) {
-    const GridCell c = stack.back();
-    stack.pop_back();
-    visit_neighbours(c);
-  }
-  for (std::size_t i : seen) marks[i] = 0;
-  return static_cast<int>(seen.size());
+  return static_cast<int>(open_unknown_cells(grid, f.cells, kRegionBudgetCells, marks));
 }
 
 bool far_enough(const OccupancyGrid& grid, GridCell c, const Vec2& robot) {
@@ -258,7 +220,12 @@ void NoveltyDetector::process(cranium::ProcessorContext& ctx, std::span<const cr
     if (std::optional<NoveltyCandidate> c = scan_direction(grid, reach, robot, angle, config_)) candidates.push_back(*c);
   }
   std::vector<std::uint8_t> marks(grid.raw().size(), 0);
-  const std::vector<Frontier> frontiers = find_frontiers(grid, config_.min_frontier_cells);
+  // Every frontier, of any size, once: the groups are the same whatever the minimum size.
+  const std::vector<Frontier> all_frontiers = find_frontiers(grid, 1);
+  const std::size_t min_cells = std::max<std::size_t>(config_.min_frontier_cells, 1);
+  std::vector<Frontier> frontiers;
+  std::copy_if(all_frontiers.begin(), all_frontiers.end(), std::back_inserter(frontiers),
+               [&](const Frontier& f) { return f.cells.size() >= min_cells; });
   for (const Frontier& f : frontiers) {
     if (std::optional<NoveltyCandidate> c = reach_frontier(grid, reach, f, robot, config_.min_frontier_cells, marks)) {
       candidates.push_back(*c);
@@ -279,10 +246,9 @@ void NoveltyDetector::process(cranium::ProcessorContext& ctx, std::span<const cr
   // unknown space behind it (small_frontier). Without this
   // the robot parks for good in a room whose door the map has shut.
   if (candidates.empty()) {
-    const int min_cells = static_cast<int>(std::max<std::size_t>(config_.min_frontier_cells, 1));
-    for (const Frontier& f : find_frontiers(grid, 1)) {
+    for (const Frontier& f : all_frontiers) {
       // a frontier with open unknown space behind it was weighed above
-      if (static_cast<int>(f.cells.size()) >= min_cells && unknown_region(grid, f, marks) >= min_cells) continue;
+      if (f.cells.size() >= min_cells && unknown_region(grid, f, marks) >= static_cast<int>(min_cells)) continue;
       if (std::optional<NoveltyCandidate> c = small_frontier(grid, reach, f, robot)) candidates.push_back(*c);
     }
   }

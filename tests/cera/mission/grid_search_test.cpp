@@ -319,6 +319,31 @@ TEST(FindFrontiers, IgnoreTheGridEdgeAndEnclosedSpace) {
   EXPECT_EQ(one[0].cells.size(), 4u);  // the unknown cell's 4-neighbours
 }
 
+// Open unknown space behind a frontier: unknown cells clear of every occupied cell, reached
+// 4-connected from the frontier, within the given radius and budget.
+TEST(OpenUnknownCells, CountTheUnknownSpaceBehindAFrontierButNotSliversAlongWalls) {
+  const std::vector<std::string> rows = {
+      "??????????",  // y = 5
+      "??????????",  // y = 4
+      "..........",  // y = 3: a free strip, open unknown space above it
+      "##########",  // y = 2
+      "??????????",  // y = 1: a sliver below the wall, every cell beside an occupied one
+      "..........",  // y = 0: another free strip
+  };
+  const OccupancyGrid g = draw_grid(rows);
+  const std::vector<Frontier> frontiers = find_frontiers(g, 1);
+  ASSERT_EQ(frontiers.size(), 2u);  // row-major: the lower strip first
+  std::vector<std::uint8_t> marks;
+  EXPECT_EQ(open_unknown_cells(g, frontiers[0].cells, 1000, marks), 0u);   // the sliver
+  EXPECT_EQ(open_unknown_cells(g, frontiers[1].cells, 1000, marks), 20u);  // rows 4 and 5
+  EXPECT_EQ(open_unknown_cells(g, frontiers[1].cells, 7, marks), 7u);      // the budget
+  // within 0.15 m of the centre of cell (0, 4): cells (0, 4), (1, 4), (0, 5), (1, 5)
+  EXPECT_EQ(open_unknown_cells(g, frontiers[1].cells, 1000, marks, g.center_of({0, 4}), 0.15), 4u);
+  for (std::uint8_t m : marks) EXPECT_EQ(m, 0);  // left as found
+  std::vector<std::uint8_t> wrong(3, 0);
+  EXPECT_THROW(open_unknown_cells(g, frontiers[1].cells, 1000, wrong), std::invalid_argument);
+}
+
 // Every search against its whole-grid definition on one grid: the known clearance, traversable
 // cells at the planners' radii, frontiers, and path distances from each of a few start cells.
 void expect_whole_grid_results(const OccupancyGrid& g, const std::vector<GridCell>& starts, const std::string& where) {

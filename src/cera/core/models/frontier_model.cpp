@@ -1,6 +1,11 @@
 // frontier: not a machine-consciousness model at all, but the classical baseline the models are
-// compared against (Yamauchi 1997): go to the nearest reachable frontier between known-free and
-// unknown space, re-planning as the map changes; blacklist frontiers that turn out unreachable,
+// compared against (Yamauchi 1997): go to a reachable frontier between known-free and unknown
+// space, re-planning as the map changes. Of the frontiers with open unknown space behind them,
+// the one that shows the most of it per metre driven (information gain over path cost, as
+// Gonzalez-Banos and Latombe 2002 and Burgard et al. 2005 weigh it): the unknown area within
+// the sensor's range of the frontier, over the path to it plus that range (what the robot drives
+// to see it). On a sonar map the nearest frontier is often a sliver along a wall, which shows
+// nothing new. Without such a frontier, the nearest. Blacklist frontiers that turn out unreachable,
 // and those the robot went to that stayed frontiers (the front-only sonar ring cannot see them
 // from there). A blacklisted place is forgotten when the map around it changes or after
 // blacklist_s. It reads the map mission percept and points attention at the chosen frontier;
@@ -15,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <iterator>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -36,12 +42,13 @@ class FrontierModel final : public CognitiveModel {
         min_distance_(ctx.params.get("min_distance_m", 1.0)),
         blacklist_ms_(cranium::AgentClock::from_seconds(ctx.params.get("blacklist_s", 60.0))),
         forget_cells_(static_cast<int>(ctx.params.get("forget_changed_cells", 30))),
-        approach_m_(ctx.params.get("approach_m", 1.5)) {
+        approach_m_(ctx.params.get("approach_m", 1.5)),
+        sensor_range_m_(ctx.params.get("sensor_range_m", 4.0)) {
     if (robot_radius_ < 0 || reached_m_ <= 0 || replan_ms_ <= 0 || min_distance_ < 0 || blacklist_ms_ <= 0 ||
-        forget_cells_ < 1 || approach_m_ < 0)
+        forget_cells_ < 1 || approach_m_ < 0 || !(sensor_range_m_ > 0))
       throw std::invalid_argument(
           "frontier model: need robot_radius_m >= 0, reached_m > 0, replan_period_s > 0, min_distance_m >= 0, "
-          "blacklist_s > 0, forget_changed_cells >= 1, approach_m >= 0");
+          "blacklist_s > 0, forget_changed_cells >= 1, approach_m >= 0, sensor_range_m > 0");
   }
 
   CoreCommands step(const CoreInput& in) override {
@@ -54,25 +61,30 @@ class FrontierModel final : public CognitiveModel {
 
     const OccupancyGrid& grid = *in.map->grid;
     forget(grid, in.now_ms);
-    const std::vector<Frontier> frontiers = find_frontiers(grid, min_cells_);
+    // Every frontier, of any size, once: the groups are the same whatever the minimum size.
+    const std::vector<Frontier> any = find_frontiers(grid, 1);
+    std::vector<Frontier> frontiers;
+    std::copy_if(any.begin(), any.end(), std::back_inserter(frontiers),
+                 [&](const Frontier& f) { return f.cells.size() >= std::max<std::size_t>(min_cells_, 1); });
     // Go to the frontier, then pick the next (Yamauchi): switching to whichever is nearest
     // as the robot moves makes it zigzag between frontiers and reach none. A fallback target
     // (below) is held while the frontier it leads to is still one, of any size.
     if (target_ && !reached) {
-      const bool held = target_frontier_
-                            ? still_a_frontier(grid, find_frontiers(grid, 1), *target_frontier_)
-                            : still_a_frontier(grid, frontiers, *target_);
+      const bool held = target_frontier_ ? still_a_frontier(grid, any, *target_frontier_)
+                                         : still_a_frontier(grid, frontiers, *target_);
       if (held) return out;
     }
-    std::optional<Choice> next = nearest_frontier(grid, frontiers, in.pose.position(), 2);
+    const Vec2 robot = in.pose.position();
+    std::vector<std::optional<Choice>> ways = approaches(grid, frontiers, robot, 2);
+    std::optional<Choice> next = most_informative(grid, frontiers, ways);
+    if (!next) next = nearest(ways);
     bool fallback = false;
     if (!next) {
       // No opening of min_frontier_cells within reach: a doorway the sonar smeared shows as a
       // few frontier cells, or lies beyond a gap the robot cannot pass yet. Go to the nearest
       // frontier of any size, reached from as near as the map allows (approach_m).
-      const std::vector<Frontier> any = min_cells_ > 1 ? find_frontiers(grid, 1) : frontiers;
-      next = nearest_frontier(grid, any, in.pose.position(), 2);
-      if (!next) next = nearest_frontier(grid, any, in.pose.position(), approach_cells(grid));
+      next = nearest(approaches(grid, any, robot, 2));
+      if (!next) next = nearest(approaches(grid, any, robot, approach_cells(grid)));
       fallback = true;
     }
     if (!next) return out;
@@ -86,7 +98,7 @@ class FrontierModel final : public CognitiveModel {
     Attention a;
     a.target = next->target;
     a.kernel_scale_m = 1.0;
-    a.reason = "nearest_frontier";
+    a.reason = next->gain_m2 > 0.0 ? "informative_frontier" : "nearest_frontier";
     out.attention = a;
     return out;
   }
@@ -172,27 +184,29 @@ class FrontierModel final : public CognitiveModel {
     return false;
   }
 
-  // The reachable cell nearest (path plus straight gap) to a frontier cell within `reach` cells
-  // of it, among those not blacklisted and at least min_distance_m from the robot, and that
-  // frontier cell.
+  // For each frontier, the reachable cell nearest (path plus straight gap) to one of its cells
+  // within `reach` cells of it, among those not blacklisted and at least min_distance_m from the
+  // robot, with that frontier cell and the way's length; none where there is no such cell.
   struct Choice {
     OdometryPoint target;
     Vec2 frontier_cell;
+    double distance_m = 0.0;
+    double gain_m2 = 0.0;  // the open unknown area it shows (0: chosen as the nearest)
   };
-  std::optional<Choice> nearest_frontier(const OccupancyGrid& grid, const std::vector<Frontier>& frontiers,
-                                       const Vec2& robot, int reach) const {
+  std::vector<std::optional<Choice>> approaches(const OccupancyGrid& grid, const std::vector<Frontier>& frontiers,
+                                                const Vec2& robot, int reach) const {
+    std::vector<std::optional<Choice>> ways(frontiers.size());
     const std::vector<std::uint8_t> traversable = traversable_cells(grid, robot_radius_, false);
     const std::optional<GridCell> start = nearest_traversable(grid, traversable, robot);
-    if (!start) return std::nullopt;
+    if (!start) return ways;
     const std::vector<double> distance = path_distances(grid, traversable, *start);
 
     // A frontier cell is often too close to a wall for the robot's centre: it counts as reached
     // from any reachable cell within two cells of it (`reach`: 2), or, when none is, as near as
     // the robot can get.
-    double best = std::numeric_limits<double>::infinity();
-    std::optional<Choice> best_choice;
-    for (const Frontier& f : frontiers) {
-      for (const GridCell& c : f.cells) {
+    for (std::size_t k = 0; k < frontiers.size(); ++k) {
+      double best = std::numeric_limits<double>::infinity();
+      for (const GridCell& c : frontiers[k].cells) {
         if (blacklisted(OdometryPoint(grid.center_of(c)))) continue;  // nor approached from elsewhere
         for (int dy = -reach; dy <= reach; ++dy) {
           for (int dx = -reach; dx <= reach; ++dx) {
@@ -205,12 +219,48 @@ class FrontierModel final : public CognitiveModel {
             // there is where the robot already is, and would count as reached at once
             if (blacklisted(p) || (p - robot).norm() < min_distance_) continue;
             best = d;
-            best_choice = Choice{p, grid.center_of(c)};
+            ways[k] = Choice{p, grid.center_of(c), d, 0.0};
           }
         }
       }
     }
-    return best_choice;
+    return ways;
+  }
+
+  // The nearest of the ways (ties: the first frontier).
+  static std::optional<Choice> nearest(const std::vector<std::optional<Choice>>& ways) {
+    std::optional<Choice> best;
+    for (const std::optional<Choice>& w : ways) {
+      if (w && (!best || w->distance_m < best->distance_m)) best = w;
+    }
+    return best;
+  }
+
+  // The frontier that shows the most open unknown area per metre: the area within sensor_range_m
+  // of the frontier cell its way leads to, over the way's length plus sensor_range_m. Only a
+  // frontier behind which lies open unknown space the robot could stand in (a disc of its
+  // radius) counts; none: no such frontier in reach.
+  std::optional<Choice> most_informative(const OccupancyGrid& grid, const std::vector<Frontier>& frontiers,
+                                         const std::vector<std::optional<Choice>>& ways) const {
+    const double cell_m2 = grid.resolution() * grid.resolution();
+    const double min_gain_m2 = std::max(kPi * robot_radius_ * robot_radius_, cell_m2);
+    const auto most = static_cast<std::size_t>(std::ceil(kPi * sensor_range_m_ * sensor_range_m_ / cell_m2));
+    std::vector<std::uint8_t> marks;
+    std::optional<Choice> best;
+    double best_rate = 0.0;
+    for (std::size_t k = 0; k < frontiers.size(); ++k) {
+      if (!ways[k]) continue;
+      const double gain =
+          open_unknown_cells(grid, frontiers[k].cells, most, marks, ways[k]->frontier_cell, sensor_range_m_) * cell_m2;
+      if (gain < min_gain_m2) continue;
+      const double rate = gain / (ways[k]->distance_m + sensor_range_m_);
+      if (rate > best_rate) {
+        best_rate = rate;
+        best = ways[k];
+        best->gain_m2 = gain;
+      }
+    }
+    return best;
   }
 
   static std::size_t index(const OccupancyGrid& grid, GridCell c) {
@@ -249,6 +299,7 @@ class FrontierModel final : public CognitiveModel {
   cranium::TimeMs blacklist_ms_;
   int forget_cells_;
   double approach_m_;
+  double sensor_range_m_;  // the sonar's mapping range (OccupancyMapperConfig::max_mapping_range_m)
   cranium::TimeMs next_plan_ms_ = 0;
   std::optional<OdometryPoint> target_;
   std::optional<Vec2> target_frontier_;  // a fallback target's frontier cell
@@ -258,6 +309,6 @@ class FrontierModel final : public CognitiveModel {
 }  // namespace
 
 const RegisterModel<FrontierModel> registered{
-    "frontier", "not a consciousness model: classical nearest-frontier exploration (Yamauchi 1997)"};
+    "frontier", "not a consciousness model: classical frontier exploration (Yamauchi 1997), weighed by information gain"};
 
 }  // namespace cera::frontier_model

@@ -3,6 +3,7 @@
 // style evidence from sonar cones), plus the grid searches that planners and models share.
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -131,5 +132,14 @@ struct Frontier {
   Vec2 centroid{0, 0};
 };
 std::vector<Frontier> find_frontiers(const OccupancyGrid& grid, std::size_t min_cells);
+
+// The open unknown space behind a frontier, in cells: unknown cells with no occupied cell among
+// their 8 neighbours (unknown cells against a wall are the slivers oblique sonar views leave
+// along it; driving to them shows nothing new), flooded 4-connected from the frontier cells'
+// neighbours, up to max_cells, and only through cells within radius_m of `around` when radius_m
+// is finite. `marks` is scratch: grid-sized zeros (an empty one is sized), left as it was found.
+std::size_t open_unknown_cells(const OccupancyGrid& grid, const std::vector<GridCell>& frontier, std::size_t max_cells,
+                               std::vector<std::uint8_t>& marks, Vec2 around = {0, 0},
+                               double radius_m = std::numeric_limits<double>::infinity());
 
 }  // namespace cera

@@ -19,7 +19,7 @@ TEST(FrontierModel, PointsAttentionAtTheNearestReachableFrontier) {
   // the corridor's east end (x = 4) is 2.5 m away, its west end 5.5 m
   EXPECT_GT(out.attention->target.x(), 3.5);
   EXPECT_LT(std::abs(out.attention->target.y()), 0.5);
-  EXPECT_EQ(out.attention->reason, "nearest_frontier");
+  EXPECT_EQ(out.attention->reason, "informative_frontier");  // open unknown space lies behind both ends
 
   // from the other side of the corridor the west end is the nearer one
   std::unique_ptr<CognitiveModel> other = make_model("frontier");
@@ -239,7 +239,49 @@ TEST(FrontierModel, HoldsItsTargetUntilTheReplanPeriod) {
   EXPECT_FALSE(model->step(in).attention);  // same target, nothing new to say
 }
 
+// The corridor of corridor_map with its east end walled off 0.3 m past its end: what is left of
+// the unknown there is a pocket against walls, as sonar leaves along them, and shows nothing new.
+std::shared_ptr<const MapPercept> pocket_corridor_map(Pose2 robot) {
+  auto grid = std::make_shared<OccupancyGrid>(*corridor_map(robot)->grid);
+  for (int iy = 0; iy < 100; ++iy) {
+    for (int ix = 0; ix < 100; ++ix) {
+      const Vec2 c = grid->center_of({ix, iy});
+      if (c.x() <= 4.0 || c.x() > 4.5 || std::abs(c.y()) > 0.7) continue;
+      if (c.x() > 4.3 || std::abs(c.y()) > 0.5) grid->add_evidence({ix, iy}, 3.0f);
+    }
+  }
+  auto map = std::make_shared<MapPercept>();
+  map->grid = grid;
+  map->robot = robot;
+  map->known_free_m2 = grid->known_free_area_m2();
+  return map;
+}
+
+// The nearest frontier (the east end, 2.5 m) opens onto a pocket; the west end (5.5 m) onto open
+// unknown space: the baseline goes west, for the unknown area it will see per metre driven.
+TEST(FrontierModel, PrefersTheFrontierThatShowsMoreUnknownSpacePerMetre) {
+  const Pose2 robot{1.5, 0.0, 0.0};
+  std::unique_ptr<CognitiveModel> model = make_model("frontier");
+  CoreInput in = input_at(0, robot);
+  in.map = pocket_corridor_map(robot);
+  ASSERT_EQ(find_frontiers(*in.map->grid, 4).size(), 2u);  // both ends are frontiers
+  const CoreCommands out = model->step(in);
+  ASSERT_TRUE(out.attention);
+  EXPECT_LT(out.attention->target.x(), -3.5);
+  EXPECT_EQ(out.attention->reason, "informative_frontier");
+
+  // with the west end blacklisted, the pocket is still somewhere to go: the nearest frontier
+  CoreInput later = input_at(200, robot);
+  later.map = in.map;
+  later.goal_reports.push_back(failed_goal(10, out.attention->target));
+  const CoreCommands second = model->step(later);
+  ASSERT_TRUE(second.attention);
+  EXPECT_GT(second.attention->target.x(), 3.5);
+  EXPECT_EQ(second.attention->reason, "nearest_frontier");
+}
+
 TEST(FrontierModel, RejectsBadParameters) {
+  EXPECT_THROW(make_model("frontier", {{"sensor_range_m", 0.0}}), std::invalid_argument);
   EXPECT_THROW(make_model("frontier", {{"reached_m", 0.0}}), std::invalid_argument);
   EXPECT_THROW(make_model("frontier", {{"replan_period_s", -1.0}}), std::invalid_argument);
   EXPECT_THROW(make_model("frontier", {{"blacklist_s", 0.0}}), std::invalid_argument);
