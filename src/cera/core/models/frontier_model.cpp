@@ -75,7 +75,8 @@ class FrontierModel final : public CognitiveModel {
       if (held) return out;
     }
     const Vec2 robot = in.pose.position();
-    std::vector<std::optional<Choice>> ways = approaches(grid, frontiers, robot, 2);
+    const std::vector<double> distance = path_distances_from(grid, robot);  // once a step: every approach uses it
+    std::vector<std::optional<Choice>> ways = approaches(grid, frontiers, distance, robot, 2);
     std::optional<Choice> next = most_informative(grid, frontiers, ways);
     if (!next) next = nearest(ways);
     bool fallback = false;
@@ -83,8 +84,8 @@ class FrontierModel final : public CognitiveModel {
       // No opening of min_frontier_cells within reach: a doorway the sonar smeared shows as a
       // few frontier cells, or lies beyond a gap the robot cannot pass yet. Go to the nearest
       // frontier of any size, reached from as near as the map allows (approach_m).
-      next = nearest(approaches(grid, any, robot, 2));
-      if (!next) next = nearest(approaches(grid, any, robot, approach_cells(grid)));
+      next = nearest(approaches(grid, any, distance, robot, 2));
+      if (!next) next = nearest(approaches(grid, any, distance, robot, approach_cells(grid)));
       fallback = true;
     }
     if (!next) return out;
@@ -193,13 +194,12 @@ class FrontierModel final : public CognitiveModel {
     double distance_m = 0.0;
     double gain_m2 = 0.0;  // the open unknown area it shows (0: chosen as the nearest)
   };
+  // `distance`: path_distances_from(grid, robot).
   std::vector<std::optional<Choice>> approaches(const OccupancyGrid& grid, const std::vector<Frontier>& frontiers,
-                                                const Vec2& robot, int reach) const {
+                                                const std::vector<double>& distance, const Vec2& robot,
+                                                int reach) const {
     std::vector<std::optional<Choice>> ways(frontiers.size());
-    const std::vector<std::uint8_t> traversable = traversable_cells(grid, robot_radius_, false);
-    const std::optional<GridCell> start = nearest_traversable(grid, traversable, robot);
-    if (!start) return ways;
-    const std::vector<double> distance = path_distances(grid, traversable, *start);
+    if (distance.empty()) return ways;
 
     // A frontier cell is often too close to a wall for the robot's centre: it counts as reached
     // from any reachable cell within two cells of it (`reach`: 2), or, when none is, as near as
@@ -225,6 +225,15 @@ class FrontierModel final : public CognitiveModel {
       }
     }
     return ways;
+  }
+
+  // Path distance from the robot's nearest traversable cell to every cell; empty when the robot
+  // stands on no traversable cell and none is near.
+  std::vector<double> path_distances_from(const OccupancyGrid& grid, const Vec2& robot) const {
+    const std::vector<std::uint8_t> traversable = traversable_cells(grid, robot_radius_, false);
+    const std::optional<GridCell> start = nearest_traversable(grid, traversable, robot);
+    if (!start) return {};
+    return path_distances(grid, traversable, *start);
   }
 
   // The nearest of the ways (ties: the first frontier).
