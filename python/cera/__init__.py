@@ -7,7 +7,7 @@
     e.coverage            # pandas DataFrame: time_s, coverage
     next(e.trace())       # the trace's first line as a dict
     s = cera.load_sweep("results/sweep-sonar_noise")
-    s.summary, s.aggregate  # pandas DataFrames of summary.csv and aggregate.csv
+    s.summary, s.aggregate, s.paired  # pandas DataFrames of summary.csv, aggregate.csv, paired.csv
 
 Settings are the scenario's parameter paths (`cera run --help` lists them), with the values a
 scenario file would hold. An episode runs in this process, as `cera run` runs it, and writes the
@@ -278,12 +278,15 @@ def load(out_dir):
 
 @dataclass(frozen=True)
 class Sweep:
-    """A sweep's or a comparison's folder read back: summary.csv (one row per episode) and
-    aggregate.csv (one row per condition: each metric's n, mean, sd and 95% interval)."""
+    """A sweep's or a comparison's folder read back: summary.csv (one row per episode),
+    aggregate.csv (one row per condition: each metric's n, mean, sd and 95% interval) and
+    paired.csv (one row per condition off the first value of the first varied parameter: each
+    metric's difference from that reference condition, seed by seed, with its 95% interval)."""
 
     out_dir: pathlib.Path
     summary: object  # pandas.DataFrame
     aggregate: object  # pandas.DataFrame
+    paired: object  # pandas.DataFrame
 
 
 def load_sweep(out_dir):
@@ -292,7 +295,7 @@ def load_sweep(out_dir):
 
     folder = _folder(out_dir)
     tables = {}
-    for name in ("summary", "aggregate"):
+    for name in ("summary", "aggregate", "paired"):
         table = folder / f"{name}.csv"
         if not table.is_file():
             raise FileNotFoundError(f"{table}: missing (the sweep did not finish, or this is not a sweep folder)")

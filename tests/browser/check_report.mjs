@@ -7,7 +7,7 @@ import { execFileSync } from "node:child_process";
 import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import path from "node:path";
-import { pathToFileURL } from "node:url";
+import { fileURLToPath, pathToFileURL } from "node:url";
 import puppeteer from "puppeteer-core";
 
 const [cera, episode, noVideoEpisode, sweep, screenshot] = process.argv.slice(2);
@@ -232,7 +232,8 @@ try {
         check(row.message.length > 0, `episode ${folders[i].folder} (${row.status}) has no message`);
       }
       if (!row.link) continue;
-      const episodePage = await open(new URL(row.link).pathname);
+      // the link is a file URL (percent-encoded: folders hold "="); open() takes a path
+      const episodePage = await open(fileURLToPath(row.link));
       const title = await episodePage.page.$eval("#status", (e) => e.textContent);
       check(title === row.status, `the linked report of ${folders[i].folder} shows status ${title}`);
       check(episodePage.problems.length === 0, `the report of ${folders[i].folder}: ` + episodePage.problems.join("; "));
@@ -241,7 +242,14 @@ try {
     }
     const failed = rows.filter((r) => r.failed).length;
     console.log(`sweep report: ${rows.length} episodes, ${opened} linked reports opened, ${failed} marked failed`);
-    check(failed > 0, "the sweep report marks no failed episode (the test sweep has one)");
+    check(failed > 0, "the sweep report marks no failed episode (the test sweep has two)");
+    // frontier minus null over the seeds both completed (1 and 3), coverage with a number
+    const paired = await page.$$eval("#paired tbody tr", (trs) => trs.map((tr) => [...tr.querySelectorAll("td")].map((td) => td.textContent)));
+    check(paired.length === 1 && paired[0][0] === "frontier" && paired[0][1] === "2 with null",
+          `the paired table reads ${JSON.stringify(paired)} (expected one row: frontier, 2 with null)`);
+    const pairedHead = await page.$$eval("#paired thead th", (ths) => ths.map((th) => th.textContent));
+    const coverageCell = paired.length ? paired[0][pairedHead.indexOf("coverage_final")] : "";
+    check(/^-?[0-9.e+-]+ \[/.test(coverageCell), `the paired coverage cell reads "${coverageCell}" (expected a mean and interval)`);
     // sortable: a click on the seed column orders the rows by seed, descending on a second click
     // the seed is the row's first number cell
     const seeds = async () => page.$$eval("#episodes tbody tr", (trs) => trs.map((tr) => Number(tr.querySelector("td.num").dataset.sort)));

@@ -5,7 +5,8 @@
 #   - a 201 s episode of the default scenario with its video, so that the page can be set to
 #     t = 200 s (320x240 at 10 frames per second: rendering is most of an episode's cost);
 #   - the reflex scenario for 6 s with --no-video;
-#   - a sweep of three 1 s episodes, one of them crashed (the test hook CERA_TEST_CRASH_SEED).
+#   - a sweep of two models x three seeds of 1 s episodes, seed 2's crashed (the test hook
+#     CERA_TEST_CRASH_SEED), so that its paired table has one row of two pairs.
 # The screenshot at t = 200 s goes to WORK_DIR/report.png (docs/report.png is one of them).
 set -euo pipefail
 cera="$1"
@@ -30,14 +31,14 @@ cat > "$work/short.xml" <<XML
 <scenario name="short"><world mjcf="$root/models/mjcf/worlds/office.xml"/><run duration_s="1"/><video enabled="false"/></scenario>
 XML
 cat > "$work/sweep.xml" <<XML
-<sweep name="browser"><scenario file="short.xml"/><seeds values="1-3"/></sweep>
+<sweep name="browser"><scenario file="short.xml"/><seeds values="1-3"/><vary path="model.name" values="null, frontier"/></sweep>
 XML
 set +e
 CERA_TEST_CRASH_SEED=2 "$cera" sweep "$work/sweep.xml" -j 2 --out "$work/sweep" > "$work/sweep.out" 2>&1
 code=$?
 set -e
-if [[ $code -ne 3 ]]; then  # 3: an episode failed (the crashed one)
-  echo "run_browser_check: the test sweep exited $code (expected 3: one crashed episode):" >&2
+if [[ $code -ne 3 ]]; then  # 3: an episode failed (the crashed ones)
+  echo "run_browser_check: the test sweep exited $code (expected 3: crashed episodes):" >&2
   cat "$work/sweep.out" >&2
   exit 1
 fi

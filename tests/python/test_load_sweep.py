@@ -1,4 +1,4 @@
-"""cera.load_sweep (python/cera/__init__.py): a sweep's tables, written by `cera sweep`, as
+"""cera.load_sweep (python/cera/__init__.py): a sweep's tables (summary, aggregate, paired), written by `cera sweep`, as
 pandas DataFrames that agree with the episodes' own folders."""
 
 import os
@@ -36,6 +36,11 @@ def test_load_sweep_reads_the_summary_and_the_aggregate(tmp_path):
         assert row["coverage_final"] == pytest.approx(episode.metrics["coverage_final"])
     assert sorted(s.aggregate["model.name"]) == ["frontier", "null"]
     assert list(s.aggregate["episodes"]) == [2, 2]
+    # frontier against null (the first model), seed by seed
+    assert list(s.paired["model.name"]) == ["frontier"] and list(s.paired["reference"]) == ["null"]
+    assert list(s.paired["pairs"]) == [2]
+    by_seed = s.summary.pivot(index="seed", columns="model.name", values="path_length_m")
+    assert s.paired["path_length_m_diff_mean"][0] == pytest.approx((by_seed["frontier"] - by_seed["null"]).mean())
 
 
 def test_load_sweep_refuses_what_is_no_finished_sweep(tmp_path):

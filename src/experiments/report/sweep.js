@@ -25,26 +25,42 @@ function metricOrder() {
   return order.filter((i) => !D.columns[i].wall_clock).concat(order.filter((i) => D.columns[i].wall_clock));
 }
 
-function aggregateTable() {
-  const table = document.getElementById("aggregate");
+// "mean [low, high]", "(n=K)" when only K of `count` have the metric, "n/a" without one
+function statisticText([n, mean, , lo, hi], count) {
+  if (n === 0) return "n/a";
+  return formatG(mean, 3) + (lo !== null ? " [" + formatG(lo, 3) + ", " + formatG(hi, 3) + "]" : "") + (n < count ? " (n=" + n + ")" : "");
+}
+
+// One row per entry: its values, a count column, then each metric's statistics.
+function statisticsTable(id, entries, countName, count) {
+  const table = document.getElementById(id);
   const columns = metricOrder();
   const head = el("tr", {}, el("th", { text: D.varied.length ? D.varied.join(", ") : "condition" }),
-                  el("th", { text: "complete" }), ...columns.map((i) => el("th", { text: D.columns[i].name })));
+                  el("th", { text: countName }), ...columns.map((i) => el("th", { text: D.columns[i].name })));
   table.append(el("thead", {}, head));
   const body = el("tbody");
-  for (const c of D.conditions) {
-    const row = el("tr", {}, cell(c.values.length ? c.values.join(", ") : c.label, c.values.join(",")),
-                   cell(c.complete + "/" + c.episodes, c.complete, "num"));
+  for (const e of entries) {
+    const [text, value] = count(e);
+    const row = el("tr", {}, cell(e.values.length ? e.values.join(", ") : e.label, e.values.join(",")), cell(text, value, "num"));
     for (const i of columns) {
-      const [n, mean, , lo, hi] = c.metrics[i];
-      const text = n === 0 ? "n/a" : formatG(mean, 3) + (lo !== null ? " [" + formatG(lo, 3) + ", " + formatG(hi, 3) + "]" : "") +
-                   (n < c.complete ? " (n=" + n + ")" : "");
-      row.append(cell(text, n === 0 ? null : mean, "num"));
+      row.append(cell(statisticText(e.metrics[i], value), e.metrics[i][0] === 0 ? null : e.metrics[i][1], "num"));
     }
     body.append(row);
   }
   table.append(body);
   makeSortable(table);
+}
+
+function aggregateTable() {
+  statisticsTable("aggregate", D.conditions, "complete", (c) => [c.complete + "/" + c.episodes, c.complete]);
+}
+
+function pairedTable() {
+  if (!D.paired.length) {
+    document.getElementById("paired-card").hidden = true;
+    return;
+  }
+  statisticsTable("paired", D.paired, "pairs", (p) => [p.pairs + " with " + p.reference.join(", "), p.pairs]);
 }
 
 function episodesTable() {
@@ -76,6 +92,7 @@ function plots() {
 
 header();
 aggregateTable();
+pairedTable();
 episodesTable();
 plots();
 document.documentElement.dataset.ready = "true";

@@ -85,6 +85,20 @@ std::string comparison_table(const std::filesystem::path& sweep_dir) {
     for (std::size_t i : columns) md += " " + cell(c.metrics[i], c.complete.size()) + " |";
     md += "\n";
   }
+  // each model against the first, seed by seed (paired.csv): the seeds' spread cancels out
+  const std::vector<detail::PairedComparison> paired = detail::paired_comparisons(r);
+  if (paired.empty()) return md;
+  md += "\nDifference from " + r.conditions[paired.front().reference].values[0] +
+        ", seed by seed (same start pose and noise): mean [95% CI]\n\n| " + condition_header + " | pairs |";
+  for (std::size_t i : columns) md += " " + std::string(detail::metric_columns()[i].name) + " |";
+  md += "\n" + rule + "\n";
+  for (const detail::PairedComparison& p : paired) {
+    std::string values;
+    for (const std::string& v : r.conditions[p.condition].values) values += (values.empty() ? "" : ", ") + v;
+    md += "| " + values + " | " + std::to_string(p.pairs) + " |";
+    for (std::size_t i : columns) md += " " + cell(p.differences[i], p.pairs) + " |";
+    md += "\n";
+  }
   return md;
 }
 

@@ -1,4 +1,4 @@
-// A sweep folder's summary: summary.csv, aggregate.csv, the plots and report.html, from the
+// A sweep folder's summary: summary.csv, aggregate.csv, paired.csv, the plots and report.html, from the
 // episodes' folders (of every shard that wrote into it). The same code ends an unsharded sweep, so that a merged
 // sharded run and an unsharded one give the same files.
 #include "experiments/output_files.hpp"
@@ -14,6 +14,7 @@ namespace detail {
 ReportFile write_results(const SweepResults& results, const std::filesystem::path& dir) {
   write_file_atomically(dir / "summary.csv", summary_csv(results));
   write_file_atomically(dir / "aggregate.csv", aggregate_csv(results));
+  write_file_atomically(dir / "paired.csv", paired_csv(results));
   return write_sweep_report_file(results, dir, write_sweep_plots(results, dir));
 }
 

@@ -14,6 +14,15 @@ using nlohmann::json;
 
 json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(); }
 
+// [n, mean, sd, ci_low, ci_high], as aggregate.csv and paired.csv have them
+json statistics_array(const std::vector<MetricStatistics>& metrics) {
+  json array = json::array();
+  for (const MetricStatistics& s : metrics) {
+    array.push_back({s.n, s.n ? json(s.mean) : json(), optional_number(s.sd), optional_number(s.ci_low), optional_number(s.ci_high)});
+  }
+  return array;
+}
+
 }  // namespace
 
 json sweep_report_data(const SweepResults& r, const std::filesystem::path& dir, const std::vector<std::filesystem::path>& plots) {
@@ -46,15 +55,18 @@ json sweep_report_data(const SweepResults& r, const std::filesystem::path& dir, 
   }
   data["conditions"] = json::array();
   for (const ConditionAggregate& c : r.conditions) {
-    json metrics = json::array();
-    for (const MetricStatistics& s : c.metrics) {
-      metrics.push_back({s.n, s.n ? json(s.mean) : json(), optional_number(s.sd), optional_number(s.ci_low), optional_number(s.ci_high)});
-    }
     data["conditions"].push_back({{"label", condition_label(r.sweep, c.values)},
                                   {"values", c.values},
                                   {"episodes", c.episodes},
                                   {"complete", c.complete.size()},
-                                  {"metrics", std::move(metrics)}});
+                                  {"metrics", statistics_array(c.metrics)}});
+  }
+  data["paired"] = json::array();
+  for (const PairedComparison& p : paired_comparisons(r)) {
+    data["paired"].push_back({{"values", r.conditions[p.condition].values},
+                              {"reference", r.conditions[p.reference].values},
+                              {"pairs", p.pairs},
+                              {"metrics", statistics_array(p.differences)}});
   }
   data["plots"] = json::array();
   for (const std::filesystem::path& p : plots) data["plots"].push_back(p.filename().string());

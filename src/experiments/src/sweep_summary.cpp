@@ -1,6 +1,7 @@
 #include "sweep_summary.hpp"
 
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "scenario_values.hpp"
@@ -21,6 +22,16 @@ std::string number_field(const std::optional<double>& v) { return v ? format_num
 void add_row(std::string& csv, const std::vector<std::string>& fields) {
   for (std::size_t i = 0; i < fields.size(); ++i) csv += (i ? "," : "") + csv_field(fields[i]);
   csv += "\n";
+}
+
+constexpr const char* kStatisticSuffixes[] = {"_n", "_mean", "_sd", "_ci95_low", "_ci95_high"};
+
+void add_statistics(std::vector<std::string>& row, const MetricStatistics& s) {
+  row.push_back(std::to_string(s.n));
+  row.push_back(s.n ? format_number(s.mean) : "");
+  row.push_back(number_field(s.sd));
+  row.push_back(number_field(s.ci_low));
+  row.push_back(number_field(s.ci_high));
 }
 
 }  // namespace
@@ -83,7 +94,7 @@ std::string aggregate_csv(const SweepResults& r) {
   header.emplace_back("episodes");
   header.emplace_back("complete");
   for (const MetricColumn& column : metric_columns()) {
-    for (const char* suffix : {"_n", "_mean", "_sd", "_ci95_low", "_ci95_high"}) header.push_back(column.name + std::string(suffix));
+    for (const char* suffix : kStatisticSuffixes) header.push_back(column.name + std::string(suffix));
   }
   std::string csv;
   add_row(csv, header);
@@ -91,12 +102,64 @@ std::string aggregate_csv(const SweepResults& r) {
     std::vector<std::string> row = c.values;
     row.push_back(std::to_string(c.episodes));
     row.push_back(std::to_string(c.complete.size()));
-    for (const MetricStatistics& s : c.metrics) {
-      row.push_back(std::to_string(s.n));
-      row.push_back(s.n ? format_number(s.mean) : "");
-      row.push_back(number_field(s.sd));
-      row.push_back(number_field(s.ci_low));
-      row.push_back(number_field(s.ci_high));
+    for (const MetricStatistics& s : c.metrics) add_statistics(row, s);
+    add_row(csv, row);
+  }
+  return csv;
+}
+
+std::vector<PairedComparison> paired_comparisons(const SweepResults& r) {
+  std::vector<PairedComparison> comparisons;
+  if (r.sweep.varied.empty()) return comparisons;
+  const std::string& reference_value = r.sweep.varied[0].values.front();
+  // the complete episodes of each condition by seed
+  std::vector<std::map<std::uint64_t, const EpisodeRecord*>> by_seed(r.conditions.size());
+  for (std::size_t i = 0; i < r.episodes.size(); ++i) {
+    if (is_complete_status(r.records[i].status)) by_seed[r.episodes[i].condition][r.episodes[i].seed] = &r.records[i];
+  }
+  for (std::size_t c = 0; c < r.conditions.size(); ++c) {
+    const std::vector<std::string>& values = r.conditions[c].values;
+    if (values[0] == reference_value) continue;
+    std::vector<std::string> wanted = values;
+    wanted[0] = reference_value;
+    std::size_t reference = 0;
+    while (reference < r.conditions.size() && r.conditions[reference].values != wanted) ++reference;
+    if (reference == r.conditions.size()) continue;  // a grid always has it; kept safe for hand-made folders
+    PairedComparison comparison{c, reference, 0, {}};
+    for (const auto& [seed, record] : by_seed[c]) comparison.pairs += by_seed[reference].contains(seed);
+    for (const MetricColumn& column : metric_columns()) {
+      std::vector<double> differences;
+      for (const auto& [seed, record] : by_seed[c]) {
+        const auto match = by_seed[reference].find(seed);
+        if (match == by_seed[reference].end()) continue;
+        const std::optional<double> v = column_value(record->metrics, column);
+        const std::optional<double> base = column_value(match->second->metrics, column);
+        if (v && base) differences.push_back(*v - *base);
+      }
+      comparison.differences.push_back(describe(differences));
+    }
+    comparisons.push_back(std::move(comparison));
+  }
+  return comparisons;
+}
+
+std::string paired_csv(const SweepResults& r) {
+  std::vector<std::string> header;
+  for (const SweepParameter& p : r.sweep.varied) header.push_back(p.path);
+  header.emplace_back("reference");
+  header.emplace_back("pairs");
+  for (const MetricColumn& column : metric_columns()) {
+    if (column.wall_clock) continue;
+    for (const char* suffix : kStatisticSuffixes) header.push_back(column.name + std::string("_diff") + suffix);
+  }
+  std::string csv;
+  add_row(csv, header);
+  for (const PairedComparison& p : paired_comparisons(r)) {
+    std::vector<std::string> row = r.conditions[p.condition].values;
+    row.push_back(r.conditions[p.reference].values[0]);
+    row.push_back(std::to_string(p.pairs));
+    for (std::size_t m = 0; m < metric_columns().size(); ++m) {
+      if (!metric_columns()[m].wall_clock) add_statistics(row, p.differences[m]);
     }
     add_row(csv, row);
   }

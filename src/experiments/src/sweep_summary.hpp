@@ -1,6 +1,7 @@
 #pragma once
 // A sweep folder's results: every episode's record, the statistics per condition, and their
-// CSV files (summary.csv: one row per episode; aggregate.csv: one row per condition).
+// CSV files (summary.csv: one row per episode; aggregate.csv: one row per condition; paired.csv:
+// each condition's paired differences from its reference condition).
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -33,6 +34,21 @@ ReportFile write_results(const SweepResults& results, const std::filesystem::pat
 
 std::string summary_csv(const SweepResults& results);
 std::string aggregate_csv(const SweepResults& results);
+
+// A condition against its reference, episode by episode. The reference has the first value of
+// the first varied parameter (the healthy sensor in a fault sweep, the first model in a
+// comparison) and the same values of the others; two episodes pair when they share the seed,
+// and so the start pose, the world and the noise streams. A paired difference is the honest
+// test of "the fault raised coverage": seed to seed variation cancels out of it.
+struct PairedComparison {
+  std::size_t condition = 0;
+  std::size_t reference = 0;
+  std::size_t pairs = 0;                       // seeds complete in both
+  std::vector<MetricStatistics> differences;   // condition minus reference; one per metric_columns()
+};
+std::vector<PairedComparison> paired_comparisons(const SweepResults& results);
+// paired.csv: one row per condition off the reference (wall-clock metrics left out).
+std::string paired_csv(const SweepResults& results);
 
 // "noise.sonar.range_sd_m=0.02, model.name=null" for a condition (worlds by their stem);
 // "all episodes" without varied parameters.

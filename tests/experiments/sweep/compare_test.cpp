@@ -61,6 +61,27 @@ TEST(Compare, TheTableHasARowPerModelWithMeansAndConfidenceIntervals) {
             std::string::npos)
       << table;
   EXPECT_NE(table.find("\n| frontier | 2/2 | 0.6 [0.6, 0.6] |"), std::string::npos) << table;
+  // paired with null by seed: +0.5 and +0.3, mean 0.4, sd 0.1414: [-0.871, 1.67]
+  const std::size_t paired = table.find("\nDifference from null, seed by seed");
+  ASSERT_NE(paired, std::string::npos) << table;
+  EXPECT_NE(table.find("\n| frontier | 2 | 0.4 [-0.871, 1.67] | n/a | n/a | 0 [0, 0] |", paired), std::string::npos) << table;
+  EXPECT_EQ(table.find("\n| null | 2 |", paired), std::string::npos) << table;  // the reference has no row
+}
+
+TEST(Compare, OneModelHasNoPairedTable) {
+  testing::TempDir dir;
+  Sweep s;
+  s.name = "compare-short";
+  s.scenario = "/nowhere/short.xml";
+  s.seeds = {1};
+  s.varied = {{"model.name", {"null"}, "--models"}};
+  testing::write_file(dir / "sweep.xml", to_xml(s));
+  const SweepEpisode e = expand_grid(s).front();
+  std::filesystem::create_directories(dir / e.folder);
+  testing::write_file(dir / e.folder / "metrics.json", nlohmann::json{{"status", "completed"}, {"coverage_final", 0.5}}.dump());
+  const std::string table = comparison_table(dir.path());
+  EXPECT_NE(table.find("\n| null | 1/1 | 0.5 |"), std::string::npos) << table;
+  EXPECT_EQ(table.find("Difference from"), std::string::npos) << table;
 }
 
 }  // namespace

@@ -132,6 +132,85 @@ TEST(SweepMerge, AggregateCountsOnlyCompleteEpisodesPerCondition) {
   EXPECT_EQ(rows[2][column(h, "time_to_coverage_0.5_s_n")], "3");
 }
 
+TEST(SweepMerge, PairedDifferencesSetEachConditionAgainstTheFirstLevelOfTheFirstParameterSeedBySeed) {
+  testing::TempDir dir;
+  Sweep s;
+  s.name = "fault";
+  s.scenario = "/nowhere/short.xml";
+  s.seeds = {1, 2, 3};
+  s.varied = {{"noise.sonar.dropout_probability", {"0", "0.3"}, ""}, {"model.name", {"null", "curiosity"}, ""}};
+  testing::write_file(dir / "sweep.xml", to_xml(s));
+  const std::vector<SweepEpisode> e = expand_grid(s);
+  ASSERT_EQ(e.size(), 12u);  // conditions (0, null), (0, curiosity), (0.3, null), (0.3, curiosity); seeds inside
+  // seeds differ far more than the fault does: the conditions' intervals overlap, the pairs do not
+  const double healthy_null[] = {0.2, 0.5, 0.8}, healthy_curiosity[] = {0.3, 0.6, 0.9};
+  for (std::size_t k = 0; k < 3; ++k) {
+    write_episode(dir / e[k].folder, "completed", healthy_null[k], 1.0);
+    write_episode(dir / e[3 + k].folder, "completed", healthy_curiosity[k], 1.0);
+    write_episode(dir / e[6 + k].folder, "completed", healthy_null[k] - 0.05 - 0.01 * static_cast<double>(k), 9.0);
+  }
+  write_episode(dir / e[9].folder, "completed", 0.35, 1.0);   // seed 1: +0.05 against 0.3
+  write_episode(dir / e[10].folder, "interrupted", 0.99, 1.0);  // seed 2: not complete, no pair
+  write_episode(dir / e[11].folder, "completed", 0.95, 1.0);  // seed 3: +0.05 against 0.9
+
+  merge_sweep(dir.path());
+  const auto rows = read_csv(dir / "paired.csv");
+  ASSERT_EQ(rows.size(), 3u);  // the two conditions at 0.3; the reference level has no row
+  const std::vector<std::string>& h = rows[0];
+  EXPECT_EQ(h[0], "noise.sonar.dropout_probability");
+  EXPECT_EQ(h[1], "model.name");
+  EXPECT_EQ(h[2], "reference");
+  EXPECT_EQ(h[3], "pairs");
+  EXPECT_EQ(std::find(h.begin(), h.end(), "wall_time_s_diff_mean"), h.end());  // the machine's, not the episode's
+  EXPECT_EQ(rows[1][0], "0.3");
+  EXPECT_EQ(rows[1][1], "null");
+  EXPECT_EQ(rows[1][2], "0");
+  EXPECT_EQ(rows[1][3], "3");
+  // differences -0.05, -0.06, -0.07: mean -0.06, sd 0.01, t(0.975, 2) = 4.3027
+  EXPECT_NEAR(std::stod(rows[1][column(h, "coverage_final_diff_mean")]), -0.06, 1e-12);
+  EXPECT_NEAR(std::stod(rows[1][column(h, "coverage_final_diff_sd")]), 0.01, 1e-12);
+  EXPECT_NEAR(std::stod(rows[1][column(h, "coverage_final_diff_ci95_high")]), -0.06 + 4.3027 * 0.01 / std::sqrt(3.0), 1e-4);
+  EXPECT_LT(std::stod(rows[1][column(h, "coverage_final_diff_ci95_high")]), 0.0);
+  // a metric pairs only where both episodes have it: 0.5 is reached by seeds 2 and 3 healthy, by
+  // seed 3 alone faulted (0.73); 0.8 by none (these files never have it)
+  EXPECT_EQ(rows[1][column(h, "time_to_coverage_0.5_s_diff_n")], "1");
+  EXPECT_EQ(rows[1][column(h, "time_to_coverage_0.5_s_diff_mean")], "0");
+  EXPECT_EQ(rows[1][column(h, "time_to_coverage_0.8_s_diff_n")], "0");
+  EXPECT_EQ(rows[1][column(h, "time_to_coverage_0.8_s_diff_mean")], "");
+  // curiosity: seed 2's faulted episode was interrupted, so two pairs, each +0.05
+  EXPECT_EQ(rows[2][1], "curiosity");
+  EXPECT_EQ(rows[2][3], "2");
+  EXPECT_NEAR(std::stod(rows[2][column(h, "coverage_final_diff_mean")]), 0.05, 1e-12);
+  EXPECT_NEAR(std::stod(rows[2][column(h, "coverage_final_diff_sd")]), 0.0, 1e-12);
+  EXPECT_EQ(rows[2][column(h, "path_length_m_diff_n")], "2");
+  // the report's paired table holds the same numbers
+  const nlohmann::json d = testing::report_page_data(dir / "report.html");
+  ASSERT_EQ(d["paired"].size(), 2u);
+  std::size_t coverage = 0;
+  while (d["columns"][coverage]["name"] != "coverage_final") ++coverage;
+  for (std::size_t p = 0; p < 2; ++p) {
+    EXPECT_EQ(d["paired"][p]["values"][1], rows[p + 1][1]);
+    EXPECT_EQ(d["paired"][p]["reference"][0], "0");
+    EXPECT_EQ(std::to_string(d["paired"][p]["pairs"].get<int>()), rows[p + 1][3]);
+    const nlohmann::json& m = d["paired"][p]["metrics"][coverage];  // [n, mean, sd, ci_low, ci_high]
+    EXPECT_NEAR(m[1].get<double>(), std::stod(rows[p + 1][column(h, "coverage_final_diff_mean")]), 1e-9);
+  }
+}
+
+TEST(SweepMerge, WithoutVariedParametersPairedHasOnlyItsHeader) {
+  testing::TempDir dir;
+  Sweep s;
+  s.name = "plain";
+  s.scenario = "/nowhere/short.xml";
+  s.seeds = {1, 2};
+  testing::write_file(dir / "sweep.xml", to_xml(s));
+  for (const SweepEpisode& e : expand_grid(s)) write_episode(dir / e.folder, "completed", 0.5, 1.0);
+  merge_sweep(dir.path());
+  const auto rows = read_csv(dir / "paired.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0][0], "reference");
+}
+
 TEST(SweepMerge, WritesTheCoverageAndFinalCoveragePlots) {
   testing::TempDir dir;
   const Sweep s = write_sweep_folder(dir.path());
