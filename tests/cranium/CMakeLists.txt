@@ -4,6 +4,7 @@ find_package(nlohmann_json REQUIRED)
 
 cera_add_gtest(NAME cranium_tests
   SOURCES
+    best_set_test.cpp
     clock_test.cpp
     context_index_test.cpp
     item_store_model_test.cpp
@@ -16,6 +17,8 @@ cera_add_gtest(NAME cranium_tests
     workspace_test.cpp
   LIBS cranium nlohmann_json::nlohmann_json
   LABELS cranium)
+# the unit tests of the engine's own data structures (best_set_test.cpp) include its private headers
+target_include_directories(cranium_tests PRIVATE ${CERA_SOURCE_DIR}/src/cranium/src)
 
 cera_add_gtest(NAME cranium_threaded_tests
   SOURCES

@@ -52,8 +52,9 @@ ItemRef ItemStore::insert(ItemPtr item, std::uint32_t type_index, double base, d
   s.in_type_top = false;
   ++size_;
   if (competes_[type_index]) {
-    top_insert(slot);
-    if (type_tops_kept_) type_top_insert(slot);
+    const BestEntry entry{s.key, s.sequence, slot};
+    top_.insert(entry, in_top());
+    if (type_tops_kept_) type_tops_[type_index].insert(entry, in_type_top());
   }
   sweep_if_needed();
   return {slot, s.generation};
@@ -70,8 +71,8 @@ ItemPtr ItemStore::erase(std::uint32_t slot) {
   if (s.activation_fifo) --activation_fifo_.live;
   if (s.expiry_fifo) --expiry_fifo_.live;
   if (competes_[s.type_index]) {
-    top_erase(slot);
-    if (type_tops_kept_) type_top_erase(slot);
+    top_.erase(slot, in_top());
+    if (type_tops_kept_) type_tops_[s.type_index].erase(slot, in_type_top());
   }
   ++s.generation;  // the heaps' entries for it are stale from now on
   --size_;
@@ -141,113 +142,49 @@ std::optional<std::uint32_t> ItemStore::find_expired(TimeMs now) {
   return slot;
 }
 
-void ItemStore::top_insert(std::uint32_t slot) {
-  StoredItem& s = slots_[slot];
-  const std::size_t outside = competing_ - top_.size();  // before this one
-  ++competing_;
-  if (!top_valid_) return;
-  const Best b{s.key, s.sequence, slot};
-  // it joins when it beats the last, or when the set holds every competing item and has room
-  const bool joins = top_.empty() ? outside == 0 : b < top_.back() || (outside == 0 && top_.size() < kTop);
-  if (!joins) return;
-  top_.insert(std::upper_bound(top_.begin(), top_.end(), b), b);
-  s.in_top = true;
-  if (top_.size() > kTop) {
-    slots_[top_.back().slot].in_top = false;
-    top_.pop_back();
-  }
-}
-
-void ItemStore::top_erase(std::uint32_t slot) {
-  StoredItem& s = slots_[slot];
-  --competing_;
-  if (!s.in_top) return;
-  s.in_top = false;
-  top_.erase(std::find_if(top_.begin(), top_.end(), [&](const Best& b) { return b.slot == slot; }));
-}
-
-void ItemStore::type_top_insert(std::uint32_t slot) {
-  StoredItem& s = slots_[slot];
-  TypeTop& t = type_tops_[s.type_index];
-  const std::size_t outside = t.live - t.best.size();  // before this one
-  ++t.live;
-  if (!t.valid) return;
-  const Best b{s.key, s.sequence, slot};
-  // as top_insert(): it joins when it beats the last, or when the set holds every item of the
-  // type and has room
-  const bool joins = t.best.empty() ? outside == 0
-                                    : b < t.best.back() || (outside == 0 && t.best.size() < type_top_size_);
-  if (!joins) return;
-  t.best.insert(std::upper_bound(t.best.begin(), t.best.end(), b), b);
-  s.in_type_top = true;
-  if (t.best.size() > type_top_size_) {
-    slots_[t.best.back().slot].in_type_top = false;
-    t.best.pop_back();
-  }
-}
-
-void ItemStore::type_top_erase(std::uint32_t slot) {
-  StoredItem& s = slots_[slot];
-  TypeTop& t = type_tops_[s.type_index];
-  --t.live;
-  if (!s.in_type_top) return;
-  s.in_type_top = false;
-  t.best.erase(std::find_if(t.best.begin(), t.best.end(), [&](const Best& b) { return b.slot == slot; }));
-}
-
 void ItemStore::keep_type_tops() {
   type_tops_kept_ = true;
-  for (TypeTop& t : type_tops_) t.live = 0;
+  std::vector<std::size_t> live(type_tops_.size(), 0);
   for (std::uint32_t slot = 0; slot < used_; ++slot) {
     const StoredItem& s = slots_[slot];
-    if (s.item && competes_[s.type_index]) ++type_tops_[s.type_index].live;
+    if (s.item && competes_[s.type_index]) ++live[s.type_index];
   }
+  for (std::size_t i = 0; i < type_tops_.size(); ++i) type_tops_[i].set_live(live[i]);
 }
 
 void ItemStore::rebuild_type_tops(std::size_t k) {
   std::vector<std::uint8_t> rebuild(type_tops_.size(), 0);
   for (std::size_t i = 0; i < type_tops_.size(); ++i) {
-    TypeTop& t = type_tops_[i];
-    if (!competes_[i] || (t.valid && !(t.best.size() < k && t.live > t.best.size()))) continue;
+    if (!competes_[i] || type_tops_[i].answers(k)) continue;
     rebuild[i] = 1;
-    for (const Best& b : t.best) slots_[b.slot].in_type_top = false;
-    t.best.clear();
+    type_tops_[i].begin_rebuild(type_top_size_, in_type_top());
   }
-  // one pass for every set rebuilt, each kept sorted as in scan_best()
-  for (std::uint32_t slot = 0; slot < used_; ++slot) {
-    StoredItem& s = slots_[slot];
-    if (!s.item || !rebuild[s.type_index]) continue;
-    std::vector<Best>& out = type_tops_[s.type_index].best;
-    const Best b{s.key, s.sequence, slot};
-    if (out.size() == type_top_size_ && !(b < out.back())) continue;
-    if (out.size() == type_top_size_) out.pop_back();
-    out.insert(std::upper_bound(out.begin(), out.end(), b), b);
-  }
-  for (std::size_t i = 0; i < type_tops_.size(); ++i) {
-    if (!rebuild[i]) continue;
-    type_tops_[i].valid = true;
-    for (const Best& b : type_tops_[i].best) slots_[b.slot].in_type_top = true;
-  }
-}
-
-void ItemStore::scan_best(std::size_t k, std::vector<Best>& out) const {
-  // k is small, so the best k so far are kept sorted in a short vector that is rarely touched
-  out.clear();
+  // one pass for every set rebuilt
   for (std::uint32_t slot = 0; slot < used_; ++slot) {
     const StoredItem& s = slots_[slot];
-    if (!s.item || !competes_[s.type_index]) continue;
-    const Best b{s.key, s.sequence, slot};
-    if (out.size() == k && !(b < out.back())) continue;
-    if (out.size() == k) out.pop_back();
-    out.insert(std::upper_bound(out.begin(), out.end(), b), b);
+    if (s.item && rebuild[s.type_index]) type_tops_[s.type_index].offer(best_entry(slot));
+  }
+  for (std::size_t i = 0; i < type_tops_.size(); ++i) {
+    if (rebuild[i]) type_tops_[i].end_rebuild(in_type_top());
   }
 }
 
 void ItemStore::rebuild_top() {
-  for (const Best& b : top_) slots_[b.slot].in_top = false;
-  scan_best(kTop, top_);
-  for (const Best& b : top_) slots_[b.slot].in_top = true;
-  top_valid_ = true;
+  top_.begin_rebuild(kTop, in_top());
+  for (std::uint32_t slot = 0; slot < used_; ++slot) {
+    const StoredItem& s = slots_[slot];
+    if (s.item && competes_[s.type_index]) top_.offer(best_entry(slot));
+  }
+  top_.end_rebuild(in_top());
+}
+
+void ItemStore::scan_wide(std::size_t k) {
+  const auto no_flag = [this](std::uint32_t) -> bool& { return wide_flag_; };
+  wide_.begin_rebuild(k, no_flag);
+  for (std::uint32_t slot = 0; slot < used_; ++slot) {
+    const StoredItem& s = slots_[slot];
+    if (s.item && competes_[s.type_index]) wide_.offer(best_entry(slot));
+  }
 }
 
 void ItemStore::keep_type(std::uint32_t type_index) {

@@ -14,11 +14,11 @@
 // entries in blocks with a heap of the blocks (see rekey()).
 //
 // The competition asks each cycle for the highest keys among the competing types. The store
-// keeps the best kTop of them as items come and go (a newcomer enters when it beats the last;
-// one that leaves is taken out), and scans every item only when the set can no longer answer
-// (more left it than remain, or a context command changed every key): at most one scan per
-// competition, as before, and in steady state none. The competition record (each competing
-// type's best few and how many there are) is kept the same way, a set per type.
+// keeps the best kTop of them as items come and go (a BestSet, best_set.hpp), and scans every
+// item only when the set can no longer answer (more left it than remain, or a context command
+// changed every key): at most one scan per competition, and in steady state none. The
+// competition record (each competing type's best few and how many there are) is kept the same
+// way, a BestSet per type.
 #include <algorithm>
 #include <array>
 #include <cstddef>
@@ -27,6 +27,7 @@
 #include <span>
 #include <vector>
 
+#include "best_set.hpp"
 #include "commit_order.hpp"
 #include "cranium/item.hpp"
 #include "ordered_queue.hpp"
@@ -160,14 +161,8 @@ class ItemStore {
     std::make_heap(rekeyed_blocks_.begin(), rekeyed_blocks_.end(), BlockLater{});
     activation_fifo_.clear();
     all_.skip_all(kActivationCursor);
-    for (const Best& b : top_) slots_[b.slot].in_top = false;  // every key has changed
-    top_.clear();
-    top_valid_ = false;
-    for (TypeTop& t : type_tops_) {
-      for (const Best& b : t.best) slots_[b.slot].in_type_top = false;
-      t.best.clear();
-      t.valid = false;
-    }
+    top_.invalidate(in_top());  // every key has changed
+    for (BestSet& t : type_tops_) t.invalidate(in_type_top());
   }
 
   // f(slot) for the k competing items with the highest keys (ties: the oldest first), best
@@ -176,12 +171,13 @@ class ItemStore {
   void best(std::size_t k, F&& f) {
     if (k == 0) return;
     if (k > kTop) {
-      scan_best(k, wide_);
-      for (const Best& b : wide_) f(b.slot);
+      scan_wide(k);
+      for (const BestEntry& b : wide_.best()) f(b.slot);
       return;
     }
-    if (!top_valid_ || (top_.size() < k && competing_ > top_.size())) rebuild_top();
-    for (std::size_t i = 0; i < k && i < top_.size(); ++i) f(top_[i].slot);
+    if (!top_.answers(k)) rebuild_top();
+    const std::span<const BestEntry> best = top_.best();
+    for (std::size_t i = 0; i < k && i < best.size(); ++i) f(best[i].slot);
   }
 
   // f(slot) for the k items of a competing type with the highest keys (ties: the oldest
@@ -195,15 +191,15 @@ class ItemStore {
     if (!type_tops_kept_) keep_type_tops();
     if (k > type_top_size_) {
       type_top_size_ = k;
-      for (TypeTop& t : type_tops_) t.valid = false;
+      for (BestSet& t : type_tops_) t.invalidate(in_type_top());
     }
-    TypeTop& t = type_tops_[type_index];
-    if (!t.valid || (t.best.size() < k && t.live > t.best.size())) rebuild_type_tops(k);
-    for (std::size_t i = 0; i < k && i < t.best.size(); ++i) f(t.best[i].slot);
+    if (!type_tops_[type_index].answers(k)) rebuild_type_tops(k);
+    const std::span<const BestEntry> best = type_tops_[type_index].best();
+    for (std::size_t i = 0; i < k && i < best.size(); ++i) f(best[i].slot);
   }
 
   // How many live items of a competing type there are; only after a best_of_type().
-  std::size_t live_of_type(std::uint32_t type_index) const { return type_tops_[type_index].live; }
+  std::size_t live_of_type(std::uint32_t type_index) const { return type_tops_[type_index].live(); }
 
   template <class F>
   void newest_first(F&& f) const { all_.newest_first(f); }
@@ -294,33 +290,24 @@ class ItemStore {
   void sweep(std::size_t bound);
   std::optional<std::uint32_t> find_expired(TimeMs now);
 
-  // the best competing items
+  // the best competing items; what says whether a slot is in a set
   static constexpr std::size_t kTop = 64;
-  struct Best {
-    double key;
-    std::uint64_t sequence;
-    std::uint32_t slot;
-    bool operator<(const Best& o) const {  // comes first
-      return key > o.key || (key == o.key && sequence < o.sequence);
-    }
-  };
-  void top_insert(std::uint32_t slot);
-  void top_erase(std::uint32_t slot);
-  // the per-type sets: a live count for every type, the best type_top_size_ for competing
-  // types once kept
-  struct TypeTop {
-    std::vector<Best> best;  // while valid: the type's best best.size(), best first
-    std::size_t live = 0;
-    bool valid = false;
-  };
-  void keep_type_tops();  // counts the live items of each competing type; every set invalid
-  void type_top_insert(std::uint32_t slot);
-  void type_top_erase(std::uint32_t slot);
-  // rebuilds every competing type's set that is invalid or has fewer than k of more live
+  auto in_top() {
+    return [this](std::uint32_t slot) -> bool& { return slots_[slot].in_top; };
+  }
+  auto in_type_top() {
+    return [this](std::uint32_t slot) -> bool& { return slots_[slot].in_type_top; };
+  }
+  BestEntry best_entry(std::uint32_t slot) const {
+    const StoredItem& s = slots_[slot];
+    return BestEntry{s.key, s.sequence, slot};
+  }
+  void keep_type_tops();  // counts the live items of each competing type
+  // rebuilds every competing type's set that cannot answer for its best k (one pass)
   void rebuild_type_tops(std::size_t k);
-  // the best k competing items, best first, into `out` (one pass over the slots)
-  void scan_best(std::size_t k, std::vector<Best>& out) const;
   void rebuild_top();
+  // the best k competing items into wide_ (one pass over the slots)
+  void scan_wide(std::size_t k);
   void keep_type(std::uint32_t type_index);
 
   std::vector<StoredItem> slots_;  // made up front, see reserve_for_capacity()
@@ -340,15 +327,12 @@ class ItemStore {
   LazyHeap<Expiring> expiry_heap_;
   TimeMs no_expiry_before_ = 0;  // a lower bound of the live items' expiry times
   const std::vector<bool> competes_;  // by type index
-  std::size_t competing_ = 0;         // live items of competing types
-  // while valid, the best top_.size() competing items (best first): every other one comes
-  // after top_.back()
-  std::vector<Best> top_;
-  bool top_valid_ = false;  // kept only once the competition has asked
-  std::vector<Best> wide_;  // scan_best's answer for k > kTop
-  std::vector<TypeTop> type_tops_;  // by type index
+  BestSet top_;  // of the competing items: valid only once the competition has asked
+  BestSet wide_;  // scan_wide's answer for k > kTop (its slots' flags are not kept)
+  bool wide_flag_ = false;
+  std::vector<BestSet> type_tops_;  // by type index (live counts kept for competing types)
   bool type_tops_kept_ = false;     // from the first best_of_type() on
-  std::size_t type_top_size_ = 8;   // the sets' size: at least the largest k asked for
+  std::size_t type_top_size_ = 8;   // the sets' limit: at least the largest k asked for
 };
 
 }  // namespace cranium::detail
