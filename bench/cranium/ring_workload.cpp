@@ -63,7 +63,7 @@ void Relay::process(ProcessorContext& ctx, std::span<const ItemView> inputs) {
     const Clock::time_point now = timed_ ? Clock::now() : Clock::time_point{};
     if (timed_) latencies_us.push_back(std::chrono::duration<double, std::micro>(now - token.stamp).count());
     const double value = work_ > 0 ? kernel(token.value, work_) : token.value;
-    if (token.hops > 0) ctx.post(out_, std::make_shared<const Token>(token.hops - 1, now, value), {});
+    if (token.hops > 0) ctx.post(out_, ctx.make_payload<Token>(token.hops - 1, now, value), {});
   }
 }
 

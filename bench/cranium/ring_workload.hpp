@@ -4,6 +4,8 @@
 // One token per ring, because tokens sharing a ring catch each other up and travel as one
 // batch, and invocations would count batches; so R is the number of items in flight.
 //
+// A relay posts the next token in the workspace's payload memory (make_payload), as a
+// processor that posts an item per invocation should.
 // A relay either reposts the token at once (trivial: the rows that measure the engine's own
 // cost) or first runs a numeric kernel for a fixed time and posts its result in the token
 // (the parallel workload: what more workers should speed up).

@@ -7,6 +7,7 @@ cera_add_gtest(NAME cranium_tests
     best_set_test.cpp
     clock_test.cpp
     context_index_test.cpp
+    item_pool_test.cpp
     item_store_model_test.cpp
     item_test.cpp
     json_writer_test.cpp
@@ -17,7 +18,8 @@ cera_add_gtest(NAME cranium_tests
     workspace_test.cpp
   LIBS cranium nlohmann_json::nlohmann_json
   LABELS cranium)
-# the unit tests of the engine's own data structures (best_set_test.cpp) include its private headers
+# the unit tests of the engine's own data structures (best_set_test.cpp, item_pool_test.cpp) include
+# its private headers
 target_include_directories(cranium_tests PRIVATE ${CERA_SOURCE_DIR}/src/cranium/src)
 
 cera_add_gtest(NAME cranium_threaded_tests

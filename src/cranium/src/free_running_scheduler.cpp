@@ -15,7 +15,9 @@
 // time; more than one runs at once only while it is at least kParallelInvocationNs, and a
 // drain beyond that number stops at the end of its batch. A batch's time counts for at most
 // kMaxRise times the average (which so rises by 3/8 at most a batch): invocations that have
-// become long raise it within a few batches, one preempted batch does not.
+// become long raise it within a few batches, one preempted batch does not. While the average
+// is short, one batch in kTimedBatches is timed (reading the clock cost as much as a short
+// invocation), and the drain's time slice is judged from the last timed batch.
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
@@ -66,6 +68,8 @@ class FreeRunningScheduler final : public Scheduler {
   static constexpr std::size_t kMaxTake = 8;
   static constexpr double kParallelInvocationNs = 1000.0;
   static constexpr double kMaxRise = 4.0;
+  static constexpr double kTimeEveryBatchNs = kParallelInvocationNs / 2;
+  static constexpr unsigned kTimedBatches = 4;
 
   struct Runnable {
     double activation;
@@ -76,11 +80,10 @@ class FreeRunningScheduler final : public Scheduler {
       return activation > o.activation || (activation == o.activation && order < o.order);
     }
   };
-  // per processor
+  // per processor (what queueing reads and writes, four to a cache line)
   struct QueueState {
     std::uint32_t ticket = 0;  // which runnable_ entry is current (a re-queue makes a new one)
     double activation = 0.0;   // the priority it is queued with
-    Effects effects;           // of commits made during an invocation (on the running thread)
   };
 
   template <class Command>
@@ -103,6 +106,7 @@ class FreeRunningScheduler final : public Scheduler {
 
   WorkspaceCore& ws_;
   std::vector<QueueState> queue_state_;  // by processor slot
+  std::vector<Effects> invocation_effects_;  // by processor slot: of commits made during an invocation
   OrderedQueue<Runnable> runnable_;
   std::uint64_t order_ = 0;
   std::size_t queued_ = 0;   // processors in the queued state
@@ -118,7 +122,10 @@ std::unique_ptr<Scheduler> make_free_running_scheduler(WorkspaceCore& ws) {
 }
 
 FreeRunningScheduler::FreeRunningScheduler(WorkspaceCore& ws)
-    : ws_(ws), queue_state_(ws.processors_.size()), max_drains_(std::max<std::size_t>(1, ws.executor_.worker_count())) {}
+    : ws_(ws),
+      queue_state_(ws.processors_.size()),
+      invocation_effects_(ws.processors_.size()),
+      max_drains_(std::max<std::size_t>(1, ws.executor_.worker_count())) {}
 
 void FreeRunningScheduler::submit(Submission s) {
   Effects fx;
@@ -138,7 +145,7 @@ void FreeRunningScheduler::wait_idle() {
 
 void FreeRunningScheduler::commit_outbox(ProcessorSlot& p) {
   if (p.outbox.empty()) return;
-  Effects& fx = queue_state_[p.index].effects;
+  Effects& fx = invocation_effects_[p.index];
   {
     const auto lock = lock_soon(ws_.mutex_);
     ws_.commit_outbox_locked(p, ws_.clock_.now(), fx);
@@ -168,11 +175,15 @@ void FreeRunningScheduler::run_drain() {
   using Clock = std::chrono::steady_clock;
   Clock::time_point started = Clock::now();
   Clock::time_point batch_ended = started;
+  // the items and payloads that the drain's processors make and its flushes drop (see item_pool.hpp)
+  ItemPool::Cache item_blocks(ws_.pool_.get());
+  PayloadPool::Cache payload_blocks(ws_.pool_.payloads());
   Effects fx;  // what the critical sections leave to do outside the lock
   std::vector<ProcessorSlot*> batch;  // the processors taken, in the order they run
   batch.reserve(kMaxTake);
   int invocations = 0;
   int next_time_check = 8;
+  unsigned untimed = 0;  // batches since the last timed one (see below)
   std::unique_lock lock = lock_soon(ws_.mutex_);
   for (;;) {
     // the last batch's posts, in the order they ran, then the end of their invocations
@@ -204,8 +215,11 @@ void FreeRunningScheduler::run_drain() {
     }
     if (invocations >= kDrainBatch || (invocations >= next_time_check && batch_ended - started > kDrainSlice)) {
       if (ws_.executor_.has_waiting_tasks()) {
-        // let other work on the executor have its turn; this drain stays counted
+        // let other work on the executor have its turn; this drain stays counted (by the task:
+        // once it is submitted, the workspace may go when that drain ends)
         fx.tasks.push_back(Task{this, 0, next->activation});
+        item_blocks.release();
+        payload_blocks.release();
         lock.unlock();
         ws_.flush(fx);
         return;
@@ -222,6 +236,7 @@ void FreeRunningScheduler::run_drain() {
     const std::size_t share = std::clamp<std::size_t>((queued_ + running_ + drains - 1) / drains, 1, kMaxTake);
     while (next != nullptr && batch.size() < share) {
       ProcessorSlot& p = *ws_.processors_[next->slot];
+      runnable_.pop(next);  // (it is no longer queued: its entry would be stale from now on)
       --queued_;
       if (const std::optional<double> activation = ws_.take_inputs_locked(p, ws_.clock_.now())) {
         p.state = ProcessorSlot::RunState::running;
@@ -234,10 +249,13 @@ void FreeRunningScheduler::run_drain() {
       next = first_runnable_locked();
     }
     if (batch.empty()) continue;
+    // the batch is timed (two clock reads, each as long as a short invocation) every batch while
+    // invocations are long enough for the reads not to matter, else every kTimedBatches-th
+    const bool timed = invocation_ns_ >= kTimeEveryBatchNs || ++untimed % kTimedBatches == 0;
     lock.unlock();
 
     ws_.flush(fx);
-    const Clock::time_point batch_started = Clock::now();
+    const Clock::time_point batch_started = timed ? Clock::now() : Clock::time_point{};
     for (ProcessorSlot* p : batch) {
       try {
         p->processor->process(*p, p->inputs);
@@ -246,6 +264,10 @@ void FreeRunningScheduler::run_drain() {
       }
       p->inputs.clear();
       ++invocations;
+    }
+    if (!timed) {
+      lock_soon(lock);
+      continue;
     }
     batch_ended = Clock::now();
     const double ns = std::chrono::duration<double, std::nano>(batch_ended - batch_started).count() /
@@ -257,6 +279,8 @@ void FreeRunningScheduler::run_drain() {
     invocation_ns_ += (std::min(ns, kMaxRise * invocation_ns_) - invocation_ns_) / 8.0;
   }
   // fx is empty and nothing is running: the workspace may be destroyed once drains_ is 0
+  item_blocks.release();
+  payload_blocks.release();
   if (--drains_ == 0) idle_.notify_all();
 }  // the unlock: nothing touches *this after it
 

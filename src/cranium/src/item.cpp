@@ -1,5 +1,7 @@
 #include "cranium/item.hpp"
 
+#include "item_pool.hpp"
+
 namespace cranium {
 
 std::string_view to_string(Signal s) {
@@ -12,4 +14,10 @@ std::string_view to_string(Signal s) {
   return "unknown";
 }
 
+namespace detail {
+
+void* allocate_payload_block(PayloadPool* pool) { return pool->allocate(); }
+void deallocate_payload_block(PayloadPool* pool, void* block) noexcept { pool->deallocate(block); }
+
+}  // namespace detail
 }  // namespace cranium

@@ -1,8 +1,9 @@
 #pragma once
-// Memory for the items of one workspace: blocks of one size, recycled within the workspace,
-// so that in steady state (an item made per item dropped) making, holding and dropping items
-// neither calls malloc nor faults pages, and the block an item gets is the one the last
-// dropped item has just left (in cache).
+// Memory for the items of one workspace, and for their payloads: pools of blocks of one size
+// (one pool for items, one for small payloads), recycled within the workspace, so that in
+// steady state (an item made per item dropped) making, holding and dropping items neither
+// calls malloc nor faults pages, and the block an item gets is the one the last dropped item
+// has just left (in cache).
 //
 // Items are shared: a reader may hold one after the workspace has gone. So the pool is not
 // owned by the workspace alone: the workspace closes it when it is destroyed, and the pool
@@ -14,6 +15,11 @@
 //    wherever its last reference goes); no lock: a push onto a lock-free stack of returned
 //    blocks, which allocate() takes whole when its own free list is empty. Only pushes and
 //    whole-stack takes touch that stack, so it has no ABA problem.
+//  - A thread that makes and drops many items (a free-running drain) holds a Cache of the
+//    pool meanwhile: blocks dropped on that thread go to it and blocks made there come from
+//    it, with neither the lock nor an atomic operation (each was as long as the rest of the
+//    allocation); it gives its blocks back to the pool when it is released, before the
+//    workspace may go.
 //  - close(): the owner's last call. It marks the returned stack closed, in the same atomic
 //    step as taking what is on it, so a deallocation is either counted back by close() or
 //    sees the mark and counts itself down; whoever brings the count of blocks out to zero
@@ -27,16 +33,19 @@
 //
 // ItemAllocator is the allocator that std::allocate_shared takes: blocks of the pool for the
 // one thing that fits (the shared pointer's control block with the item in it), the ordinary
-// allocator for anything else.
+// allocator for anything else. Payloads have theirs in cranium/payload_memory.hpp, with the
+// same rule (ProcessorContext::make_payload).
 #include <atomic>
 #include <cstddef>
 #include <memory>
 #include <mutex>
 #include <new>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "cranium/item.hpp"
+#include "cranium/payload_memory.hpp"
 #include "spin_lock.hpp"
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -95,23 +104,26 @@ class SlabStock {
   std::vector<std::byte*> idle_;
 };
 
-class ItemPool {
+// Blocks of BlockSize bytes, aligned to kBlockAlign; larger requests are not served by a
+// pool (its allocator gives them to the ordinary allocator).
+template <std::size_t BlockSize>
+class BlockPool {
  public:
-  // A control block of std::allocate_shared (a vtable pointer, two counts and the allocator)
-  // with a ContentItem in it, rounded up to whole cache lines; larger requests are not
-  // served by the pool (ItemAllocator gives them to the ordinary allocator).
   static constexpr std::size_t kBlockAlign = 64;
-  static constexpr std::size_t kBlockSize =
-      (sizeof(ContentItem) + 3 * sizeof(void*) + kBlockAlign - 1) / kBlockAlign * kBlockAlign;
+  static constexpr std::size_t kBlockSize = BlockSize;
   static constexpr std::size_t kBlocksPerSlab = SlabStock::kSlabBytes / kBlockSize;
+  static_assert(kBlockSize % kBlockAlign == 0);
   static_assert(kBlocksPerSlab >= 1 && SlabStock::kSlabAlign % kBlockAlign == 0);
 
-  static ItemPool* create() { return new ItemPool(); }
-  ItemPool(const ItemPool&) = delete;
-  ItemPool& operator=(const ItemPool&) = delete;
+  static BlockPool* create() { return new BlockPool(); }
+  BlockPool(const BlockPool&) = delete;
+  BlockPool& operator=(const BlockPool&) = delete;
 
+  // (the thread's cache first, inlined; the pool itself in a call of its own)
   void* allocate();
   void deallocate(void* block) noexcept;
+
+  class Cache;
   // The owner is done: no allocate() after it. The pool is freed now if no block is out,
   // else by the deallocate() of the last one.
   void close() noexcept;
@@ -138,9 +150,14 @@ class ItemPool {
     std::atomic<bool> locked_{false};
   };
 
-  ItemPool() = default;
-  ~ItemPool();
+  static constexpr std::size_t kMaxCached = 64;  // blocks a Cache holds at the most
+  static inline thread_local Cache* cache_ = nullptr;  // the calling thread's, if any
+
+  BlockPool() = default;
+  ~BlockPool();
   FreeBlock* closed_mark() noexcept { return &closed_mark_; }
+  [[gnu::noinline]] void* allocate_from_pool();
+  [[gnu::noinline]] void deallocate_to_pool(void* block) noexcept;
   void* carve_locked();
 
   Lock lock_;
@@ -153,6 +170,44 @@ class ItemPool {
   std::atomic<std::size_t> out_after_close_{0};  // see close()
   FreeBlock closed_mark_{nullptr};  // returned_ holds its address once closed
 };
+
+// The calling thread's own stock of a pool's blocks while it exists (or until release()).
+// Caches on one thread nest: the innermost is the thread's. The pool must outlive it.
+template <std::size_t B>
+class BlockPool<B>::Cache {
+ public:
+  explicit Cache(BlockPool* pool) noexcept : pool_(pool), outer_(cache_) { cache_ = this; }
+  ~Cache() { release(); }
+  Cache(const Cache&) = delete;
+  Cache& operator=(const Cache&) = delete;
+  // Gives the blocks back to the pool; the thread's blocks go to the pool itself from now on.
+  void release() noexcept {
+    if (!active_) return;
+    active_ = false;
+    cache_ = outer_;
+    if (head_ == nullptr) return;
+    std::lock_guard lock(pool_->lock_);
+    tail_->next = pool_->free_;
+    pool_->free_ = head_;
+    head_ = nullptr;
+    count_ = 0;
+  }
+
+ private:
+  friend class BlockPool;
+  BlockPool* const pool_;
+  Cache* const outer_;
+  FreeBlock* head_ = nullptr;  // newest first
+  FreeBlock* tail_ = nullptr;
+  std::size_t count_ = 0;
+  bool active_ = true;
+};
+
+// A control block of std::allocate_shared (a vtable pointer, two counts and the allocator)
+// with a ContentItem in it, rounded up to whole cache lines.
+using ItemPool = BlockPool<(sizeof(ContentItem) + 3 * sizeof(void*) + 63) / 64 * 64>;
+// kPayloadBlockSize: see cranium/payload_memory.hpp (declared there, for PayloadAllocator)
+static_assert(std::is_same_v<PayloadPool, BlockPool<kPayloadBlockSize>>);
 
 template <class T>
 struct ItemAllocator {
@@ -180,17 +235,22 @@ struct ItemAllocator {
   }
 };
 
-// The workspace's hold on its pool: closes it when the workspace goes.
+// The workspace's hold on its pools: closes them when the workspace goes.
 class ItemPoolHandle {
  public:
-  ItemPoolHandle() : pool_(ItemPool::create()) {}
-  ~ItemPoolHandle() { pool_->close(); }
+  ItemPoolHandle() : pool_(ItemPool::create()), payloads_(PayloadPool::create()) {}
+  ~ItemPoolHandle() {
+    pool_->close();
+    payloads_->close();
+  }
   ItemPoolHandle(const ItemPoolHandle&) = delete;
   ItemPoolHandle& operator=(const ItemPoolHandle&) = delete;
   ItemPool* get() const { return pool_; }
+  PayloadPool* payloads() const { return payloads_; }
 
  private:
   ItemPool* pool_;
+  PayloadPool* payloads_;
 };
 
 // --- the pool's operations ---------------------------------------------------------------
@@ -198,7 +258,20 @@ class ItemPoolHandle {
 // rest of it is poisoned while it is free, so that reading an item through a dangling pointer
 // is still reported.
 
-inline void* ItemPool::allocate() {
+template <std::size_t B>
+inline void* BlockPool<B>::allocate() {
+  if (Cache* c = cache_; c != nullptr && c->pool_ == this && c->head_ != nullptr) {
+    FreeBlock* block = c->head_;
+    c->head_ = block->next;
+    --c->count_;
+    CRANIUM_POOL_UNPOISON(block, kBlockSize);
+    return block;
+  }
+  return allocate_from_pool();
+}
+
+template <std::size_t B>
+void* BlockPool<B>::allocate_from_pool() {
   std::lock_guard lock(lock_);
   if (free_ == nullptr) free_ = returned_.exchange(nullptr, std::memory_order_acquire);
   if (free_ == nullptr) return carve_locked();
@@ -208,7 +281,8 @@ inline void* ItemPool::allocate() {
   return block;
 }
 
-inline void* ItemPool::carve_locked() {
+template <std::size_t B>
+inline void* BlockPool<B>::carve_locked() {
   if (carve_ == carve_end_) {
     slabs_.reserve(slabs_.size() + 1);  // so that the push below cannot throw
     std::byte* slab = SlabStock::instance().take();
@@ -223,9 +297,22 @@ inline void* ItemPool::carve_locked() {
   return block;
 }
 
-inline void ItemPool::deallocate(void* p) noexcept {
+template <std::size_t B>
+inline void BlockPool<B>::deallocate(void* p) noexcept {
   // before the push: once pushed, another thread may take the block at once
   CRANIUM_POOL_POISON(static_cast<std::byte*>(p) + sizeof(FreeBlock), kBlockSize - sizeof(FreeBlock));
+  if (Cache* c = cache_; c != nullptr && c->pool_ == this && c->count_ < kMaxCached) {
+    FreeBlock* block = ::new (p) FreeBlock{c->head_};
+    if (c->head_ == nullptr) c->tail_ = block;
+    c->head_ = block;
+    ++c->count_;
+    return;
+  }
+  deallocate_to_pool(p);
+}
+
+template <std::size_t B>
+void BlockPool<B>::deallocate_to_pool(void* p) noexcept {
   FreeBlock* head = returned_.load(std::memory_order_relaxed);
   for (;;) {
     if (head == closed_mark()) {
@@ -241,7 +328,8 @@ inline void ItemPool::deallocate(void* p) noexcept {
   }
 }
 
-inline void ItemPool::close() noexcept {
+template <std::size_t B>
+inline void BlockPool<B>::close() noexcept {
   std::size_t out = 0;
   {
     std::lock_guard lock(lock_);
@@ -259,7 +347,8 @@ inline void ItemPool::close() noexcept {
   if (out_after_close_.fetch_add(out, std::memory_order_acq_rel) + out == 0) delete this;
 }
 
-inline ItemPool::~ItemPool() {
+template <std::size_t B>
+inline BlockPool<B>::~BlockPool() {
   for (std::byte* slab : slabs_) SlabStock::instance().give(slab);
 }
 

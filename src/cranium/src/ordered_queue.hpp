@@ -35,6 +35,10 @@ class LazyHeap {
     }
     return heap_.empty() ? nullptr : &heap_.front();
   }
+  void pop() {
+    std::pop_heap(heap_.begin(), heap_.end(), Later{});
+    heap_.pop_back();
+  }
   template <class IsStale>
   void sweep(IsStale&& stale) {
     std::erase_if(heap_, stale);
@@ -72,6 +76,11 @@ class OrderedQueue {
     if (in_order_.empty()) return top;
     if (top == nullptr || in_order_.front() < *top) return &in_order_.front();
     return top;
+  }
+  // Removes the entry that first() has just returned.
+  void pop(const Entry* first) {
+    if (!in_order_.empty() && first == &in_order_.front()) in_order_.pop_front();
+    else heap_.pop();
   }
 
  private:

@@ -489,4 +489,6 @@ std::optional<ItemView> ProcessorSlot::newest(ItemType type) const {
 
 std::optional<ContextCommand> ProcessorSlot::context() const { return ws.context(); }
 
+PayloadPool* ProcessorSlot::payload_pool() const { return ws.pool_.payloads(); }
+
 }  // namespace cranium::detail

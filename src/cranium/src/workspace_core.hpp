@@ -109,6 +109,7 @@ class ProcessorSlot final : public ProcessorContext {
   std::vector<ItemView> items_since(ItemType type, TimeMs since) const override;
   std::optional<ItemView> newest(ItemType type) const override;
   std::optional<ContextCommand> context() const override;
+  PayloadPool* payload_pool() const override;
   // Throws PortViolation unless the processor declared `type` as an input or query.
   void check_query(ItemType type) const;
 

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cranium/item.hpp"
+#include "cranium/payload_memory.hpp"
 
 namespace cranium {
 
@@ -65,7 +66,15 @@ class ProcessorContext {
 
   template <class T>
   void post(T payload, PostOptions options = {}) {
-    post(type_of<T>(), std::make_shared<const T>(std::move(payload)), std::move(options));
+    post(type_of<T>(), make_payload<T>(std::move(payload)), std::move(options));
+  }
+
+  // A payload for a post, as std::make_shared<const T>(args...) would make it, but in the
+  // workspace's memory for small payloads (see cranium/payload_memory.hpp): no malloc for
+  // one that fits, in steady state.
+  template <class T, class... Args>
+  std::shared_ptr<const T> make_payload(Args&&... args) const {
+    return std::allocate_shared<const T>(PayloadAllocator<T>(payload_pool()), std::forward<Args>(args)...);
   }
 
   // Live items of a type (one of the processor's inputs or queries, else PortViolation), with
@@ -96,6 +105,10 @@ class ProcessorContext {
 
   // The context command currently in force, if any.
   virtual std::optional<ContextCommand> context() const = 0;
+
+  // Where make_payload() allocates: the workspace's pool; none (the ordinary allocator) for
+  // a context of one's own.
+  virtual detail::PayloadPool* payload_pool() const { return nullptr; }
 };
 
 }  // namespace cranium
