@@ -12,10 +12,14 @@
 // The workload is in ring_workload.hpp.
 //
 // Usage: cranium_bench [--quick] [--only a|b|c|e] [--processors 10|1000|10000] [--workers N]
-//                      [--side engine|baseline] [--work-us 2|10|50]
+//                      [--side engine|baseline] [--work-us 2|10|50] [--repeats N] [--hops N]
 //   --only runs one part ((a) includes (d)); --processors restricts (a) and (e), --workers
-//   restricts (a) to one free-running configuration and --work-us (e) to one work size (for
-//   profiling: perf stat -e instructions cranium_bench --only a ...).
+//   restricts (a) to one free-running configuration and --work-us (e) to one work size;
+//   --repeats sets the runs of each figure of (a), (c) and (e), --hops (a)'s hops per token (for profiling, e.g.
+//   instructions per invocation in steady state, where items are evicted:
+//   valgrind --tool=callgrind cranium_bench --only a --processors 1000 --workers 1
+//   --side engine --repeats 1 --hops 20000, then run_drain's inclusive cost over the
+//   invocations printed).
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -81,6 +85,8 @@ struct Options {
   bool engine = true;          // --side engine|baseline: run only one side of (a)/(d)
   bool baseline = true;
   double work_us = 0;          // 0: every work size of (e)
+  int repeats = 0;             // runs of each figure of (a), (c), (e); 0: 5 (3 with --quick; (c): 15, 5)
+  int hops = 0;                // (a)'s; 0: 20000 (5000 with --quick)
 };
 
 // What the targets are checked against (the table), as measured.
@@ -334,23 +340,27 @@ int main(int argc, char** argv) {
                (std::strcmp(argv[i + 1], "2") == 0 || std::strcmp(argv[i + 1], "10") == 0 ||
                 std::strcmp(argv[i + 1], "50") == 0)) {
       options.work_us = std::strtod(argv[++i], nullptr);
+    } else if ((arg == "--repeats" || arg == "--hops") && has_value && std::atoi(argv[i + 1]) > 0) {
+      (arg == "--repeats" ? options.repeats : options.hops) = std::atoi(argv[++i]);
     } else {
       std::fprintf(stderr,
                    "cranium_bench: unexpected argument '%s'; expected --quick, --only a|b|c|e, "
-                   "--processors 10|1000|10000, --workers N, --side engine|baseline or --work-us 2|10|50\n",
+                   "--processors 10|1000|10000, --workers N, --side engine|baseline, --work-us 2|10|50, "
+                   "--repeats N or --hops N (N > 0)\n",
                    arg.c_str());
       return 2;
     }
   }
-  const int repeats = options.quick ? 3 : 5;
+  const int repeats = options.repeats > 0 ? options.repeats : options.quick ? 3 : 5;
   std::printf("cranium_bench: %u hardware threads; medians of %d runs%s\n",
               std::thread::hardware_concurrency(), repeats, options.quick ? " (--quick)" : "");
   cranium::bench::Figures figures;
   if (options.only == 0 || options.only == 'a') {
-    cranium::bench::throughput(repeats, options.quick ? 5000 : 20000, options, figures);
+    cranium::bench::throughput(repeats, options.hops > 0 ? options.hops : options.quick ? 5000 : 20000, options,
+                               figures);
   }
   if (options.only == 0 || options.only == 'b') cranium::bench::latency(options.quick ? 2000 : 10000);
-  if (options.only == 0 || options.only == 'c') cranium::bench::recompute(options.quick ? 5 : 15, figures);
+  if (options.only == 0 || options.only == 'c') cranium::bench::recompute(options.repeats > 0 ? options.repeats : options.quick ? 5 : 15, figures);
   if (options.only == 0 || options.only == 'e') {
     cranium::bench::parallel_workload(repeats, options.quick ? 0.1 : 0.3, options, figures);
   }
