@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace cera {
 
@@ -23,13 +24,31 @@ Pose2 pose_at(const BodyMotion& m, double t) {
   return Pose2{0, 0, m.turn}.compose({m.v / m.w * std::sin(a), m.v / m.w * (1.0 - std::cos(a)), a});
 }
 
-// The first time the footprint rolled along `motion` touches `point` within the horizon.
-double time_to_touch(const RobotFootprint& f, const BodyMotion& motion, const RobotPoint& point, double horizon) {
-  const auto touches = [&](double t) { return inside_footprint(f, RobotPoint(pose_at(motion, t).from_parent(point))); };
+// The poses the roll steps through (pose_at at each step's time, with its cosine and sine), the
+// same for every point: made once per prediction, when a first point needs rolling.
+struct RollStep {
+  double t = 0.0;
+  Pose2 pose;
+  double c = 1.0, s = 0.0;
+};
+std::vector<RollStep> roll_steps(const BodyMotion& motion, double horizon) {
+  std::vector<RollStep> steps;
   for (double t = kRollStepS; t < horizon + kRollStepS; t += kRollStepS) {
     const double t_hi = std::min(t, horizon);
-    if (!touches(t_hi)) continue;
-    double lo = t_hi - kRollStepS, hi = t_hi;
+    const Pose2 pose = pose_at(motion, t_hi);
+    steps.push_back({t_hi, pose, std::cos(pose.theta), std::sin(pose.theta)});
+  }
+  return steps;
+}
+
+// The first time the footprint rolled along `motion` (through `steps`, roll_steps' for this
+// motion and horizon) touches `point` within the horizon.
+double time_to_touch(const RobotFootprint& f, const BodyMotion& motion, std::span<const RollStep> steps,
+                     const RobotPoint& point) {
+  const auto touches = [&](double t) { return inside_footprint(f, RobotPoint(pose_at(motion, t).from_parent(point))); };
+  for (const RollStep& step : steps) {
+    if (!inside_footprint(f, RobotPoint(step.pose.from_parent(point, step.c, step.s)))) continue;
+    double lo = step.t - kRollStepS, hi = step.t;
     for (int i = 0; i < kRefineIterations; ++i) {
       const double mid = 0.5 * (lo + hi);
       (touches(mid) ? hi : lo) = mid;
@@ -78,6 +97,7 @@ ImpactEstimate predict_impact(const RobotFootprint& f, std::span<const RobotPoin
   const double corner = std::hypot(std::max(f.front_m, f.rear_m), f.half_width_m);
   const double reach = std::abs(motion.v) * horizon_s + corner;
   ImpactEstimate e;
+  std::optional<std::vector<RollStep>> steps;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const RobotPoint& p = points[i];
     if (!std::isfinite(p.x()) || !std::isfinite(p.y())) continue;
@@ -88,7 +108,8 @@ ImpactEstimate predict_impact(const RobotFootprint& f, std::span<const RobotPoin
     }
     // A point already inside the outline is not a prediction (the bumpers report contacts).
     if (!motion.moving() || distance == 0.0 || p.norm() > reach) continue;
-    const double t = time_to_touch(f, motion, p, horizon_s);
+    if (!steps) steps = roll_steps(motion, horizon_s);
+    const double t = time_to_touch(f, motion, *steps, p);
     if (t < e.time_to_impact_s) {
       e.time_to_impact_s = t;
       e.impact_point = p;

@@ -105,9 +105,10 @@ void SonarPredictor::process(cranium::ProcessorContext& ctx,
   const auto predict = [&](const Pose2& pose, std::uint64_t scan, double same_way) {
     std::optional<Prediction> best;
     const double looking = pose.theta + transducer_.heading;
+    const double c = std::cos(pose.theta), sn = std::sin(pose.theta);  // once for every point
     for (const EchoPoint& e : s.memory) {
       if (e.scan >= scan || std::abs(wrap_angle(e.looking - looking)) > same_way) continue;
-      const Vec2 local = pose.from_parent(e.odometry);
+      const Vec2 local = pose.from_parent(e.odometry, c, sn);
       const Vec2 rel = local - sensor;
       const double range = rel.norm();
       if (range < transducer_.min_range || range > transducer_.max_range) continue;
