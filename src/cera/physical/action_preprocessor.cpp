@@ -19,7 +19,7 @@ cranium::Ports ActionPreprocessor::ports() const {
 void ActionPreprocessor::process(cranium::ProcessorContext& ctx,
                                  std::span<const cranium::ItemView> inputs) {
   const std::vector<cranium::ItemView> bodies = ctx.items<BodyState>();
-  const std::optional<cranium::ItemView> latest = physical::latest_body_state(ctx);
+  const std::optional<cranium::ItemView> latest = physical::latest_body_state(bodies);  // one read of them
 
   // commit order: the planner posted a behavior's steps in sequence
   const auto by_id = [](const cranium::ContentItem& item) { return item.id; };

@@ -27,6 +27,7 @@ void BumperPreprocessor::process(cranium::ProcessorContext& ctx,
   };
   // the body states, read once for every input (a round's posts are not seen before its end)
   const std::vector<cranium::ItemView> bodies = ctx.items<BodyState>();
+  physical::SensingPoses poses(bodies);
   for (const cranium::ItemView& v : physical::in_order(inputs, by_time)) {
     const RawBumperContact& raw = v->as<RawBumperContact>();
     const BumperPanel& panel = panels_[physical::panel_slot(
@@ -38,7 +39,7 @@ void BumperPreprocessor::process(cranium::ProcessorContext& ctx,
     p.pressed = raw.pressed;
     p.angle = panel.angle;
     p.radius = panel.radius;
-    p.sensed_from = physical::sensing_pose(bodies, raw.time_ms);
+    p.sensed_from = poses.at(raw.time_ms);
 
     // equation 3, with the panel's extent as the left and right j-referents
     const cranium::ContextIndex index = physical::extent_index(

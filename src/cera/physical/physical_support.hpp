@@ -61,20 +61,46 @@ inline std::optional<cranium::ItemView> body_state_near(std::span<const cranium:
   return best;
 }
 
-// The latest BodyState (by its time), or none.
-inline std::optional<cranium::ItemView> latest_body_state(const cranium::ProcessorContext& ctx) {
-  std::optional<cranium::ItemView> best;
-  for (const cranium::ItemView& v : ctx.items<BodyState>()) {
+// The latest BodyState (by its time) among `bodies` (ctx.items<BodyState>(), newest first), or none.
+inline std::optional<cranium::ItemView> latest_body_state(std::span<const cranium::ItemView> bodies) {
+  const cranium::ItemView* best = nullptr;
+  for (const cranium::ItemView& v : bodies) {
     // newest committed first, so a later time must be strictly later to win
-    if (!best || v->as<BodyState>().time_ms > (*best)->as<BodyState>().time_ms) best = v;
+    if (!best || v->as<BodyState>().time_ms > (*best)->as<BodyState>().time_ms) best = &v;
   }
-  return best;
+  return best ? std::optional(*best) : std::nullopt;
 }
+inline std::optional<cranium::ItemView> latest_body_state(const cranium::ProcessorContext& ctx) {
+  return latest_body_state(ctx.items<BodyState>());
+}
+
+// sensing_pose() for inputs in time order: the body states are searched once per distinct
+// time (a scan's echoes share theirs), not once per input.
+class SensingPoses {
+ public:
+  explicit SensingPoses(std::span<const cranium::ItemView> bodies) : bodies_(bodies) {}
+  Pose2 at(cranium::TimeMs t);
+
+ private:
+  std::span<const cranium::ItemView> bodies_;
+  bool known_ = false;  // pose_ is sensing_pose(bodies_, t_)
+  cranium::TimeMs t_ = 0;
+  Pose2 pose_;
+};
 
 // The odometry pose the robot sensed from at time `t` (the origin before any body state).
 inline Pose2 sensing_pose(std::span<const cranium::ItemView> bodies, cranium::TimeMs t) {
   const std::optional<cranium::ItemView> body = body_state_near(bodies, t);
   return body ? (*body)->as<BodyState>().pose : Pose2{};
+}
+
+inline Pose2 SensingPoses::at(cranium::TimeMs t) {
+  if (!known_ || t_ != t) {
+    pose_ = sensing_pose(bodies_, t);
+    t_ = t;
+    known_ = true;
+  }
+  return pose_;
 }
 
 // Post options: the index (its referents in the robot frame: the physical workspace's) and the

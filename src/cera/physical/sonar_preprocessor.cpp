@@ -52,6 +52,7 @@ void SonarPreprocessor::process(cranium::ProcessorContext& ctx,
   };
   // the body states, read once for every input (a round's posts are not seen before its end)
   const std::vector<cranium::ItemView> bodies = ctx.items<BodyState>();
+  physical::SensingPoses poses(bodies);
   for (const cranium::ItemView& v : physical::in_order(inputs, by_time)) {
     const RawSonarEcho& raw = v->as<RawSonarEcho>();
     const std::string source = "raw_sonar_echo #" + std::to_string(v->id);
@@ -73,7 +74,7 @@ void SonarPreprocessor::process(cranium::ProcessorContext& ctx,
     p.sensor_heading = t.heading;
     p.cone_half_angle = t.cone_half_angle;
     p.max_range = t.max_range;
-    p.sensed_from = physical::sensing_pose(bodies, raw.time_ms);
+    p.sensed_from = poses.at(raw.time_ms);
     p.scan = raw.scan;
 
     // J: the echo point (the axis at max range without echo) and the cone's edges there
