@@ -11,6 +11,8 @@
 #include "experiments/episode.hpp"
 #include "experiments/report.hpp"
 #include "experiments_test_support.hpp"
+#include "report_data.hpp"
+#include "tracing/trace_reader.hpp"
 
 namespace experiments {
 namespace {
@@ -210,6 +212,34 @@ TEST_F(EpisodeReport, CeraReportRewritesItFromTheFolder) {
   // the episode wrote its page before metrics.json's final wall time
   EXPECT_EQ(again["metrics"], json::parse(testing::read_file(dir / "metrics.json")));
   EXPECT_EQ(again["trace"], trace());
+}
+
+// The summary the episode builds from its lines as they are written (report_data.hpp's
+// EpisodeSummary) is the one read back from the trace: fed the trace's frames, it gives the same
+// data; a frame left out shows (the comparison can fail); a line the reader would refuse makes it
+// unusable and the report reads the trace instead.
+TEST_F(EpisodeReport, TheSummaryBuiltFromTheFramesAsWrittenIsTheOneReadFromTheTrace) {
+  const std::string metrics = testing::read_file(episode() / "metrics.json");
+  const json from_trace = detail::episode_report_data(episode(), metrics);
+  const tracing::TraceReader reader(episode());
+  const std::size_t frames = reader.index().frames.size();
+  ASSERT_GE(frames, 2u);
+  detail::EpisodeSummary summary(episode() / "trace.jsonl.zst");
+  for (std::size_t i = 0; i < frames; ++i) summary.frame(*reader.frame(i));
+  ASSERT_TRUE(summary.ok());
+  EXPECT_EQ(detail::episode_report_data(episode(), metrics, &summary), from_trace);
+  EXPECT_FALSE(from_trace["trace"]["items"].empty());
+
+  detail::EpisodeSummary missing(episode() / "trace.jsonl.zst");
+  for (std::size_t i = 1; i < frames; ++i) missing.frame(*reader.frame(i));  // frame 0 left out
+  ASSERT_TRUE(missing.ok());
+  EXPECT_NE(detail::episode_report_data(episode(), metrics, &missing)["trace"], from_trace["trace"]);
+
+  detail::EpisodeSummary spoiled(episode() / "trace.jsonl.zst");
+  spoiled.frame(*reader.frame(0));
+  spoiled.frame("not a trace line\n");
+  EXPECT_FALSE(spoiled.ok());
+  EXPECT_EQ(detail::episode_report_data(episode(), metrics, &spoiled), from_trace);  // read from the trace
 }
 
 TEST_F(EpisodeReport, ABadFolderIsOneLineAndExitCode2AndLeavesNoPage) {

@@ -104,6 +104,50 @@ TEST(ItemPost, ReadsEveryLineAsNlohmannsDocumentDoes) {
   }
 }
 
+// parse_post_fields reads the trace writer's own lines (the payload "data" last) as parse_post
+// does, without looking at the payload; anything else goes to parse_post.
+TEST(ItemPost, TheWritersOwnLinesAreReadUpToTheirPayloadAsParsePostReadsThem) {
+  const std::string head = R"({"t":70,"ws":"mission","ev":"post","id":12,)";
+  for (const std::string rest : {
+           R"("type":"a","by":"b","activation":0.1,"salience":0.5,"from":[3,4],"j":[[1,2,3]],"data":{"from":[9],"j":[[7]],"signal":"x"}})",
+           R"("type":"a","by":"b","activation":0.30000000000000004441,"salience":0.5,"signal":"novelty","from":[],"j":[[-0,1e-320,9007199254740993]],"dims":{"frame":2},"data":{}})",
+           R"("type":"a","by":"b","activation":null,"salience":0.5,"from":[18446744073709551615],"j":[],"data":{"n":[1,2]}})",
+           // no payload, or the payload before the fields: read whole by parse_post
+           R"("type":"a","by":"b","activation":0.5,"from":[1],"j":[[1,2]]})",
+           R"("type":"a","by":"b","activation":0.5,"data":{"x":1},"from":[5],"j":[]})",
+           // escapes: parse_post's fallback
+           R"("type":"a"q","by":"b","activation":0.5,"from":[],"j":[],"data":{}})",
+       }) {
+    const std::string text = head + rest;
+    SCOPED_TRACE(text);
+    const std::optional<ItemPost> want = parse_post(text);
+    const std::optional<ItemPost> got = parse_post_fields(text);
+    ASSERT_TRUE(want);
+    ASSERT_TRUE(got);
+    EXPECT_EQ(got->id, want->id);
+    EXPECT_EQ(got->t, want->t);
+    EXPECT_EQ(got->workspace, want->workspace);
+    EXPECT_EQ(got->type, want->type);
+    EXPECT_EQ(got->by, want->by);
+    EXPECT_TRUE(same(got->activation, want->activation));
+    EXPECT_EQ(got->signal, want->signal);
+    EXPECT_EQ(got->from, want->from);
+    ASSERT_EQ(got->j.size(), want->j.size());
+    for (std::size_t i = 0; i < got->j.size(); ++i) {
+      for (std::size_t k = 0; k < 3; ++k) EXPECT_TRUE(same(got->j[i][k], want->j[i][k])) << i << "," << k;
+    }
+  }
+  // the payload is not read: a spoiled one is not seen (parse_post refuses the line)
+  const std::string spoiled = head + R"("type":"a","by":"b","activation":0.5,"from":[2],"j":[],"data":{"k":tru}})";
+  EXPECT_THROW(parse_post(spoiled), TraceError);
+  const std::optional<ItemPost> fields = parse_post_fields(spoiled);
+  ASSERT_TRUE(fields);
+  EXPECT_EQ(fields->from, (std::vector<std::uint64_t>{2}));
+  // a post without its fields is parse_post's error
+  EXPECT_THROW(parse_post_fields(head + R"("type":"a","activation":0.5,"from":[],"j":[],"data":{}})"), TraceError);
+  EXPECT_FALSE(parse_post_fields(R"({"t":0,"ws":"physical","ev":"win","id":1})"));
+}
+
 TEST(ItemPost, ANullActivationIsZeroAndNoSignalIsEmpty) {
   const std::optional<ItemPost> p = parse_post(
       R"({"t":0,"ws":"physical","ev":"post","id":1,"type":"raw_sonar_range","by":"sensory_motor_services","activation":null,"from":[],"j":[]})");

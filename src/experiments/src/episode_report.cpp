@@ -12,8 +12,10 @@
 
 namespace experiments {
 
-ReportFile write_episode_report(const std::filesystem::path& dir, const std::string& metrics) {
-  const nlohmann::json data = detail::episode_report_data(dir, metrics);
+namespace {
+
+ReportFile write_report(const std::filesystem::path& dir, const std::string& metrics, detail::EpisodeSummary* summary) {
+  const nlohmann::json data = detail::episode_report_data(dir, metrics, summary);
   std::string title = data.at("title").get<std::string>();
   const nlohmann::json& m = data.at("metrics");
   if (m.contains("model") && m.contains("seed")) title += " (" + m.value("model", "") + ", seed " + m.at("seed").dump() + ")";
@@ -22,6 +24,12 @@ ReportFile write_episode_report(const std::filesystem::path& dir, const std::str
   ReportFile file{dir / "report.html", page.size(), json.size()};
   write_file_atomically(file.path, page);
   return file;
+}
+
+}  // namespace
+
+ReportFile write_episode_report(const std::filesystem::path& dir, const std::string& metrics) {
+  return write_report(dir, metrics, nullptr);
 }
 
 ReportFile write_episode_report(const std::filesystem::path& dir) {
@@ -37,9 +45,9 @@ ReportFile write_episode_report(const std::filesystem::path& dir) {
 
 namespace detail {
 
-void write_report_of_episode(const std::filesystem::path& dir, EpisodeMetrics& m) {
+void write_report_of_episode(const std::filesystem::path& dir, EpisodeMetrics& m, EpisodeSummary* summary) {
   try {
-    write_episode_report(dir, to_json(m));
+    write_report(dir, to_json(m), summary);
   } catch (const std::exception& e) {
     m.warnings.push_back(std::string("report.html was not written: ") + e.what());
   }

@@ -89,7 +89,7 @@ class Episode {
         steps_per_cycle_(static_cast<std::uint64_t>(setup.steps_per_cycle)),
         sim_(setup.world, *s_.start, s_.robot, s_.noise, s_.seed),
         loop_(sim_, loop_config(s_, setup.steps_per_cycle)),
-        trace_(dir_, s_.trace, s_.trace_format, s_.expectations),
+        trace_(dir_, s_.trace, s_.trace_format, s_.expectations, options.write_report),
         coverage_(setup.ground_truth, *s_.start),
         map_quality_(std::move(setup.fine_ground_truth), *s_.start),
         video_(setup.world, s_, dir_ / "video.mp4"),
@@ -351,7 +351,7 @@ class Episode {
       }
     }
     m.wall_time_s = std::chrono::duration<double>(Clock::now() - started_).count();
-    if (options_.write_report) detail::write_report_of_episode(dir_, m);  // shows the wall time so far
+    if (options_.write_report) detail::write_report_of_episode(dir_, m, trace_.report_summary());  // shows the wall time so far
     m.wall_time_s = std::chrono::duration<double>(Clock::now() - started_).count();
     try {
       write_file_atomically(dir_ / "metrics.json", to_json(m));  // last: the folder is complete

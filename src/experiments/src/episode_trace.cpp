@@ -16,8 +16,9 @@ namespace {
 constexpr TimeMs kGroundTruthPeriodMs = 100;
 constexpr TimeMs kMapPeriodMs = 2000;
 
-tracing::TraceFileOptions file_options(TraceFormat format) {
+tracing::TraceFileOptions file_options(TraceFormat format, EpisodeSummary* summary) {
   tracing::TraceFileOptions o;
+  if (summary) o.on_frame = [summary](const std::string& lines) { summary->frame(lines); };
   o.compression = format == TraceFormat::jsonl ? tracing::Compression::none : tracing::Compression::zstd;
   return o;
 }
@@ -81,12 +82,14 @@ std::optional<MapCells> map_cells(const cera::OccupancyGrid& g) {
 // A trace that cannot even be created is an OutputError naming its final name, as every other
 // output's.
 EpisodeTrace::EpisodeTrace(const std::filesystem::path& dir, TraceLevel level, TraceFormat format,
-                           const std::vector<Expectation>& expectations) try
+                           const std::vector<Expectation>& expectations, bool summarize) try
     : dir_(dir),
       name_(trace_file_name(format)),
       episode_lines_(level == TraceLevel::standard || level == TraceLevel::full),
       posts_(expectations) {
-  if (level != TraceLevel::none) file_.emplace(temporary_path(dir / name_), name_, file_options(format));
+  if (level == TraceLevel::none) return;
+  if (summarize) summary_ = std::make_unique<EpisodeSummary>(dir / name_);
+  file_.emplace(temporary_path(dir / name_), name_, file_options(format, summary_.get()));
 } catch (const std::runtime_error&) {
   throw OutputError((dir / trace_file_name(format)).string() + ": cannot write the file: " + std::strerror(errno));
 }
@@ -99,6 +102,10 @@ void EpisodeTrace::write_failed(const std::string& what) {
   std::lock_guard lock(mutex_);
   if (!io_error_) io_error_ = std::move(message);
   failed_.store(true);
+}
+
+EpisodeSummary* EpisodeTrace::report_summary() {
+  return committed_ && summary_ && summary_->ok() ? summary_.get() : nullptr;
 }
 
 std::optional<std::string> EpisodeTrace::io_error() const {
@@ -153,6 +160,7 @@ void EpisodeTrace::commit(bool close) {
     try {
       commit_file(dir_ / name_);
       write_file_atomically(index_file, tracing::to_json(*index));
+      committed_ = true;
       return;
     } catch (const OutputError& e) {
       write_failed(e.what());

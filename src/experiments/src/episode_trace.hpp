@@ -24,6 +24,7 @@
 #include "cera/occupancy_grid.hpp"
 #include "cranium/trace.hpp"
 #include "episode_expectations.hpp"
+#include "report_data.hpp"
 #include "experiments/scenario.hpp"
 #include "robots/pose.hpp"
 #include "tracing/trace_file_writer.hpp"
@@ -48,8 +49,9 @@ class EpisodeTrace final : public cranium::TraceSink {
  public:
   // Creates the trace file (empty) in `dir` under its temporary name; the lines go into it
   // unless the level is none. The post expectations among `expectations` watch the lines.
+  // `summarize`: build the report's trace summary from the lines as they are written.
   EpisodeTrace(const std::filesystem::path& dir, TraceLevel level, TraceFormat format,
-               const std::vector<Expectation>& expectations = {});
+               const std::vector<Expectation>& expectations = {}, bool summarize = false);
   void write_line(std::string_view json_object) override;
   void flush() override;
   // Every line so far into the file, then the file and its index under their final names.
@@ -61,6 +63,10 @@ class EpisodeTrace final : public cranium::TraceSink {
   // The episode's own lines (above); each is called from one thread only.
   void ground_truth(TimeMs t, const robots::Pose2D& pose);  // the physics thread
   void map(TimeMs t, const std::shared_ptr<const cera::OccupancyGrid>& grid);  // the CERA thread
+
+  // The report's trace summary of every line in the committed trace; null unless summarize was
+  // asked for, commit() put the trace in place and the summary took every line.
+  EpisodeSummary* report_summary();
 
   // "<final trace path>: REASON" once a write failed. Thread-safe.
   std::optional<std::string> io_error() const;
@@ -77,6 +83,8 @@ class EpisodeTrace final : public cranium::TraceSink {
   std::filesystem::path dir_;
   std::string name_;
   bool episode_lines_;
+  std::unique_ptr<EpisodeSummary> summary_;      // before file_: its thread feeds the summary
+  bool committed_ = false;
   std::optional<tracing::TraceFileWriter> file_;  // none at trace level none: no trace files at all
   PostWatch posts_;
   mutable std::mutex mutex_;

@@ -83,17 +83,116 @@ class Strings {
   std::unordered_map<std::string, int> index_;
 };
 
+// Every item's post as the trace has it (what TraceReader::find_posts and parse_post give for
+// its id: the first line carrying the id, if that is its post), kept as the lines go by, for the
+// report's provenance walk without reading the trace again: the episode's own summary.
+class PostStore {
+ public:
+  void line(std::string_view text, const LineHead& h) {
+    if (!h.id) return;
+    std::uint32_t& slot = slot_of(*h.id);
+    if (slot != kNone) return;  // the first line with the id is the one find_posts finds
+    slot = static_cast<std::uint32_t>(posts_.size());
+    Stored& stored = posts_.emplace_back();
+    if (h.ev != "post") return;
+    const std::optional<tracing::ItemPost> p = tracing::parse_post_fields(text);  // the writer's own line
+    if (!p) return;
+    stored.post = true;
+    stored.t = p->t;
+    stored.activation = p->activation;
+    stored.workspace = string_of(p->workspace);
+    stored.type = string_of(p->type);
+    stored.by = string_of(p->by);
+    stored.signal = string_of(p->signal);
+    stored.from_begin = from_.size();
+    stored.from_count = p->from.size();
+    from_.insert(from_.end(), p->from.begin(), p->from.end());
+    if (!p->j.empty()) {
+      stored.has_j = true;
+      stored.jx = p->j[0][0];
+      stored.jy = p->j[0][1];
+    }
+  }
+
+  // The post as parse_post reads it, but of its referents only the first's x and y (all the
+  // report takes of them).
+  std::optional<tracing::ItemPost> find(std::uint64_t id) const {
+    const std::uint32_t slot = find_slot(id);
+    if (slot == kNone || !posts_[slot].post) return std::nullopt;
+    const Stored& s = posts_[slot];
+    tracing::ItemPost p;
+    p.id = id;
+    p.t = s.t;
+    p.workspace = strings_[s.workspace];
+    p.type = strings_[s.type];
+    p.by = strings_[s.by];
+    p.activation = s.activation;
+    p.signal = strings_[s.signal];
+    p.from.assign(from_.begin() + static_cast<std::ptrdiff_t>(s.from_begin),
+                  from_.begin() + static_cast<std::ptrdiff_t>(s.from_begin + s.from_count));
+    if (s.has_j) p.j.push_back({s.jx, s.jy, 0.0});
+    return p;
+  }
+
+ private:
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+  static constexpr std::uint64_t kMaxDense = std::uint64_t{1} << 26;  // local ids further up: hashed
+  struct Stored {
+    TimeMs t = 0;
+    double activation = 0.0, jx = 0.0, jy = 0.0;
+    std::size_t from_begin = 0;
+    std::uint32_t from_count = 0;
+    std::uint16_t workspace = 0, type = 0, by = 0, signal = 0;
+    bool post = false, has_j = false;
+  };
+
+  // Items' local ids count up from 1 in each workspace: a slot per local id.
+  std::uint32_t& slot_of(std::uint64_t id) {
+    const std::uint64_t base = id & ~kLocalMask, local = id & kLocalMask;
+    if (local >= kMaxDense) return sparse_.try_emplace(id, kNone).first->second;
+    std::vector<std::uint32_t>& dense = dense_[base];
+    if (dense.size() <= local) dense.resize(std::max<std::size_t>(local + 1, dense.size() * 2), kNone);
+    return dense[local];
+  }
+  std::uint32_t find_slot(std::uint64_t id) const {
+    const std::uint64_t base = id & ~kLocalMask, local = id & kLocalMask;
+    if (local >= kMaxDense) {
+      const auto it = sparse_.find(id);
+      return it == sparse_.end() ? kNone : it->second;
+    }
+    const auto it = dense_.find(base);
+    return it == dense_.end() || it->second.size() <= local ? kNone : it->second[local];
+  }
+  std::uint16_t string_of(const std::string& s) {
+    const auto it = string_index_.find(s);
+    if (it != string_index_.end()) return it->second;
+    if (strings_.size() > 0xffff) throw std::runtime_error("the report's post store: too many distinct names");
+    strings_.push_back(s);
+    return string_index_[s] = static_cast<std::uint16_t>(strings_.size() - 1);
+  }
+
+  std::vector<Stored> posts_;
+  std::vector<std::uint64_t> from_;
+  std::vector<std::string> strings_;
+  std::unordered_map<std::string, std::uint16_t> string_index_;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> dense_;
+  std::unordered_map<std::uint64_t, std::uint32_t> sparse_;
+};
+
 // The line kept for each tick: the nearest (or the latest at or before it), as text until the end.
 struct Kept {
   TimeMs t = 0;
   std::string line;
   bool set = false;
+  std::shared_ptr<tracing::Competition> parsed;  // a competition's line, read once no later line can take its tick
 };
 
+// The summary, from the trace's lines in file order (line()), then finish() once the last is in:
+// the posts of the provenance walk come from `trace` (read again) or, when the lines were kept
+// as they went by, from `store`.
 class Extractor {
  public:
-  Extractor(const tracing::TraceReader& trace, TimeMs end_ms)
-      : trace_(trace), end_ms_(end_ms), ticks_(static_cast<std::size_t>(end_ms / kPeriodMs) + 1), poses_(ticks_) {}
+  Extractor(const tracing::TraceReader* trace, const PostStore* store) : trace_(trace), store_(store), eager_(store != nullptr) {}
 
   void line(std::string_view text, const LineHead& h) {
     if (h.id) workspace_base(h.ws, *h.id);
@@ -105,7 +204,12 @@ class Extractor {
     if (h.ws == "episode" && h.ev == "map") return map(text, h);
   }
 
-  json finish() {
+  // `end_ms`: the latest line's time.
+  json finish(TimeMs end_ms) {
+    end_ms_ = end_ms;
+    ticks_ = static_cast<std::size_t>(end_ms / kPeriodMs) + 1;
+    poses_.resize(ticks_);  // ticks past the end are not shown
+    for (auto& [ws, kept] : competitions_) kept.resize(ticks_);
     json out;
     out["end_ms"] = end_ms_;
     out["period_ms"] = kPeriodMs;
@@ -166,7 +270,8 @@ class Extractor {
     }
     if (type == "body_state") {
       const std::size_t k = tick_at_or_after(h.t);
-      if (k < poses_.size() && (!poses_[k].set || h.t >= poses_[k].t)) poses_[k] = {h.t, std::string(text), true};
+      if (poses_.size() <= k) poses_.resize(k + 1);  // the end is known at finish()
+      if (!poses_[k].set || h.t >= poses_[k].t) poses_[k] = {h.t, std::string(text), true};
     } else if (type == "raw_bumper_contact") {
       const json d = parse(text, h).at("data");
       if (d.at("pressed").get<bool>()) bumps_.push_back({h.t, d.at("panel")});
@@ -205,15 +310,35 @@ class Extractor {
 
   void competition(std::string_view text, const LineHead& h) {
     std::vector<Kept>& kept = competitions_[std::string(h.ws)];
-    if (kept.empty()) kept.resize(ticks_);
     const TimeMs below = h.t / kPeriodMs;
     for (TimeMs k = below; k <= below + 1; ++k) {
-      if (k < 0 || static_cast<std::size_t>(k) >= ticks_) continue;
+      if (k < 0) continue;
       const TimeMs d = std::llabs(h.t - k * kPeriodMs);
       if (d * 2 > kPeriodMs) continue;
+      if (kept.size() <= static_cast<std::size_t>(k)) kept.resize(static_cast<std::size_t>(k) + 1);  // cut at finish()
       Kept& slot = kept[static_cast<std::size_t>(k)];
       const TimeMs ds = std::llabs(slot.t - k * kPeriodMs);
-      if (!slot.set || d < ds || (d == ds && h.t < slot.t)) slot = {h.t, std::string(text), true};
+      if (!slot.set || d < ds || (d == ds && h.t < slot.t)) slot = {h.t, std::string(text), true, nullptr};
+    }
+    if (eager_) read_final(h.ws, kept, h.t);
+  }
+
+  // As the lines go by (the episode's own summary), a tick's competition is read as soon as no
+  // later line can take the tick: a workspace's competitions come in time order, so none after
+  // one at `t` is nearer a tick more than half a period before t. (Out of order, the summary
+  // gives up: the report reads the trace instead.)
+  void read_final(std::string_view ws, std::vector<Kept>& kept, TimeMs t) {
+    auto [at, added] = read_upto_.try_emplace(std::string(ws), std::pair<TimeMs, std::size_t>(t, 0));
+    auto& [last_t, upto] = at->second;
+    if (!added && t < last_t) throw std::logic_error("competitions out of time order");
+    last_t = t;
+    for (; upto < kept.size() && static_cast<TimeMs>(upto) * kPeriodMs + kPeriodMs / 2 < t; ++upto) {
+      Kept& k = kept[upto];
+      if (!k.set || k.parsed) continue;
+      std::optional<tracing::Competition> c = tracing::parse_competition(k.line);
+      if (!c) continue;  // finish() takes it as before
+      k.parsed = std::make_shared<tracing::Competition>(std::move(*c));
+      std::string().swap(k.line);
     }
   }
 
@@ -314,7 +439,7 @@ class Extractor {
           records.push_back(nullptr);
           continue;
         }
-        const tracing::Competition c = *tracing::parse_competition(k.line);
+        const tracing::Competition c = k.parsed ? std::move(*k.parsed) : *tracing::parse_competition(k.line);
         json w = json::array();
         for (const std::uint64_t id : c.winners) {
           w.push_back(compact(id, base));
@@ -351,7 +476,7 @@ class Extractor {
     std::unordered_set<std::uint64_t> asked(roots.begin(), roots.end());
     std::vector<std::uint64_t> generation(roots.begin(), roots.end());
     while (!generation.empty() && posts.size() < kMaxReportItems) {
-      std::unordered_map<std::uint64_t, tracing::ItemPost> found = tracing::read_posts(trace_, generation);
+      std::unordered_map<std::uint64_t, tracing::ItemPost> found = tracing::read_posts(*trace_, generation);
       std::vector<std::uint64_t> next;
       for (const std::uint64_t id : generation) {
         const auto it = found.find(id);
@@ -376,10 +501,20 @@ class Extractor {
     for (const std::uint64_t id : roots) {
       if (seen.insert(id).second) queue.push_back(id);
     }
-    // every post of the walk in one pass over the trace, or (too many) a generation at a time
-    const std::vector<std::uint64_t> root_ids(queue.begin(), queue.end());
-    std::optional<std::unordered_map<std::uint64_t, tracing::ItemPost>> all = tracing::read_sources(trace_, root_ids, kMaxReportItems);
-    std::unordered_map<std::uint64_t, tracing::ItemPost> posts = all ? std::move(*all) : prefetch(queue);
+    // every post of the walk kept as the lines went by, or read in one pass over the trace, or
+    // (too many) a generation at a time
+    std::unordered_map<std::uint64_t, tracing::ItemPost> posts;
+    if (!store_) {
+      const std::vector<std::uint64_t> root_ids(queue.begin(), queue.end());
+      std::optional<std::unordered_map<std::uint64_t, tracing::ItemPost>> all = tracing::read_sources(*trace_, root_ids, kMaxReportItems);
+      posts = all ? std::move(*all) : prefetch(queue);
+    }
+    const auto post_of = [&](std::uint64_t id) -> std::optional<tracing::ItemPost> {
+      if (store_) return store_->find(id);
+      const auto found = posts.find(id);
+      if (found == posts.end()) return std::nullopt;
+      return std::move(found->second);  // each id is walked once
+    };
     std::size_t stored = 0;
     while (!queue.empty()) {
       const std::uint64_t id = queue.front();
@@ -388,9 +523,8 @@ class Extractor {
         complete = false;
         break;
       }
-      const auto found = posts.find(id);
-      if (found == posts.end()) continue;  // the page says so, as `cera trace --why` does
-      std::optional<tracing::ItemPost> p = std::move(found->second);
+      std::optional<tracing::ItemPost> p = post_of(id);
+      if (!p) continue;  // the page says so, as `cera trace --why` does
       for (const std::uint64_t f : p->from) {
         if (seen.insert(f).second) queue.push_back(f);
       }
@@ -436,9 +570,12 @@ class Extractor {
     return out;
   }
 
-  const tracing::TraceReader& trace_;
-  TimeMs end_ms_;
-  std::size_t ticks_;
+  const tracing::TraceReader* trace_;
+  const PostStore* store_;
+  bool eager_;  // competitions read as they become final (read_final)
+  std::map<std::string, std::pair<TimeMs, std::size_t>, std::less<>> read_upto_;  // per workspace: latest competition time, ticks read below
+  TimeMs end_ms_ = 0;
+  std::size_t ticks_ = 0;
   Strings strings_;
   std::map<std::string, std::uint64_t, std::less<>> bases_;
   std::vector<Kept> poses_;
@@ -472,16 +609,67 @@ json trace_summary(const std::filesystem::path& dir) {
   const tracing::TraceReader trace(dir);
   TimeMs end = 0;
   for (const tracing::FrameInfo& f : trace.index().frames) end = std::max(end, f.t_max);
-  Extractor extractor(trace, end);
+  Extractor extractor(&trace, nullptr);
   scan_whole_trace(trace, [&](std::string_view line, const LineHead& h) { extractor.line(line, h); });
   try {
-    return extractor.finish();
+    return extractor.finish(end);
   } catch (const json::exception& e) {
     throw tracing::TraceError(trace.trace_path().string() + ": expected the documented fields (" + e.what() + ")");
   } catch (const tracing::TraceError& e) {
     throw tracing::TraceError(trace.trace_path().string() + ": " + e.what());
   }
 }
+
+}  // namespace
+
+struct EpisodeSummary::Impl {
+  std::filesystem::path trace_file;
+  PostStore store;
+  Extractor extractor{nullptr, &store};
+  TimeMs end = 0;  // the latest line's time (the index's latest frame's t_max)
+  bool ok = true;
+};
+
+EpisodeSummary::EpisodeSummary(std::filesystem::path trace_file) : impl_(std::make_unique<Impl>()) {
+  impl_->trace_file = std::move(trace_file);
+}
+EpisodeSummary::~EpisodeSummary() = default;
+
+void EpisodeSummary::frame(const std::string& lines) noexcept {
+  Impl& s = *impl_;
+  if (!s.ok) return;
+  try {
+    std::size_t offset = 0;
+    while (offset < lines.size()) {
+      const std::size_t end = lines.find('\n', offset);
+      const std::string_view line(lines.data() + offset, (end == std::string::npos ? lines.size() : end) - offset);
+      const std::optional<LineHead> h = tracing::read_head(line);
+      if (!h) throw std::invalid_argument("a line without its head");
+      s.end = std::max(s.end, h->t);
+      s.extractor.line(line, *h);
+      s.store.line(line, *h);
+      if (end == std::string::npos) break;
+      offset = end + 1;
+    }
+  } catch (...) {  // the trace reader's turn: it names the line
+    s.ok = false;
+  }
+}
+
+bool EpisodeSummary::ok() const { return impl_->ok; }
+
+json EpisodeSummary::finish() {
+  const std::filesystem::path& trace_file = impl_->trace_file;
+  try {
+    return impl_->extractor.finish(impl_->end);
+  } catch (const json::exception& e) {
+    throw tracing::TraceError(trace_file.string() + ": expected the documented fields (" + e.what() + ")");
+  } catch (const tracing::TraceError& e) {
+    throw tracing::TraceError(trace_file.string() + ": " + e.what());
+  }
+}
+
+namespace {
 
 json coverage_rows(const std::filesystem::path& file) {
   json rows = json::array();
@@ -523,7 +711,7 @@ json scenario_rows(const std::filesystem::path& scenario_xml) {
   return rows;
 }
 
-json episode_report_data(const std::filesystem::path& dir, const std::string& metrics) {
+json episode_report_data(const std::filesystem::path& dir, const std::string& metrics, EpisodeSummary* summary) {
   json data;
   data["format"] = "cera-episode-report";
   data["version"] = 1;
@@ -547,7 +735,13 @@ json episode_report_data(const std::filesystem::path& dir, const std::string& me
   }
   // level none writes an empty trace: nothing to show; without scenario.xml, what is there
   const bool traced = level.empty() ? has_trace_files(dir) : level != "none";
-  data["trace"] = traced ? trace_summary(dir) : json();
+  if (!traced) {
+    data["trace"] = json();
+  } else if (summary && summary->ok()) {
+    data["trace"] = summary->finish();
+  } else {
+    data["trace"] = trace_summary(dir);
+  }
   return data;
 }
 

@@ -39,6 +39,7 @@
 //                the limit (kMaxReportItems) cut the walk short.
 #include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -47,9 +48,33 @@ namespace experiments::detail {
 
 inline constexpr std::size_t kMaxReportItems = 200000;
 
+// The trace summary above built from the lines as the episode writes them (frame() on the trace
+// writer's thread, tracing::TraceFileOptions::on_frame), so that the report after the episode
+// need not read the trace again: the same JSON as from the written trace. A line it cannot take
+// (one the trace reader would refuse) makes it unusable (ok() false): the report then reads the
+// trace, and says what is wrong with it, as before.
+class EpisodeSummary {
+ public:
+  explicit EpisodeSummary(std::filesystem::path trace_file);  // the trace's final name, for errors
+  ~EpisodeSummary();
+  EpisodeSummary(const EpisodeSummary&) = delete;
+  EpisodeSummary& operator=(const EpisodeSummary&) = delete;
+
+  void frame(const std::string& lines) noexcept;  // one frame's lines, frames in file order
+  bool ok() const;
+  // The summary of every line taken (once the last frame is in). Throws tracing::TraceError.
+  nlohmann::json finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 // `metrics` is the episode's metrics.json text. Throws tracing::TraceError for a trace that is
 // there but unreadable, std::invalid_argument naming the file for bad metrics or scenario.xml.
-nlohmann::json episode_report_data(const std::filesystem::path& dir, const std::string& metrics);
+// With `summary` (ok(), of this episode's whole trace) the trace is not read.
+nlohmann::json episode_report_data(const std::filesystem::path& dir, const std::string& metrics,
+                                   EpisodeSummary* summary = nullptr);
 
 // The resolved scenario.xml as [path, value] rows: "robot.sonar.max_range_m", and one row per
 // event or expectation ("events.set", "at_s=20 path=... value=..."). Empty without the file.

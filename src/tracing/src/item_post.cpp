@@ -17,7 +17,8 @@ namespace {
 // back to nlohmann's parser, so that the fields, and the errors, are exactly that parser's.
 class FastPost {
  public:
-  explicit FastPost(std::string_view line) : s_(line) {}
+  // `to_data`: stop at the "data" key, which the trace writer puts last (parse_post_fields).
+  explicit FastPost(std::string_view line, bool to_data = false) : s_(line), to_data_(to_data) {}
 
   std::optional<ItemPost> read(const LineHead& head) {
     ItemPost p;
@@ -35,6 +36,7 @@ class FastPost {
       space();
       if (!eat(':')) return std::nullopt;
       space();
+      if (to_data_ && key == "data") break;
       bool ok = true;
       if (key == "id") ok = !std::exchange(id, true) && unsigned_integer(p.id);
       else if (key == "type") ok = !std::exchange(type, true) && owned_string(p.type);
@@ -51,7 +53,7 @@ class FastPost {
       return std::nullopt;
     }
     space();
-    if (at_ != s_.size()) return std::nullopt;
+    if (!to_data_ && at_ != s_.size()) return std::nullopt;
     // a missing field is the fallback's error to report
     if (!id || !type || !by || !activation || !from || !j) return std::nullopt;
     return p;
@@ -245,6 +247,7 @@ class FastPost {
   }
 
   std::string_view s_;
+  bool to_data_ = false;
   std::size_t at_ = 0;
 };
 
@@ -294,6 +297,13 @@ std::optional<ItemPost> parse_post(std::string_view line) {
   if (!head || head->ev != "post") return std::nullopt;
   if (std::optional<ItemPost> fast = FastPost(line).read(*head)) return fast;
   return detail::read_with_nlohmann(line, *head);  // nlohmann's reading of the fields, and its errors
+}
+
+std::optional<ItemPost> parse_post_fields(std::string_view line) {
+  const std::optional<LineHead> head = read_head(line);
+  if (!head || head->ev != "post") return std::nullopt;
+  if (std::optional<ItemPost> fast = FastPost(line, true).read(*head)) return fast;
+  return parse_post(line);
 }
 
 std::optional<ItemPost> read_post(const TraceReader& trace, std::uint64_t id) {

@@ -161,6 +161,7 @@ void TraceFileWriter::run() {
       const std::string bytes = encode(frame.text);
       written = std::fwrite(bytes.data(), 1, bytes.size(), file_);
       if (written != bytes.size()) failed = path_.string() + ": cannot write the trace (" + std::strerror(errno) + ")";
+      if (!failed && options_.on_frame) options_.on_frame(frame.text);  // before writing_ ends: seal() waits for it
     } catch (const std::exception& e) {
       failed = e.what();
     }

@@ -30,6 +30,12 @@ struct ItemPost {
 // ...") when it is one but lacks a documented field.
 std::optional<ItemPost> parse_post(std::string_view line);
 
+// parse_post for a line the trace writer has just written (cranium's TraceWriter::post: every
+// field once, the payload "data" last): the fields before "data" are read as parse_post reads
+// them and the payload is not looked at, so a line made otherwise may be taken where parse_post
+// would refuse it. A line it cannot read so goes to parse_post.
+std::optional<ItemPost> parse_post_fields(std::string_view line);
+
 namespace detail {
 // parse_post through nlohmann's JSON document, field by field: what parse_post does for a line
 // outside the trace writer's plain form, and the reading its own must agree with (tests).

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -31,6 +32,11 @@ struct TraceFileOptions {
   TimeMs frame_span_ms = 2000;                 // a frame holds lines of one span of this length
   std::size_t max_frame_bytes = 16u << 20;     // or is cut when its lines reach this size
   int level = 1;                               // zstd's; 1 compressed this project's traces best per CPU second
+  // Called on the writing thread with each frame's lines (newline-terminated) once the frame is
+  // in the file, frames in file order; not for a frame that could not be written. seal() and
+  // close() return after the last call. It must not throw (the episode's report summary: its
+  // own errors stay inside it).
+  std::function<void(const std::string& lines)> on_frame;
 };
 
 class TraceFileWriter final : public cranium::TraceSink {
