@@ -34,6 +34,21 @@ TEST(ItemPost, ReadsTheDocumentedFields) {
 // The same bits, signs of zero included.
 bool same(double a, double b) { return std::signbit(a) == std::signbit(b) && (a == b || (std::isnan(a) && std::isnan(b))); }
 
+void expect_same_post(const ItemPost& got, const ItemPost& want) {
+  EXPECT_EQ(got.id, want.id);
+  EXPECT_EQ(got.t, want.t);
+  EXPECT_EQ(got.workspace, want.workspace);
+  EXPECT_EQ(got.type, want.type);
+  EXPECT_EQ(got.by, want.by);
+  EXPECT_TRUE(same(got.activation, want.activation)) << got.activation << " vs " << want.activation;
+  EXPECT_EQ(got.signal, want.signal);
+  EXPECT_EQ(got.from, want.from);
+  ASSERT_EQ(got.j.size(), want.j.size());
+  for (std::size_t i = 0; i < got.j.size(); ++i) {
+    for (std::size_t k = 0; k < 3; ++k) EXPECT_TRUE(same(got.j[i][k], want.j[i][k])) << i << "," << k;
+  }
+}
+
 void expect_as_reference(const std::string& text) {
   SCOPED_TRACE(text);
   // what parse_post answered before it read lines itself: nlohmann's document, field by field
@@ -54,18 +69,7 @@ void expect_as_reference(const std::string& text) {
   ASSERT_TRUE(refused.empty()) << "a line that nlohmann's reading refuses was read";
   ASSERT_TRUE(want);
   ASSERT_TRUE(got);
-  EXPECT_EQ(got->id, want->id);
-  EXPECT_EQ(got->t, want->t);
-  EXPECT_EQ(got->workspace, want->workspace);
-  EXPECT_EQ(got->type, want->type);
-  EXPECT_EQ(got->by, want->by);
-  EXPECT_TRUE(same(got->activation, want->activation)) << got->activation << " vs " << want->activation;
-  EXPECT_EQ(got->signal, want->signal);
-  EXPECT_EQ(got->from, want->from);
-  ASSERT_EQ(got->j.size(), want->j.size());
-  for (std::size_t i = 0; i < got->j.size(); ++i) {
-    for (std::size_t k = 0; k < 3; ++k) EXPECT_TRUE(same(got->j[i][k], want->j[i][k])) << i << "," << k;
-  }
+  expect_same_post(*got, *want);
 }
 
 TEST(ItemPost, ReadsEveryLineAsNlohmannsDocumentDoes) {
@@ -116,7 +120,7 @@ TEST(ItemPost, TheWritersOwnLinesAreReadUpToTheirPayloadAsParsePostReadsThem) {
            R"("type":"a","by":"b","activation":0.5,"from":[1],"j":[[1,2]]})",
            R"("type":"a","by":"b","activation":0.5,"data":{"x":1},"from":[5],"j":[]})",
            // escapes: parse_post's fallback
-           R"("type":"a"q","by":"b","activation":0.5,"from":[],"j":[],"data":{}})",
+           R"("type":"a\"q","by":"b","activation":0.5,"from":[],"j":[],"data":{}})",
        }) {
     const std::string text = head + rest;
     SCOPED_TRACE(text);
@@ -124,18 +128,7 @@ TEST(ItemPost, TheWritersOwnLinesAreReadUpToTheirPayloadAsParsePostReadsThem) {
     const std::optional<ItemPost> got = parse_post_fields(text);
     ASSERT_TRUE(want);
     ASSERT_TRUE(got);
-    EXPECT_EQ(got->id, want->id);
-    EXPECT_EQ(got->t, want->t);
-    EXPECT_EQ(got->workspace, want->workspace);
-    EXPECT_EQ(got->type, want->type);
-    EXPECT_EQ(got->by, want->by);
-    EXPECT_TRUE(same(got->activation, want->activation));
-    EXPECT_EQ(got->signal, want->signal);
-    EXPECT_EQ(got->from, want->from);
-    ASSERT_EQ(got->j.size(), want->j.size());
-    for (std::size_t i = 0; i < got->j.size(); ++i) {
-      for (std::size_t k = 0; k < 3; ++k) EXPECT_TRUE(same(got->j[i][k], want->j[i][k])) << i << "," << k;
-    }
+    expect_same_post(*got, *want);
   }
   // the payload is not read: a spoiled one is not seen (parse_post refuses the line)
   const std::string spoiled = head + R"("type":"a","by":"b","activation":0.5,"from":[2],"j":[],"data":{"k":tru}})";
