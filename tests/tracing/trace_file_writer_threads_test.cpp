@@ -42,5 +42,28 @@ TEST(TraceFileWriterThreads, EveryLineOfEveryThreadReachesTheFileWhole) {
   EXPECT_EQ(got, want);
 }
 
+// on_frame sees every frame's lines on the writer's thread, in file order, before close() returns:
+// what it was given is the file's text.
+TEST(TraceFileWriterThreads, OnFrameIsGivenEveryFrameInFileOrderBeforeCloseReturns) {
+  TempDir dir;
+  TraceFileOptions o;
+  o.frame_span_ms = 50;
+  std::string seen;  // the writer's thread's, read after close()
+  std::size_t frames = 0;
+  o.on_frame = [&](const std::string& lines) {
+    seen += lines;
+    ++frames;
+  };
+  TraceFileWriter w(dir / "t.zst", "t.zst", o);
+  std::thread tracer([&w] {
+    for (int i = 0; i < 3000; ++i) w.write_line(line(i, "ws", "win", ",\"n\":" + std::to_string(i)));
+  });
+  tracer.join();
+  const TraceIndex index = w.close();
+  EXPECT_GT(index.frames.size(), 10u);
+  EXPECT_EQ(frames, index.frames.size());
+  EXPECT_EQ(seen, zstd_decompress_file(dir / "t.zst"));
+}
+
 }  // namespace
 }  // namespace tracing
