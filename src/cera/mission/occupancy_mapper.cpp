@@ -27,6 +27,11 @@ namespace {
 // (A far echo's wide arc would otherwise paint a doorway shut from one hit on its jamb.)
 constexpr double kArcEdgeWeight = 0.5;
 constexpr double kArcFullCells = 3.0;
+// An echo explained by cells the map holds occupied still blames the unknown cells of its arc
+// between two of them if the opening between those two is narrower than this: a wall whose
+// cells are known here and there, not a doorway (the buildings' are 0.9 m to 1.2 m wide, and a
+// gap narrower than this would not let the robot, 0.4 m wide, through with any clearance).
+constexpr double kMaxBridgedGap = 0.8;
 
 void check_config(const OccupancyMapperConfig& c) {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
@@ -92,7 +97,13 @@ struct MapperMemory {
   // One sonar reading as a cone of evidence: free before the range, occupied on the range arc.
   void integrate_reading(const Pose2& robot_pose, const SonarScanPercept::Reading& r);
   // The range arc's cells with their angular weights (scratch, reused between readings).
-  std::vector<std::pair<GridCell, double>> arc;
+  struct ArcCell {
+    GridCell cell;
+    double weight;    // the angular weight
+    double off_axis;  // radians
+  };
+  std::vector<ArcCell> arc;
+  std::vector<const ArcCell*> explaining;  // scratch: the arc's cells known occupied, by angle
   // Along rays across a cone: where the first cell the map holds occupied begins (scratch).
   struct Occluder {
     double distance = kInf;
@@ -298,7 +309,7 @@ void MapperMemory::integrate_reading(const Pose2& robot_pose, const SonarScanPer
         if (d < block.distance || (echo && block.cell && *block.cell == cell)) add_free(cell, free_delta);
       } else if (occupied_arc) {
         const double rel = alpha > 0.0 ? std::min(std::abs(off_axis) / alpha, 1.0) : 0.0;
-        arc.push_back({cell, 1.0 - (1.0 - kArcEdgeWeight) * rel * rel});
+        arc.push_back({cell, 1.0 - (1.0 - kArcEdgeWeight) * rel * rel, off_axis});
       }
     }
   }
@@ -306,17 +317,34 @@ void MapperMemory::integrate_reading(const Pose2& robot_pose, const SonarScanPer
   // An arc that holds cells the map already holds occupied is explained by them: the echo is
   // the nearest hit, and they are at its range, so it came from one of them and says nothing of
   // the arc's other cells (a cone aimed into a doorway from a few metres hears a jamb; blaming
-  // the opening beside it would paint the doorway shut). Otherwise known-free cells on the arc
-  // did not echo (other readings saw through them), unless the whole arc is known free: then
-  // the map is out of date and every cell takes its share.
-  const auto occupied = [&](const auto& a) { return grid.is_occupied(a.first); };
-  const bool explained = std::any_of(arc.begin(), arc.end(), occupied);
-  const bool all_free = std::all_of(arc.begin(), arc.end(), [&](const auto& a) { return grid.is_free(a.first); });
+  // the opening beside it would paint the doorway shut). Except for unknown cells between two
+  // of them with less than kMaxBridgedGap between the two: a wall known in patches, whose
+  // every echo its known patches would otherwise explain, so that the cells between them never
+  // got evidence. (A doorway whose two jambs are on the arc is wider; its cells, once something
+  // was heard through them, are free, and free cells are not blamed.) Otherwise known-free cells
+  // on the arc did not echo (other readings saw through them), unless the whole arc is known
+  // free: then the map is out of date and every cell takes its share.
+  explaining.clear();
+  for (const ArcCell& a : arc) {
+    if (grid.is_occupied(a.cell)) explaining.push_back(&a);
+  }
+  std::sort(explaining.begin(), explaining.end(), [](const ArcCell* a, const ArcCell* b) { return a->off_axis < b->off_axis; });
+  // Whether an unknown cell at this angle lies between two explaining cells close enough to bridge.
+  const auto bridged = [&](double off_axis) {
+    const auto next = std::upper_bound(explaining.begin(), explaining.end(), off_axis,
+                                       [](double v, const ArcCell* a) { return v < a->off_axis; });
+    if (next == explaining.begin() || next == explaining.end()) return false;
+    const double gap = (grid.center_of((*next)->cell) - grid.center_of((*std::prev(next))->cell)).norm() - res;
+    return gap < kMaxBridgedGap;
+  };
+  const bool all_free = std::all_of(arc.begin(), arc.end(), [&](const ArcCell& a) { return grid.is_free(a.cell); });
   const double arc_cells = 2.0 * alpha * r.range_m / res;
   const double share = config.occupied_log_odds * std::min(1.0, kArcFullCells / std::max(arc_cells, 1.0));
-  for (const auto& a : arc) {
-    const bool blamed = explained ? occupied(a) : all_free || !grid.is_free(a.first);
-    if (blamed) grid.add_evidence(a.first, static_cast<float>(share * a.second));
+  for (const ArcCell& a : arc) {
+    const bool occupied = grid.is_occupied(a.cell);
+    const bool blamed = !explaining.empty() ? occupied || (!grid.is_free(a.cell) && bridged(a.off_axis))
+                                            : all_free || !grid.is_free(a.cell);
+    if (blamed) grid.add_evidence(a.cell, static_cast<float>(share * a.weight));
   }
   arc.clear();
 }

@@ -181,6 +181,66 @@ TEST_F(MapperTest, AnEchoThatCellsKnownOccupiedExplainBlamesNoOtherCellOnItsArc)
   EXPECT_LT(at(*g, sensor.position() + 1.0 * unit(sensor.theta - deg_to_rad(5))), -3.0f);  // in front: free
 }
 
+// Transducer 3's sensor pose for a robot at `robot`, and the robot pose that puts it at `sensor`.
+Pose2 sensor_of(const Pose2& robot) {
+  const SonarScanPercept::Reading mount = sonar_reading(3, 1.0);
+  return robot.compose({mount.sensor_position.x(), mount.sensor_position.y(), mount.sensor_heading});
+}
+Pose2 robot_for(const Pose2& sensor) {
+  const SonarScanPercept::Reading mount = sonar_reading(3, 1.0);
+  const double theta = sensor.theta - mount.sensor_heading;
+  const Vec2 p = sensor.position() - Pose2{0.0, 0.0, theta}.to_parent(mount.sensor_position);
+  return {p.x(), p.y(), theta};
+}
+
+class MapperPatchTest : public MapperTest {
+ protected:
+  // Makes the map hold occupied a patch of wall at `point`: transducer 3 hears it head-on from
+  // 0.5 m, along `heading` (a narrow arc: a few cells).
+  void patch(const Vec2& point, double heading) {
+    scans(5, robot_for({point.x() - 0.5 * std::cos(heading), point.y() - 0.5 * std::sin(heading), heading}),
+          {sonar_reading(3, 0.5)});
+    ASSERT_TRUE(latest_map()->is_occupied(*latest_map()->cell_at(point)));
+  }
+};
+
+TEST_F(MapperPatchTest, AnEchoExplainedByKnownCellsOnBothSidesOfAShortGapBlamesTheGapToo) {
+  // Two patches of a wall are known, 8 degrees either side of transducer 3's axis at 2 m (0.56 m
+  // apart, the opening between them narrower than a doorway); the wall between them is unknown.
+  const Pose2 far = sensor_of({});
+  const double r = 2.0;
+  for (double side : {-1.0, 1.0}) patch(far.position() + r * unit(far.theta + side * deg_to_rad(8)), far.theta + side * deg_to_rad(8));
+  const Vec2 gap = far.position() + r * unit(far.theta);
+  const Vec2 beyond = far.position() + r * unit(far.theta + deg_to_rad(13));  // on the arc, outside both
+  ASSERT_FLOAT_EQ(at(*latest_map(), gap), 0.0f);
+  ASSERT_FLOAT_EQ(at(*latest_map(), beyond), 0.0f);
+  // Every echo from the wall is explained by the patches; the cells between them take a share.
+  scans(10, {}, {sonar_reading(3, r)});
+  const auto g = latest_map();
+  EXPECT_TRUE(g->is_occupied(*g->cell_at(gap)));
+  EXPECT_FLOAT_EQ(at(*g, beyond), 0.0f);  // not between two known cells: as before, none
+}
+
+TEST_F(MapperPatchTest, AnEchoExplainedByTheTwoJambsOfADoorwayLeavesTheOpeningAlone) {
+  // The jambs of a doorway 1 m wide, both on the arc of a reading at 3.5 m, 11 degrees either side.
+  const Pose2 far = sensor_of({});
+  const double r = 3.5;
+  std::vector<GridCell> jambs;
+  for (double side : {-1.0, 1.0}) {
+    const Vec2 jamb = far.position() + r * unit(far.theta + side * deg_to_rad(11));
+    patch(jamb, far.theta + side * deg_to_rad(11));
+    jambs.push_back(*latest_map()->cell_at(jamb));
+  }
+  const Vec2 opening = far.position() + r * unit(far.theta);
+  ASSERT_FLOAT_EQ(at(*latest_map(), opening), 0.0f);
+  const float jamb_before = latest_map()->log_odds(jambs[0]);
+  scans(10, {}, {sonar_reading(3, r)});
+  const auto g = latest_map();
+  EXPECT_FLOAT_EQ(at(*g, opening), 0.0f);  // too wide to be a gap in a wall
+  EXPECT_FLOAT_EQ(at(*g, far.position() + r * unit(far.theta + deg_to_rad(5))), 0.0f);
+  EXPECT_GT(g->log_odds(jambs[0]), jamb_before);  // the jambs explain the echo
+}
+
 TEST_F(MapperTest, AnEchoFromAnArcKnownToBeFreeUpdatesTheMap) {
   // Everything on the arc was free; now something is there (a door closed): all of it takes a share.
   scans(10, {}, {sonar_reading(3, 4.6)});
