@@ -317,8 +317,8 @@ void MapperMemory::integrate_reading(const Pose2& robot_pose, const SonarScanPer
   // An arc that holds cells the map already holds occupied is explained by them: the echo is
   // the nearest hit, and they are at its range, so it came from one of them and says nothing of
   // the arc's other cells (a cone aimed into a doorway from a few metres hears a jamb; blaming
-  // the opening beside it would paint the doorway shut). Except for unknown cells between two
-  // of them with less than kMaxBridgedGap between the two: a wall known in patches, whose
+  // the opening beside it would paint the doorway shut). Except for unknown cells on the line
+  // between two of them less than kMaxBridgedGap apart: a wall known in patches, whose
   // every echo its known patches would otherwise explain, so that the cells between them never
   // got evidence. (A doorway whose two jambs are on the arc is wider; its cells, once something
   // was heard through them, are free, and free cells are not blamed.) Otherwise known-free cells
@@ -330,19 +330,25 @@ void MapperMemory::integrate_reading(const Pose2& robot_pose, const SonarScanPer
   }
   std::sort(explaining.begin(), explaining.end(), [](const ArcCell* a, const ArcCell* b) { return a->off_axis < b->off_axis; });
   // Whether an unknown cell at this angle lies between two explaining cells close enough to bridge.
-  const auto bridged = [&](double off_axis) {
+  const auto bridged = [&](GridCell cell, double off_axis) {
     const auto next = std::upper_bound(explaining.begin(), explaining.end(), off_axis,
                                        [](double v, const ArcCell* a) { return v < a->off_axis; });
     if (next == explaining.begin() || next == explaining.end()) return false;
-    const double gap = (grid.center_of((*next)->cell) - grid.center_of((*std::prev(next))->cell)).norm() - res;
-    return gap < kMaxBridgedGap;
+    const Vec2 a = grid.center_of((*std::prev(next))->cell), b = grid.center_of((*next)->cell);
+    const double gap = (b - a).norm() - res;
+    if (!(gap < kMaxBridgedGap)) return false;
+    // On the wall between them, not behind or before it: within 0.75 cell of the segment
+    // joining their centres (a diagonal wall's cells too, a line no flood fill leaks through).
+    const Vec2 ab = b - a, ac = grid.center_of(cell) - a;
+    const double t = std::clamp(ac.dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
+    return (ac - t * ab).norm() <= 0.75 * res;
   };
   const bool all_free = std::all_of(arc.begin(), arc.end(), [&](const ArcCell& a) { return grid.is_free(a.cell); });
   const double arc_cells = 2.0 * alpha * r.range_m / res;
   const double share = config.occupied_log_odds * std::min(1.0, kArcFullCells / std::max(arc_cells, 1.0));
   for (const ArcCell& a : arc) {
     const bool occupied = grid.is_occupied(a.cell);
-    const bool blamed = !explaining.empty() ? occupied || (!grid.is_free(a.cell) && bridged(a.off_axis))
+    const bool blamed = !explaining.empty() ? occupied || (!grid.is_free(a.cell) && bridged(a.cell, a.off_axis))
                                             : all_free || !grid.is_free(a.cell);
     if (blamed) grid.add_evidence(a.cell, static_cast<float>(share * a.weight));
   }
