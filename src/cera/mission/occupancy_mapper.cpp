@@ -31,6 +31,11 @@ constexpr double kArcFullCells = 3.0;
 // between two of them if the opening between those two is narrower than this: a wall whose
 // cells are known here and there, not a doorway (the buildings' are 0.9 m to 1.2 m wide, and a
 // gap narrower than this would not let the robot, 0.4 m wide, through with any clearance).
+// Such a bridged cell was not heard, only inferred from its neighbours: it takes the evidence
+// of a free reading's size (free_log_odds), not an echo's (occupied_log_odds), spread over the
+// arc as an echo's is. So one reading that sees through a bridged cell undoes the strongest
+// bridge, and a line the bridges draw in front of a wall (a range arc's thickness, odometry
+// drift), which other readings see through, takes longer to fill than the wall's real gaps.
 constexpr double kMaxBridgedGap = 0.8;
 
 void check_config(const OccupancyMapperConfig& c) {
@@ -104,6 +109,7 @@ struct MapperMemory {
   };
   std::vector<ArcCell> arc;
   std::vector<const ArcCell*> explaining;  // scratch: the arc's cells known occupied, by angle
+  std::vector<std::uint8_t> opening;       // scratch: per gap between two explaining cells, a free cell in it
   // Along rays across a cone: where the first cell the map holds occupied begins (scratch).
   struct Occluder {
     double distance = kInf;
@@ -318,39 +324,60 @@ void MapperMemory::integrate_reading(const Pose2& robot_pose, const SonarScanPer
   // the nearest hit, and they are at its range, so it came from one of them and says nothing of
   // the arc's other cells (a cone aimed into a doorway from a few metres hears a jamb; blaming
   // the opening beside it would paint the doorway shut). Except for unknown cells on the line
-  // between two of them less than kMaxBridgedGap apart: a wall known in patches, whose
-  // every echo its known patches would otherwise explain, so that the cells between them never
-  // got evidence. (A doorway whose two jambs are on the arc is wider; its cells, once something
-  // was heard through them, are free, and free cells are not blamed.) Otherwise known-free cells
-  // on the arc did not echo (other readings saw through them), unless the whole arc is known
-  // free: then the map is out of date and every cell takes its share.
+  // between two of them less than kMaxBridgedGap apart, with no known-free cell between them on
+  // the arc: a wall known in patches, whose every echo its known patches would otherwise
+  // explain, so that the cells between them never got evidence; they take a bridged share (see
+  // kMaxBridgedGap). (A doorway whose two jambs are on the arc is wider; its cells, once
+  // something was heard through them, are free, and free cells are neither blamed nor bridged
+  // across.) Otherwise known-free cells on the arc did not echo (other readings saw through
+  // them), unless the whole arc is known free: then the map is out of date and every cell takes
+  // its share.
   explaining.clear();
   for (const ArcCell& a : arc) {
     if (grid.is_occupied(a.cell)) explaining.push_back(&a);
   }
   std::sort(explaining.begin(), explaining.end(), [](const ArcCell* a, const ArcCell* b) { return a->off_axis < b->off_axis; });
-  // Whether an unknown cell at this angle lies between two explaining cells close enough to bridge.
-  const auto bridged = [&](GridCell cell, double off_axis) {
-    const auto next = std::upper_bound(explaining.begin(), explaining.end(), off_axis,
+  // The gap an arc cell lies in: between explaining cells gap - 1 and gap (by angle), and on the
+  // wall between them, not behind or before it: within 0.75 cell of the segment joining their
+  // centres (a diagonal wall's cells too, a line no flood fill leaks through). Nothing when it is
+  // not between two explaining cells close enough to bridge.
+  const auto gap_of = [&](const ArcCell& cell) -> std::optional<std::size_t> {
+    const auto next = std::upper_bound(explaining.begin(), explaining.end(), cell.off_axis,
                                        [](double v, const ArcCell* a) { return v < a->off_axis; });
-    if (next == explaining.begin() || next == explaining.end()) return false;
+    if (next == explaining.begin() || next == explaining.end()) return std::nullopt;
     const Vec2 a = grid.center_of((*std::prev(next))->cell), b = grid.center_of((*next)->cell);
-    const double gap = (b - a).norm() - res;
-    if (!(gap < kMaxBridgedGap)) return false;
-    // On the wall between them, not behind or before it: within 0.75 cell of the segment
-    // joining their centres (a diagonal wall's cells too, a line no flood fill leaks through).
-    const Vec2 ab = b - a, ac = grid.center_of(cell) - a;
+    if (!((b - a).norm() - res < kMaxBridgedGap)) return std::nullopt;
+    const Vec2 ab = b - a, ac = grid.center_of(cell.cell) - a;
     const double t = std::clamp(ac.dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
-    return (ac - t * ab).norm() <= 0.75 * res;
+    if ((ac - t * ab).norm() > 0.75 * res) return std::nullopt;
+    return static_cast<std::size_t>(next - explaining.begin());
+  };
+  // A gap that holds a cell known free is an opening, not a wall: sound went through it (this
+  // reading's own free space ends before its arc, so other readings did).
+  opening.assign(explaining.size() + 1, 0);
+  for (const ArcCell& a : arc) {
+    if (!grid.is_free(a.cell)) continue;
+    if (const std::optional<std::size_t> g = gap_of(a)) opening[*g] = 1;
+  }
+  const auto bridged = [&](const ArcCell& cell) {
+    const std::optional<std::size_t> g = gap_of(cell);
+    return g && !opening[*g];
   };
   const bool all_free = std::all_of(arc.begin(), arc.end(), [&](const ArcCell& a) { return grid.is_free(a.cell); });
   const double arc_cells = 2.0 * alpha * r.range_m / res;
-  const double share = config.occupied_log_odds * std::min(1.0, kArcFullCells / std::max(arc_cells, 1.0));
+  const double spread = std::min(1.0, kArcFullCells / std::max(arc_cells, 1.0));
+  const double share = config.occupied_log_odds * spread;
+  const double bridged_share = -config.free_log_odds * spread;
   for (const ArcCell& a : arc) {
-    const bool occupied = grid.is_occupied(a.cell);
-    const bool blamed = !explaining.empty() ? occupied || (!grid.is_free(a.cell) && bridged(a.cell, a.off_axis))
-                                            : all_free || !grid.is_free(a.cell);
-    if (blamed) grid.add_evidence(a.cell, static_cast<float>(share * a.weight));
+    if (!explaining.empty()) {
+      if (grid.is_occupied(a.cell)) {
+        grid.add_evidence(a.cell, static_cast<float>(share * a.weight));
+      } else if (!grid.is_free(a.cell) && bridged(a)) {
+        grid.add_evidence(a.cell, static_cast<float>(bridged_share * a.weight));
+      }
+    } else if (all_free || !grid.is_free(a.cell)) {
+      grid.add_evidence(a.cell, static_cast<float>(share * a.weight));
+    }
   }
   arc.clear();
 }

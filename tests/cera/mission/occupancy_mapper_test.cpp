@@ -241,6 +241,40 @@ TEST_F(MapperPatchTest, AnEchoExplainedByTheTwoJambsOfADoorwayLeavesTheOpeningAl
   EXPECT_GT(g->log_odds(jambs[0]), jamb_before);  // the jambs explain the echo
 }
 
+TEST_F(MapperPatchTest, ABridgedCellTakesAFreeReadingsWorthOfEvidenceNotAnEchos) {
+  // The two patches of the short gap above; one echo from the wall at 2 m. The cells between the
+  // patches were not heard, only inferred: each takes the free evidence's size (0.4, spread over
+  // the arc as an echo's 0.85 is), so one reading that sees through a bridged cell undoes it.
+  const Pose2 far = sensor_of({});
+  const double r = 2.0;
+  for (double side : {-1.0, 1.0}) patch(far.position() + r * unit(far.theta + side * deg_to_rad(8)), far.theta + side * deg_to_rad(8));
+  const Vec2 gap = far.position() + r * unit(far.theta);
+  ASSERT_FLOAT_EQ(at(*latest_map(), gap), 0.0f);
+  scans(1, {}, {sonar_reading(3, r)});
+  const double spread = arc_share(r) / 0.85;
+  EXPECT_NEAR(at(*latest_map(), gap), 0.4 * spread, 0.01);  // on the axis: full angular weight
+  EXPECT_LT(at(*latest_map(), gap), 0.5 * arc_share(r));     // an explaining cell on the axis would take arc_share
+}
+
+TEST_F(MapperPatchTest, NoBridgeSpansACellKnownFree) {
+  // Two patches 10 degrees either side of the axis at 2 m (0.69 m apart), and a reading from
+  // close by has seen through the line between them 4 degrees off the axis: an opening (or two
+  // walls meeting in a corner behind it), not a wall; the unknown cell on the axis is not bridged.
+  const Pose2 far = sensor_of({});
+  const double r = 2.0;
+  for (double side : {-1.0, 1.0}) patch(far.position() + r * unit(far.theta + side * deg_to_rad(10)), far.theta + side * deg_to_rad(10));
+  const double through = far.theta + deg_to_rad(4);
+  const Vec2 seen = far.position() + r * unit(through);
+  // Transducer 3 from 0.3 m before it, along the same bearing, hears something 0.3 m beyond it.
+  scans(5, robot_for({seen.x() - 0.3 * std::cos(through), seen.y() - 0.3 * std::sin(through), through}), {sonar_reading(3, 0.6)});
+  ASSERT_TRUE(latest_map()->is_free(*latest_map()->cell_at(seen)));
+  const Vec2 gap = far.position() + r * unit(far.theta);
+  ASSERT_FLOAT_EQ(at(*latest_map(), gap), 0.0f);  // the close cone is narrow there: the gap is still unknown
+  scans(10, {}, {sonar_reading(3, r)});
+  EXPECT_FLOAT_EQ(at(*latest_map(), gap), 0.0f);
+  EXPECT_TRUE(latest_map()->is_free(*latest_map()->cell_at(seen)));  // not blamed either
+}
+
 TEST_F(MapperTest, AnEchoFromAnArcKnownToBeFreeUpdatesTheMap) {
   // Everything on the arc was free; now something is there (a door closed): all of it takes a share.
   scans(10, {}, {sonar_reading(3, 4.6)});
