@@ -5,7 +5,6 @@
 // least min_frontier_cells unknown cells: a lone unknown cell against a wall is no opening.
 #include <algorithm>
 #include <cmath>
-#include <iterator>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -118,11 +117,28 @@ std::optional<NoveltyCandidate> scan_direction(const OccupancyGrid& grid, const 
   return c;
 }
 
+// The open unknown region behind each frontier, measured once per map when first asked for:
+// the passes below may each weigh the same frontier.
+class Regions {
+ public:
+  Regions(const OccupancyGrid& grid, const std::vector<Frontier>& frontiers)
+      : grid_(grid), frontiers_(frontiers), cells_(frontiers.size(), -1), marks_(grid.raw().size(), 0) {}
+  int of(std::size_t i) {
+    if (cells_[i] < 0) cells_[i] = unknown_region(grid_, frontiers_[i], marks_);
+    return cells_[i];
+  }
+
+ private:
+  const OccupancyGrid& grid_;
+  const std::vector<Frontier>& frontiers_;
+  std::vector<int> cells_;  // -1: not measured yet
+  std::vector<std::uint8_t> marks_;
+};
+
 // A frontier as a novelty going to `at`, `path` metres away, if enough open unknown space lies
-// behind it.
-std::optional<NoveltyCandidate> frontier_candidate(const OccupancyGrid& grid, const Frontier& f, GridCell at, double path,
-                                            std::size_t min_cells, std::vector<std::uint8_t>& marks) {
-  const int unknown = unknown_region(grid, f, marks);
+// behind it (`unknown` cells).
+std::optional<NoveltyCandidate> frontier_candidate(const OccupancyGrid& grid, GridCell at, double path, int unknown,
+                                                   std::size_t min_cells) {
   if (unknown < static_cast<int>(std::max<std::size_t>(min_cells, 1))) return std::nullopt;
   NoveltyCandidate c;
   c.frontier = true;
@@ -134,8 +150,10 @@ std::optional<NoveltyCandidate> frontier_candidate(const OccupancyGrid& grid, co
 
 // A frontier region reached at its cell nearest the robot (by path), among those far enough,
 // if enough open unknown space lies behind it.
-std::optional<NoveltyCandidate> reach_frontier(const OccupancyGrid& grid, const mission::Reach& reach, const Frontier& f,
-                                        const Vec2& robot, std::size_t min_cells, std::vector<std::uint8_t>& marks) {
+std::optional<NoveltyCandidate> reach_frontier(const OccupancyGrid& grid, const mission::Reach& reach,
+                                               const std::vector<Frontier>& frontiers, std::size_t i, const Vec2& robot,
+                                               std::size_t min_cells, Regions& regions) {
+  const Frontier& f = frontiers[i];
   std::optional<GridCell> nearest;
   double nearest_d = kInf;
   for (GridCell c : f.cells) {  // row-major: ties go to the first
@@ -146,13 +164,15 @@ std::optional<NoveltyCandidate> reach_frontier(const OccupancyGrid& grid, const 
     }
   }
   if (!nearest) return std::nullopt;
-  return frontier_candidate(grid, f, *nearest, nearest_d, min_cells, marks);
+  return frontier_candidate(grid, *nearest, nearest_d, regions.of(i), min_cells);
 }
 
 // An unreachable frontier, from the reachable cell nearest to it: its cell nearest the robot
 // (straight line) among those far enough, by its approach.
-std::optional<NoveltyCandidate> approach_frontier(const OccupancyGrid& grid, const mission::Reach& reach, const Frontier& f,
-                                           const Vec2& robot, std::size_t min_cells, std::vector<std::uint8_t>& marks) {
+std::optional<NoveltyCandidate> approach_frontier(const OccupancyGrid& grid, const mission::Reach& reach,
+                                                  const std::vector<Frontier>& frontiers, std::size_t i, const Vec2& robot,
+                                                  std::size_t min_cells, Regions& regions) {
+  const Frontier& f = frontiers[i];
   std::optional<GridCell> nearest;
   double nearest_d2 = kInf;
   for (GridCell c : f.cells) {  // row-major: ties go to the first
@@ -166,7 +186,7 @@ std::optional<NoveltyCandidate> approach_frontier(const OccupancyGrid& grid, con
   // Where the way ends must itself be somewhere to go, not where the robot stands.
   const std::optional<Approach> a = approach(grid, reach, *nearest);
   if (!a || !far_enough(grid, a->via, robot)) return std::nullopt;
-  return frontier_candidate(grid, f, *nearest, a->distance, min_cells, marks);
+  return frontier_candidate(grid, *nearest, a->distance, regions.of(i), min_cells);
 }
 
 // A frontier smaller than min_frontier_cells, or with no open unknown space behind it, as a
@@ -219,15 +239,16 @@ void NoveltyDetector::process(cranium::ProcessorContext& ctx, std::span<const cr
     const double angle = wrap_angle(2.0 * kPi * k / config_.directions);
     if (std::optional<NoveltyCandidate> c = scan_direction(grid, reach, robot, angle, config_)) candidates.push_back(*c);
   }
-  std::vector<std::uint8_t> marks(grid.raw().size(), 0);
   // Every frontier, of any size, once: the groups are the same whatever the minimum size.
   const std::vector<Frontier> all_frontiers = find_frontiers(grid, 1);
+  Regions regions(grid, all_frontiers);
   const std::size_t min_cells = std::max<std::size_t>(config_.min_frontier_cells, 1);
-  std::vector<Frontier> frontiers;
-  std::copy_if(all_frontiers.begin(), all_frontiers.end(), std::back_inserter(frontiers),
-               [&](const Frontier& f) { return f.cells.size() >= min_cells; });
-  for (const Frontier& f : frontiers) {
-    if (std::optional<NoveltyCandidate> c = reach_frontier(grid, reach, f, robot, config_.min_frontier_cells, marks)) {
+  std::vector<std::size_t> frontiers;  // indices into all_frontiers of those at least min_cells large
+  for (std::size_t i = 0; i < all_frontiers.size(); ++i) {
+    if (all_frontiers[i].cells.size() >= min_cells) frontiers.push_back(i);
+  }
+  for (std::size_t i : frontiers) {
+    if (std::optional<NoveltyCandidate> c = reach_frontier(grid, reach, all_frontiers, i, robot, config_.min_frontier_cells, regions)) {
       candidates.push_back(*c);
     }
   }
@@ -236,8 +257,8 @@ void NoveltyDetector::process(cranium::ProcessorContext& ctx, std::span<const cr
   // scans do; driving there gives closer readings of the doorway. Without this the mission
   // layer would stand still for the rest of the episode.
   if (candidates.empty()) {
-    for (const Frontier& f : frontiers) {
-      if (std::optional<NoveltyCandidate> c = approach_frontier(grid, reach, f, robot, config_.min_frontier_cells, marks)) {
+    for (std::size_t i : frontiers) {
+      if (std::optional<NoveltyCandidate> c = approach_frontier(grid, reach, all_frontiers, i, robot, config_.min_frontier_cells, regions)) {
         candidates.push_back(*c);
       }
     }
@@ -246,9 +267,10 @@ void NoveltyDetector::process(cranium::ProcessorContext& ctx, std::span<const cr
   // unknown space behind it (small_frontier). Without this
   // the robot parks for good in a room whose door the map has shut.
   if (candidates.empty()) {
-    for (const Frontier& f : all_frontiers) {
-      // a frontier with open unknown space behind it was weighed above
-      if (f.cells.size() >= min_cells && unknown_region(grid, f, marks) >= static_cast<int>(min_cells)) continue;
+    for (std::size_t i = 0; i < all_frontiers.size(); ++i) {
+      const Frontier& f = all_frontiers[i];
+      // a frontier with open unknown space behind it was weighed above (its region measured there, if it was)
+      if (f.cells.size() >= min_cells && regions.of(i) >= static_cast<int>(min_cells)) continue;
       if (std::optional<NoveltyCandidate> c = small_frontier(grid, reach, f, robot)) candidates.push_back(*c);
     }
   }
