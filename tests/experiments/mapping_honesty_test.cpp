@@ -1,9 +1,17 @@
 // Sensor faults cannot inflate the map: the mission layer's occupancy mapper, fed the readings
 // a healthy and a faulty sonar ring take along the same path through two rooms, judged with the
 // episode metrics (CoverageMeter, MapQualityMeter). A fault only takes information away, so the
-// faulty robot's map covers at most what the healthy one's does, and invents no free space.
+// faulty robot's map covers at most what the healthy one's does, and invents no free space,
+// except beside the walls: there an echo's arc (0.15 m thick) straddles the wall's face and the
+// free cell in front of it, and which of the two the map ends up calling occupied depends on the
+// order of the readings (the map holds free cells that an arc covers free, and occupied cells
+// take the echoes they explain). A fault changes that order, so the faulty map may hold free a
+// few cells beside a wall that the healthy one's extra echoes hold occupied, and the other way
+// round. With the mapper of d34c282 (no bridged gaps), two dead transducers and the healthy ring
+// tied at 2121 free cells with 3 cells different each way, all within 0.25 m of a wall.
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <memory>
 #include <vector>
 
@@ -155,17 +163,52 @@ std::shared_ptr<const cera::OccupancyGrid> map_after_path(const Faults& faults) 
   return maps.empty() ? nullptr : maps.front()->as<cera::MapPercept>().grid;  // newest first
 }
 
+// The distance from a point to the nearest wall.
+double wall_distance(const Vec2& p) {
+  double best = cera::kInf;
+  for (const Box& b : walls()) {
+    const double dx = std::max({b.x0 - p.x(), 0.0, p.x() - b.x1}), dy = std::max({b.y0 - p.y(), 0.0, p.y() - b.y1});
+    best = std::min(best, std::hypot(dx, dy));
+  }
+  return best;
+}
+
+// Beside a wall, within two arc thicknesses of its face, the map depends on the order of the
+// readings (see the top of the file).
+const double kWallBandM = 2.0 * cera::OccupancyMapperConfig{}.arc_thickness_m;
+
 struct Score {
   double coverage;
   MapQuality quality;
+  std::vector<Vec2> free_in_open;  // reachable cells' centres (world) the map holds free, farther than kWallBandM from walls
 };
 
 Score score(const Faults& faults) {
   const robots::Pose2D start{1.0, 1.5, 0.0};
-  const CoverageMeter coverage(truth(0.1), start);
+  const robots::GroundTruthGrid cells = truth(0.1);
+  const CoverageMeter coverage(cells, start);
   const MapQualityMeter quality(truth(0.025), start);
   const std::shared_ptr<const cera::OccupancyGrid> map = map_after_path(faults);
-  return {coverage.measure(*map), quality.measure(*map)};
+  Score s{coverage.measure(*map), quality.measure(*map), {}};
+  for (int iy = 0; iy < cells.height; ++iy) {
+    for (int ix = 0; ix < cells.width; ++ix) {
+      if (cells.cells[static_cast<std::size_t>(iy) * cells.width + ix] != Cell::reachable) continue;
+      const Vec2 w{cells.origin_x + (ix + 0.5) * cells.cell_size, cells.origin_y + (iy + 0.5) * cells.cell_size};
+      if (wall_distance(w) <= kWallBandM) continue;
+      const std::optional<cera::GridCell> c = map->cell_at(w - Vec2{start.x, start.y});  // the odometry frame
+      if (c && map->is_free(*c)) s.free_in_open.push_back(w);
+    }
+  }
+  return s;
+}
+
+// The cells of `faulty` that `healthy` does not hold.
+std::vector<Vec2> missing_from(const std::vector<Vec2>& healthy, const std::vector<Vec2>& faulty) {
+  std::vector<Vec2> out;
+  for (const Vec2& p : faulty) {
+    if (std::none_of(healthy.begin(), healthy.end(), [&](const Vec2& q) { return (p - q).norm() < 1e-9; })) out.push_back(p);
+  }
+  return out;
 }
 
 TEST(MappingHonesty, FaultySonarsNeverCoverMoreThanHealthyOnesOnTheSamePathNorInventFreeSpace) {
@@ -178,10 +221,14 @@ TEST(MappingHonesty, FaultySonarsNeverCoverMoreThanHealthyOnesOnTheSamePathNorIn
   EXPECT_LT(disabled.coverage, 0.5 * healthy.coverage);  // only where the body stood
   EXPECT_LT(disabled.quality.false_free_m2, 0.1);
 
+  ASSERT_GT(healthy.free_in_open.size(), 1000u);  // most of the rooms lie farther than the band from walls
   for (const Faults& f : {Faults{.dropout = 0.3}, Faults{.dead = {2, 5}}, Faults{.dropout = 0.6}, Faults{.dead = {1, 3, 4, 6}}}) {
     const Score s = score(f);
     SCOPED_TRACE("dropout " + std::to_string(f.dropout) + ", " + std::to_string(f.dead.size()) + " dead");
-    EXPECT_LE(s.coverage, healthy.coverage);
+    // Away from the walls every cell the faulty map holds free, the healthy one does too.
+    const std::vector<Vec2> extra = missing_from(healthy.free_in_open, s.free_in_open);
+    EXPECT_TRUE(extra.empty()) << extra.size() << " cells, the first at (" << extra.front().x() << ", " << extra.front().y() << ")";
+    EXPECT_LE(s.free_in_open.size(), healthy.free_in_open.size());
     EXPECT_LT(s.quality.false_free_m2, 1.0);
   }
 }
