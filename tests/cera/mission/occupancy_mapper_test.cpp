@@ -181,6 +181,100 @@ TEST_F(MapperTest, AnEchoThatCellsKnownOccupiedExplainBlamesNoOtherCellOnItsArc)
   EXPECT_LT(at(*g, sensor.position() + 1.0 * unit(sensor.theta - deg_to_rad(5))), -3.0f);  // in front: free
 }
 
+// Transducer 3's sensor pose for a robot at `robot`, and the robot pose that puts it at `sensor`.
+Pose2 sensor_of(const Pose2& robot) {
+  const SonarScanPercept::Reading mount = sonar_reading(3, 1.0);
+  return robot.compose({mount.sensor_position.x(), mount.sensor_position.y(), mount.sensor_heading});
+}
+Pose2 robot_for(const Pose2& sensor) {
+  const SonarScanPercept::Reading mount = sonar_reading(3, 1.0);
+  const double theta = sensor.theta - mount.sensor_heading;
+  const Vec2 p = sensor.position() - Pose2{0.0, 0.0, theta}.to_parent(mount.sensor_position);
+  return {p.x(), p.y(), theta};
+}
+
+class MapperPatchTest : public MapperTest {
+ protected:
+  // Makes the map hold occupied a patch of wall at `point`: transducer 3 hears it head-on from
+  // 0.5 m, along `heading` (a narrow arc: a few cells).
+  void patch(const Vec2& point, double heading) {
+    scans(5, robot_for({point.x() - 0.5 * std::cos(heading), point.y() - 0.5 * std::sin(heading), heading}),
+          {sonar_reading(3, 0.5)});
+    ASSERT_TRUE(latest_map()->is_occupied(*latest_map()->cell_at(point)));
+  }
+};
+
+TEST_F(MapperPatchTest, AnEchoExplainedByKnownCellsOnBothSidesOfAShortGapBlamesTheGapToo) {
+  // Two patches of a wall are known, 8 degrees either side of transducer 3's axis at 2 m (0.56 m
+  // apart, the opening between them narrower than a doorway); the wall between them is unknown.
+  const Pose2 far = sensor_of({});
+  const double r = 2.0;
+  for (double side : {-1.0, 1.0}) patch(far.position() + r * unit(far.theta + side * deg_to_rad(8)), far.theta + side * deg_to_rad(8));
+  const Vec2 gap = far.position() + r * unit(far.theta);
+  const Vec2 beyond = far.position() + r * unit(far.theta + deg_to_rad(13));  // on the arc, outside both
+  ASSERT_FLOAT_EQ(at(*latest_map(), gap), 0.0f);
+  ASSERT_FLOAT_EQ(at(*latest_map(), beyond), 0.0f);
+  // Every echo from the wall is explained by the patches; the cells between them take a share.
+  scans(10, {}, {sonar_reading(3, r)});
+  const auto g = latest_map();
+  EXPECT_TRUE(g->is_occupied(*g->cell_at(gap)));
+  EXPECT_FLOAT_EQ(at(*g, beyond), 0.0f);  // not between two known cells: as before, none
+}
+
+TEST_F(MapperPatchTest, AnEchoExplainedByTheTwoJambsOfADoorwayLeavesTheOpeningAlone) {
+  // The jambs of a doorway 1 m wide, both on the arc of a reading at 3.5 m, 11 degrees either side.
+  const Pose2 far = sensor_of({});
+  const double r = 3.5;
+  std::vector<GridCell> jambs;
+  for (double side : {-1.0, 1.0}) {
+    const Vec2 jamb = far.position() + r * unit(far.theta + side * deg_to_rad(11));
+    patch(jamb, far.theta + side * deg_to_rad(11));
+    jambs.push_back(*latest_map()->cell_at(jamb));
+  }
+  const Vec2 opening = far.position() + r * unit(far.theta);
+  ASSERT_FLOAT_EQ(at(*latest_map(), opening), 0.0f);
+  const float jamb_before = latest_map()->log_odds(jambs[0]);
+  scans(10, {}, {sonar_reading(3, r)});
+  const auto g = latest_map();
+  EXPECT_FLOAT_EQ(at(*g, opening), 0.0f);  // too wide to be a gap in a wall
+  EXPECT_FLOAT_EQ(at(*g, far.position() + r * unit(far.theta + deg_to_rad(5))), 0.0f);
+  EXPECT_GT(g->log_odds(jambs[0]), jamb_before);  // the jambs explain the echo
+}
+
+TEST_F(MapperPatchTest, ABridgedCellTakesAFreeReadingsWorthOfEvidenceNotAnEchos) {
+  // The two patches of the short gap above; one echo from the wall at 2 m. The cells between the
+  // patches were not heard, only inferred: each takes the free evidence's size (0.4, spread over
+  // the arc as an echo's 0.85 is), so one reading that sees through a bridged cell undoes it.
+  const Pose2 far = sensor_of({});
+  const double r = 2.0;
+  for (double side : {-1.0, 1.0}) patch(far.position() + r * unit(far.theta + side * deg_to_rad(8)), far.theta + side * deg_to_rad(8));
+  const Vec2 gap = far.position() + r * unit(far.theta);
+  ASSERT_FLOAT_EQ(at(*latest_map(), gap), 0.0f);
+  scans(1, {}, {sonar_reading(3, r)});
+  const double spread = arc_share(r) / 0.85;
+  EXPECT_NEAR(at(*latest_map(), gap), 0.4 * spread, 0.01);  // on the axis: full angular weight
+  EXPECT_LT(at(*latest_map(), gap), 0.5 * arc_share(r));     // an explaining cell on the axis would take arc_share
+}
+
+TEST_F(MapperPatchTest, NoBridgeSpansACellKnownFree) {
+  // Two patches 10 degrees either side of the axis at 2 m (0.69 m apart), and a reading from
+  // close by has seen through the line between them 4 degrees off the axis: an opening (or two
+  // walls meeting in a corner behind it), not a wall; the unknown cell on the axis is not bridged.
+  const Pose2 far = sensor_of({});
+  const double r = 2.0;
+  for (double side : {-1.0, 1.0}) patch(far.position() + r * unit(far.theta + side * deg_to_rad(10)), far.theta + side * deg_to_rad(10));
+  const double through = far.theta + deg_to_rad(4);
+  const Vec2 seen = far.position() + r * unit(through);
+  // Transducer 3 from 0.3 m before it, along the same bearing, hears something 0.3 m beyond it.
+  scans(5, robot_for({seen.x() - 0.3 * std::cos(through), seen.y() - 0.3 * std::sin(through), through}), {sonar_reading(3, 0.6)});
+  ASSERT_TRUE(latest_map()->is_free(*latest_map()->cell_at(seen)));
+  const Vec2 gap = far.position() + r * unit(far.theta);
+  ASSERT_FLOAT_EQ(at(*latest_map(), gap), 0.0f);  // the close cone is narrow there: the gap is still unknown
+  scans(10, {}, {sonar_reading(3, r)});
+  EXPECT_FLOAT_EQ(at(*latest_map(), gap), 0.0f);
+  EXPECT_TRUE(latest_map()->is_free(*latest_map()->cell_at(seen)));  // not blamed either
+}
+
 TEST_F(MapperTest, AnEchoFromAnArcKnownToBeFreeUpdatesTheMap) {
   // Everything on the arc was free; now something is there (a door closed): all of it takes a share.
   scans(10, {}, {sonar_reading(3, 4.6)});
