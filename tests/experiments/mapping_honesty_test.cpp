@@ -6,9 +6,11 @@
 // free cell in front of it, and which of the two the map ends up calling occupied depends on the
 // order of the readings (the map holds free cells that an arc covers free, and occupied cells
 // take the echoes they explain). A fault changes that order, so the faulty map may hold free a
-// few cells beside a wall that the healthy one's extra echoes hold occupied, and the other way
-// round. With the mapper of d34c282 (no bridged gaps), two dead transducers and the healthy ring
-// tied at 2121 free cells with 3 cells different each way, all within 0.25 m of a wall.
+// few cells beside a wall that the healthy one's extra echoes blamed (occupied, or leaning so),
+// and the other way round. With the mapper of d34c282 (no bridged gaps), two dead transducers
+// and the healthy ring tied at 2121 free cells with 3 cells different each way, all within
+// 0.25 m of a wall. Clearing free space along no-echo readings (no_echo_free_range_m 3 m, the
+// fault the issue found) fails this test by 94 checks.
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -177,10 +179,16 @@ double wall_distance(const Vec2& p) {
 // readings (see the top of the file).
 const double kWallBandM = 2.0 * cera::OccupancyMapperConfig{}.arc_thickness_m;
 
+// What a map says about one reachable cell of the truth grid.
+enum class Seen : char { free, occupied, unknown };
+
 struct Score {
   double coverage;
   MapQuality quality;
-  std::vector<Vec2> free_in_open;  // reachable cells' centres (world) the map holds free, farther than kWallBandM from walls
+  std::vector<Vec2> centres;  // the reachable cells of the truth grid (world)
+  std::vector<Seen> seen;     // what the map says about each of them
+  std::vector<float> log_odds;  // the map's evidence for each (0, unknown, outside the map)
+  std::size_t free_in_open = 0;  // of them free, farther than kWallBandM from walls
 };
 
 Score score(const Faults& faults) {
@@ -189,26 +197,20 @@ Score score(const Faults& faults) {
   const CoverageMeter coverage(cells, start);
   const MapQualityMeter quality(truth(0.025), start);
   const std::shared_ptr<const cera::OccupancyGrid> map = map_after_path(faults);
-  Score s{coverage.measure(*map), quality.measure(*map), {}};
+  Score s{coverage.measure(*map), quality.measure(*map), {}, {}, {}, 0};
   for (int iy = 0; iy < cells.height; ++iy) {
     for (int ix = 0; ix < cells.width; ++ix) {
       if (cells.cells[static_cast<std::size_t>(iy) * cells.width + ix] != Cell::reachable) continue;
       const Vec2 w{cells.origin_x + (ix + 0.5) * cells.cell_size, cells.origin_y + (iy + 0.5) * cells.cell_size};
-      if (wall_distance(w) <= kWallBandM) continue;
       const std::optional<cera::GridCell> c = map->cell_at(w - Vec2{start.x, start.y});  // the odometry frame
-      if (c && map->is_free(*c)) s.free_in_open.push_back(w);
+      const Seen seen = !c ? Seen::unknown : map->is_free(*c) ? Seen::free : map->is_occupied(*c) ? Seen::occupied : Seen::unknown;
+      s.centres.push_back(w);
+      s.seen.push_back(seen);
+      s.log_odds.push_back(c ? map->log_odds(*c) : 0.0f);
+      s.free_in_open += seen == Seen::free && wall_distance(w) > kWallBandM;
     }
   }
   return s;
-}
-
-// The cells of `faulty` that `healthy` does not hold.
-std::vector<Vec2> missing_from(const std::vector<Vec2>& healthy, const std::vector<Vec2>& faulty) {
-  std::vector<Vec2> out;
-  for (const Vec2& p : faulty) {
-    if (std::none_of(healthy.begin(), healthy.end(), [&](const Vec2& q) { return (p - q).norm() < 1e-9; })) out.push_back(p);
-  }
-  return out;
 }
 
 TEST(MappingHonesty, FaultySonarsNeverCoverMoreThanHealthyOnesOnTheSamePathNorInventFreeSpace) {
@@ -221,14 +223,29 @@ TEST(MappingHonesty, FaultySonarsNeverCoverMoreThanHealthyOnesOnTheSamePathNorIn
   EXPECT_LT(disabled.coverage, 0.5 * healthy.coverage);  // only where the body stood
   EXPECT_LT(disabled.quality.false_free_m2, 0.1);
 
-  ASSERT_GT(healthy.free_in_open.size(), 1000u);  // most of the rooms lie farther than the band from walls
+  ASSERT_GT(healthy.free_in_open, 1000u);  // most of the rooms lie farther than the band from walls
   for (const Faults& f : {Faults{.dropout = 0.3}, Faults{.dead = {2, 5}}, Faults{.dropout = 0.6}, Faults{.dead = {1, 3, 4, 6}}}) {
     const Score s = score(f);
     SCOPED_TRACE("dropout " + std::to_string(f.dropout) + ", " + std::to_string(f.dead.size()) + " dead");
-    // Away from the walls every cell the faulty map holds free, the healthy one does too.
-    const std::vector<Vec2> extra = missing_from(healthy.free_in_open, s.free_in_open);
-    EXPECT_TRUE(extra.empty()) << extra.size() << " cells, the first at (" << extra.front().x() << ", " << extra.front().y() << ")";
-    EXPECT_LE(s.free_in_open.size(), healthy.free_in_open.size());
+    ASSERT_EQ(s.centres.size(), healthy.centres.size());
+    // A cell the faulty map covers and the healthy one does not lies beside a wall, where the
+    // healthy ring's extra echoes blamed it (its evidence leans occupied, log-odds above 0,
+    // wrongly: the cell is reachable): the fault took those echoes away, it added no free space.
+    // Away from the walls there is no such cell.
+    std::size_t in_open = 0, beside_wall_unblamed = 0;
+    for (std::size_t i = 0; i < s.seen.size(); ++i) {
+      if (s.seen[i] != Seen::free || healthy.seen[i] == Seen::free) continue;
+      if (wall_distance(s.centres[i]) > kWallBandM) {
+        ++in_open;
+        ADD_FAILURE() << "free in the faulty map only, away from the walls: (" << s.centres[i].x() << ", " << s.centres[i].y() << ")";
+      } else if (!(healthy.log_odds[i] > 0.0f)) {
+        ++beside_wall_unblamed;
+        ADD_FAILURE() << "free in the faulty map only, beside a wall the healthy ring did not blame: (" << s.centres[i].x()
+                      << ", " << s.centres[i].y() << "), healthy log-odds " << healthy.log_odds[i];
+      }
+    }
+    EXPECT_EQ(in_open + beside_wall_unblamed, 0u);
+    EXPECT_LE(s.free_in_open, healthy.free_in_open);
     EXPECT_LT(s.quality.false_free_m2, 1.0);
   }
 }
