@@ -271,7 +271,7 @@ class Extractor {
     if (type == "body_state") {
       const std::size_t k = tick_at_or_after(h.t);
       if (poses_.size() <= k) poses_.resize(k + 1);  // the end is known at finish()
-      if (!poses_[k].set || h.t >= poses_[k].t) poses_[k] = {h.t, std::string(text), true};
+      if (!poses_[k].set || h.t >= poses_[k].t) poses_[k] = {h.t, std::string(text), true, nullptr};
     } else if (type == "raw_bumper_contact") {
       const json d = parse(text, h).at("data");
       if (d.at("pressed").get<bool>()) bumps_.push_back({h.t, d.at("panel")});
