@@ -604,6 +604,17 @@ bool has_trace_files(const std::filesystem::path& dir) {
   return false;
 }
 
+// The extractor's summary up to `end`; its errors name the trace file.
+json finish_summary(Extractor& extractor, TimeMs end, const std::filesystem::path& trace_file) {
+  try {
+    return extractor.finish(end);
+  } catch (const json::exception& e) {
+    throw tracing::TraceError(trace_file.string() + ": expected the documented fields (" + e.what() + ")");
+  } catch (const tracing::TraceError& e) {
+    throw tracing::TraceError(trace_file.string() + ": " + e.what());
+  }
+}
+
 // Throws TraceError when the trace is missing (the scenario traced it), truncated or has no index.
 json trace_summary(const std::filesystem::path& dir) {
   const tracing::TraceReader trace(dir);
@@ -611,13 +622,7 @@ json trace_summary(const std::filesystem::path& dir) {
   for (const tracing::FrameInfo& f : trace.index().frames) end = std::max(end, f.t_max);
   Extractor extractor(&trace, nullptr);
   scan_whole_trace(trace, [&](std::string_view line, const LineHead& h) { extractor.line(line, h); });
-  try {
-    return extractor.finish(end);
-  } catch (const json::exception& e) {
-    throw tracing::TraceError(trace.trace_path().string() + ": expected the documented fields (" + e.what() + ")");
-  } catch (const tracing::TraceError& e) {
-    throw tracing::TraceError(trace.trace_path().string() + ": " + e.what());
-  }
+  return finish_summary(extractor, end, trace.trace_path());
 }
 
 }  // namespace
@@ -658,16 +663,7 @@ void EpisodeSummary::frame(const std::string& lines) noexcept {
 
 bool EpisodeSummary::ok() const { return impl_->ok; }
 
-json EpisodeSummary::finish() {
-  const std::filesystem::path& trace_file = impl_->trace_file;
-  try {
-    return impl_->extractor.finish(impl_->end);
-  } catch (const json::exception& e) {
-    throw tracing::TraceError(trace_file.string() + ": expected the documented fields (" + e.what() + ")");
-  } catch (const tracing::TraceError& e) {
-    throw tracing::TraceError(trace_file.string() + ": " + e.what());
-  }
-}
+json EpisodeSummary::finish() { return finish_summary(impl_->extractor, impl_->end, impl_->trace_file); }
 
 namespace {
 
