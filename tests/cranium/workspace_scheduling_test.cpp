@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <set>
@@ -750,6 +751,151 @@ TEST(FreeRunning, AnObserverThrowingInALinkTargetReachesThePosterAndTheTargetCan
   destroy.join();
   source->post(Ping(2));  // the link went with the target
   EXPECT_EQ(source->stats().forwarded, 1u);
+}
+
+// Runs f on a thread of its own; false when it has not returned within 10 s (the thread is
+// then left behind, blocked: failing beats hanging the suite).
+bool returns_in_time(std::function<void()> f) {
+  auto done = std::make_shared<std::atomic<bool>>(false);
+  std::thread t([f = std::move(f), done] {
+    f();
+    *done = true;
+  });
+  const auto until = std::chrono::steady_clock::now() + 10s;
+  while (!*done && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(2ms);
+  if (!*done) {
+    t.detach();
+    return false;
+  }
+  t.join();
+  return true;
+}
+
+// ws->wait_idle() in time; if not, ws is let go of undestroyed (its destructor would wait too).
+bool idle_in_time(std::unique_ptr<Workspace>& ws) {
+  if (returns_in_time([w = ws.get()] { w->wait_idle(); })) return true;
+  (void)ws.release();
+  return false;
+}
+
+bool destroyed_in_time(std::unique_ptr<Workspace>& ws) {
+  return returns_in_time([w = ws.release()] { delete w; });
+}
+
+// The numbers of the pongs an observer was called with, in order (from any thread), before it
+// throws for those that `fails` says.
+struct ThrowingPongObserver {
+  explicit ThrowingPongObserver(std::function<bool(int)> f) : fails(std::move(f)) {}
+  std::function<bool(int)> fails;
+  std::mutex mutex;
+  std::vector<int> seen;
+  void operator()(const ItemView& v) {
+    const int n = v->as<Pong>().n;
+    {
+      std::lock_guard lock(mutex);
+      seen.push_back(n);
+    }
+    if (fails(n)) throw std::runtime_error(n % 2 ? "odd pong" : "observer failed");
+  }
+  std::vector<int> numbers() {
+    std::lock_guard lock(mutex);
+    return seen;
+  }
+};
+
+// The observers of a processor's posts run on the drain that committed them, where no caller
+// can take what they throw: it counts as that processor's error, and the workspace carries on
+// (its drain ends, so wait_idle() returns and the workspace can go).
+TEST(FreeRunning, AnObserverThrowingOnADrainIsTheProcessorsErrorAndTheWorkspaceCarriesOn) {
+  AgentClock clock;
+  ThreadPoolExecutor pool(2);
+  MemoryTraceSink sink;
+  auto ws = WorkspaceBuilder("physical", clock, pool)
+                .set_scheduling(Scheduling::free_running)
+                .set_trace(&sink, kTraceError)
+                .accept_external<Ping>()
+                .add(echo_pings_as_pongs())
+                .build();
+  ThrowingPongObserver observer([](int n) { return n % 2 == 1; });
+  ws->observe(type_of<Pong>(), [&](const ItemView& v) { observer(v); });
+  for (int n = 0; n < 6; ++n) {
+    ws->post(Ping(n));
+    ASSERT_TRUE(idle_in_time(ws)) << "wait_idle() does not return after an observer threw on a drain (ping " << n << ")";
+  }
+  EXPECT_EQ(observer.numbers(), (std::vector<int>{0, 1, 2, 3, 4, 5}));
+  const WorkspaceStats s = ws->stats();
+  EXPECT_EQ(s.invocations, 6u);
+  EXPECT_EQ(s.processor_errors, 3u);
+  const auto lines = sink.lines();
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_NE(lines[0].find(R"("ev":"error","proc":"echo","what":"odd pong")"), std::string::npos) << lines[0];
+  EXPECT_TRUE(destroyed_in_time(ws));
+}
+
+// The same for a link target's observer: the forward is delivered from the source's drain.
+TEST(FreeRunning, ALinkTargetsObserverThrowingOnADrainIsTheProcessorsErrorAndBothCanGo) {
+  AgentClock clock;
+  ThreadPoolExecutor pool(2);
+  auto source = WorkspaceBuilder("physical", clock, pool)
+                    .set_scheduling(Scheduling::free_running)
+                    .accept_external<Ping>()
+                    .add(echo_pings_as_pongs())
+                    .build();
+  auto target = WorkspaceBuilder("mission", clock, pool)
+                    .set_scheduling(Scheduling::free_running)
+                    .accept_external<Pong>()
+                    .build();
+  source->link(*target, {type_of<Pong>()}, LinkPolicy::every_item);
+  target->observe(type_of<Pong>(), [](const ItemView&) { throw std::runtime_error("observer failed"); });
+  for (int n = 0; n < 3; ++n) {
+    source->post(Ping(n));
+    if (!idle_in_time(source)) {
+      (void)target.release();  // it would wait for the source's lost drain
+      FAIL() << "wait_idle() does not return after a link target's observer threw (ping " << n << ")";
+    }
+  }
+  EXPECT_EQ(source->stats().processor_errors, 3u);
+  EXPECT_EQ(source->stats().forwarded, 3u);
+  EXPECT_EQ(target->stats().posted, 3u);  // committed before its observer threw
+  EXPECT_TRUE(destroyed_in_time(target)) << "the link target";
+  EXPECT_TRUE(destroyed_in_time(source)) << "the source";
+}
+
+// A processor that reads the workspace has its posts committed first, and their observers run
+// in its invocation: what they throw is its error. What the commit left to do after the throw
+// (an observation not made, a task to submit) is not carried out again by its next commit.
+TEST(FreeRunning, AnObserverThrowingInAnInvocationIsTheProcessorsErrorAndNothingIsRedone) {
+  AgentClock clock;
+  ThreadPoolExecutor pool(2);
+  std::atomic<int> consumed{0};
+  auto ws = WorkspaceBuilder("physical", clock, pool)
+                .set_scheduling(Scheduling::free_running)
+                .accept_external<Ping>()
+                .add(processor("reader",
+                               {.inputs = {type_of<Ping>()}, .queries = {type_of<Pong>()},
+                                .outputs = {type_of<Pong>()}},
+                               [](ProcessorContext& ctx, std::span<const ItemView> in) {
+                                 ctx.post(Pong(in[0]->as<Ping>().n));
+                                 (void)ctx.items<Pong>();  // commits the post: the observer throws here
+                               }))
+                .add(processor("consumer", {.inputs = {type_of<Pong>()}},
+                               [&](ProcessorContext&, std::span<const ItemView> in) {
+                                 consumed += static_cast<int>(in.size());
+                               }))
+                .build();
+  ThrowingPongObserver observer([](int) { return true; });
+  ws->observe(type_of<Pong>(), [&](const ItemView& v) { observer(v); });
+  constexpr int kPings = 8;
+  for (int n = 0; n < kPings; ++n) {
+    ws->post(Ping(n));
+    ASSERT_TRUE(idle_in_time(ws)) << "wait_idle() does not return (ping " << n << ")";
+    EXPECT_EQ(consumed.load(), n + 1) << "idle before the consumer had run";
+  }
+  EXPECT_EQ(observer.numbers(), (std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7}));  // each once, in order
+  const WorkspaceStats s = ws->stats();
+  EXPECT_EQ(s.processor_errors, static_cast<std::uint64_t>(kPings));
+  EXPECT_EQ(s.invocations, 2u * kPings);
+  EXPECT_TRUE(destroyed_in_time(ws));
 }
 
 TEST(FreeRunning, DestroyingTheWorkspaceWaitsForItsRunningTasks) {

@@ -19,6 +19,7 @@
 // is short, one batch in kTimedBatches is timed (reading the clock cost as much as a short
 // invocation), and the drain's time slice is judged from the last timed batch.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <condition_variable>
 #include <utility>
@@ -178,9 +179,29 @@ void FreeRunningScheduler::run_drain() {
   // the items and payloads that the drain's processors make and its flushes drop (see item_pool.hpp)
   ItemPool::Cache item_blocks(ws_.pool_.get());
   PayloadPool::Cache payload_blocks(ws_.pool_.payloads());
-  Effects fx;  // what the critical sections leave to do outside the lock
+  Effects fx;  // what the critical sections leave to do outside the lock: tasks, dropped items
   std::vector<ProcessorSlot*> batch;  // the processors taken, in the order they run
   batch.reserve(kMaxTake);
+  // what the commits of the last batch's posts left to do (forwards, observers), one Effects a
+  // processor that has some: what they throw has no caller to reach on a drain, so it is that
+  // processor's error, as when its posts are committed during its invocation (commit_outbox)
+  std::array<Effects, kMaxTake> posted;
+  std::array<ProcessorSlot*, kMaxTake> posters{};
+  std::size_t posters_count = 0;
+  const auto pending = [&] { return !fx.empty() || posters_count > 0; };
+  // carries out fx and the posts' effects, without the lock
+  const auto carry_out = [&] {
+    ws_.flush(fx);  // first the tasks, so that other drains start sooner
+    for (std::size_t i = 0; i < posters_count; ++i) {
+      try {
+        ws_.flush(posted[i]);
+      } catch (...) {
+        const std::lock_guard error_lock(ws_.mutex_);
+        ws_.record_error_locked(*posters[i], std::current_exception());
+      }
+    }
+    posters_count = 0;
+  };
   int invocations = 0;
   int next_time_check = 8;
   unsigned untimed = 0;  // batches since the last timed one (see below)
@@ -190,7 +211,11 @@ void FreeRunningScheduler::run_drain() {
     // (input that arrived meanwhile, from outside or from one another, queues them again)
     if (!batch.empty()) {
       const TimeMs now = ws_.clock_.now();
-      for (ProcessorSlot* p : batch) ws_.commit_outbox_locked(*p, now, fx);
+      for (ProcessorSlot* p : batch) {
+        // (posters_count is 0: the effects of the batch before were carried out before it ran)
+        ws_.commit_outbox_locked(*p, now, posted[posters_count]);
+        if (!posted[posters_count].empty()) posters[posters_count++] = p;
+      }
       for (ProcessorSlot* p : batch) ws_.finish_locked(*p, std::exchange(p->error, nullptr), now, fx);
       running_ -= batch.size();
       batch.clear();
@@ -198,30 +223,32 @@ void FreeRunningScheduler::run_drain() {
     if (drains_ > drain_limit_locked()) {
       // invocations have become short: one drain fewer (another one is counted, so this is
       // not the last; it leaves with nothing left to do outside the lock)
-      if (fx.empty()) break;
+      if (!pending()) break;
       lock.unlock();
-      ws_.flush(fx);
+      carry_out();
       lock_soon(lock);
       continue;
     }
     const Runnable* next = ws_.closing_ ? nullptr : first_runnable_locked();
     if (next == nullptr) {
-      if (fx.empty()) break;
+      if (!pending()) break;
       // forwards, observers and releases run outside the lock; then look again
       lock.unlock();
-      ws_.flush(fx);
+      carry_out();
       lock_soon(lock);
       continue;
     }
     if (invocations >= kDrainBatch || (invocations >= next_time_check && batch_ended - started > kDrainSlice)) {
       if (ws_.executor_.has_waiting_tasks()) {
-        // let other work on the executor have its turn; this drain stays counted (by the task:
-        // once it is submitted, the workspace may go when that drain ends)
-        fx.tasks.push_back(Task{this, 0, next->activation});
+        // let other work on the executor have its turn; this drain stays counted, by the task,
+        // submitted last: once it is, the workspace may go when that drain ends
+        const Task again{this, 0, next->activation};
+        Executor& executor = ws_.executor_;
+        lock.unlock();
+        carry_out();
         item_blocks.release();
         payload_blocks.release();
-        lock.unlock();
-        ws_.flush(fx);
+        executor.submit(again);
         return;
       }
       invocations = 0;  // nothing else waits: carry on
@@ -254,7 +281,7 @@ void FreeRunningScheduler::run_drain() {
     const bool timed = invocation_ns_ >= kTimeEveryBatchNs || ++untimed % kTimedBatches == 0;
     lock.unlock();
 
-    ws_.flush(fx);
+    carry_out();
     const Clock::time_point batch_started = timed ? Clock::now() : Clock::time_point{};
     for (ProcessorSlot* p : batch) {
       try {

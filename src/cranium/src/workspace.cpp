@@ -312,6 +312,12 @@ void WorkspaceCore::evict_to_capacity_locked(TimeMs now, Effects& fx) {
 }
 
 void WorkspaceCore::flush(Effects& fx) {
+  // fx is empty afterwards however this ends: what a throw left undone is not done by the next
+  // flush of the same Effects (a drain's, a processor's), which would submit its tasks twice
+  struct Clear {
+    Effects& fx;
+    ~Clear() { fx.clear(); }
+  } clear{fx};
   for (const Task& task : fx.tasks) executor_.submit(task);
   // Each forward is counted in its target, which waits for the count before it goes: every one
   // is marked done, also when delivering it or an earlier one throws (a target's observer may);
@@ -327,12 +333,8 @@ void WorkspaceCore::flush(Effects& fx) {
     }
     f.target->forward_done();
   }
-  if (error) {
-    fx.clear();
-    std::rethrow_exception(error);
-  }
+  if (error) std::rethrow_exception(error);
   for (const Observation& o : fx.observations) (*o.observer)(o.item);
-  fx.clear();
 }
 
 // --- the cycle --------------------------------------------------------------------------

@@ -216,6 +216,8 @@ class WorkspaceCore {
   double activation_locked(const StoredItem& s, TimeMs now) const {
     return activation_at(s.base, s.created_ms, now, params_.decay_rate_per_s);
   }
+  // Carries out fx (the lock released) and empties it; what a forward or an observer throws
+  // goes on to the caller, and the rest of fx is dropped (every forward still marked done).
   void flush(Effects& fx);
 
   // commands (workspace_commands.cpp)

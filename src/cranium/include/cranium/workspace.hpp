@@ -108,7 +108,8 @@ struct WorkspaceStats {
   std::uint64_t context_commands = 0;
   std::uint64_t parameter_commands = 0;
   std::uint64_t processor_errors = 0;    // exceptions thrown by processors (rounds: they also
-                                         // propagate out of run_cycle())
+                                         // propagate out of run_cycle()); free running, also by
+                                         // the observers or link targets of their posts
   std::size_t live_items = 0;
 };
 
@@ -197,7 +198,9 @@ class Workspace {
   // Called with every item of `type` committed from now on (with its activation at commit),
   // on the committing thread, in commit order, after the workspace's lock is released (so it
   // may read the workspace). The type must be one this workspace can hold: output by a
-  // processor or accepted from outside (else WiringError).
+  // processor or accepted from outside (else WiringError). What it throws goes to the poster
+  // (the caller of post(), command() or run_cycle()); free running, for a processor's posts,
+  // it is that processor's error (processor_errors; traced) and the rest carries on.
   void observe(ItemType type, std::function<void(const ItemView&)> observer);
 
   // Copy-out reads.
