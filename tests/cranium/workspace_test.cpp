@@ -162,15 +162,17 @@ TEST_F(WorkspaceTest, ContextCommandRaisesNearItemsAndLowersFarOnes) {
   EXPECT_EQ(ws->stats().context_commands, 1u);
 }
 
-// The recompute after a command (with its shortcut for a command that weighs a place alone)
-// gives an item exactly the activation that a commit under the command gives its twin: for
-// items with no referent, one, two and more than the store copies for the recompute (three),
-// under each kernel, and under the same command with a dimension weight no item has (which
-// takes the recompute's general way).
+// The recompute after a command (with its passes made for a command that weighs a place
+// alone, by kernel shape and for a location weight of 1) gives an item exactly the activation
+// that a commit under the command gives its twin: for items with no referent, one, two and
+// more than the store copies for the recompute (three), under each kernel, at location
+// weight 1 and another, and under the same command with a dimension weight no item has
+// (which takes the recompute's general way).
 TEST_F(WorkspaceTest, ARecomputeGivesTheActivationACommitUnderTheCommandGives) {
   Random rng(17);
   for (const Kernel::Shape shape : {Kernel::Shape::inverse, Kernel::Shape::gaussian, Kernel::Shape::linear}) {
-    for (const bool general : {false, true}) {
+    for (const int way : {0, 1, 2}) {  // a place at weight 1, at another weight, the general way
+      const bool general = way == 2;
       auto ws = pings();
       std::vector<PostOptions> places;
       for (int i = 0; i < 40; ++i) {
@@ -182,7 +184,8 @@ TEST_F(WorkspaceTest, ARecomputeGivesTheActivationACommitUnderTheCommandGives) {
       for (int i = 0; i < 40; ++i) ws->post(Ping(i), places[static_cast<std::size_t>(i)]);
       ws->run_cycle();  // the first forty committed with no context
       ContextCommand c = focus_on(rng.uniform(-5, 5), rng.uniform(-5, 5), Kernel{shape, rng.uniform(0.5, 4)});
-      c.weights.location = rng.uniform(0.2, 3);  // not 1, where more ways of reckoning agree
+      // (weight 1 is where more ways of reckoning agree; the default)
+      if (way != 0) c.weights.location = rng.uniform(0.2, 3);
       if (general) c.weights.dimensions.push_back({Dimension("absent"), 1.0});
       ws->command(c);
       for (int i = 0; i < 40; ++i) ws->post(Ping(100 + i), places[static_cast<std::size_t>(i)]);
@@ -195,7 +198,7 @@ TEST_F(WorkspaceTest, ARecomputeGivesTheActivationACommitUnderTheCommandGives) {
       for (std::size_t i = 0; i < 40; ++i) {
         ASSERT_TRUE(recomputed[i] && committed[i]) << i;
         EXPECT_EQ(*recomputed[i], *committed[i]) << "item " << i << ", kernel " << static_cast<int>(shape)
-                                                 << (general ? ", general way" : "");
+                                                 << (way == 0 ? ", weight 1" : general ? ", general way" : "");
       }
     }
   }

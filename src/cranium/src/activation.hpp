@@ -70,7 +70,41 @@ class Relevance {
     return d ? kernel_value(kernel_, *d) : neutral_;
   }
 
+  // Calls f(relevance) with a function object called as this one is, that gives the same
+  // numbers for this command: for the common command (a place alone) its kernel's shape and a
+  // location weight of 1 are template parameters, so that a loop over many items (a context
+  // command's recompute) made with it has no branch on them; else *this.
+  template <class F>
+  void specialized(F&& f) const {
+    if (!location_only_) {
+      f(*this);
+      return;
+    }
+    const auto with_shape = [&]<bool UnitWeight>() {
+      switch (kernel_.shape) {
+        case Kernel::Shape::inverse: f(PlaceOnly<Kernel::Shape::inverse, UnitWeight>{*this}); return;
+        case Kernel::Shape::gaussian: f(PlaceOnly<Kernel::Shape::gaussian, UnitWeight>{*this}); return;
+        case Kernel::Shape::linear: f(PlaceOnly<Kernel::Shape::linear, UnitWeight>{*this}); return;
+      }
+      f(*this);
+    };
+    if (location_weight_ == 1.0) with_shape.template operator()<true>();
+    else with_shape.template operator()<false>();
+  }
+
  private:
+  // operator()'s way for a command that weighs a place alone (location_only_)
+  template <Kernel::Shape Shape, bool UnitWeight>
+  struct PlaceOnly {
+    const Relevance& r;
+    template <class DimensionOf>
+    [[gnu::always_inline]] double operator()(std::span<const Referent> referents, TimeMs, DimensionOf&&) const {
+      const std::optional<double> d = nearest_euclidean(referents, r.target_);
+      if (!d) return r.neutral_;
+      return kernel_value_of<Shape>(r.kernel_.scale, location_only_distance(UnitWeight ? 1.0 : r.location_weight_, *d));
+    }
+  };
+
   const ContextCommand* command_;
   double neutral_;
   bool location_only_ = false;

@@ -28,13 +28,26 @@ inline std::optional<double> bearing_distance(const Referent& a, const Referent&
   return std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), a.x * b.x + a.y * b.y + a.z * b.z);
 }
 
+// The value of a kernel of this shape and scale at distance d >= 0.
+template <Kernel::Shape Shape>
+[[gnu::always_inline]] inline double kernel_value_of(double scale, double d) {
+  const double u = d / scale;
+  if constexpr (Shape == Kernel::Shape::inverse) {
+    return 1.0 / (1.0 + u);
+  } else if constexpr (Shape == Kernel::Shape::gaussian) {
+    return std::exp(-0.5 * u * u);
+  } else {
+    static_assert(Shape == Kernel::Shape::linear);
+    return u < 1.0 ? 1.0 - u : 0.0;
+  }
+}
+
 // The kernel's value at distance d >= 0 (Kernel::operator() checks its arguments first).
 inline double kernel_value(const Kernel& k, double d) {
-  const double u = d / k.scale;
   switch (k.shape) {
-    case Kernel::Shape::inverse: return 1.0 / (1.0 + u);
-    case Kernel::Shape::gaussian: return std::exp(-0.5 * u * u);
-    case Kernel::Shape::linear: return u < 1.0 ? 1.0 - u : 0.0;
+    case Kernel::Shape::inverse: return kernel_value_of<Kernel::Shape::inverse>(k.scale, d);
+    case Kernel::Shape::gaussian: return kernel_value_of<Kernel::Shape::gaussian>(k.scale, d);
+    case Kernel::Shape::linear: return kernel_value_of<Kernel::Shape::linear>(k.scale, d);
   }
   return 0.0;
 }

@@ -44,7 +44,9 @@ ItemRef ItemStore::insert(ItemPtr item, std::uint32_t type_index, double base, d
   s.won = false;
   s.all_position = all_.append(s.sequence, slot);
   if (type_kept_[type_index]) s.type_position = by_type_[type_index].append(s.sequence, slot);
-  s.activation_fifo = activation_fifo_.join(Ranked{s.key, s.sequence, slot, s.generation}, activation_heap_);
+  s.activation = activation_fifo_.join(Ranked{s.key, s.sequence, slot, s.generation}, activation_heap_)
+                     ? StoredItem::Order::fifo
+                     : StoredItem::Order::heap;
   s.expiry_fifo = expiry_fifo_.join(Expiring{item->expires_ms, s.sequence, slot, s.generation}, expiry_heap_);
   no_expiry_before_ = std::min(no_expiry_before_, item->expires_ms);
   s.item = std::move(item);
@@ -68,7 +70,7 @@ ItemPtr ItemStore::erase(std::uint32_t slot) {
       slots_[moved].type_position = to;
     });
   }
-  if (s.activation_fifo) --activation_fifo_.live;
+  if (s.activation == StoredItem::Order::fifo) --activation_fifo_.live;
   if (s.expiry_fifo) --expiry_fifo_.live;
   if (competes_[s.type_index]) {
     top_.erase(slot, in_top());
@@ -83,7 +85,7 @@ ItemPtr ItemStore::erase(std::uint32_t slot) {
 std::uint32_t ItemStore::lowest() {
   // the lowest of three: the FIFO's, the heap's and the last rekey's
   std::optional<std::uint32_t> slot = first_of(
-      kActivationCursor, [&](std::uint32_t i) { return slots_[i].activation_fifo; },
+      kActivationCursor, [&](std::uint32_t i) { return slots_[i].activation == StoredItem::Order::fifo; },
       [&](std::uint32_t i) {
         const StoredItem& s = slots_[i];
         return Ranked{s.key, s.sequence, i, s.generation};
@@ -101,24 +103,28 @@ std::uint32_t ItemStore::lowest() {
 const ItemStore::Ranked* ItemStore::first_rekeyed() {
   while (!rekeyed_blocks_.empty()) {
     RekeyedBlock& top = rekeyed_blocks_.front();
-    if (!stale(top.best)) return &top.best;  // no entry of the block is lower, nor of the others
-    // its lowest has gone: the block's lowest live entry takes its place, or the block goes
-    const std::size_t begin = std::size_t{top.block} * kRekeyBlock;
-    const std::size_t end = std::min(begin + kRekeyBlock, rekeyed_count_);
-    const Ranked* best = nullptr;
-    for (std::size_t i = begin; i < end; ++i) {
-      const Ranked& e = rekeyed_[i];
-      if (!stale(e) && (best == nullptr || e < *best)) best = &e;
+    if (!stale(top.best)) return &top.best;  // no item of the block is lower, nor of the others
+    // its lowest has gone: the block's lowest item left from the rekey takes its place (keys
+    // change only in a rekey; a slot freed and used again holds an item of the FIFO or the
+    // heap), or the block goes
+    const std::uint32_t begin = top.block * static_cast<std::uint32_t>(kRekeyBlock);
+    const std::uint32_t end = std::min<std::uint32_t>(begin + kRekeyBlock, rekeyed_used_);
+    std::optional<Ranked> best;
+    for (std::uint32_t slot = begin; slot < end; ++slot) {
+      const StoredItem& s = slots_[slot];
+      if (!s.item || s.activation != StoredItem::Order::rekeyed) continue;
+      const Ranked e{s.key, s.sequence, slot, s.generation};
+      if (!best || e < *best) best = e;
     }
     std::pop_heap(rekeyed_blocks_.begin(), rekeyed_blocks_.end(), BlockLater{});
-    if (best != nullptr) {
+    if (best) {
       rekeyed_blocks_.back().best = *best;
       std::push_heap(rekeyed_blocks_.begin(), rekeyed_blocks_.end(), BlockLater{});
     } else {
       rekeyed_blocks_.pop_back();
     }
   }
-  rekeyed_count_ = 0;  // every entry has gone
+  rekeyed_used_ = 0;  // every item has gone
   return nullptr;
 }
 

@@ -56,7 +56,9 @@ struct alignas(64) StoredItem {
   std::uint32_t generation = 0;  // changes when the slot is freed, so stale references miss
   bool won = false;              // has won the competition at least once
   bool in_top = false;           // in the store's set of best competing items
-  bool activation_fifo = false;  // in the activation order's FIFO (else in its heap)
+  // which part of the activation order it is in: the FIFO, the heap, or the last rekey's blocks
+  enum class Order : std::uint8_t { heap, fifo, rekeyed };
+  Order activation = Order::heap;
   bool expiry_fifo = false;      // in the expiry order's FIFO (else in its heap)
   // the second line
   TimeMs created_ms = 0;         // the item's, kept here so that reads need not follow item
@@ -116,48 +118,46 @@ class ItemStore {
 
   // set(StoredItem&, std::span<const Referent>, TimeMs index_time) gives every item a new base
   // and growth; then the items are re-ordered by activation. The new order is not a heap of
-  // every item (building one was as long as the pass itself): the pass leaves each item's
-  // entry in slot order, in blocks of kRekeyBlock, and notes each block's lowest entry as it
-  // goes; only the blocks make a heap (see first_rekeyed()).
+  // every item (building one was as long as the pass itself): the pass notes the lowest item
+  // of each block of kRekeyBlock slots as it goes, and only the blocks make a heap (see
+  // first_rekeyed()); the items themselves are marked, and nothing else is written.
   template <class Set>
   void rekey(Set&& set) {
     // every item goes to the blocks; the FIFO and the heap start again empty
     activation_heap_.clear();
     rekeyed_blocks_.clear();
-    rekeyed_blocks_.reserve(size_ / kRekeyBlock + 1);
-    // entries are written in place (room made once, as the store grows: a push_back a slot
-    // was a call of its own in the pass)
-    if (rekeyed_.size() < size_) rekeyed_.resize(size_);
-    Ranked* const entries = rekeyed_.data();
-    Ranked block_best{};
-    std::size_t count = 0;  // entries so far
-    for (std::uint32_t slot = 0; slot < used_; ++slot) {
+    const std::uint32_t used = used_;
+    rekeyed_blocks_.reserve(used / kRekeyBlock + 1);
+    StoredItem* const slots = slots_.data();
+    const Place* const places = places_.data();
+    for (std::uint32_t begin = 0; begin < used; begin += kRekeyBlock) {
+      const std::uint32_t end = std::min<std::uint32_t>(begin + kRekeyBlock, used);
       // the pass waits on memory (the slots of a large store are not in cache): the lines a few
       // slots ahead are asked for now, so that several are on their way at once
-      if (slot + kRekeyPrefetch < used_) {
-        __builtin_prefetch(&slots_[slot + kRekeyPrefetch], 1);
-        __builtin_prefetch(&places_[slot + kRekeyPrefetch], 0);
+      const bool ahead = end + kRekeyPrefetch <= used;
+      Ranked best{};
+      bool any = false;
+      for (std::uint32_t slot = begin; slot < end; ++slot) {
+        if (ahead) {
+          __builtin_prefetch(&slots[slot + kRekeyPrefetch], 1);
+          __builtin_prefetch(&places[slot + kRekeyPrefetch], 0);
+        }
+        StoredItem& s = slots[slot];
+        if (!s.item) continue;
+        const Place& place = places[slot];
+        const std::span<const Referent> referents =
+            place.count <= Place::kInline ? std::span<const Referent>(place.referents.data(), place.count)
+                                          : s.item->index.referents();
+        set(s, referents, place.time);
+        s.key = s.base * s.growth;
+        s.activation = StoredItem::Order::rekeyed;
+        const Ranked entry{s.key, s.sequence, slot, s.generation};
+        if (!any || entry < best) best = entry;
+        any = true;
       }
-      StoredItem& s = slots_[slot];
-      if (!s.item) continue;
-      const Place& place = places_[slot];
-      const std::span<const Referent> referents =
-          place.count <= Place::kInline ? std::span<const Referent>(place.referents.data(), place.count)
-                                        : s.item->index.referents();
-      set(s, referents, place.time);
-      s.key = s.base * s.growth;
-      s.activation_fifo = false;
-      const Ranked entry{s.key, s.sequence, slot, s.generation};
-      const std::size_t in_block = count % kRekeyBlock;
-      if (in_block == 0 || entry < block_best) block_best = entry;
-      entries[count] = entry;
-      if (in_block == kRekeyBlock - 1) {
-        rekeyed_blocks_.push_back({block_best, static_cast<std::uint32_t>(count / kRekeyBlock)});
-      }
-      ++count;
+      if (any) rekeyed_blocks_.push_back({best, begin / static_cast<std::uint32_t>(kRekeyBlock)});
     }
-    if (count % kRekeyBlock != 0) rekeyed_blocks_.push_back({block_best, static_cast<std::uint32_t>(count / kRekeyBlock)});
-    rekeyed_count_ = count;
+    rekeyed_used_ = used;
     std::make_heap(rekeyed_blocks_.begin(), rekeyed_blocks_.end(), BlockLater{});
     activation_fifo_.clear();
     all_.skip_all(kActivationCursor);
@@ -233,8 +233,8 @@ class ItemStore {
       return expires < o.expires || (expires == o.expires && sequence < o.sequence);
     }
   };
-  // A block of the last rekey's entries with its lowest entry (at the time it was noted: it
-  // may have gone since, and then the block's lowest live entry is found again).
+  // A block of slots of the last rekey with its lowest item (at the time it was noted: it may
+  // have gone since, and then the block's lowest item still marked rekeyed is found again).
   static constexpr std::size_t kRekeyBlock = 8;
   static constexpr std::uint32_t kRekeyPrefetch = 16;
   struct RekeyedBlock {
@@ -244,7 +244,7 @@ class ItemStore {
   struct BlockLater {  // std::*_heap's order: the block with the lowest entry on top
     bool operator()(const RekeyedBlock& a, const RekeyedBlock& b) const { return b.best < a.best; }
   };
-  // The lowest live entry of the last rekey's, if any is left.
+  // The lowest item of the last rekey's that is still in its blocks, if any is left.
   const Ranked* first_rekeyed();
   template <class Entry>
   bool stale(const Entry& e) const {
@@ -320,9 +320,8 @@ class ItemStore {
   std::vector<std::uint8_t> type_kept_;  // by type index
   Fifo<Ranked> activation_fifo_;
   LazyHeap<Ranked> activation_heap_;  // items that joined since the last rekey, out of order
-  std::vector<Ranked> rekeyed_;       // the last rekey's entries, in blocks (see rekey()) ...
-  std::size_t rekeyed_count_ = 0;     // ... the first rekeyed_count_ of them
-  std::vector<RekeyedBlock> rekeyed_blocks_;  // a heap (BlockLater) of the blocks that have live entries
+  std::uint32_t rekeyed_used_ = 0;    // the slots the last rekey went over (see rekey())
+  std::vector<RekeyedBlock> rekeyed_blocks_;  // a heap (BlockLater) of its blocks that have items left
   Fifo<Expiring> expiry_fifo_;
   LazyHeap<Expiring> expiry_heap_;
   TimeMs no_expiry_before_ = 0;  // a lower bound of the live items' expiry times

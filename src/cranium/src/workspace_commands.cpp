@@ -104,17 +104,27 @@ void WorkspaceCore::apply_locked(const ParameterCommand& command, TimeMs now, Ef
 
 void WorkspaceCore::rekey_locked(bool relevance_changed, bool growth_changed) {
   const double weight = params_.salience_weight;
-  const double neutral = params_.neutral_relevance;
   const double decay = params_.decay_rate_per_s;
   if (growth_changed) growth_memo_valid_ = false;  // it used the old rate or epoch
-  const Relevance relevance(context_, neutral);
-  store_.rekey([&](StoredItem& s, std::span<const Referent> referents, TimeMs index_time) {
-    if (relevance_changed) {
-      // only a command with dimension weights reads the item itself
-      const double r = relevance(referents, index_time, [&](Dimension d) { return s.item->index.get(d); });
-      s.base = base_activation(s.salience, r, weight);
-    }
-    if (growth_changed) s.growth = growth_since(epoch_, s.created_ms, decay);
+  if (!relevance_changed) {
+    store_.rekey([&](StoredItem& s, std::span<const Referent>, TimeMs) {
+      s.growth = growth_since(epoch_, s.created_ms, decay);
+    });
+    return;
+  }
+  // a pass made for the command (Relevance::specialized)
+  Relevance(context_, params_.neutral_relevance).specialized([&](const auto& relevance) {
+    const auto rekey = [&]<bool Growth>() {
+      store_.rekey([&](StoredItem& s, std::span<const Referent> referents, TimeMs index_time)
+                       __attribute__((always_inline)) {
+        // only a command with dimension weights reads the item itself
+        const double r = relevance(referents, index_time, [&](Dimension d) { return s.item->index.get(d); });
+        s.base = base_activation(s.salience, r, weight);
+        if constexpr (Growth) s.growth = growth_since(epoch_, s.created_ms, decay);
+      });
+    };
+    if (growth_changed) rekey.template operator()<true>();
+    else rekey.template operator()<false>();
   });
 }
 
