@@ -11,10 +11,11 @@
 // and, when every part ran, the targets with what was measured against each.
 // The workload is in ring_workload.hpp.
 //
-// Usage: cranium_bench [--quick] [--only a|b|c|e] [--processors 10|1000|10000] [--workers N]
+// Usage: cranium_bench [--quick] [--only a|b|c|e] [--processors 10|1000|10000] [--workers N] [--mode M]
 //                      [--side engine|baseline] [--work-us 2|10|50] [--repeats N] [--hops N]
 //   --only runs one part ((a) includes (d)); --processors restricts (a) and (e), --workers
-//   restricts (a) to one free-running configuration and --work-us (e) to one work size;
+//   restricts (a) to one configuration (free running, or --mode rounds|free_running) and
+//   --work-us (e) to one work size;
 //   --repeats sets the runs of each figure of (a), (c) and (e), --hops (a)'s hops per token (for profiling, e.g.
 //   instructions per invocation in steady state, where items are evicted:
 //   valgrind --tool=callgrind cranium_bench --only a --processors 1000 --workers 1
@@ -82,6 +83,7 @@ struct Options {
   char only = 0;               // 'a', 'b', 'c' or 'e'; 0: all
   std::size_t processors = 0;  // 0: every size of (a) and (e)
   std::size_t workers = 0;     // 0: 1 and 2 (and the rounds executors)
+  std::optional<Scheduling> mode;  // --mode: (a)'s one mode with --workers (default free running)
   bool engine = true;          // --side engine|baseline: run only one side of (a)/(d)
   bool baseline = true;
   double work_us = 0;          // 0: every work size of (e)
@@ -152,7 +154,9 @@ void throughput(int repeats, int hops, const Options& options, Figures& figures)
       }
     };
     if (options.workers != 0) {
-      run_mode(Scheduling::free_running, {options.workers}, hops);  // one configuration only
+      // one configuration only
+      const Scheduling mode = options.mode.value_or(Scheduling::free_running);
+      run_mode(mode, {options.workers}, mode == Scheduling::rounds ? hops / 4 : hops);
       continue;
     }
     run_mode(Scheduling::free_running, {1, 2}, hops);
@@ -336,6 +340,10 @@ int main(int argc, char** argv) {
       options.processors = std::strtoul(argv[++i], nullptr, 10);
     } else if (arg == "--workers" && has_value && std::strtoul(argv[i + 1], nullptr, 10) > 0) {
       options.workers = std::strtoul(argv[++i], nullptr, 10);
+    } else if (arg == "--mode" && has_value &&
+               (std::strcmp(argv[i + 1], "rounds") == 0 || std::strcmp(argv[i + 1], "free_running") == 0)) {
+      options.mode = std::strcmp(argv[++i], "rounds") == 0 ? cranium::Scheduling::rounds
+                                                            : cranium::Scheduling::free_running;
     } else if (arg == "--work-us" && has_value &&
                (std::strcmp(argv[i + 1], "2") == 0 || std::strcmp(argv[i + 1], "10") == 0 ||
                 std::strcmp(argv[i + 1], "50") == 0)) {
@@ -345,7 +353,8 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "cranium_bench: unexpected argument '%s'; expected --quick, --only a|b|c|e, "
-                   "--processors 10|1000|10000, --workers N, --side engine|baseline, --work-us 2|10|50, "
+                   "--processors 10|1000|10000, --workers N, --mode rounds|free_running, --side engine|baseline, "
+                   "--work-us 2|10|50, "
                    "--repeats N or --hops N (N > 0)\n",
                    arg.c_str());
       return 2;

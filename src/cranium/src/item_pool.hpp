@@ -15,11 +15,11 @@
 //    wherever its last reference goes); no lock: a push onto a lock-free stack of returned
 //    blocks, which allocate() takes whole when its own free list is empty. Only pushes and
 //    whole-stack takes touch that stack, so it has no ABA problem.
-//  - A thread that makes and drops many items (a free-running drain) holds a Cache of the
-//    pool meanwhile: blocks dropped on that thread go to it and blocks made there come from
-//    it, with neither the lock nor an atomic operation (each was as long as the rest of the
-//    allocation); it gives its blocks back to the pool when it is released, before the
-//    workspace may go.
+//  - A thread that makes and drops many items (a free-running drain, a rounds cycle) holds a
+//    Cache of the pool meanwhile: blocks dropped on that thread go to it and blocks made there
+//    come from it, with neither the lock nor an atomic operation (each was as long as the rest
+//    of the allocation); an empty cache takes kRefill blocks at once, in one turn of the lock.
+//    It gives its blocks back to the pool when it is released, before the workspace may go.
 //  - close(): the owner's last call. It marks the returned stack closed, in the same atomic
 //    step as taking what is on it, so a deallocation is either counted back by close() or
 //    sees the mark and counts itself down; whoever brings the count of blocks out to zero
@@ -151,12 +151,15 @@ class BlockPool {
   };
 
   static constexpr std::size_t kMaxCached = 64;  // blocks a Cache holds at the most
+  static constexpr std::size_t kRefill = 16;     // blocks an empty Cache takes from the pool
   static inline thread_local Cache* cache_ = nullptr;  // the calling thread's, if any
 
   BlockPool() = default;
   ~BlockPool();
   FreeBlock* closed_mark() noexcept { return &closed_mark_; }
   [[gnu::noinline]] void* allocate_from_pool();
+  [[gnu::noinline]] void* refill(Cache& c);  // c is empty: one block for the caller, more in c
+  void* take_locked();                        // a block from the free list or a slab
   [[gnu::noinline]] void deallocate_to_pool(void* block) noexcept;
   void* carve_locked();
 
@@ -260,8 +263,9 @@ class ItemPoolHandle {
 
 template <std::size_t B>
 inline void* BlockPool<B>::allocate() {
-  if (Cache* c = cache_; c != nullptr && c->pool_ == this && c->head_ != nullptr) {
+  if (Cache* c = cache_; c != nullptr && c->pool_ == this) {
     FreeBlock* block = c->head_;
+    if (block == nullptr) return refill(*c);
     c->head_ = block->next;
     --c->count_;
     CRANIUM_POOL_UNPOISON(block, kBlockSize);
@@ -273,7 +277,31 @@ inline void* BlockPool<B>::allocate() {
 template <std::size_t B>
 void* BlockPool<B>::allocate_from_pool() {
   std::lock_guard lock(lock_);
-  if (free_ == nullptr) free_ = returned_.exchange(nullptr, std::memory_order_acquire);
+  return take_locked();
+}
+
+template <std::size_t B>
+void* BlockPool<B>::refill(Cache& c) {
+  std::lock_guard lock(lock_);
+  void* first = take_locked();
+  for (std::size_t i = 1; i < kRefill; ++i) {
+    // into the cache as a free block (as deallocate() leaves one)
+    auto* block = static_cast<std::byte*>(take_locked());
+    CRANIUM_POOL_POISON(block + sizeof(FreeBlock), kBlockSize - sizeof(FreeBlock));
+    FreeBlock* free_block = ::new (block) FreeBlock{c.head_};
+    if (c.head_ == nullptr) c.tail_ = free_block;
+    c.head_ = free_block;
+    ++c.count_;
+  }
+  return first;
+}
+
+template <std::size_t B>
+inline void* BlockPool<B>::take_locked() {
+  // (the returned stack is looked at before it is taken: taking it is an atomic operation)
+  if (free_ == nullptr && returned_.load(std::memory_order_relaxed) != nullptr) {
+    free_ = returned_.exchange(nullptr, std::memory_order_acquire);
+  }
   if (free_ == nullptr) return carve_locked();
   FreeBlock* block = free_;
   free_ = block->next;

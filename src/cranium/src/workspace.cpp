@@ -340,6 +340,10 @@ void WorkspaceCore::flush(Effects& fx) {
 // --- the cycle --------------------------------------------------------------------------
 
 CycleReport WorkspaceCore::run_cycle() {
+  // the items and payloads made on this thread in the cycle (rounds not worth sharing run
+  // here) and those its flush drops (see item_pool.hpp); released when it returns
+  ItemPool::Cache item_blocks(pool_.get());
+  PayloadPool::Cache payload_blocks(pool_.payloads());
   CycleReport report;
   Effects fx;
   std::exception_ptr error;
