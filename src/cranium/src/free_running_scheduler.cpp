@@ -182,9 +182,9 @@ void FreeRunningScheduler::run_drain() {
   Effects fx;  // what the critical sections leave to do outside the lock: tasks, dropped items
   std::vector<ProcessorSlot*> batch;  // the processors taken, in the order they run
   batch.reserve(kMaxTake);
-  // what the commits of the last batch's posts left to do (forwards, observers), one Effects a
-  // processor that has some: what they throw has no caller to reach on a drain, so it is that
-  // processor's error, as when its posts are committed during its invocation (commit_outbox)
+  // the forwards and observers of the last batch's posts, one Effects a processor that has
+  // some: what they throw has no caller to reach on a drain, so it is that processor's error,
+  // as when its posts are committed during its invocation (commit_outbox)
   std::array<Effects, kMaxTake> posted;
   std::array<ProcessorSlot*, kMaxTake> posters{};
   std::size_t posters_count = 0;
@@ -212,9 +212,15 @@ void FreeRunningScheduler::run_drain() {
     if (!batch.empty()) {
       const TimeMs now = ws_.clock_.now();
       for (ProcessorSlot* p : batch) {
-        // (posters_count is 0: the effects of the batch before were carried out before it ran)
-        ws_.commit_outbox_locked(*p, now, posted[posters_count]);
-        if (!posted[posters_count].empty()) posters[posters_count++] = p;
+        ws_.commit_outbox_locked(*p, now, fx);
+        // (fx held no forward or observation before: the batch before's were carried out before
+        // this batch ran, and each processor's are moved out here)
+        if (!fx.forwards.empty() || !fx.observations.empty()) {
+          Effects& mine = posted[posters_count];
+          mine.forwards.swap(fx.forwards);
+          mine.observations.swap(fx.observations);
+          posters[posters_count++] = p;
+        }
       }
       for (ProcessorSlot* p : batch) ws_.finish_locked(*p, std::exchange(p->error, nullptr), now, fx);
       running_ -= batch.size();
