@@ -16,6 +16,7 @@ cera_add_gtest(NAME experiments_test
     metrics_json_test.cpp
     output_files_test.cpp
     reflex_latency_test.cpp
+    report_numbers_test.cpp
     scenario_lists_test.cpp
     scenario_reader_test.cpp
     scenario_test.cpp
@@ -23,6 +24,7 @@ cera_add_gtest(NAME experiments_test
     world_command_test.cpp
   LIBS experiments PkgConfig::ZSTD nlohmann_json::nlohmann_json
   LABELS experiments)
+target_include_directories(experiments_test PRIVATE ${CERA_SOURCE_DIR}/src/experiments/src)  # report_data.hpp
 
 cera_add_gtest(NAME experiments_episode_test
   SOURCES

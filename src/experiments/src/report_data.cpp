@@ -40,12 +40,6 @@ constexpr std::uint64_t kExactInJavaScript = std::uint64_t{1} << 53;
 
 double rounded(double v, double per_unit) { return std::round(v * per_unit) / per_unit; }
 
-// The value as "%.4g" shows it: the page prints it with the same four digits.
-double significant4(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return std::strtod(buf, nullptr);
-}
 
 std::string read_text(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -625,7 +619,45 @@ json trace_summary(const std::filesystem::path& dir) {
   return finish_summary(extractor, end, trace.trace_path());
 }
 
+// 10^k for k = 0..22: every one exact in a double.
+constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                   1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+constexpr int kMaxExactPower = 22;
+
 }  // namespace
+
+double significant4_by_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return std::strtod(buf, nullptr);
+}
+
+// printf rounds the exact binary value to 4 significant digits (ties to even) and strtod takes
+// the double nearest that decimal. Here |v| is scaled by an exact power of ten into [1000, 10000)
+// with one rounding (an error below 1e-12 there), so its rounding to a whole m is printf's unless
+// the scaled value lies within 1e-6 of a half (then the text decides); m and the power are exact,
+// so one division or multiplication gives the nearest double, as strtod does.
+double significant4(double v) {
+  const double a = std::fabs(v);
+  if (!(a > 0.0) || !std::isfinite(a)) return significant4_by_text(v);  // zeros, NaN, infinities
+  int e = static_cast<int>(std::floor(std::log10(a)));                 // 10^e <= a < 10^(e+1), or one off
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const int shift = 3 - e;
+    if (shift > kMaxExactPower || -shift > kMaxExactPower) break;
+    const double scaled = shift >= 0 ? a * kPowersOfTen[shift] : a / kPowersOfTen[-shift];
+    if (scaled < 1000.0 || scaled >= 10000.0) {
+      e += scaled < 1000.0 ? -1 : 1;
+      continue;
+    }
+    const double whole = std::floor(scaled);
+    const double fraction = scaled - whole;
+    if (std::fabs(fraction - 0.5) < 1e-6) break;
+    const double m = fraction > 0.5 ? whole + 1.0 : whole;
+    const double r = shift >= 0 ? m / kPowersOfTen[shift] : m * kPowersOfTen[-shift];
+    return v < 0.0 ? -r : r;
+  }
+  return significant4_by_text(v);
+}
 
 struct EpisodeSummary::Impl {
   std::filesystem::path trace_file;

@@ -70,6 +70,14 @@ class EpisodeSummary {
   std::unique_ptr<Impl> impl_;
 };
 
+// The value "%.4g" prints, read back (snprintf, then strtod): the report's activations, to 4
+// significant digits. The same double for every input (negative zero stays negative; NaN and the
+// infinities as strtod reads "nan", "-nan", "inf"), without text for finite values that are not
+// within a hair of a rounding tie: a report rounds some 10^5 of them.
+double significant4(double v);
+// The same by snprintf and strtod: the definition, and what significant4 does near ties.
+double significant4_by_text(double v);
+
 // `metrics` is the episode's metrics.json text. Throws tracing::TraceError for a trace that is
 // there but unreadable, std::invalid_argument naming the file for bad metrics or scenario.xml.
 // With `summary` (ok(), of this episode's whole trace) the trace is not read.
