@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
@@ -65,7 +66,7 @@ std::string_view string_field(std::string_view line, std::string_view pattern) {
 class Strings {
  public:
   int of(std::string_view s) {
-    const auto it = index_.find(std::string(s));
+    const auto it = index_.find(s);  // no string made to look one up
     if (it != index_.end()) return it->second;
     list_.emplace_back(s);
     return index_[list_.back()] = static_cast<int>(list_.size() - 1);
@@ -73,8 +74,29 @@ class Strings {
   json to_json() const { return list_; }
 
  private:
+  struct Hash {
+    using is_transparent = void;
+    std::size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }
+  };
   std::vector<std::string> list_;
-  std::unordered_map<std::string, int> index_;
+  std::unordered_map<std::string, int, Hash, std::equal_to<>> index_;
+};
+
+// An item's post as the provenance walk takes it, viewing the text where it is kept (the
+// post store's or a post read from the trace): no copies of names and sources per item.
+struct WalkedPost {
+  std::uint64_t id = 0;
+  TimeMs t = 0;
+  double activation = 0.0;
+  std::string_view workspace, type, by, signal;
+  std::span<const std::uint64_t> from;
+  std::optional<std::pair<double, double>> j;  // the first referent's x and y
+
+  static WalkedPost of(const tracing::ItemPost& p) {
+    WalkedPost w{p.id, p.t, p.activation, p.workspace, p.type, p.by, p.signal, p.from, std::nullopt};
+    if (!p.j.empty()) w.j.emplace(p.j[0][0], p.j[0][1]);
+    return w;
+  }
 };
 
 // Every item's post as the trace has it (what TraceReader::find_posts and parse_post give for
@@ -109,22 +131,14 @@ class PostStore {
   }
 
   // The post as parse_post reads it, but of its referents only the first's x and y (all the
-  // report takes of them).
-  std::optional<tracing::ItemPost> find(std::uint64_t id) const {
+  // report takes of them); valid while the store is.
+  std::optional<WalkedPost> find(std::uint64_t id) const {
     const std::uint32_t slot = find_slot(id);
     if (slot == kNone || !posts_[slot].post) return std::nullopt;
     const Stored& s = posts_[slot];
-    tracing::ItemPost p;
-    p.id = id;
-    p.t = s.t;
-    p.workspace = strings_[s.workspace];
-    p.type = strings_[s.type];
-    p.by = strings_[s.by];
-    p.activation = s.activation;
-    p.signal = strings_[s.signal];
-    p.from.assign(from_.begin() + static_cast<std::ptrdiff_t>(s.from_begin),
-                  from_.begin() + static_cast<std::ptrdiff_t>(s.from_begin + s.from_count));
-    if (s.has_j) p.j.push_back({s.jx, s.jy, 0.0});
+    WalkedPost p{id, s.t, s.activation, strings_[s.workspace], strings_[s.type], strings_[s.by], strings_[s.signal],
+                 std::span(from_).subspan(s.from_begin, s.from_count), std::nullopt};
+    if (s.has_j) p.j.emplace(s.jx, s.jy);
     return p;
   }
 
@@ -417,7 +431,7 @@ class Extractor {
     return std::to_string(id);
   }
 
-  std::uint64_t base_of(const std::string& ws) const {
+  std::uint64_t base_of(std::string_view ws) const {
     const auto it = bases_.find(ws);
     return it == bases_.end() ? 0 : it->second;
   }
@@ -489,7 +503,7 @@ class Extractor {
   // column by column per workspace in id order (report_data.hpp); the explicit content's
   // winners also with their signal and referent.
   json items(const std::vector<std::uint64_t>& roots, const std::unordered_set<std::uint64_t>& explicit_winners, bool& complete) {
-    std::map<std::string, std::map<std::uint64_t, tracing::ItemPost>> by_workspace;
+    std::map<std::string_view, std::vector<WalkedPost>> by_workspace;  // each in id order below
     std::unordered_set<std::uint64_t> seen;
     std::deque<std::uint64_t> queue;
     for (const std::uint64_t id : roots) {
@@ -503,11 +517,11 @@ class Extractor {
       std::optional<std::unordered_map<std::uint64_t, tracing::ItemPost>> all = tracing::read_sources(*trace_, root_ids, kMaxReportItems);
       posts = all ? std::move(*all) : prefetch(queue);
     }
-    const auto post_of = [&](std::uint64_t id) -> std::optional<tracing::ItemPost> {
+    const auto post_of = [&](std::uint64_t id) -> std::optional<WalkedPost> {
       if (store_) return store_->find(id);
       const auto found = posts.find(id);
       if (found == posts.end()) return std::nullopt;
-      return std::move(found->second);  // each id is walked once
+      return WalkedPost::of(found->second);  // posts stays as it is until the end
     };
     std::size_t stored = 0;
     while (!queue.empty()) {
@@ -517,14 +531,17 @@ class Extractor {
         complete = false;
         break;
       }
-      std::optional<tracing::ItemPost> p = post_of(id);
+      const std::optional<WalkedPost> p = post_of(id);
       if (!p) continue;  // the page says so, as `cera trace --why` does
       for (const std::uint64_t f : p->from) {
         if (seen.insert(f).second) queue.push_back(f);
       }
       if (!bases_.contains(p->workspace)) bases_.emplace(p->workspace, id & ~kLocalMask);
-      by_workspace[p->workspace].emplace(id, std::move(*p));
+      by_workspace[p->workspace].push_back(*p);  // each id once (seen)
       ++stored;
+    }
+    for (auto& [ws, posts] : by_workspace) {
+      std::sort(posts.begin(), posts.end(), [](const WalkedPost& a, const WalkedPost& b) { return a.id < b.id; });
     }
     json out = json::object();
     std::map<std::pair<int, int>, int> kinds;
@@ -533,7 +550,8 @@ class Extractor {
            from = json::array(), content = json::object();
       std::uint64_t last_id = base_of(ws);
       TimeMs last_t = 0;
-      for (const auto& [id, p] : posts) {
+      for (const WalkedPost& p : posts) {
+        const std::uint64_t id = p.id;
         ids.push_back(id - last_id);
         times.push_back(p.t - last_t);
         last_id = id;
@@ -554,11 +572,11 @@ class Extractor {
           }
         }
         if (explicit_winners.contains(id)) {
-          json j = p.j.empty() ? json() : json::array({rounded(p.j[0][0], 100), rounded(p.j[0][1], 100)});
+          json j = !p.j ? json() : json::array({rounded(p.j->first, 100), rounded(p.j->second, 100)});
           content[std::to_string(id & kLocalMask)] = {p.signal.empty() ? json() : json(strings_.of(p.signal)), std::move(j)};
         }
       }
-      out[ws] = {{"id", std::move(ids)}, {"t", std::move(times)}, {"kind", std::move(kind)}, {"activation", std::move(activation)},
+      out[std::string(ws)] = {{"id", std::move(ids)}, {"t", std::move(times)}, {"kind", std::move(kind)}, {"activation", std::move(activation)},
                  {"sources", std::move(counts)}, {"from", std::move(from)}, {"content", std::move(content)}};
     }
     return out;
