@@ -242,6 +242,40 @@ TEST_F(EpisodeReport, TheSummaryBuiltFromTheFramesAsWrittenIsTheOneReadFromTheTr
   EXPECT_EQ(detail::episode_report_data(episode(), metrics, &spoiled), from_trace);  // read from the trace
 }
 
+// finish_in_background(): the same summary from another thread, and the same error.
+TEST_F(EpisodeReport, TheSummaryFinishedInTheBackgroundIsTheSameAndSoAreItsErrors) {
+  const std::string metrics = testing::read_file(episode() / "metrics.json");
+  const json from_trace = detail::episode_report_data(episode(), metrics);
+  const tracing::TraceReader reader(episode());
+  detail::EpisodeSummary summary(episode() / "trace.jsonl.zst");
+  for (std::size_t i = 0; i < reader.index().frames.size(); ++i) summary.frame(*reader.frame(i));
+  ASSERT_TRUE(summary.ok());
+  summary.finish_in_background();
+  summary.finish_in_background();  // once is enough
+  EXPECT_EQ(detail::episode_report_data(episode(), metrics, &summary), from_trace);
+
+  // a body state without its pose: taken as the lines go by, read at the end
+  const std::string no_pose =
+      R"({"t":0,"ws":"physical","ev":"post","id":281474976710666,"type":"body_state","by":"proprioception",)"
+      R"("activation":0.5,"salience":0.5,"from":[],"j":[[0,0,0]],"dims":{"frame":1},"data":{"v":0,"w":0,"time":0}})"
+      "\n";
+  const auto error_of = [&](bool background) {
+    detail::EpisodeSummary spoiled(episode() / "trace.jsonl.zst");
+    spoiled.frame(no_pose);
+    EXPECT_TRUE(spoiled.ok());
+    if (background) spoiled.finish_in_background();
+    try {
+      spoiled.finish();
+    } catch (const tracing::TraceError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string error = error_of(false);
+  EXPECT_NE(error.find("trace.jsonl.zst: expected the documented fields"), std::string::npos) << error;
+  EXPECT_EQ(error_of(true), error);
+}
+
 TEST_F(EpisodeReport, ABadFolderIsOneLineAndExitCode2AndLeavesNoPage) {
   struct Case {
     std::string name;

@@ -315,6 +315,9 @@ class Episode {
       m.counts = latest_counts_;
     }
     trace_.commit(agent_alive);  // else the hung thread may still write: the file stays open
+    if (options_.write_report) {  // the report's trace summary on another core while the images are written
+      if (detail::EpisodeSummary* summary = trace_.report_summary()) summary->finish_in_background();
+    }
     if (const std::optional<std::string> trace_error = trace_.io_error()) {
       io_error_ = *trace_error + (io_stopped_at_ms_ ? " (the episode stopped at t = " +
                                                           detail::format_number(*io_stopped_at_ms_ / 1000.0) + " s)"

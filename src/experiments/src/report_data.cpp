@@ -7,6 +7,7 @@
 #include <cstring>
 #include <deque>
 #include <fstream>
+#include <future>
 #include <map>
 #include <optional>
 #include <span>
@@ -683,6 +684,7 @@ struct EpisodeSummary::Impl {
   Extractor extractor{nullptr, &store};
   TimeMs end = 0;  // the latest line's time (the index's latest frame's t_max)
   bool ok = true;
+  std::future<json> finishing;  // finish_in_background()'s
 };
 
 EpisodeSummary::EpisodeSummary(std::filesystem::path trace_file) : impl_(std::make_unique<Impl>()) {
@@ -713,7 +715,16 @@ void EpisodeSummary::frame(const std::string& lines) noexcept {
 
 bool EpisodeSummary::ok() const { return impl_->ok; }
 
-json EpisodeSummary::finish() { return finish_summary(impl_->extractor, impl_->end, impl_->trace_file); }
+json EpisodeSummary::finish() {
+  if (impl_->finishing.valid()) return impl_->finishing.get();  // its exceptions as finish_summary's
+  return finish_summary(impl_->extractor, impl_->end, impl_->trace_file);
+}
+
+void EpisodeSummary::finish_in_background() {
+  if (impl_->finishing.valid()) return;
+  Impl& s = *impl_;
+  s.finishing = std::async(std::launch::async, [&s] { return finish_summary(s.extractor, s.end, s.trace_file); });
+}
 
 namespace {
 

@@ -64,6 +64,9 @@ class EpisodeSummary {
   bool ok() const;
   // The summary of every line taken (once the last frame is in). Throws tracing::TraceError.
   nlohmann::json finish();
+  // Starts finish()'s work on a thread of its own once the last frame is in (no frame() after
+  // this), for finish() to return: the episode's images are written meanwhile.
+  void finish_in_background();
 
  private:
   struct Impl;
