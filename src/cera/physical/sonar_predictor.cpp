@@ -61,6 +61,7 @@ struct RepeatedReading {
 };
 
 struct SonarPredictor::State {
+  physical::ConeTest cone{0.0, 0.0};  // the transducer's
   std::deque<EchoPoint> memory;  // in arrival order (roughly time order)
   std::optional<cranium::TimeMs> last_mismatch_ms;
   std::optional<RepeatedReading> repeated;
@@ -84,6 +85,7 @@ SonarPredictor::SonarPredictor(SonarTransducer transducer, int index, SonarPredi
     physical::bad_input(
         name(), "config needs memory_ms > 0, min_deviation_m >= 0 and relative_deviation >= 0");
   }
+  state_->cone = physical::ConeTest(transducer_.heading, transducer_.cone_half_angle);
 }
 
 SonarPredictor::~SonarPredictor() = default;
@@ -112,9 +114,7 @@ void SonarPredictor::process(cranium::ProcessorContext& ctx,
       const Vec2 rel = local - sensor;
       const double range = rel.norm();
       if (range < transducer_.min_range || range > transducer_.max_range) continue;
-      if (std::abs(wrap_angle(std::atan2(rel.y(), rel.x()) - transducer_.heading)) >
-          transducer_.cone_half_angle)
-        continue;
+      if (s.cone.outside(rel, range)) continue;
       if (!best || range < best->range) best = Prediction{range, local};
     }
     return best;
