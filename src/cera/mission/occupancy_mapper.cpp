@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "cera/cone_side.hpp"
 #include "cera/frames.hpp"
 #include "cera/mission_layer.hpp"
 #include "mission/inputs.hpp"
@@ -296,6 +297,9 @@ void MapperMemory::integrate_reading(const Pose2& robot_pose, const SonarScanPer
 
   find_occluders(o, sensor.theta, alpha, free_until);
   const float free_delta = static_cast<float>(config.free_log_odds);
+  // a box cell surely off the cone needs no angle (the cone's edge is decided by it, as before)
+  const bool sided = alpha > 0.0 && alpha < 0.5 * kPi;
+  const double sin_alpha = std::sin(alpha), cos_alpha = std::cos(alpha);
   for (int y = box.y0; y <= box.y1; ++y) {
     for (int x = box.x0; x <= box.x1; ++x) {
       const GridCell cell{x, y};
@@ -304,9 +308,10 @@ void MapperMemory::integrate_reading(const Pose2& robot_pose, const SonarScanPer
       if (d > reach) continue;
       const double along = v.dot(axis);
       const double across = axis.x() * v.y() - axis.y() * v.x();
-      const double off_axis = std::atan2(across, along);
       // Inside the cone, or on the axis' own cells (a narrow cone's apex, a zero-width beam).
       const bool on_axis = along >= 0.0 && std::abs(across) <= 0.5 * res;
+      if (!on_axis && sided && cone_side(along, across, d, sin_alpha, cos_alpha) == ConeSide::outside) continue;
+      const double off_axis = std::atan2(across, along);
       if (std::abs(off_axis) > alpha && !on_axis) continue;
       if (d < free_until) {
         const Occluder& block = occluder_for(off_axis, alpha);

@@ -3,6 +3,7 @@
 // the transducer. One definition for the preprocessor, the aggregators and the predictors.
 #include <cmath>
 
+#include "cera/cone_side.hpp"
 #include "cera/geometry.hpp"
 #include "cera/percepts.hpp"
 
@@ -28,10 +29,9 @@ inline RobotPoint reading_point(const SonarScanPercept::Reading& r) {
 
 // Whether a point `rel` from a transducer (range = rel.norm()) lies outside its cone of half
 // angle `half_angle` around `heading`: |wrap_angle(atan2(rel) - heading)| > half_angle, the
-// same answer for every point, but from products with the axis (|rel| sin(half_angle - |off|),
-// its sign) unless the point is within a hair (1e-9 rad) of the cone's edge, where the angle
-// itself decides. The predictors test every remembered point so; an atan2 each was their
-// largest cost.
+// same answer for every point, but by cone_side() unless the point is within a hair (1e-9 rad)
+// of the cone's edge, where the angle itself decides. The predictors test every remembered
+// point so; an atan2 each was their largest cost.
 class ConeTest {
  public:
   ConeTest(double heading, double half_angle)
@@ -45,11 +45,8 @@ class ConeTest {
 
   bool outside(const Vec2& rel, double range) const {
     if (products_) {
-      const double along = rel.x() * hx_ + rel.y() * hy_;
-      const double across = rel.y() * hx_ - rel.x() * hy_;
-      const double margin = along * sin_half_ - std::abs(across) * cos_half_;
-      if (margin > kEdge * range) return false;
-      if (margin < -kEdge * range) return true;
+      const ConeSide side = cone_side(rel.x() * hx_ + rel.y() * hy_, rel.y() * hx_ - rel.x() * hy_, range, sin_half_, cos_half_);
+      if (side != ConeSide::edge) return side == ConeSide::outside;
     }
     return outside_by_angle(rel);
   }
@@ -59,7 +56,6 @@ class ConeTest {
   }
 
  private:
-  static constexpr double kEdge = 1e-9;
   double heading_, half_angle_, hx_, hy_, sin_half_, cos_half_;
   bool products_;
 };

@@ -42,12 +42,12 @@ TEST(ConeTest, AheadInsideBehindAndDegeneratePoints) {
     EXPECT_FALSE(cone.outside(axis, 1.0));
     EXPECT_TRUE(cone.outside(-axis, 1.0));
     EXPECT_TRUE(cone.outside(Vec2{-axis.y(), axis.x()}, 1.0));  // square to the axis
-    for (const Vec2 rel : {Vec2{0.0, 0.0}, Vec2{nan, 0.0}, Vec2{0.0, nan}, Vec2(-axis), axis}) expect_as_defined(cone, rel);
+    for (const Vec2& rel : {Vec2{0.0, 0.0}, Vec2{nan, 0.0}, Vec2{0.0, nan}, Vec2(-axis), axis}) expect_as_defined(cone, rel);
   }
   // half angles the products do not take (none, a right angle or more): the angle alone
   for (const double half : {0.0, 0.5 * kPi, 2.0}) {
     const ConeTest cone(0.4, half);
-    for (const Vec2 rel : {Vec2{1.0, 0.0}, Vec2{0.0, 1.0}, Vec2{-1.0, 0.1}, Vec2{std::cos(0.4), std::sin(0.4)}}) expect_as_defined(cone, rel);
+    for (const Vec2& rel : {Vec2{1.0, 0.0}, Vec2{0.0, 1.0}, Vec2{-1.0, 0.1}, Vec2{std::cos(0.4), std::sin(0.4)}}) expect_as_defined(cone, rel);
   }
 }
 
@@ -64,6 +64,32 @@ TEST(ConeTest, RandomPointsAsDefined) {
     }
   }
   EXPECT_GT(inside, 10000);  // both answers were tested
+}
+
+// cone_side (cera/cone_side.hpp), as the occupancy mapper asks it of its box cells: a sure
+// answer is the angle's, and only directions within a hair of the edge are left to it.
+TEST(ConeSide, SureAnswersAreTheAnglesAndOnlyTheEdgeIsLeft) {
+  std::mt19937_64 random(11);
+  std::uniform_real_distribution<double> coordinate(-4.0, 4.0), half(0.01, 1.5);
+  int edges = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double h = half(random), along = coordinate(random), across = coordinate(random);
+    const double length = std::hypot(along, across);
+    const ConeSide side = cone_side(along, across, length, std::sin(h), std::cos(h));
+    const double off = std::abs(std::atan2(across, along));
+    if (side == ConeSide::edge) {
+      ++edges;
+      EXPECT_NEAR(off, h, 1e-8);
+    } else {
+      EXPECT_EQ(side == ConeSide::outside, off > h) << along << ", " << across << ", half " << h;
+    }
+  }
+  EXPECT_LT(edges, 5);
+  const double h = deg_to_rad(15.0);
+  EXPECT_EQ(cone_side(std::cos(h), std::sin(h), 1.0, std::sin(h), std::cos(h)), ConeSide::edge);
+  EXPECT_EQ(cone_side(-1.0, 0.0, 1.0, std::sin(h), std::cos(h)), ConeSide::outside);
+  EXPECT_EQ(cone_side(1.0, 0.0, 1.0, std::sin(h), std::cos(h)), ConeSide::inside);
+  EXPECT_EQ(cone_side(0.0, 0.0, 0.0, std::sin(h), std::cos(h)), ConeSide::edge);
 }
 
 }  // namespace
