@@ -21,7 +21,7 @@
 // move along a side sonar's axis.
 #include <algorithm>
 #include <cmath>
-#include <deque>
+#include <vector>
 #include <limits>
 #include <optional>
 #include <string>
@@ -62,7 +62,7 @@ struct RepeatedReading {
 
 struct SonarPredictor::State {
   physical::ConeTest cone{0.0, 0.0};  // the transducer's
-  std::deque<EchoPoint> memory;  // in arrival order (roughly time order)
+  std::vector<EchoPoint> memory;  // in arrival order (roughly time order); walked for every reading
   std::optional<cranium::TimeMs> last_mismatch_ms;
   std::optional<RepeatedReading> repeated;
 };
