@@ -7,8 +7,10 @@
 #include <cstring>
 #include <deque>
 #include <fstream>
+#include <future>
 #include <map>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
@@ -40,12 +42,6 @@ constexpr std::uint64_t kExactInJavaScript = std::uint64_t{1} << 53;
 
 double rounded(double v, double per_unit) { return std::round(v * per_unit) / per_unit; }
 
-// The value as "%.4g" shows it: the page prints it with the same four digits.
-double significant4(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return std::strtod(buf, nullptr);
-}
 
 std::string read_text(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -71,7 +67,7 @@ std::string_view string_field(std::string_view line, std::string_view pattern) {
 class Strings {
  public:
   int of(std::string_view s) {
-    const auto it = index_.find(std::string(s));
+    const auto it = index_.find(s);  // no string made to look one up
     if (it != index_.end()) return it->second;
     list_.emplace_back(s);
     return index_[list_.back()] = static_cast<int>(list_.size() - 1);
@@ -79,8 +75,29 @@ class Strings {
   json to_json() const { return list_; }
 
  private:
+  struct Hash {
+    using is_transparent = void;
+    std::size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }
+  };
   std::vector<std::string> list_;
-  std::unordered_map<std::string, int> index_;
+  std::unordered_map<std::string, int, Hash, std::equal_to<>> index_;
+};
+
+// An item's post as the provenance walk takes it, viewing the text where it is kept (the
+// post store's or a post read from the trace): no copies of names and sources per item.
+struct WalkedPost {
+  std::uint64_t id = 0;
+  TimeMs t = 0;
+  double activation = 0.0;
+  std::string_view workspace, type, by, signal;
+  std::span<const std::uint64_t> from;
+  std::optional<std::pair<double, double>> j;  // the first referent's x and y
+
+  static WalkedPost of(const tracing::ItemPost& p) {
+    WalkedPost w{p.id, p.t, p.activation, p.workspace, p.type, p.by, p.signal, p.from, std::nullopt};
+    if (!p.j.empty()) w.j.emplace(p.j[0][0], p.j[0][1]);
+    return w;
+  }
 };
 
 // Every item's post as the trace has it (what TraceReader::find_posts and parse_post give for
@@ -115,22 +132,14 @@ class PostStore {
   }
 
   // The post as parse_post reads it, but of its referents only the first's x and y (all the
-  // report takes of them).
-  std::optional<tracing::ItemPost> find(std::uint64_t id) const {
+  // report takes of them); valid while the store is.
+  std::optional<WalkedPost> find(std::uint64_t id) const {
     const std::uint32_t slot = find_slot(id);
     if (slot == kNone || !posts_[slot].post) return std::nullopt;
     const Stored& s = posts_[slot];
-    tracing::ItemPost p;
-    p.id = id;
-    p.t = s.t;
-    p.workspace = strings_[s.workspace];
-    p.type = strings_[s.type];
-    p.by = strings_[s.by];
-    p.activation = s.activation;
-    p.signal = strings_[s.signal];
-    p.from.assign(from_.begin() + static_cast<std::ptrdiff_t>(s.from_begin),
-                  from_.begin() + static_cast<std::ptrdiff_t>(s.from_begin + s.from_count));
-    if (s.has_j) p.j.push_back({s.jx, s.jy, 0.0});
+    WalkedPost p{id, s.t, s.activation, strings_[s.workspace], strings_[s.type], strings_[s.by], strings_[s.signal],
+                 std::span(from_).subspan(s.from_begin, s.from_count), std::nullopt};
+    if (s.has_j) p.j.emplace(s.jx, s.jy);
     return p;
   }
 
@@ -423,7 +432,7 @@ class Extractor {
     return std::to_string(id);
   }
 
-  std::uint64_t base_of(const std::string& ws) const {
+  std::uint64_t base_of(std::string_view ws) const {
     const auto it = bases_.find(ws);
     return it == bases_.end() ? 0 : it->second;
   }
@@ -495,7 +504,7 @@ class Extractor {
   // column by column per workspace in id order (report_data.hpp); the explicit content's
   // winners also with their signal and referent.
   json items(const std::vector<std::uint64_t>& roots, const std::unordered_set<std::uint64_t>& explicit_winners, bool& complete) {
-    std::map<std::string, std::map<std::uint64_t, tracing::ItemPost>> by_workspace;
+    std::map<std::string_view, std::vector<WalkedPost>> by_workspace;  // each in id order below
     std::unordered_set<std::uint64_t> seen;
     std::deque<std::uint64_t> queue;
     for (const std::uint64_t id : roots) {
@@ -509,11 +518,11 @@ class Extractor {
       std::optional<std::unordered_map<std::uint64_t, tracing::ItemPost>> all = tracing::read_sources(*trace_, root_ids, kMaxReportItems);
       posts = all ? std::move(*all) : prefetch(queue);
     }
-    const auto post_of = [&](std::uint64_t id) -> std::optional<tracing::ItemPost> {
+    const auto post_of = [&](std::uint64_t id) -> std::optional<WalkedPost> {
       if (store_) return store_->find(id);
       const auto found = posts.find(id);
       if (found == posts.end()) return std::nullopt;
-      return std::move(found->second);  // each id is walked once
+      return WalkedPost::of(found->second);  // posts stays as it is until the end
     };
     std::size_t stored = 0;
     while (!queue.empty()) {
@@ -523,14 +532,17 @@ class Extractor {
         complete = false;
         break;
       }
-      std::optional<tracing::ItemPost> p = post_of(id);
+      const std::optional<WalkedPost> p = post_of(id);
       if (!p) continue;  // the page says so, as `cera trace --why` does
       for (const std::uint64_t f : p->from) {
         if (seen.insert(f).second) queue.push_back(f);
       }
       if (!bases_.contains(p->workspace)) bases_.emplace(p->workspace, id & ~kLocalMask);
-      by_workspace[p->workspace].emplace(id, std::move(*p));
+      by_workspace[p->workspace].push_back(*p);  // each id once (seen)
       ++stored;
+    }
+    for (auto& [ws, posts] : by_workspace) {
+      std::sort(posts.begin(), posts.end(), [](const WalkedPost& a, const WalkedPost& b) { return a.id < b.id; });
     }
     json out = json::object();
     std::map<std::pair<int, int>, int> kinds;
@@ -539,7 +551,8 @@ class Extractor {
            from = json::array(), content = json::object();
       std::uint64_t last_id = base_of(ws);
       TimeMs last_t = 0;
-      for (const auto& [id, p] : posts) {
+      for (const WalkedPost& p : posts) {
+        const std::uint64_t id = p.id;
         ids.push_back(id - last_id);
         times.push_back(p.t - last_t);
         last_id = id;
@@ -560,11 +573,11 @@ class Extractor {
           }
         }
         if (explicit_winners.contains(id)) {
-          json j = p.j.empty() ? json() : json::array({rounded(p.j[0][0], 100), rounded(p.j[0][1], 100)});
+          json j = !p.j ? json() : json::array({rounded(p.j->first, 100), rounded(p.j->second, 100)});
           content[std::to_string(id & kLocalMask)] = {p.signal.empty() ? json() : json(strings_.of(p.signal)), std::move(j)};
         }
       }
-      out[ws] = {{"id", std::move(ids)}, {"t", std::move(times)}, {"kind", std::move(kind)}, {"activation", std::move(activation)},
+      out[std::string(ws)] = {{"id", std::move(ids)}, {"t", std::move(times)}, {"kind", std::move(kind)}, {"activation", std::move(activation)},
                  {"sources", std::move(counts)}, {"from", std::move(from)}, {"content", std::move(content)}};
     }
     return out;
@@ -625,7 +638,45 @@ json trace_summary(const std::filesystem::path& dir) {
   return finish_summary(extractor, end, trace.trace_path());
 }
 
+// 10^k for k = 0..22: every one exact in a double.
+constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                   1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+constexpr int kMaxExactPower = 22;
+
 }  // namespace
+
+double significant4_by_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return std::strtod(buf, nullptr);
+}
+
+// printf rounds the exact binary value to 4 significant digits (ties to even) and strtod takes
+// the double nearest that decimal. Here |v| is scaled by an exact power of ten into [1000, 10000)
+// with one rounding (an error below 1e-12 there), so its rounding to a whole m is printf's unless
+// the scaled value lies within 1e-6 of a half (then the text decides); m and the power are exact,
+// so one division or multiplication gives the nearest double, as strtod does.
+double significant4(double v) {
+  const double a = std::fabs(v);
+  if (!(a > 0.0) || !std::isfinite(a)) return significant4_by_text(v);  // zeros, NaN, infinities
+  int e = static_cast<int>(std::floor(std::log10(a)));                 // 10^e <= a < 10^(e+1), or one off
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const int shift = 3 - e;
+    if (shift > kMaxExactPower || -shift > kMaxExactPower) break;
+    const double scaled = shift >= 0 ? a * kPowersOfTen[shift] : a / kPowersOfTen[-shift];
+    if (scaled < 1000.0 || scaled >= 10000.0) {
+      e += scaled < 1000.0 ? -1 : 1;
+      continue;
+    }
+    const double whole = std::floor(scaled);
+    const double fraction = scaled - whole;
+    if (std::fabs(fraction - 0.5) < 1e-6) break;
+    const double m = fraction > 0.5 ? whole + 1.0 : whole;
+    const double r = shift >= 0 ? m / kPowersOfTen[shift] : m * kPowersOfTen[-shift];
+    return v < 0.0 ? -r : r;
+  }
+  return significant4_by_text(v);
+}
 
 struct EpisodeSummary::Impl {
   std::filesystem::path trace_file;
@@ -633,6 +684,7 @@ struct EpisodeSummary::Impl {
   Extractor extractor{nullptr, &store};
   TimeMs end = 0;  // the latest line's time (the index's latest frame's t_max)
   bool ok = true;
+  std::future<json> finishing;  // finish_in_background()'s
 };
 
 EpisodeSummary::EpisodeSummary(std::filesystem::path trace_file) : impl_(std::make_unique<Impl>()) {
@@ -663,7 +715,16 @@ void EpisodeSummary::frame(const std::string& lines) noexcept {
 
 bool EpisodeSummary::ok() const { return impl_->ok; }
 
-json EpisodeSummary::finish() { return finish_summary(impl_->extractor, impl_->end, impl_->trace_file); }
+json EpisodeSummary::finish() {
+  if (impl_->finishing.valid()) return impl_->finishing.get();  // its exceptions as finish_summary's
+  return finish_summary(impl_->extractor, impl_->end, impl_->trace_file);
+}
+
+void EpisodeSummary::finish_in_background() {
+  if (impl_->finishing.valid()) return;
+  Impl& s = *impl_;
+  s.finishing = std::async(std::launch::async, [&s] { return finish_summary(s.extractor, s.end, s.trace_file); });
+}
 
 namespace {
 

@@ -64,11 +64,22 @@ class EpisodeSummary {
   bool ok() const;
   // The summary of every line taken (once the last frame is in). Throws tracing::TraceError.
   nlohmann::json finish();
+  // Starts finish()'s work on a thread of its own once the last frame is in (no frame() after
+  // this), for finish() to return: the episode's images are written meanwhile.
+  void finish_in_background();
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// The value "%.4g" prints, read back (snprintf, then strtod): the report's activations, to 4
+// significant digits. The same double for every input (negative zero stays negative; NaN and the
+// infinities as strtod reads "nan", "-nan", "inf"), without text for finite values that are not
+// within a hair of a rounding tie: a report rounds some 10^5 of them.
+double significant4(double v);
+// The same by snprintf and strtod: the definition, and what significant4 does near ties.
+double significant4_by_text(double v);
 
 // `metrics` is the episode's metrics.json text. Throws tracing::TraceError for a trace that is
 // there but unreadable, std::invalid_argument naming the file for bad metrics or scenario.xml.
