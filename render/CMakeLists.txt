@@ -46,6 +46,7 @@ set_target_properties(render PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked 
 
 add_library(render_video STATIC
   src/video/encode_thread.cpp
+  src/video/floor_culling.cpp
   src/video/frame_layout.cpp
   src/video/frame_overlay.cpp
   src/video/mujoco_handles.cpp

@@ -26,3 +26,9 @@ cera_add_gtest(NAME render_encode_tests
   SOURCES sanitizer_suppressions.cpp encode_thread_test.cpp
   LIBS render_video cera_test_support opencv_core opencv_videoio
   LABELS render threaded)
+
+# which quads of an infinite floor the video draws (no GL context: the culling's geometry only)
+cera_add_gtest(NAME render_culling_tests
+  SOURCES sanitizer_suppressions.cpp floor_culling_test.cpp
+  LIBS render_video
+  LABELS render)

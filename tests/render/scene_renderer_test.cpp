@@ -118,6 +118,43 @@ TEST(SceneRenderer, TheRobotStaysInSightOnAnOfficeDrive) {
   }
 }
 
+// Leaving out the floor quads no camera sees (RecorderOptions::cull_floor) changes no pixel: the
+// office drive with sonar fans and a pressed bumper, with and without the top-down view.
+TEST(SceneRenderer, CullingTheFloorChangesNoPixel) {
+  const auto office = testing::load_file(CERA_SOURCE_DIR "/models/mjcf/worlds/office.xml");
+  std::vector<FrameState> frames = office_drive(*office);
+  const int adr = office->jnt_qposadr[mj_name2id(office.get(), mjOBJ_JOINT, "pioneer_root")];
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    FrameState& f = frames[i];
+    const double x = f.qpos[adr], y = f.qpos[adr + 1];
+    for (int k = 0; k < 8; ++k) {
+      SonarCone cone;
+      const double heading = 2.0 * std::atan2(f.qpos[adr + 6], f.qpos[adr + 3]) + (k - 3.5) * 0.4;
+      cone.origin = {x, y, 0.2};
+      cone.direction = {std::cos(heading), std::sin(heading), 0.0};
+      cone.range = (k + static_cast<int>(i)) % 3 == 0 ? INFINITY : 0.5 + 0.3 * k;
+      f.sonars.push_back(cone);
+    }
+    f.bumpers_pressed.assign(10, false);
+    f.bumpers_pressed[i % 10] = true;
+  }
+  for (const bool topdown : {false, true}) {
+    RecorderOptions culled = small_frames(320, 240);
+    culled.show_topdown = topdown;
+    RecorderOptions whole = culled;
+    whole.cull_floor = false;
+    const auto a = render_frames(*office, culled, frames);
+    const auto b = render_frames(*office, whole, frames);
+    ASSERT_EQ(a.size(), frames.size());
+    ASSERT_EQ(b.size(), frames.size());
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      cv::Mat diff;
+      cv::absdiff(a[i], b[i], diff);
+      EXPECT_EQ(cv::countNonZero(diff.reshape(1)), 0) << "frame " << i << (topdown ? " with the top-down view" : "");
+    }
+  }
+}
+
 TEST(SceneRenderer, WallsBetweenTheCameraAndTheRobotTurnSeeThrough) {
   const auto model = load_test_world();
   // backed up against the west wall, facing east: the camera behind it is outside the wall

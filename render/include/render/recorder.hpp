@@ -63,6 +63,10 @@ struct RecorderOptions {
   int shadow_size = 0;               // shadow map texture size; 0 turns shadows off
   int multisamples = 0;              // off-screen multisampling (0: none)
   bool reflections = false;          // floor reflections (a second scene pass)
+  // Draw only the quads of an infinite floor that can be in view (the same pixels, a third less
+  // CPU per office frame; render/src/video/floor_culling.hpp). false: MuJoCo's whole 200 x 200
+  // grid, as before (for comparisons). Off anyway with shadows or reflections.
+  bool cull_floor = true;
   std::size_t queue_capacity = 8;    // frames waiting for the render thread, >= 1
   QueueFullPolicy when_full = QueueFullPolicy::block;
   ChaseCameraOptions camera;

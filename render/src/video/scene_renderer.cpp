@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <GL/gl.h>
 #include <opencv2/imgproc.hpp>
 
 #include "scene_decorations.hpp"
@@ -125,11 +126,15 @@ SceneRenderer::SceneRenderer(ModelPtr model, ModelBindings bindings, const Recor
   vis_option_.flags[mjVIS_RANGEFINDER] = 0;
   scene_.flags[mjRND_SHADOW] = options.shadow_size > 0;
   scene_.flags[mjRND_REFLECTION] = options.reflections;
+  // the floor from the camera only: no shadow map, no reflection pass draws it
+  if (options.cull_floor && options.shadow_size == 0 && !options.reflections) {
+    floor_.emplace(*model_);
+  }
 
   camera_.type = mjCAMERA_FREE;
   topdown_camera_ = topdown_camera(*model_, *data_,
                                    static_cast<double>(layout_.topdown.width) / layout_.topdown.height);
-  rgb_.resize(static_cast<std::size_t>(3) * options.width * options.height);
+  rgb_.resize(static_cast<std::size_t>(options.multisamples == 0 ? 4 : 3) * options.width * options.height);
 }
 
 SceneRenderer::~SceneRenderer() {
@@ -165,6 +170,12 @@ void SceneRenderer::draw_topdown(std::vector<AlphaChange>& see_through) {
   // the ground truth shows the walls as they are, without shadows or reflections (cheaper)
   restore_alpha(scene_, see_through);
   mjv_updateCamera(model_.get(), data_.get(), &topdown_camera_, &scene_);
+  if (floor_ && !topdown_view_) {
+    // first top-down frame: the floor's lists now also hold what this camera sees
+    topdown_view_ = CullView{mjv_averageCamera(scene_.camera, scene_.camera + 1),
+                             static_cast<double>(layout_.topdown.width) / layout_.topdown.height};
+    floor_->prepare(scene_, context_, {*main_view_, *topdown_view_});
+  }
   const mjtByte shadow = scene_.flags[mjRND_SHADOW];
   const mjtByte reflection = scene_.flags[mjRND_REFLECTION];
   scene_.flags[mjRND_SHADOW] = 0;
@@ -197,16 +208,38 @@ RenderTimes SceneRenderer::render(const FrameState& frame, cv::Mat& bgr) {
   finish_decorations(scene_, first_decoration, eye);
 
   const mjrRect full{0, 0, options_.width, options_.height};
+  if (floor_) {
+    main_view_ = CullView{mjv_averageCamera(scene_.camera, scene_.camera + 1),
+                          static_cast<double>(options_.width) / options_.height};
+    std::vector<CullView> views{*main_view_};
+    if (topdown_view_) views.push_back(*topdown_view_);
+    floor_->prepare(scene_, context_, views);
+  }
   mjr_render(full, &scene_, &context_);
   if (options_.show_topdown) draw_topdown(see_through);
   mjr_finish();
   times.render_ms = ms_since(start);
 
   const auto readback = std::chrono::steady_clock::now();
-  mjr_readPixels(rgb_.data(), nullptr, full, &context_);
-  const cv::Mat bottom_up(options_.height, options_.width, CV_8UC3, rgb_.data());
-  cv::flip(bottom_up, bgr, 0);
-  cv::cvtColor(bgr, bgr, cv::COLOR_RGB2BGR);
+  int channels = 3;
+  if (options_.multisamples == 0) {
+    // mjr_render left its off-screen framebuffer bound for reading (and with no multisampling
+    // there is nothing to resolve): read it as stored, RGBA, which Mesa copies row by row
+    // without the per-pixel conversion to RGB that mjr_readPixels asks for
+    glReadPixels(0, 0, options_.width, options_.height, GL_RGBA, GL_UNSIGNED_BYTE, rgb_.data());
+    channels = 4;
+  } else {
+    mjr_readPixels(rgb_.data(), nullptr, full, &context_);
+  }
+  // bottom row first -> top row first, and to BGR, in one pass
+  bgr.create(options_.height, options_.width, CV_8UC3);
+  const std::size_t row_bytes = static_cast<std::size_t>(channels) * options_.width;
+  for (int row = 0; row < options_.height; ++row) {
+    const cv::Mat source(1, options_.width, channels == 4 ? CV_8UC4 : CV_8UC3,
+                         rgb_.data() + row_bytes * static_cast<std::size_t>(options_.height - 1 - row));
+    cv::Mat target = bgr.row(row);
+    cv::cvtColor(source, target, channels == 4 ? cv::COLOR_RGBA2BGR : cv::COLOR_RGB2BGR);
+  }
   times.readback_ms = ms_since(readback);
   return times;
 }

@@ -3,6 +3,7 @@
 // and see-through walls), optionally the ground-truth top-down view, read back as BGR. Lives on
 // the render thread, which it must be constructed, used and destroyed on.
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <mujoco/mujoco.h>
@@ -15,6 +16,7 @@
 #include "render/chase_camera.hpp"
 #include "render/frame_state.hpp"
 #include "render/recorder.hpp"
+#include "floor_culling.hpp"
 #include "scene_decorations.hpp"
 
 namespace render::detail {
@@ -54,6 +56,9 @@ class SceneRenderer {
   mjrContext context_;
   mjvCamera camera_;
   mjvCamera topdown_camera_;
+  std::optional<FloorCulling> floor_;        // none with shadows or reflections
+  std::optional<CullView> main_view_;        // the chase camera's view of the frame being drawn
+  std::optional<CullView> topdown_view_;     // the top-down view's camera, once it has been drawn
   std::vector<unsigned char> rgb_;
 };
 
