@@ -32,19 +32,31 @@ struct Affine {
   double a, b, c;
 };
 
-// The six planes of `view`'s frustum (glFrustum as mjr_render sets it: half width from the
-// viewport's aspect; left and right, bottom and top taken symmetric, which only keeps more), for points
-// pos + u * col0 + v * col1.
-void frustum_planes(const CullView& view, Vec pos, Vec col0, Vec col1, std::vector<Affine>& out) {
+// A view's frustum as glFrustum makes it in mjr_render (half width from the viewport's aspect),
+// with left and right, bottom and top taken symmetric (which only keeps more): at depth z along
+// `forward` it spans |x| <= w z / n along `side` and |y| <= h z / n along `up`, n <= z <= f.
+struct Frustum {
+  Vec eye, forward, side, up;
+  double n, f, w, h;
+};
+
+Frustum frustum_of(const CullView& view) {
   const mjvGLCamera& cam = view.camera;
-  const Vec eye = vec(cam.pos);
-  const Vec forward = unit(vec(cam.forward));
-  const Vec side = unit(cross(forward, vec(cam.up)));
-  const Vec up = unit(cross(side, forward));
-  const double n = cam.frustum_near, f = cam.frustum_far;
-  const double half_w = 0.5 * view.aspect * (cam.frustum_top - cam.frustum_bottom);
-  const double w = std::abs(cam.frustum_center) + half_w;  // |left|, |right| at most this
-  const double h = std::max(std::abs(cam.frustum_bottom), std::abs(cam.frustum_top));
+  Frustum fr;
+  fr.eye = vec(cam.pos);
+  fr.forward = unit(vec(cam.forward));
+  fr.side = unit(cross(fr.forward, vec(cam.up)));
+  fr.up = unit(cross(fr.side, fr.forward));
+  fr.n = cam.frustum_near;
+  fr.f = cam.frustum_far;
+  fr.w = std::abs(cam.frustum_center) + 0.5 * view.aspect * (cam.frustum_top - cam.frustum_bottom);
+  fr.h = std::max(std::abs(cam.frustum_bottom), std::abs(cam.frustum_top));
+  return fr;
+}
+
+// The six planes of the frustum, for points pos + u * col0 + v * col1.
+void frustum_planes(const Frustum& fr, Vec pos, Vec col0, Vec col1, std::vector<Affine>& out) {
+  const auto& [eye, forward, side, up, n, f, w, h] = fr;
   // inward normals in world coordinates and offsets, for dot(normal, p - eye) + offset
   const struct {
     Vec normal;
@@ -64,7 +76,7 @@ void frustum_planes(const CullView& view, Vec pos, Vec col0, Vec col1, std::vect
   }
 }
 
-// The bounding box, in the plane's coordinates (u, v), of where the frustum of `view` meets the
+// The bounding box, in the plane's coordinates (u, v), of where the frustum meets the
 // plane w = 0 of the frame (origin; col0, col1, col2); empty when it does not.
 struct Box {
   double u0 = 1.0, u1 = -1.0, v0 = 1.0, v1 = -1.0;
@@ -82,15 +94,8 @@ struct Box {
   }
 };
 
-Box footprint(const CullView& view, Vec origin, Vec col0, Vec col1, Vec col2) {
-  const mjvGLCamera& cam = view.camera;
-  const Vec eye = vec(cam.pos);
-  const Vec forward = unit(vec(cam.forward));
-  const Vec side = unit(cross(forward, vec(cam.up)));
-  const Vec up = unit(cross(side, forward));
-  const double n = cam.frustum_near, f = cam.frustum_far;
-  const double w = std::abs(cam.frustum_center) + 0.5 * view.aspect * (cam.frustum_top - cam.frustum_bottom);
-  const double h = std::max(std::abs(cam.frustum_bottom), std::abs(cam.frustum_top));
+Box footprint(const Frustum& fr, Vec origin, Vec col0, Vec col1, Vec col2) {
+  const auto& [eye, forward, side, up, n, f, w, h] = fr;
   // corners: [near, far] x [-side, +side] x [-up, +up], in the plane's coordinates
   Vec corner[8];
   for (int i = 0; i < 8; ++i) {
@@ -155,7 +160,8 @@ std::vector<unsigned char> visible_quads(const std::vector<double>& grid_x, cons
   for (const CullView& view : views) {
     // The frustum meets the plane (w = 0) in a convex polygon whose corners lie on the
     // frustum's edges: their bounding box, widened by the margin, bounds the quads to test.
-    const Box box = footprint(view, origin, col0, col1, col2);
+    const culling::Frustum frustum = culling::frustum_of(view);
+    const Box box = footprint(frustum, origin, col0, col1, col2);
     if (box.empty()) continue;
     const auto first = [](const std::vector<double>& grid, double lo) {
       const auto it = std::upper_bound(grid.begin(), grid.end(), lo);
@@ -169,7 +175,7 @@ std::vector<unsigned char> visible_quads(const std::vector<double>& grid_x, cons
     const std::size_t y0 = first(grid_y, box.v0 - kMarginM), y1 = last(grid_y, box.v1 + kMarginM);
     if (x0 >= x1 || y0 >= y1) continue;
     planes.clear();
-    frustum_planes(view, origin, col0, col1, planes);
+    frustum_planes(frustum, origin, col0, col1, planes);
     // outcode of a grid vertex: bit p set when it lies beyond plane p by more than the margin
     const auto outcode = [&](std::size_t x, std::size_t y) {
       unsigned code = 0;
