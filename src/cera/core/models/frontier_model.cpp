@@ -17,6 +17,10 @@
 // is reachable at all, the model goes as near as the map lets it to the nearest one: closer
 // readings of the doorway are what open it in the map. Without this the robot parks for good
 // in a room whose door the map has shut while the building is still unexplored.
+//
+// A way that fails with the robot still where it chose the target is the robot's failure to
+// start, not the target's: the model yields to the mission layer until the robot has moved
+// (yielding()).
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -55,6 +59,7 @@ class FrontierModel final : public CognitiveModel {
     learn_from_goal_reports(in);
     CoreCommands out;
     if (!in.map || !in.map->grid) return out;
+    if (yielding(in)) return out;
     const bool reached = target_ && (in.pose.position() - *target_).norm() < reached_m_;
     if (target_ && !reached && in.now_ms < next_plan_ms_) return out;
     next_plan_ms_ = in.now_ms + replan_ms_;
@@ -96,6 +101,7 @@ class FrontierModel final : public CognitiveModel {
     }
     if (target_ && (next->target - *target_).norm() < 0.3) return out;  // same frontier: nothing new to say
     target_ = next->target;
+    set_from_ = in.pose.position();
     Attention a;
     a.target = next->target;
     a.kernel_scale_m = 1.0;
@@ -126,8 +132,30 @@ class FrontierModel final : public CognitiveModel {
       const MissionStatus& s = v->as<MissionStatus>();
       if (s.outcome != BehaviorOutcome::failed && s.outcome != BehaviorOutcome::completed) continue;
       blacklist_.push_back({s.target, in.now_ms, std::nullopt});
-      if (target_ && (*target_ - s.target).norm() < blacklist_radius_) target_.reset();
+      if (!target_ || (*target_ - s.target).norm() >= blacklist_radius_) continue;
+      // Our target failed without the robot ever leaving the place it was chosen from: the way
+      // out of here is what failed, and every next target's way starts the same.
+      if (s.outcome == BehaviorOutcome::failed && set_from_ && (in.pose.position() - *set_from_).norm() < reached_m_) {
+        stuck_ = Stuck{in.pose.position(), in.now_ms};
+      }
+      target_.reset();
     }
+  }
+
+  // The recovery, after a target failed with the robot still where it chose it: the decomposer
+  // gave up after its stall time (8 s) because the robot could not start on the way (the
+  // avoidance reflex turning it back each time it turned towards its first waypoint, beside a
+  // wall), and the next frontier's way starts with the same waypoint, so choosing at once failed
+  // again and again (office, seed 6: six failures in a row, 48 s). Navigation stacks recover
+  // in the navigation layer, not by choosing another goal; here that layer is the mission
+  // layer's own exploration, which takes over when the focus of attention is a target that just
+  // ended. So the model says nothing until the robot has moved reached_m from where it was
+  // stuck, or for kMinForgetMs (the mission layer's memory of ended targets), then chooses again.
+  bool yielding(const CoreInput& in) {
+    if (!stuck_) return false;
+    if ((in.pose.position() - stuck_->at).norm() < reached_m_ && in.now_ms - stuck_->since_ms < kMinForgetMs) return true;
+    stuck_.reset();
+    return false;
   }
 
   bool blacklisted(const OdometryPoint& p) const {
@@ -312,6 +340,12 @@ class FrontierModel final : public CognitiveModel {
   cranium::TimeMs next_plan_ms_ = 0;
   std::optional<OdometryPoint> target_;
   std::optional<Vec2> target_frontier_;  // a fallback target's frontier cell
+  std::optional<Vec2> set_from_;         // where the robot was when target_ was chosen
+  struct Stuck {
+    Vec2 at;
+    cranium::TimeMs since_ms = 0;
+  };
+  std::optional<Stuck> stuck_;  // yielding to the mission layer (yielding())
   std::vector<Blacklisted> blacklist_;
 };
 

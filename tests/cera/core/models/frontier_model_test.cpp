@@ -1,7 +1,8 @@
 // The frontier baseline (src/cera/core/models/frontier_model.cpp): attention goes to the
 // nearest reachable frontier of the robot's map; a frontier whose mission behavior failed, or
 // ended there with the frontier still in place, is blacklisted until the map around it changes
-// or blacklist_s has passed; with no opening of min_frontier_cells in reach, a smaller one does.
+// or blacklist_s has passed; with no opening of min_frontier_cells in reach, a smaller one does;
+// a failure without the robot having moved leaves the mission layer to move it first.
 #include <gtest/gtest.h>
 
 #include "core/core_test_support.hpp"
@@ -37,6 +38,7 @@ TEST(FrontierModel, WithoutAMapItSaysNothing) {
 
 TEST(FrontierModel, AFrontierWhoseBehaviorFailedIsBlacklisted) {
   const Pose2 robot{1.5, 0.0, 0.0};
+  const Pose2 moved{0.8, 0.0, 0.0};
   std::unique_ptr<CognitiveModel> model = make_model("frontier");
   CoreInput in = input_at(0, robot);
   in.map = corridor_map(robot);
@@ -44,8 +46,10 @@ TEST(FrontierModel, AFrontierWhoseBehaviorFailedIsBlacklisted) {
   ASSERT_TRUE(first.attention);
   const OdometryPoint east = first.attention->target;
 
-  // the mission layer reports that the way there failed: the model turns to the other end
-  CoreInput later = input_at(200, robot);
+  // the mission layer reports that the way there failed, the robot having got 0.7 m along it
+  // (a failure without moving: FailingWithoutMovingYieldsToTheMissionLayer): the model turns
+  // to the other end
+  CoreInput later = input_at(200, moved);
   later.map = in.map;
   later.goal_reports.push_back(failed_goal(10, east));
   const CoreCommands second = model->step(later);
@@ -152,6 +156,7 @@ TEST(FrontierModel, AGapItGoesToIsHeldWhileTheOtherBecomesNearer) {
 // is tried again after blacklist_s.
 TEST(FrontierModel, ABlacklistedFrontierIsTriedAgainAfterBlacklistS) {
   const Pose2 robot{1.5, 0.0, 0.0};
+  const Pose2 moved{0.8, 0.0, 0.0};  // each failure is reported 0.7 m from where its target was chosen
   std::unique_ptr<CognitiveModel> model = make_model("frontier", {{"blacklist_s", 10.0}});
   CoreInput in = input_at(0, robot);
   in.map = corridor_map(robot);
@@ -160,7 +165,7 @@ TEST(FrontierModel, ABlacklistedFrontierIsTriedAgainAfterBlacklistS) {
   const OdometryPoint east = first.attention->target;
   ASSERT_GT(east.x(), 3.5);
 
-  CoreInput later = input_at(200, robot);
+  CoreInput later = input_at(200, moved);
   later.map = in.map;
   later.goal_reports.push_back(failed_goal(10, east));
   const CoreCommands second = model->step(later);
@@ -190,12 +195,13 @@ TEST(FrontierModel, ABlacklistedFrontierIsTriedAgainAfterBlacklistS) {
 // mission layer no longer passes over it (30 s), long before blacklist_s.
 TEST(FrontierModel, ABlacklistedFrontierIsTriedAgainWhenTheMapAroundItChanges) {
   const Pose2 robot{1.5, 0.0, 0.0};
+  const Pose2 moved{0.8, 0.0, 0.0};  // each failure is reported 0.7 m from where its target was chosen
   std::unique_ptr<CognitiveModel> model = make_model("frontier", {{"blacklist_s", 1000.0}});
   CoreInput in = input_at(0, robot);
   in.map = corridor_map(robot);
   const OdometryPoint east = model->step(in).attention.value().target;
 
-  CoreInput later = input_at(200, robot);
+  CoreInput later = input_at(200, moved);
   later.map = in.map;
   later.goal_reports.push_back(failed_goal(10, east));
   const OdometryPoint west = model->step(later).attention.value().target;
@@ -227,6 +233,39 @@ TEST(FrontierModel, ABlacklistedFrontierIsTriedAgainWhenTheMapAroundItChanges) {
   const CoreCommands again = model->step(changed);
   ASSERT_TRUE(again.attention);
   EXPECT_GT(again.attention->target.x(), 3.9);
+}
+
+// A way that failed with the robot still where it chose the target: the robot could not start
+// on it (the avoidance reflex turning it back beside a wall), and the next frontier's way starts
+// the same. The model says nothing, leaving the mission layer's own exploration to move the
+// robot, until the robot has moved reached_m (0.6 m) or 30 s have passed; then it chooses again,
+// without the failed end.
+TEST(FrontierModel, FailingWithoutMovingYieldsToTheMissionLayer) {
+  const Pose2 robot{1.5, 0.0, 0.0};
+  const std::shared_ptr<const MapPercept> map = corridor_map(robot);
+  const auto at = [&](cranium::TimeMs now, Pose2 pose, std::optional<OdometryPoint> failed = std::nullopt) {
+    CoreInput in = input_at(now, pose);
+    in.map = map;
+    if (failed) in.goal_reports.push_back(failed_goal(10, *failed));
+    return in;
+  };
+  std::unique_ptr<CognitiveModel> model = make_model("frontier");
+  const OdometryPoint east = model->step(at(0, robot)).attention.value().target;
+  ASSERT_GT(east.x(), 3.5);
+  EXPECT_FALSE(model->step(at(8000, {1.6, 0.1, 1.0}, east)).attention);  // turned on the spot, 0.14 m off
+  EXPECT_FALSE(model->step(at(12000, {1.3, 0.0, 2.0})).attention);       // 0.32 m from where it was stuck
+  const CoreCommands next = model->step(at(14000, {0.9, 0.0, 3.1}));     // 0.71 m: free again
+  ASSERT_TRUE(next.attention);
+  EXPECT_LT(next.attention->target.x(), -3.5);
+
+  // never moved: after 30 s it chooses again anyway
+  std::unique_ptr<CognitiveModel> other = make_model("frontier");
+  ASSERT_TRUE(other->step(at(0, robot)).attention);
+  EXPECT_FALSE(other->step(at(8000, robot, east)).attention);
+  EXPECT_FALSE(other->step(at(37900, robot)).attention);
+  const CoreCommands again = other->step(at(38100, robot));
+  ASSERT_TRUE(again.attention);
+  EXPECT_LT(again.attention->target.x(), -3.5);
 }
 
 TEST(FrontierModel, HoldsItsTargetUntilTheReplanPeriod) {
@@ -270,8 +309,9 @@ TEST(FrontierModel, PrefersTheFrontierThatShowsMoreUnknownSpacePerMetre) {
   EXPECT_LT(out.attention->target.x(), -3.5);
   EXPECT_EQ(out.attention->reason, "informative_frontier");
 
-  // with the west end blacklisted, the pocket is still somewhere to go: the nearest frontier
-  CoreInput later = input_at(200, robot);
+  // with the west end blacklisted (its way failed 0.7 m along), the pocket is still somewhere to
+  // go: the nearest frontier
+  CoreInput later = input_at(200, {0.8, 0.0, 0.0});
   later.map = in.map;
   later.goal_reports.push_back(failed_goal(10, out.attention->target));
   const CoreCommands second = model->step(later);
