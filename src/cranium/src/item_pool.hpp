@@ -162,6 +162,7 @@ class BlockPool {
   void* take_locked();                        // a block from the free list or a slab
   [[gnu::noinline]] void deallocate_to_pool(void* block) noexcept;
   void* carve_locked();
+  static void cache_block(Cache& c, void* p) noexcept;  // p, freed, onto c (poisoned past its link)
 
   Lock lock_;
   FreeBlock* free_ = nullptr;      // under lock_: blocks taken back, newest first
@@ -285,13 +286,7 @@ void* BlockPool<B>::refill(Cache& c) {
   std::lock_guard lock(lock_);
   void* first = take_locked();
   for (std::size_t i = 1; i < kRefill; ++i) {
-    // into the cache as a free block (as deallocate() leaves one)
-    auto* block = static_cast<std::byte*>(take_locked());
-    CRANIUM_POOL_POISON(block + sizeof(FreeBlock), kBlockSize - sizeof(FreeBlock));
-    FreeBlock* free_block = ::new (block) FreeBlock{c.head_};
-    if (c.head_ == nullptr) c.tail_ = free_block;
-    c.head_ = free_block;
-    ++c.count_;
+    cache_block(c, take_locked());  // into the cache as a free block, as deallocate() leaves one
   }
   return first;
 }
@@ -327,16 +322,22 @@ inline void* BlockPool<B>::carve_locked() {
 
 template <std::size_t B>
 inline void BlockPool<B>::deallocate(void* p) noexcept {
-  // before the push: once pushed, another thread may take the block at once
-  CRANIUM_POOL_POISON(static_cast<std::byte*>(p) + sizeof(FreeBlock), kBlockSize - sizeof(FreeBlock));
   if (Cache* c = cache_; c != nullptr && c->pool_ == this && c->count_ < kMaxCached) {
-    FreeBlock* block = ::new (p) FreeBlock{c->head_};
-    if (c->head_ == nullptr) c->tail_ = block;
-    c->head_ = block;
-    ++c->count_;
+    cache_block(*c, p);
     return;
   }
+  // before the push: once pushed, another thread may take the block at once
+  CRANIUM_POOL_POISON(static_cast<std::byte*>(p) + sizeof(FreeBlock), kBlockSize - sizeof(FreeBlock));
   deallocate_to_pool(p);
+}
+
+template <std::size_t B>
+inline void BlockPool<B>::cache_block(Cache& c, void* p) noexcept {
+  CRANIUM_POOL_POISON(static_cast<std::byte*>(p) + sizeof(FreeBlock), kBlockSize - sizeof(FreeBlock));
+  FreeBlock* block = ::new (p) FreeBlock{c.head_};
+  if (c.head_ == nullptr) c.tail_ = block;
+  c.head_ = block;
+  ++c.count_;
 }
 
 template <std::size_t B>
