@@ -134,6 +134,7 @@ struct Episode {
   double cpu_s = 0.0;  // user + system, all threads: less disturbed by a busy machine
   long max_rss_kb = 0;
   std::string status;
+  bool failed = false;  // no episode: its times say nothing about the episode's cost
   double reachable_m2 = 0.0;
   double coverage = 0.0;  // explored fraction at the end: an episode stuck at its start is cheap
 };
@@ -154,11 +155,13 @@ std::filesystem::path plan_file(const Building& b, const std::filesystem::path& 
   return yaml;
 }
 
-// One `cera run` in its own process, its output in DIR/cera.log.
+// One `cera run` in its own process: its episode folder DIR/episode, what it printed in
+// DIR/cera.log (beside the folder: cera refuses to write into a folder holding files not its own).
 Episode run_episode(const Options& o, const std::string& cera, const Building& b, const std::string& model,
                     const std::filesystem::path& work, const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
-  std::vector<std::string> args = {cera, "run", "--model", model, "--duration", number(o.duration_s), "--out", dir.string()};
+  const std::filesystem::path out = dir / "episode";
+  std::vector<std::string> args = {cera, "run", "--model", model, "--duration", number(o.duration_s), "--out", out.string()};
   if (b.label != kVideo.label) args.push_back("--no-video");
   if (b.generated()) {
     for (const std::string& a : {std::string("--trace"), std::string("none"), std::string("--set"),
@@ -188,13 +191,15 @@ Episode run_episode(const Options& o, const std::string& cera, const Building& b
   e.cpu_s = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
             static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) / 1e6;
   try {
-    std::ifstream in(dir / "metrics.json");
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw std::runtime_error("cera failed");
+    std::ifstream in(out / "metrics.json");
     const nlohmann::json m = nlohmann::json::parse(in);
     e.status = m.at("status").get<std::string>();
     e.reachable_m2 = m.at("reachable_area_m2").get<double>();
     e.coverage = m.at("coverage_final").get<double>();
   } catch (const std::exception&) {
-    e.status = "no metrics (exit " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ", see " + log + ")";
+    e.failed = true;
+    e.status = "FAILED (exit " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ", see " + log + ")";
   }
   return e;
 }
@@ -273,6 +278,7 @@ int main(int argc, char** argv) {
   std::vector<std::pair<std::string, std::string>> order;  // (building, model) as first run
   std::map<std::pair<std::string, std::string>, std::vector<Episode>> results;
   int episode = 0;
+  int failed = 0;
   // the second program's episodes go under the label with kOther appended
   const auto run_one = [&](int run, const Building& b, const std::string& model) {
     for (std::size_t c = 0; c < o.ceras.size(); ++c) {
@@ -280,6 +286,7 @@ int main(int argc, char** argv) {
       const Episode e = run_episode(o, o.ceras[c], b, model, work, work / std::to_string(episode++));
       if (!results.contains({label, model})) order.emplace_back(label, model);
       results[{label, model}].push_back(e);
+      failed += e.failed ? 1 : 0;
       std::printf("  run %d %-22s %-10s %7.2f s wall (%.4f per simulated s), %7.2f s CPU, RSS %6.1f MB, reachable %.0f m2, "
                   "explored %.3f, %s (load %s)\n",
                   run + 1, label.c_str(), model.c_str(), e.wall_s, e.wall_s / o.duration_s, e.cpu_s, e.max_rss_kb / 1024.0,
@@ -294,6 +301,12 @@ int main(int argc, char** argv) {
     if (video && run < o.video_runs) run_one(run, kVideo, kVideoModel);
   }
 
+  if (failed > 0) {
+    // A failed run's seconds are a start-up's, not an episode's: no medians, ratios or targets from them.
+    std::fprintf(stderr, "scale_bench: %d of %d episodes failed; no figures printed; their logs are kept in %s\n", failed,
+                 episode, work.c_str());
+    return 1;
+  }
   std::printf("median wall s per simulated s (of each one's runs), and CPU s per simulated s:\n");
   std::map<std::pair<std::string, std::string>, double> per_sim_s, cpu_per_sim_s, wall_s;
   for (const auto& key : order) {
