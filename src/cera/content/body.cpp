@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -19,6 +20,11 @@ constexpr int kRefineIterations = 10;
 
 // The robot's pose at time t along the motion, in the frame it starts from.
 Pose2 pose_at(const BodyMotion& m, double t) {
+  if (m.turning()) {
+    const double turn_s = std::abs(m.turn) / m.turn_rate;
+    if (t < turn_s) return Pose2{0, 0, std::copysign(m.turn_rate * t, m.turn)};
+    t -= turn_s;
+  }
   if (std::abs(m.w) < 1e-9) return Pose2{0, 0, m.turn}.compose({m.v * t, 0.0, 0.0});
   const double a = m.w * t;
   return Pose2{0, 0, m.turn}.compose({m.v / m.w * std::sin(a), m.v / m.w * (1.0 - std::cos(a)), a});
@@ -79,8 +85,24 @@ void check_footprint(const RobotFootprint& f, const char* who) {
   }
 }
 
+bool turning_in_place(double v, double w) { return std::abs(v) < kStillSpeed && std::abs(w) >= kStillTurnRate; }
+
 BodyMotion expected_motion(const Pose2& here, double v, double w, const SimpleBehavior* behavior) {
   BodyMotion motion{v, w, 0.0};
+  if (behavior && turning_in_place(v, w)) {
+    // the rest of the behavior's rotation: a go_to faces its target; a reflex's turn (after its
+    // back-off) ends at turn_rad from where it was planned
+    std::optional<double> rest;
+    if (behavior->kind == SimpleBehaviorKind::go_to) {
+      const Vec2 to_target = here.from_parent(behavior->target);
+      if (to_target.norm() > kStillSpeed) rest = std::atan2(to_target.y(), to_target.x());
+    } else if (behavior->kind == SimpleBehaviorKind::avoid_obstacle || behavior->kind == SimpleBehaviorKind::evade_bump) {
+      rest = wrap_angle(behavior->planned_from.theta + behavior->turn_rad - here.theta);
+    }
+    // only a rotation the robot is making (the same way); anything else rolls on at (v, w)
+    if (rest && *rest * w > 0.0) return {0.0, 0.0, *rest, std::abs(w)};
+    return motion;
+  }
   if (motion.moving() || !behavior) return motion;
   const Vec2 to_target = here.from_parent(behavior->target);
   if (behavior->kind == SimpleBehaviorKind::go_to && behavior->speed > 0.0 && to_target.norm() > kStillSpeed) {
@@ -89,7 +111,7 @@ BodyMotion expected_motion(const Pose2& here, double v, double w, const SimpleBe
   return motion;
 }
 
-bool BodyMotion::moving() const { return std::abs(v) >= kStillSpeed || std::abs(w) >= kStillTurnRate; }
+bool BodyMotion::moving() const { return std::abs(v) >= kStillSpeed || std::abs(w) >= kStillTurnRate || turning(); }
 
 ImpactEstimate predict_impact(const RobotFootprint& f, std::span<const RobotPoint> points, const BodyMotion& motion,
                               double horizon_s) {

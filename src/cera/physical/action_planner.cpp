@@ -95,7 +95,14 @@ void ActionPlanner::process(cranium::ProcessorContext& ctx,
         steps.push_back(rotate(b.turn_rad, config_.turn_rate, steps.back().after));
         break;
       case SimpleBehaviorKind::avoid_obstacle:
-        steps.push_back(rotate(b.turn_rad, config_.turn_rate, origin));
+        // back off an obstacle a turn in place would sweep into (then the behavior it
+        // interrupted turns), or turn away from one being driven at
+        if (b.back_off_m != 0.0) {
+          steps.push_back(move(-b.back_off_m, 0.0, preferred, origin));
+          if (b.turn_rad != 0.0) steps.push_back(rotate(b.turn_rad, config_.turn_rate, steps.back().after));
+        } else {
+          steps.push_back(rotate(b.turn_rad, config_.turn_rate, origin));
+        }
         break;
       case SimpleBehaviorKind::stop: {
         Step s;

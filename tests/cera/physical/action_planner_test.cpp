@@ -99,6 +99,21 @@ TEST_F(ActionPlannerTest, EvadeBumpBacksOffThenTurns) {
   EXPECT_DOUBLE_EQ(action(plan(evade(-0.25, 1.0))[0]).distance_m, 0.25);
 }
 
+TEST_F(ActionPlannerTest, AvoidObstacleWithABackOffIsOneStraightMove) {
+  SimpleBehavior avoid;
+  avoid.kind = SimpleBehaviorKind::avoid_obstacle;
+  avoid.priority = BehaviorPriority::avoidance;
+  avoid.back_off_m = 0.12;  // reverse
+  avoid.speed = 0.2;
+  auto steps = plan(avoid);
+  ASSERT_EQ(steps.size(), 1u);
+  EXPECT_EQ(action(steps[0]).kind, AtomicActionKind::move_straight);
+  EXPECT_DOUBLE_EQ(action(steps[0]).distance_m, -0.12);
+  EXPECT_DOUBLE_EQ(action(steps[0]).angle_rad, 0.0);
+  EXPECT_DOUBLE_EQ(action(steps[0]).speed, 0.2);
+  EXPECT_EQ(action(steps[0]).priority, BehaviorPriority::avoidance);
+}
+
 TEST_F(ActionPlannerTest, AvoidObstacleIsOneRotationAndStopIsOneStop) {
   SimpleBehavior avoid;
   avoid.kind = SimpleBehaviorKind::avoid_obstacle;

@@ -139,12 +139,87 @@ TEST_F(AvoidanceReflexTest, StaleObstaclePerceptsDoNotCount) {
   EXPECT_EQ(behaviors().size(), 1u);
 }
 
+// Failure mode A (issue 15): beside a wall, a go_to turns the robot in place to face its next
+// waypoint; a body corner sweeps towards the wall.
+struct TurnInPlaceBesideAWall : AvoidanceReflexTest {
+  // a wall point on the left, 0.12 m off the body's side, just in front of the centre: the
+  // front-left corner (0.33 m from the centre) would reach it after a turn of about 40 degrees
+  static ObstacleComplexPercept wall_point(double x = 0.07) {
+    ObstacleComplexPercept o;
+    o.points = {RobotPoint(x, 0.32)};
+    return o;
+  }
+  // the robot turns at w (left: > 0) under a go_to whose waypoint is at `bearing_deg`
+  void turning_towards(double bearing_deg, double w = 1.0) {
+    bench.post(body_at({}, 1000, 0.0, w));
+    bench.post(go_to(OdometryPoint(0.5 * unit(deg_to_rad(bearing_deg))), 0.45));
+  }
+};
+
+TEST_F(TurnInPlaceBesideAWall, ATurnThatEndsBeforeACornerReachesTheWallMakesNone) {
+  // 20 degrees left to go: the rotation stops at the waypoint's bearing, short of the wall
+  turning_towards(20);
+  scan(1000, wall_point());
+  bench.cycle_at(1000);
+  EXPECT_TRUE(behaviors().empty());
+}
+
+TEST_F(TurnInPlaceBesideAWall, ATurnThatWouldSweepACornerIntoTheWallBacksOffInsteadOfTurningBack) {
+  turning_towards(90);
+  scan(1000, wall_point());
+  bench.cycle_at(1000);
+  const auto items = bench.items<SimpleBehavior>();
+  ASSERT_EQ(behaviors().size(), 1u);
+  const SimpleBehavior b = behaviors()[0];
+  EXPECT_EQ(b.priority, BehaviorPriority::avoidance);
+  EXPECT_DOUBLE_EQ(b.turn_rad, 0.0);  // no turn back: the go_to's turn resumes afterwards
+  AvoidanceReflexConfig config;
+  EXPECT_GT(b.back_off_m, 0.0);       // reverses: the point is ahead of the centre
+  EXPECT_LE(b.back_off_m, config.max_back_off_m);
+  EXPECT_DOUBLE_EQ(b.speed, config.back_off_speed);
+  // from where it backed off, the whole turn to the waypoint keeps the corners off the wall
+  const RobotPoint seen_there(0.07 + b.back_off_m, 0.32);
+  const BodyMotion turn{0.0, 0.0, deg_to_rad(90), 1.0};
+  EXPECT_FALSE(predict_impact(config.footprint, std::vector{seen_there}, turn, 2.0).impact_point);
+  EXPECT_GT(footprint_distance(config.footprint, seen_there), config.turn_clearance_m);
+  // its CI-index: backed off, heading unchanged
+  const cranium::ItemView& item = items.back();
+  EXPECT_NEAR(item->index.primary()->x, -b.back_off_m, 1e-12);
+  EXPECT_DOUBLE_EQ(*item->index.get(cranium::Dimension("heading")), 0.0);
+}
+
+TEST_F(TurnInPlaceBesideAWall, APointBehindTheCentreMakesItBackOffForwards) {
+  turning_towards(-90, -1.0);
+  scan(1000, wall_point(-0.07));  // turning right, the rear-left corner sweeps into it
+  bench.cycle_at(1000);
+  ASSERT_EQ(behaviors().size(), 1u);
+  EXPECT_LT(behaviors()[0].back_off_m, 0.0);  // forwards
+  EXPECT_DOUBLE_EQ(behaviors()[0].turn_rad, 0.0);
+}
+
+TEST_F(TurnInPlaceBesideAWall, WithNoRoomToBackOffItTurnsAwayAsWhenDriving) {
+  turning_towards(90);
+  ObstacleComplexPercept o = wall_point();
+  o.points.push_back(RobotPoint(-0.36, 0.0));  // 10 cm behind the rear bumper: no room to reverse
+  scan(1000, o);
+  bench.cycle_at(1000);
+  ASSERT_EQ(behaviors().size(), 1u);
+  EXPECT_DOUBLE_EQ(behaviors()[0].back_off_m, 0.0);
+  EXPECT_DOUBLE_EQ(behaviors()[0].turn_rad, -deg_to_rad(50));  // the wall is on the left
+}
+
 TEST(AvoidanceReflex, RejectsABadConfig) {
   AvoidanceReflexConfig c;
   c.horizon_s = 0.0;
   EXPECT_THROW(AvoidanceReflex{c}, std::invalid_argument);
   c = {};
   c.footprint.front_m = -1.0;
+  EXPECT_THROW(AvoidanceReflex{c}, std::invalid_argument);
+  c = {};
+  c.back_off_speed = 0.0;
+  EXPECT_THROW(AvoidanceReflex{c}, std::invalid_argument);
+  c = {};
+  c.max_back_off_m = kInf;
   EXPECT_THROW(AvoidanceReflex{c}, std::invalid_argument);
 }
 

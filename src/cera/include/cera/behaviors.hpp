@@ -17,7 +17,7 @@ std::string_view to_string(BehaviorPriority p);
 enum class SimpleBehaviorKind : std::uint8_t {
   go_to,          // reach a point of the odometry frame
   evade_bump,     // back away from a contact, then turn away from it
-  avoid_obstacle, // stop and turn away from an imminent obstacle
+  avoid_obstacle, // stop and turn away from an imminent obstacle, or back off one a turn in place would sweep into
   stop,
 };
 std::string_view to_string(SimpleBehaviorKind k);
@@ -30,7 +30,7 @@ struct SimpleBehavior : cranium::Payload {
   BehaviorPriority priority = BehaviorPriority::mission;
   OdometryPoint target;          // go_to; others unused
   double speed = 0.0;            // preferred speed, m/s
-  double back_off_m = 0.0;       // evade_bump: distance to reverse (negative: forward)
+  double back_off_m = 0.0;       // evade_bump / avoid_obstacle: distance to reverse (negative: forward)
   double turn_rad = 0.0;         // evade_bump / avoid_obstacle: rotation after backing off
   cranium::ItemId mission_behavior = 0;  // the mission behavior it serves (0: none)
   cranium::TimeMs stimulus_ms = -1;      // reflexes: when the stimulus was sensed

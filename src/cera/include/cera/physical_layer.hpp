@@ -147,11 +147,18 @@ struct AvoidanceReflexConfig {
   double horizon_s = 1.5;            // how far ahead the body's motion is rolled
   double turn_deg = 50.0;
   cranium::TimeMs refractory_ms = 800;  // one avoidance at a time
+  // A turn in place that would sweep a body corner into an obstacle: back straight off it until
+  // the corners clear it by this much (turning back would only undo the turn the robot's
+  // behavior needs and will start again), at this speed, and at most this far.
+  double turn_clearance_m = 0.05;
+  double back_off_speed = 0.2;   // m/s
+  double max_back_off_m = 0.3;
 };
 
 // Monitors the sonar obstacle complex percepts and the body's motion and makes an avoidance
 // simple behavior only when an obstacle is close and being approached (a reflex: it needs no
-// upper layer).
+// upper layer): turn away from it, or, when a turn in place is what approaches it, back off it
+// so that the turn is free.
 class AvoidanceReflex final : public cranium::SpecializedProcessor {
  public:
   explicit AvoidanceReflex(AvoidanceReflexConfig config = {});
