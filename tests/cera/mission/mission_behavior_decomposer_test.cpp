@@ -123,6 +123,23 @@ class DecomposerTest : public ::testing::Test {
     return d;
   }
 
+  // A mission from (1, 2) towards (5, 2) in the open room, the robot standing still until it
+  // fails (stalls); the waypoint it stalled on.
+  Vec2 stall_in_place() {
+    at(0, {1.0, 2.0, 0.0});
+    map(0, room(false));
+    explore(0, {5.0, 2.0});
+    run(0);
+    EXPECT_EQ(go_tos().size(), 1u);
+    const Vec2 stalled_on = go_tos().at(0)->as<SimpleBehavior>().target;
+    for (cranium::TimeMs t = 500; t <= 8500; t += 500) {
+      at(t, {1.0, 2.0, 0.0});
+      run(t);
+    }
+    EXPECT_EQ(last_outcome(), BehaviorOutcome::failed);
+    return stalled_on;
+  }
+
   Pose2 pose_;
   MissionBench bench_;
 };
@@ -283,17 +300,7 @@ TEST_F(DecomposerTest, FailsAfterNoProgressForTheStallTime) {
 }
 
 TEST_F(DecomposerTest, ANewMissionFromWhereTheLastStalledGoesRoundTheWaypointItStalledOn) {
-  at(0, {1.0, 2.0, 0.0});
-  map(0, room(false));
-  explore(0, {5.0, 2.0});
-  run(0);
-  ASSERT_EQ(go_tos().size(), 1u);
-  const Vec2 stalled_on = go_tos()[0]->as<SimpleBehavior>().target;
-  for (cranium::TimeMs t = 500; t <= 8500; t += 500) {
-    at(t, {1.0, 2.0, 0.0});
-    run(t);
-  }
-  ASSERT_EQ(last_outcome(), BehaviorOutcome::failed);
+  const Vec2 stalled_on = stall_in_place();
   // a new mission the same way, from (about) the same place
   at(9000, {1.1, 2.05, 0.0});
   explore(9000, {5.0, 2.2});
@@ -312,16 +319,7 @@ TEST_F(DecomposerTest, ANewMissionFromWhereTheLastStalledGoesRoundTheWaypointItS
 }
 
 TEST_F(DecomposerTest, AwayFromWhereAMissionStalledPlansGoThroughItsWaypointAgain) {
-  at(0, {1.0, 2.0, 0.0});
-  map(0, room(false));
-  explore(0, {5.0, 2.0});
-  run(0);
-  const Vec2 stalled_on = go_tos()[0]->as<SimpleBehavior>().target;
-  for (cranium::TimeMs t = 500; t <= 8500; t += 500) {
-    at(t, {1.0, 2.0, 0.0});
-    run(t);
-  }
-  ASSERT_EQ(last_outcome(), BehaviorOutcome::failed);
+  const Vec2 stalled_on = stall_in_place();
   // the robot got away (a reflex, another mission): from 0.6 m back the straight way is fine
   at(9000, {0.4, 2.0, 0.0});
   explore(9000, {5.0, 2.0});
