@@ -1,14 +1,10 @@
 // The mission behavior decomposer: the newest explore_towards mission behavior becomes an A*
 // path on the robot's map and a series of go_to simple behaviors along it, one waypoint at a
 // time, sent down to the physical layer. Reports the mission's progress (MissionStatus).
-// A mission that stalls (no progress for stall_ms) fails; while the robot is still where it
-// stalled, the next missions' plans go round the waypoint it stalled on, where the map has
-// another way, rather than start along the same failing way again.
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
-#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -38,10 +34,6 @@ constexpr double kResendDistanceM = 0.15;
 // where targets often lie close to walls.
 constexpr double kClearanceMarginM = 0.1;
 constexpr double kRelaxNearEndsM = 0.8;
-// A mission stalled on a waypoint: while the robot stays this close to where it stalled, new
-// plans go round that waypoint (by the robot's radius) where the map has another way.
-constexpr double kStillThereM = 0.5;
-constexpr std::size_t kRememberedStalls = 8;
 
 void check_config(const DecomposerConfig& c) {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
@@ -97,44 +89,8 @@ std::vector<std::uint8_t> clear_with_ends(const OccupancyGrid& grid, const std::
   return mask;
 }
 
-// The mask without the cells within `radius` of the `avoid` points, except where the robot
-// stands.
-std::vector<std::uint8_t> without(const OccupancyGrid& grid, std::vector<std::uint8_t> mask, std::span<const Vec2> avoid,
-                                  double radius, const Vec2& robot) {
-  const int r = static_cast<int>(std::ceil(radius / grid.resolution()));
-  const std::optional<GridCell> here = grid.cell_at(robot);
-  for (const Vec2& a : avoid) {
-    const std::optional<GridCell> c = grid.cell_at(a);
-    if (!c) continue;
-    for (int y = std::max(0, c->iy - r); y <= std::min(grid.height() - 1, c->iy + r); ++y) {
-      for (int x = std::max(0, c->ix - r); x <= std::min(grid.width() - 1, c->ix + r); ++x) {
-        if ((grid.center_of({x, y}) - a).norm() > radius || (here && here->ix == x && here->iy == y)) continue;
-        mask[static_cast<std::size_t>(y) * grid.width() + x] = 0;
-      }
-    }
-  }
-  return mask;
-}
-
 // A* from where the robot stands to the target's cell, or, when that cell cannot be reached,
 // to the reachable cell nearest the target; with the clearance margin where the map allows.
-std::optional<Plan> plan_towards(const OccupancyGrid& grid, const std::vector<std::uint8_t>& traversable,
-                                 const std::vector<std::uint8_t>& clear, const Vec2& robot, const Vec2& target,
-                                 double spacing);
-
-// The same, around the `avoid` points (by `radius`) when there is a way around them, else
-// through them.
-std::optional<Plan> plan_around(const OccupancyGrid& grid, const std::vector<std::uint8_t>& traversable,
-                                const std::vector<std::uint8_t>& clear, const Vec2& robot, const Vec2& target,
-                                double spacing, std::span<const Vec2> avoid, double radius) {
-  if (!avoid.empty()) {
-    const std::vector<std::uint8_t> t = without(grid, traversable, avoid, radius, robot);
-    const std::vector<std::uint8_t> c = without(grid, clear, avoid, radius, robot);
-    if (std::optional<Plan> plan = plan_towards(grid, t, c, robot, target, spacing)) return plan;
-  }
-  return plan_towards(grid, traversable, clear, robot, target, spacing);
-}
-
 std::optional<Plan> plan_towards(const OccupancyGrid& grid, const std::vector<std::uint8_t>& traversable,
                                  const std::vector<std::uint8_t>& clear, const Vec2& robot, const Vec2& target,
                                  double spacing) {
@@ -212,29 +168,6 @@ struct MissionBehaviorDecomposer::State {
     double best_remaining = kInf;
   };
   std::optional<Mission> mission;
-
-  // The waypoints that missions stalled on, and where the robot was then: while it is still
-  // there, new plans go round them (a new mission from the same place would otherwise often
-  // start along the same failing way).
-  struct Stalled {
-    Vec2 waypoint;
-    Vec2 from;
-  };
-  std::vector<Stalled> stalled;
-
-  // The stalled waypoints that still count from `robot`; the others are forgotten.
-  std::vector<Vec2> to_avoid(const Vec2& robot) {
-    std::erase_if(stalled, [&](const Stalled& s) { return (s.from - robot).norm() > kStillThereM; });
-    std::vector<Vec2> out;
-    for (const Stalled& s : stalled) out.push_back(s.waypoint);
-    return out;
-  }
-  void stalled_at(const Vec2& robot) {
-    const Mission& m = *mission;
-    if (!m.planned || m.next >= m.waypoints.size()) return;
-    stalled.push_back({m.waypoints[m.next], robot});
-    if (stalled.size() > kRememberedStalls) stalled.erase(stalled.begin());
-  }
 
   // The newest body state and map; true if the map changed.
   bool observe(std::span<const cranium::ItemView> inputs) {
@@ -334,9 +267,8 @@ struct MissionBehaviorDecomposer::State {
     }
     if (m.planned && map_changed && !m.replan) m.replan = !way_ahead_clear();
     if ((m.planned && !m.replan) || holding(now) || !map || !pose) return true;
-    const std::optional<Plan> plan = plan_around(*map, traversable, clear, pose->position(), m.target,
-                                                 config.waypoint_spacing_m, to_avoid(pose->position()),
-                                                 config.robot_radius_m);
+    const std::optional<Plan> plan =
+        plan_towards(*map, traversable, clear, pose->position(), m.target, config.waypoint_spacing_m);
     if (!plan) {
       end(ctx, BehaviorOutcome::failed);  // no way there from here
       return false;
@@ -439,10 +371,7 @@ void MissionBehaviorDecomposer::process(cranium::ProcessorContext& ctx, std::spa
     return;
   }
   if (!s.replan_if_needed(ctx, map_changed) || !s.follow(ctx, reached)) return;
-  if (ctx.now() - s.mission->progress_ms > config_.stall_ms) {
-    if (s.pose) s.stalled_at(s.pose->position());
-    s.end(ctx, BehaviorOutcome::failed);
-  }
+  if (ctx.now() - s.mission->progress_ms > config_.stall_ms) s.end(ctx, BehaviorOutcome::failed);
 }
 
 }  // namespace cera

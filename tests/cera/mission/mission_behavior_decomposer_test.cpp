@@ -123,23 +123,6 @@ class DecomposerTest : public ::testing::Test {
     return d;
   }
 
-  // A mission from (1, 2) towards (5, 2) in the open room, the robot standing still until it
-  // fails (stalls); the waypoint it stalled on.
-  Vec2 stall_in_place() {
-    at(0, {1.0, 2.0, 0.0});
-    map(0, room(false));
-    explore(0, {5.0, 2.0});
-    run(0);
-    EXPECT_EQ(go_tos().size(), 1u);
-    const Vec2 stalled_on = go_tos().at(0)->as<SimpleBehavior>().target;
-    for (cranium::TimeMs t = 500; t <= 8500; t += 500) {
-      at(t, {1.0, 2.0, 0.0});
-      run(t);
-    }
-    EXPECT_EQ(last_outcome(), BehaviorOutcome::failed);
-    return stalled_on;
-  }
-
   Pose2 pose_;
   MissionBench bench_;
 };
@@ -297,38 +280,6 @@ TEST_F(DecomposerTest, FailsAfterNoProgressForTheStallTime) {
   at(8500, {1.0, 1.0, 0.0});
   run(8500);
   EXPECT_EQ(last_outcome(), BehaviorOutcome::failed);
-}
-
-TEST_F(DecomposerTest, ANewMissionFromWhereTheLastStalledGoesRoundTheWaypointItStalledOn) {
-  const Vec2 stalled_on = stall_in_place();
-  // a new mission the same way, from (about) the same place
-  at(9000, {1.1, 2.05, 0.0});
-  explore(9000, {5.0, 2.2});
-  run(9000);
-  ASSERT_EQ(last_outcome(), BehaviorOutcome::started);
-  const std::vector<cranium::ItemView> gs = go_tos();
-  ASSERT_EQ(gs.size(), 2u);
-  const Vec2 first = gs[1]->as<SimpleBehavior>().target;
-  DecomposerConfig config;
-  EXPECT_GT((first - stalled_on).norm(), config.robot_radius_m - 0.05);  // round it, not through it
-  // and on from there to the target
-  const Drive d = drive(9100, 40000);
-  EXPECT_EQ(last_outcome(), BehaviorOutcome::completed);
-  ASSERT_FALSE(d.trail.empty());
-  EXPECT_LT((d.trail.back() - Vec2{5.0, 2.2}).norm(), config.goal_tolerance_m + 0.05);
-}
-
-TEST_F(DecomposerTest, AwayFromWhereAMissionStalledPlansGoThroughItsWaypointAgain) {
-  const Vec2 stalled_on = stall_in_place();
-  // the robot got away (a reflex, another mission): from 0.6 m back the straight way is fine
-  at(9000, {0.4, 2.0, 0.0});
-  explore(9000, {5.0, 2.0});
-  run(9000);
-  const std::vector<cranium::ItemView> gs = go_tos();
-  ASSERT_EQ(gs.size(), 2u);
-  const Vec2 first = gs[1]->as<SimpleBehavior>().target;
-  EXPECT_NEAR(first.y(), 2.0, 0.051);  // straight along y = 2, through where it stalled
-  EXPECT_LT(std::abs(first.y() - stalled_on.y()), 0.051);
 }
 
 TEST_F(DecomposerTest, ProgressKeepsTheMissionAlive) {
