@@ -87,18 +87,51 @@ namespace mission {
 
 // What the mapper remembers between invocations, and the evidence updates.
 struct MapperMemory {
-  explicit MapperMemory(const OccupancyMapperConfig& c) : config(c), grid(make_grid(c)), touched(grid.raw().size(), 0) {}
+  explicit MapperMemory(const OccupancyMapperConfig& c)
+      : config(c),
+        grid(make_grid(c)),
+        touched(grid.raw().size(), 0),
+        blocks_x((grid.width() + kBlockCells - 1) / kBlockCells),
+        block_occupied(static_cast<std::size_t>(blocks_x) * ((grid.height() + kBlockCells - 1) / kBlockCells), 0) {}
   OccupancyMapperConfig config;
-  OccupancyGrid grid;
+  OccupancyGrid grid;  // changed through add() only, which keeps block_occupied
   // Cells a bumper touched: sonar cannot clear them (touch beats sound); only the robot's own
   // body standing there can.
   std::vector<std::uint8_t> touched;
   std::optional<cranium::TimeMs> last_publish;
   Pose2 robot;
 
+  // How many cells the map holds occupied in each block of kBlockCells x kBlockCells cells: the
+  // occluder search leaps over a stretch of ray whose cells all lie in empty blocks.
+  static constexpr int kBlockCells = 8;
+  int blocks_x;
+  std::vector<std::uint32_t> block_occupied;
+  std::size_t block_of(GridCell c) const {
+    return static_cast<std::size_t>(c.iy / kBlockCells) * blocks_x + static_cast<std::size_t>(c.ix / kBlockCells);
+  }
+  // No cell in the box spanned by a and b (corners, either order) is occupied.
+  bool none_occupied_between(GridCell a, GridCell b) const {
+    const int bx0 = std::min(a.ix, b.ix) / kBlockCells, bx1 = std::max(a.ix, b.ix) / kBlockCells;
+    const int by0 = std::min(a.iy, b.iy) / kBlockCells, by1 = std::max(a.iy, b.iy) / kBlockCells;
+    for (int by = by0; by <= by1; ++by) {
+      for (int bx = bx0; bx <= bx1; ++bx) {
+        if (block_occupied[static_cast<std::size_t>(by) * blocks_x + bx] != 0) return false;
+      }
+    }
+    return true;
+  }
+  void add(GridCell c, float delta) {
+    const bool was = grid.is_occupied(c);
+    grid.add_evidence(c, delta);
+    if (grid.is_occupied(c) != was) {
+      std::uint32_t& n = block_occupied[block_of(c)];
+      n = was ? n - 1 : n + 1;
+    }
+  }
+
   std::size_t at(GridCell c) const { return static_cast<std::size_t>(c.iy) * grid.width() + c.ix; }
   void add_free(GridCell c, float delta) {
-    if (!touched[at(c)]) grid.add_evidence(c, delta);
+    if (!touched[at(c)]) add(c, delta);
   }
   // One sonar reading as a cone of evidence: free before the range, occupied on the range arc.
   void integrate_reading(const Pose2& robot_pose, const SonarScanPercept::Reading& r);
@@ -117,6 +150,7 @@ struct MapperMemory {
     std::optional<GridCell> cell;
   };
   std::vector<Occluder> occluders;
+  static constexpr int kLeapSteps = 8;  // four cells
   void find_occluders(const Vec2& apex, double heading, double alpha, double until);
   const Occluder& occluder_for(double off_axis, double alpha) const;
   void free_footprint(const Pose2& robot_pose);
@@ -222,7 +256,7 @@ void MapperMemory::free_footprint(const Pose2& robot_pose) {
       const GridCell c{x, y};
       if (!inside_footprint(f, robot_pose.to_robot(OdometryPoint(grid.center_of(c))))) continue;
       touched[at(c)] = 0;  // the robot stands here: whatever was touched has moved
-      grid.add_evidence(c, static_cast<float>(config.free_log_odds));
+      add(c, static_cast<float>(config.free_log_odds));
     }
   }
 }
@@ -252,7 +286,7 @@ void MapperMemory::mark_contact(const cranium::ContentItem& item) {
     const std::optional<GridCell> c = grid.cell_at(bump.sensed_from.to_parent(radius * unit(a)));
     if (!c) continue;
     touched[at(*c)] = 1;
-    grid.add_evidence(*c, 2.0f * config.clamp);  // saturates: a contact is certain
+    add(*c, 2.0f * config.clamp);  // saturates: a contact is certain
   }
 }
 
@@ -376,12 +410,12 @@ void MapperMemory::integrate_reading(const Pose2& robot_pose, const SonarScanPer
   for (const ArcCell& a : arc) {
     if (!explaining.empty()) {
       if (grid.is_occupied(a.cell)) {
-        grid.add_evidence(a.cell, static_cast<float>(share * a.weight));
+        add(a.cell, static_cast<float>(share * a.weight));
       } else if (!grid.is_free(a.cell) && bridged(a)) {
-        grid.add_evidence(a.cell, static_cast<float>(bridged_share * a.weight));
+        add(a.cell, static_cast<float>(bridged_share * a.weight));
       }
     } else if (all_free || !grid.is_free(a.cell)) {
-      grid.add_evidence(a.cell, static_cast<float>(share * a.weight));
+      add(a.cell, static_cast<float>(share * a.weight));
     }
   }
   arc.clear();
@@ -393,18 +427,34 @@ void MapperMemory::find_occluders(const Vec2& apex, double heading, double alpha
   const int count = 1 + 2 * static_cast<int>(std::ceil(2.0 * alpha * until / res));
   occluders.assign(static_cast<std::size_t>(count), Occluder{});
   const double step = 0.5 * res;
+  const double end = until + res;
   for (int i = 0; i < count; ++i) {
     const double off = count == 1 ? 0.0 : -alpha + 2.0 * alpha * (i + 0.5) / count;
     const Vec2 dir = unit(heading + off);
     std::optional<GridCell> last;
-    for (double t = 0.0; t <= until + res; t += step) {
+    // The points apex + t dir, t = 0, step, 2 step, ... (summed step by step) up to `end`: the
+    // first cell among theirs that the map holds occupied.
+    for (double t = 0.0; t <= end; t += step) {
       const std::optional<GridCell> c = grid.cell_at(apex + t * dir);
-      if (!c || (last && *c == *last)) continue;
-      last = c;
-      if (!grid.is_occupied(*c)) continue;
-      // Free space stops at the occupied cell's near side.
-      occluders[static_cast<std::size_t>(i)] = {(grid.center_of(*c) - apex).norm() - 0.5 * res, *c};
-      break;
+      if (!c) continue;
+      if (!(last && *c == *last)) {
+        last = c;
+        if (grid.is_occupied(*c)) {
+          // Free space stops at the occupied cell's near side.
+          occluders[static_cast<std::size_t>(i)] = {(grid.center_of(*c) - apex).norm() - 0.5 * res, *c};
+          break;
+        }
+      }
+      // Leap over the next kLeapSteps points when no cell they can fall in is occupied: along a
+      // ray each cell index only grows or only shrinks (every operation of cell_at is monotone
+      // in t), so their cells lie in the box between this point's cell and the last one's.
+      double u = t;
+      for (int k = 0; k < kLeapSteps; ++k) u += step;
+      if (!(u <= end)) continue;
+      const std::optional<GridCell> d = grid.cell_at(apex + u * dir);
+      if (!d || !none_occupied_between(*c, *d)) continue;
+      last = d;  // the cell of the point at u, taken and not occupied
+      t = u;
     }
   }
 }
