@@ -103,7 +103,7 @@ struct MapperMemory {
 
   // How many cells the map holds occupied in each block of kBlockCells x kBlockCells cells: the
   // occluder search leaps over a stretch of ray whose cells all lie in empty blocks.
-  static constexpr int kBlockCells = 8;
+  static constexpr int kBlockCells = 4;
   int blocks_x;
   std::vector<std::uint32_t> block_occupied;
   std::size_t block_of(GridCell c) const {
@@ -434,7 +434,8 @@ void MapperMemory::find_occluders(const Vec2& apex, double heading, double alpha
     std::optional<GridCell> last;
     // The points apex + t dir, t = 0, step, 2 step, ... (summed step by step) up to `end`: the
     // first cell among theirs that the map holds occupied.
-    for (double t = 0.0; t <= end; t += step) {
+    int n = 0, next_leap = 0;  // the point's number; no leap is tried before next_leap
+    for (double t = 0.0; t <= end; t += step, ++n) {
       const std::optional<GridCell> c = grid.cell_at(apex + t * dir);
       if (!c) continue;
       if (!(last && *c == *last)) {
@@ -448,13 +449,19 @@ void MapperMemory::find_occluders(const Vec2& apex, double heading, double alpha
       // Leap over the next kLeapSteps points when no cell they can fall in is occupied: along a
       // ray each cell index only grows or only shrinks (every operation of cell_at is monotone
       // in t), so their cells lie in the box between this point's cell and the last one's.
+      // Tried from points in empty blocks only, and after a miss not again for half a leap.
+      if (n < next_leap || block_occupied[block_of(*c)] != 0) continue;
       double u = t;
       for (int k = 0; k < kLeapSteps; ++k) u += step;
       if (!(u <= end)) continue;
       const std::optional<GridCell> d = grid.cell_at(apex + u * dir);
-      if (!d || !none_occupied_between(*c, *d)) continue;
+      if (!d || !none_occupied_between(*c, *d)) {
+        next_leap = n + kLeapSteps / 2;
+        continue;
+      }
       last = d;  // the cell of the point at u, taken and not occupied
       t = u;
+      n += kLeapSteps;
     }
   }
 }
