@@ -106,9 +106,12 @@ int compare_workers(const std::vector<int>& workers, int runs, const std::string
       const Run r = run(s, dir);
       wall[w].push_back(r.wall_s);
       std::printf("  %d workers %6.2f s (%s)", workers[w], r.wall_s, r.result.metrics.status.c_str());
-      const std::string trace = read_file(dir / "trace.jsonl");
-      if (first_trace.empty()) first_trace = trace;
+      // the trace as written (zstd frames, deterministic) and its index; a missing file
+      // (empty) is not a match
+      const std::string trace = read_file(dir / "trace.jsonl.zst") + read_file(dir / "trace.index.json");
+      if (i == 0 && w == 0) first_trace = trace;
       else same_traces = same_traces && trace == first_trace;
+      same_traces = same_traces && !trace.empty();
       std::filesystem::remove_all(dir);
     }
     std::printf("\n");
@@ -116,7 +119,7 @@ int compare_workers(const std::vector<int>& workers, int runs, const std::string
   }
   std::printf("median wall s:");
   for (std::size_t w = 0; w < workers.size(); ++w) std::printf("  %d workers %.2f", workers[w], median(wall[w]));
-  std::printf("\ntrace.jsonl the same for every worker count and run: %s\n", same_traces ? "yes" : "NO");
+  std::printf("\ntrace.jsonl.zst and trace.index.json the same for every worker count and run: %s\n", same_traces ? "yes" : "NO");
   std::error_code ignored;
   std::filesystem::remove_all(out, ignored);
   return same_traces ? 0 : 1;
