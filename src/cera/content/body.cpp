@@ -87,6 +87,19 @@ void check_footprint(const RobotFootprint& f, const char* who) {
 
 bool turning_in_place(double v, double w) { return std::abs(v) < kStillSpeed && std::abs(w) >= kStillTurnRate; }
 
+namespace {
+
+// The bearing (robot frame at `here`) a go_to behavior faces before it drives; none for another
+// kind, or when the robot is already on its target.
+std::optional<double> go_to_bearing(const Pose2& here, const SimpleBehavior& b) {
+  if (b.kind != SimpleBehaviorKind::go_to) return std::nullopt;
+  const Vec2 to_target = here.from_parent(b.target);
+  if (to_target.norm() <= kStillSpeed) return std::nullopt;
+  return std::atan2(to_target.y(), to_target.x());
+}
+
+}  // namespace
+
 BodyMotion expected_motion(const Pose2& here, double v, double w, const SimpleBehavior* behavior) {
   BodyMotion motion{v, w, 0.0};
   if (behavior && turning_in_place(v, w)) {
@@ -94,8 +107,7 @@ BodyMotion expected_motion(const Pose2& here, double v, double w, const SimpleBe
     // back-off) ends at turn_rad from where it was planned
     std::optional<double> rest;
     if (behavior->kind == SimpleBehaviorKind::go_to) {
-      const Vec2 to_target = here.from_parent(behavior->target);
-      if (to_target.norm() > kStillSpeed) rest = std::atan2(to_target.y(), to_target.x());
+      rest = go_to_bearing(here, *behavior);
     } else if (behavior->kind == SimpleBehaviorKind::avoid_obstacle || behavior->kind == SimpleBehaviorKind::evade_bump) {
       rest = wrap_angle(behavior->planned_from.theta + behavior->turn_rad - here.theta);
     }
@@ -103,11 +115,8 @@ BodyMotion expected_motion(const Pose2& here, double v, double w, const SimpleBe
     if (rest && *rest * w > 0.0) return {0.0, 0.0, *rest, std::abs(w)};
     return motion;
   }
-  if (motion.moving() || !behavior) return motion;
-  const Vec2 to_target = here.from_parent(behavior->target);
-  if (behavior->kind == SimpleBehaviorKind::go_to && behavior->speed > 0.0 && to_target.norm() > kStillSpeed) {
-    motion = {behavior->speed, 0.0, std::atan2(to_target.y(), to_target.x())};
-  }
+  if (motion.moving() || !behavior || !(behavior->speed > 0.0)) return motion;
+  if (const std::optional<double> bearing = go_to_bearing(here, *behavior)) motion = {behavior->speed, 0.0, *bearing};
   return motion;
 }
 
