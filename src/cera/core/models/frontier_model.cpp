@@ -26,6 +26,7 @@
 #include <cstdlib>
 #include <iterator>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -47,12 +48,16 @@ class FrontierModel final : public CognitiveModel {
         blacklist_ms_(cranium::AgentClock::from_seconds(ctx.params.get("blacklist_s", 60.0))),
         forget_cells_(static_cast<int>(ctx.params.get("forget_changed_cells", 30))),
         approach_m_(ctx.params.get("approach_m", 1.5)),
-        sensor_range_m_(ctx.params.get("sensor_range_m", 4.0)) {
+        sensor_range_m_(ctx.params.get("sensor_range_m", 4.0)),
+        view_clearance_m_(ctx.params.get("view_clearance_m", 1.0)),
+        stand_off_m_(ctx.params.get("stand_off_m", 1.0)) {
     if (robot_radius_ < 0 || reached_m_ <= 0 || replan_ms_ <= 0 || min_distance_ < 0 || blacklist_ms_ <= 0 ||
-        forget_cells_ < 1 || approach_m_ < 0 || !(sensor_range_m_ > 0))
+        forget_cells_ < 1 || approach_m_ < 0 || !(sensor_range_m_ > 0) || !(view_clearance_m_ >= 0) ||
+        !(stand_off_m_ >= 0))
       throw std::invalid_argument(
           "frontier model: need robot_radius_m >= 0, reached_m > 0, replan_period_s > 0, min_distance_m >= 0, "
-          "blacklist_s > 0, forget_changed_cells >= 1, approach_m >= 0, sensor_range_m > 0");
+          "blacklist_s > 0, forget_changed_cells >= 1, approach_m >= 0, sensor_range_m > 0, "
+          "view_clearance_m >= 0, stand_off_m >= 0");
   }
 
   CoreCommands step(const CoreInput& in) override {
@@ -74,9 +79,8 @@ class FrontierModel final : public CognitiveModel {
     // Go to the frontier, then pick the next (Yamauchi): switching to whichever is nearest
     // as the robot moves makes it zigzag between frontiers and reach none. A fallback target
     // (below) is held while the frontier it leads to is still one, of any size.
-    if (target_ && !reached) {
-      const bool held = target_frontier_ ? still_a_frontier(grid, any, *target_frontier_)
-                                         : still_a_frontier(grid, frontiers, *target_);
+    if (target_ && !reached && target_frontier_) {
+      const bool held = still_a_frontier(grid, target_fallback_ ? any : frontiers, *target_frontier_);
       if (held) return out;
     }
     const Vec2 robot = in.pose.position();
@@ -94,11 +98,9 @@ class FrontierModel final : public CognitiveModel {
       fallback = true;
     }
     if (!next) return out;
-    if (fallback) {
-      target_frontier_ = next->frontier_cell;
-    } else {
-      target_frontier_.reset();
-    }
+    target_frontier_ = next->frontier_cell;
+    target_fallback_ = fallback;
+    if (!fallback) next->target = stand_point(grid, *next, distance, robot);
     if (target_ && (next->target - *target_).norm() < 0.3) return out;  // same frontier: nothing new to say
     target_ = next->target;
     set_from_ = in.pose.position();
@@ -300,6 +302,60 @@ class FrontierModel final : public CognitiveModel {
     return best;
   }
 
+  // Where to look at a frontier from. The nearest reachable cell of a frontier along a wall is
+  // beside the wall, and 0.3 m from a wall a 30 deg sonar cone meets it ~1.2 m ahead: the
+  // robot maps a metre of the wall a look, and the stretch ahead stays a frontier until it is
+  // beside it (the cave's outer wall, walked a metre a target). From view_clearance_m off every
+  // wall the same cones reach 2-4 m along it. So: of the reachable cells within stand_off_m of
+  // the frontier cell, in its sight and no more than stand_off_m further to drive, those with
+  // the most clearance up to view_clearance_m, and of those the nearest to the frontier cell;
+  // the approach cell when none is clearer.
+  OdometryPoint stand_point(const OccupancyGrid& grid, const Choice& way, const std::vector<double>& distance,
+                            const Vec2& robot) const {
+    const std::optional<GridCell> f = grid.cell_at(way.frontier_cell);
+    const std::optional<GridCell> a = grid.cell_at(way.target);
+    if (!f || !a || stand_off_m_ <= 0.0 || view_clearance_m_ <= 0.0) return way.target;
+    const std::shared_ptr<const std::vector<std::uint8_t>> clearance = grid.capped_clearance();
+    const double res = grid.resolution();
+    const double want2 = std::min(static_cast<double>(OccupancyGrid::kClearanceCap),
+                                  (view_clearance_m_ / res) * (view_clearance_m_ / res));
+    const auto clear2 = [&](GridCell c) { return std::min<double>((*clearance)[index(grid, c)], want2); };
+    const double approach_clear = clear2(*a);
+    double best_clear = approach_clear;
+    double best_d2 = 0.0;
+    std::optional<GridCell> best;
+    const int r = static_cast<int>(std::floor(stand_off_m_ / res));
+    for (int dy = -r; dy <= r; ++dy) {
+      for (int dx = -r; dx <= r; ++dx) {
+        const GridCell n{f->ix + dx, f->iy + dy};
+        const double d2 = dx * dx + dy * dy;
+        if (d2 > r * r || !grid.contains(n)) continue;
+        const double c2 = clear2(n);
+        if (c2 <= approach_clear || c2 < best_clear || (c2 == best_clear && d2 >= best_d2)) continue;
+        const double path = distance[index(grid, n)];
+        if (!std::isfinite(path) || path > way.distance_m + stand_off_m_) continue;
+        const OdometryPoint p(grid.center_of(n));
+        if (blacklisted(p) || (p - robot).norm() < min_distance_ || !in_sight(grid, n, *f)) continue;
+        best_clear = c2;
+        best_d2 = d2;
+        best = n;
+      }
+    }
+    return best ? OdometryPoint(grid.center_of(*best)) : way.target;
+  }
+
+  // No occupied cell on the straight line between the two cells' centres.
+  static bool in_sight(const OccupancyGrid& grid, GridCell from, GridCell to) {
+    const int steps = std::max(std::abs(to.ix - from.ix), std::abs(to.iy - from.iy));
+    for (int i = 1; i < steps; ++i) {
+      const double t = static_cast<double>(i) / steps;
+      const GridCell c{static_cast<int>(std::lround(from.ix + t * (to.ix - from.ix))),
+                       static_cast<int>(std::lround(from.iy + t * (to.iy - from.iy)))};
+      if (grid.is_occupied(c)) return false;
+    }
+    return true;
+  }
+
   static std::size_t index(const OccupancyGrid& grid, GridCell c) {
     return static_cast<std::size_t>(c.iy) * grid.width() + c.ix;
   }
@@ -337,9 +393,12 @@ class FrontierModel final : public CognitiveModel {
   int forget_cells_;
   double approach_m_;
   double sensor_range_m_;  // the sonar's mapping range (OccupancyMapperConfig::max_mapping_range_m)
+  double view_clearance_m_;
+  double stand_off_m_;
   cranium::TimeMs next_plan_ms_ = 0;
   std::optional<OdometryPoint> target_;
-  std::optional<Vec2> target_frontier_;  // a fallback target's frontier cell
+  std::optional<Vec2> target_frontier_;  // the frontier cell target_ looks at
+  bool target_fallback_ = false;         // target_ is a fallback (any frontier of any size holds it)
   std::optional<Vec2> set_from_;         // where the robot was when target_ was chosen
   struct Stuck {
     Vec2 at;

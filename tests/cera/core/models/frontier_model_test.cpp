@@ -320,6 +320,47 @@ TEST(FrontierModel, PrefersTheFrontierThatShowsMoreUnknownSpacePerMetre) {
   EXPECT_EQ(second.attention->reason, "nearest_frontier");
 }
 
+// A 2.5 m wide strip along a wall (the wall at y < 0, another at y > 2.5), known from x = -4 to
+// x = 1, unknown beyond: what a robot following a wall 0.3 m off it has mapped. The nearest
+// reachable cell of the east frontier is beside the wall, where the sonar cones meet the wall
+// ~1.2 m ahead; the baseline looks at that frontier from view_clearance_m (1 m) off the wall.
+std::shared_ptr<const MapPercept> wall_strip_map(Pose2 robot) {
+  auto grid = std::make_shared<OccupancyGrid>(Vec2{-5, -5}, 100, 100, 0.1);
+  for (int iy = 0; iy < 100; ++iy) {
+    for (int ix = 0; ix < 100; ++ix) {
+      const Vec2 c = grid->center_of({ix, iy});
+      if (c.x() < -4.0 || c.x() > 1.0) continue;
+      if (c.y() > 0.0 && c.y() < 2.5) grid->add_evidence({ix, iy}, -3.0f);
+      else if ((c.y() > -0.2 && c.y() < 0.0) || (c.y() > 2.5 && c.y() < 2.7)) grid->add_evidence({ix, iy}, 3.0f);
+    }
+  }
+  auto map = std::make_shared<MapPercept>();
+  map->grid = grid;
+  map->robot = robot;
+  map->known_free_m2 = grid->known_free_area_m2();
+  return map;
+}
+
+TEST(FrontierModel, LooksAtAFrontierAlongAWallFromAMetreOffTheWall) {
+  const Pose2 robot{-0.5, 0.3, 0.0};
+  std::unique_ptr<CognitiveModel> model = make_model("frontier");
+  CoreInput in = input_at(0, robot);
+  in.map = wall_strip_map(robot);
+  const CoreCommands out = model->step(in);
+  ASSERT_TRUE(out.attention);
+  EXPECT_GT(out.attention->target.x(), 0.0);  // the east frontier (x = 1), not the west one (x = -4)
+  EXPECT_GT(out.attention->target.y(), 0.9);  // a metre off the wall, not beside it
+  EXPECT_LT(out.attention->target.y(), 1.6);  // and no farther than it must be from the frontier
+  EXPECT_EQ(out.attention->reason, "informative_frontier");
+
+  // with no stand-off it goes to the frontier's nearest reachable cell, beside the wall
+  std::unique_ptr<CognitiveModel> near = make_model("frontier", {{"stand_off_m", 0.0}});
+  const CoreCommands near_out = near->step(in);
+  ASSERT_TRUE(near_out.attention);
+  EXPECT_GT(near_out.attention->target.x(), 0.0);
+  EXPECT_LT(near_out.attention->target.y(), 0.6);
+}
+
 TEST(FrontierModel, RejectsBadParameters) {
   EXPECT_THROW(make_model("frontier", {{"sensor_range_m", 0.0}}), std::invalid_argument);
   EXPECT_THROW(make_model("frontier", {{"reached_m", 0.0}}), std::invalid_argument);
@@ -327,6 +368,8 @@ TEST(FrontierModel, RejectsBadParameters) {
   EXPECT_THROW(make_model("frontier", {{"blacklist_s", 0.0}}), std::invalid_argument);
   EXPECT_THROW(make_model("frontier", {{"forget_changed_cells", 0.0}}), std::invalid_argument);
   EXPECT_THROW(make_model("frontier", {{"approach_m", -1.0}}), std::invalid_argument);
+  EXPECT_THROW(make_model("frontier", {{"view_clearance_m", -1.0}}), std::invalid_argument);
+  EXPECT_THROW(make_model("frontier", {{"stand_off_m", -0.5}}), std::invalid_argument);
 }
 
 }  // namespace
