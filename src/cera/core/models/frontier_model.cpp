@@ -11,6 +11,11 @@
 // blacklist_s. It reads the map mission percept and points attention at the chosen frontier;
 // the mission layer drives there.
 //
+// It looks at the chosen frontier from view_clearance_m (1 m) off the walls where it can
+// (stand_point()), not from the frontier's nearest reachable cell: that cell is beside the wall
+// when the frontier runs along one, and 0.3 m off a wall the sonar's 30 deg cones meet it ~1.2 m
+// ahead, so the robot mapped a wall a metre a target and walked the cave's outer wall that way.
+//
 // Sonar cones smear a doorway's jambs across it: seen from a few metres, a 1.5 m doorway reads
 // as a wall with a gap of a cell or two, or a gap too narrow for the robot. So when no frontier
 // of min_frontier_cells is reachable, any frontier counts (the gap's few cells), and when none
@@ -77,8 +82,9 @@ class FrontierModel final : public CognitiveModel {
     std::copy_if(any.begin(), any.end(), std::back_inserter(frontiers),
                  [&](const Frontier& f) { return f.cells.size() >= std::max<std::size_t>(min_cells_, 1); });
     // Go to the frontier, then pick the next (Yamauchi): switching to whichever is nearest
-    // as the robot moves makes it zigzag between frontiers and reach none. A fallback target
-    // (below) is held while the frontier it leads to is still one, of any size.
+    // as the robot moves makes it zigzag between frontiers and reach none. A target is held
+    // while the frontier cell it looks at is still on a frontier (of any size, for a fallback
+    // target, below): the target itself may be a metre from it (stand_point()).
     if (target_ && !reached && target_frontier_) {
       const bool held = still_a_frontier(grid, target_fallback_ ? any : frontiers, *target_frontier_);
       if (held) return out;
@@ -302,14 +308,11 @@ class FrontierModel final : public CognitiveModel {
     return best;
   }
 
-  // Where to look at a frontier from. The nearest reachable cell of a frontier along a wall is
-  // beside the wall, and 0.3 m from a wall a 30 deg sonar cone meets it ~1.2 m ahead: the
-  // robot maps a metre of the wall a look, and the stretch ahead stays a frontier until it is
-  // beside it (the cave's outer wall, walked a metre a target). From view_clearance_m off every
-  // wall the same cones reach 2-4 m along it. So: of the reachable cells within stand_off_m of
-  // the frontier cell, in its sight and no more than stand_off_m further to drive, those with
-  // the most clearance up to view_clearance_m, and of those the nearest to the frontier cell;
-  // the approach cell when none is clearer.
+  // Where to look at a frontier from (see the top): of the reachable cells within stand_off_m
+  // of the frontier cell, in its sight and no more than stand_off_m further to drive than the
+  // approach cell, those with the most clearance up to view_clearance_m (from there the cones
+  // reach 2-4 m along a wall), and of those the nearest to the frontier cell; the approach cell
+  // when none is clearer than it.
   OdometryPoint stand_point(const OccupancyGrid& grid, const Choice& way, const std::vector<double>& distance,
                             const Vec2& robot) const {
     const std::optional<GridCell> f = grid.cell_at(way.frontier_cell);

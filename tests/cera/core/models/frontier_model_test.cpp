@@ -2,13 +2,23 @@
 // nearest reachable frontier of the robot's map; a frontier whose mission behavior failed, or
 // ended there with the frontier still in place, is blacklisted until the map around it changes
 // or blacklist_s has passed; with no opening of min_frontier_cells in reach, a smaller one does;
-// a failure without the robot having moved leaves the mission layer to move it first.
+// a failure without the robot having moved leaves the mission layer to move it first; a frontier
+// along a wall is looked at from a metre off the wall.
 #include <gtest/gtest.h>
 
 #include "core/core_test_support.hpp"
 
 namespace cera::test {
 namespace {
+
+// The map percept the mapper would send with this grid.
+std::shared_ptr<const MapPercept> percept_of(std::shared_ptr<OccupancyGrid> grid, Pose2 robot) {
+  auto map = std::make_shared<MapPercept>();
+  map->grid = grid;
+  map->robot = robot;
+  map->known_free_m2 = grid->known_free_area_m2();
+  return map;
+}
 
 TEST(FrontierModel, PointsAttentionAtTheNearestReachableFrontier) {
   const Pose2 robot{1.5, 0.0, 0.0};
@@ -112,11 +122,7 @@ std::shared_ptr<const MapPercept> shut_corridor_map(Pose2 robot, int gap, bool b
       }
     }
   }
-  auto map = std::make_shared<MapPercept>();
-  map->grid = grid;
-  map->robot = robot;
-  map->known_free_m2 = grid->known_free_area_m2();
-  return map;
+  return percept_of(grid, robot);
 }
 
 // Seen from afar, a doorway's jambs smear across it until a cell or two of frontier is left:
@@ -289,11 +295,7 @@ std::shared_ptr<const MapPercept> pocket_corridor_map(Pose2 robot) {
       if (c.x() > 4.3 || std::abs(c.y()) > 0.5) grid->add_evidence({ix, iy}, 3.0f);
     }
   }
-  auto map = std::make_shared<MapPercept>();
-  map->grid = grid;
-  map->robot = robot;
-  map->known_free_m2 = grid->known_free_area_m2();
-  return map;
+  return percept_of(grid, robot);
 }
 
 // The nearest frontier (the east end, 2.5 m) opens onto a pocket; the west end (5.5 m) onto open
@@ -334,11 +336,7 @@ std::shared_ptr<const MapPercept> wall_strip_map(Pose2 robot) {
       else if ((c.y() > -0.2 && c.y() < 0.0) || (c.y() > 2.5 && c.y() < 2.7)) grid->add_evidence({ix, iy}, 3.0f);
     }
   }
-  auto map = std::make_shared<MapPercept>();
-  map->grid = grid;
-  map->robot = robot;
-  map->known_free_m2 = grid->known_free_area_m2();
-  return map;
+  return percept_of(grid, robot);
 }
 
 TEST(FrontierModel, LooksAtAFrontierAlongAWallFromAMetreOffTheWall) {
