@@ -96,12 +96,19 @@ class Relevance {
   // operator()'s way for a command that weighs a place alone (location_only_)
   template <Kernel::Shape Shape, bool UnitWeight>
   struct PlaceOnly {
-    const Relevance& r;
+    // copies, not a reference to the Relevance: a recompute's stores to the items' doubles
+    // could alias its fields, which then were loaded again for every item
+    explicit PlaceOnly(const Relevance& r)
+        : target(r.target_), scale(r.kernel_.scale), weight(r.location_weight_), neutral(r.neutral_) {}
+    Referent target;
+    double scale;
+    double weight;
+    double neutral;
     template <class DimensionOf>
     [[gnu::always_inline]] double operator()(std::span<const Referent> referents, TimeMs, DimensionOf&&) const {
-      const std::optional<double> d = nearest_euclidean(referents, r.target_);
-      if (!d) return r.neutral_;
-      return kernel_value_of<Shape>(r.kernel_.scale, location_only_distance(UnitWeight ? 1.0 : r.location_weight_, *d));
+      const std::optional<double> d = nearest_euclidean(referents, target);
+      if (!d) return neutral;
+      return kernel_value_of<Shape>(scale, location_only_distance(UnitWeight ? 1.0 : weight, *d));
     }
   };
 

@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "best_set.hpp"
@@ -122,7 +123,10 @@ class ItemStore {
   // of each block of kRekeyBlock slots as it goes, and only the blocks make a heap (see
   // first_rekeyed()); the items themselves are marked, and nothing else is written.
   template <class Set>
-  void rekey(Set&& set) {
+  void rekey(Set&& set_in) {
+    // a copy of its own: the loop's stores to the slots' doubles could alias the caller's
+    // object, whose fields would then be loaded again for every item
+    std::decay_t<Set> set(set_in);
     // every item goes to the blocks; the FIFO and the heap start again empty
     activation_heap_.clear();
     rekeyed_blocks_.clear();
@@ -135,7 +139,10 @@ class ItemStore {
       // the pass waits on memory (the slots of a large store are not in cache): the lines a few
       // slots ahead are asked for now, so that several are on their way at once
       const bool ahead = end + kRekeyPrefetch <= used;
-      Ranked best{};
+      // the block's lowest entry (Ranked's order), in registers
+      double best_key = 0.0;
+      std::uint64_t best_sequence = 0;
+      std::uint32_t best_slot = 0;
       bool any = false;
       for (std::uint32_t slot = begin; slot < end; ++slot) {
         if (ahead) {
@@ -149,13 +156,20 @@ class ItemStore {
             place.count <= Place::kInline ? std::span<const Referent>(place.referents.data(), place.count)
                                           : s.item->index.referents();
         set(s, referents, place.time);
-        s.key = s.base * s.growth;
+        const double key = s.base * s.growth;
+        s.key = key;
         s.activation = StoredItem::Order::rekeyed;
-        const Ranked entry{s.key, s.sequence, slot, s.generation};
-        if (!any || entry < best) best = entry;
+        if (!any || key < best_key || (key == best_key && s.sequence < best_sequence)) {
+          best_key = key;
+          best_sequence = s.sequence;
+          best_slot = slot;
+        }
         any = true;
       }
-      if (any) rekeyed_blocks_.push_back({best, begin / static_cast<std::uint32_t>(kRekeyBlock)});
+      if (any) {
+        const Ranked best{best_key, best_sequence, best_slot, slots[best_slot].generation};
+        rekeyed_blocks_.push_back({best, begin / static_cast<std::uint32_t>(kRekeyBlock)});
+      }
     }
     rekeyed_used_ = used;
     std::make_heap(rekeyed_blocks_.begin(), rekeyed_blocks_.end(), BlockLater{});

@@ -172,20 +172,43 @@ std::uint32_t WorkspaceCore::type_index_of(ItemType type) const {
   return it == type_lookup_.end() ? kUnknownType : it->second;
 }
 
-void WorkspaceCore::check_submission(ItemType type, const Payload* payload,
-                                     const PostOptions& options) const {
-  const auto fail = [&](const std::string& what) {
-    throw std::invalid_argument("workspace '" + name_ + "': a post of type '" + type_name(type) +
-                                "' " + what);
-  };
-  if (payload == nullptr) fail("has no payload");
-  if (options.salience && !(*options.salience >= 0.0 && *options.salience <= 1.0)) {
-    fail("has salience " + std::to_string(*options.salience) + "; expected a value in [0, 1]");
+inline void WorkspaceCore::check_submission(ItemType type, const Payload* payload,
+                                            const PostOptions& options) const {
+  // the checks inline (every post makes them); the message, when one fails, out of line
+  const bool ok = payload != nullptr && (!options.salience || (*options.salience >= 0.0 && *options.salience <= 1.0)) &&
+                  (!options.ttl_ms || *options.ttl_ms > 0) && is_finite(options.index);
+  if (!ok) [[unlikely]] reject_submission(type, payload, options);
+}
+
+void WorkspaceCore::reject_submission(ItemType type, const Payload* payload, const PostOptions& options) const {
+  std::string what;
+  if (payload == nullptr) {
+    what = "has no payload";
+  } else if (options.salience && !(*options.salience >= 0.0 && *options.salience <= 1.0)) {
+    what = "has salience " + std::to_string(*options.salience) + "; expected a value in [0, 1]";
+  } else if (options.ttl_ms && *options.ttl_ms <= 0) {
+    what = "has ttl " + std::to_string(*options.ttl_ms) + " ms; expected a ttl > 0";
+  } else {
+    what = "has a context index with a NaN or infinite value";  // what is left of check_submission
   }
-  if (options.ttl_ms && *options.ttl_ms <= 0) {
-    fail("has ttl " + std::to_string(*options.ttl_ms) + " ms; expected a ttl > 0");
-  }
-  if (!is_finite(options.index)) fail("has a context index with a NaN or infinite value");
+  throw std::invalid_argument("workspace '" + name_ + "': a post of type '" + type_name(type) + "' " + what);
+}
+
+inline Submission WorkspaceCore::prepare(std::uint32_t type_index,
+                                  std::shared_ptr<const Payload>&& payload, PostOptions& options,
+                                  std::string_view producer) const {
+  const ItemType type = types_[type_index].type;
+  // filled in place, so that the index is copied once; id, salience and times are the commit's
+  // (default-initialised, not value-initialised: the index's unused storage is not zeroed
+  // only to be overwritten by the copy); in a block of this workspace's pool
+  auto item = std::allocate_shared_for_overwrite<ContentItem>(ItemAllocator<ContentItem>(pool_.get()));
+  item->type = type;
+  item->index = options.index;
+  item->signal = options.signal.value_or(type->signal);
+  item->producer = producer;
+  item->provenance = std::move(options.provenance);
+  item->payload = std::move(payload);
+  return Submission{type_index, std::move(item), options.salience, options.ttl_ms};
 }
 
 void WorkspaceCore::post_external(ItemType type, std::shared_ptr<const Payload> payload,
@@ -222,23 +245,6 @@ void WorkspaceCore::commit_outbox_locked(ProcessorSlot& slot, TimeMs now, Effect
   expire_locked(now, fx);
   for (Submission& s : slot.outbox) commit_locked(s, now, fx);
   slot.outbox.clear();
-}
-
-Submission WorkspaceCore::prepare(std::uint32_t type_index,
-                                  std::shared_ptr<const Payload>&& payload, PostOptions& options,
-                                  std::string_view producer) const {
-  const ItemType type = types_[type_index].type;
-  // filled in place, so that the index is copied once; id, salience and times are the commit's
-  // (default-initialised, not value-initialised: the index's unused storage is not zeroed
-  // only to be overwritten by the copy); in a block of this workspace's pool
-  auto item = std::allocate_shared_for_overwrite<ContentItem>(ItemAllocator<ContentItem>(pool_.get()));
-  item->type = type;
-  item->index = options.index;
-  item->signal = options.signal.value_or(type->signal);
-  item->producer = producer;
-  item->provenance = std::move(options.provenance);
-  item->payload = std::move(payload);
-  return Submission{type_index, std::move(item), options.salience, options.ttl_ms};
 }
 
 void WorkspaceCore::receive_forward(const ContentItem& original, std::string_view producer, const ContextIndex* index) {
@@ -301,7 +307,7 @@ void WorkspaceCore::expire_some_locked(TimeMs now, Effects& fx) {
   }
 }
 
-void WorkspaceCore::evict_to_capacity_locked(TimeMs now, Effects& fx) {
+void WorkspaceCore::evict_some_locked(TimeMs now, Effects& fx) {
   while (store_.size() > params_.capacity) {
     const std::uint32_t slot = store_.lowest();
     const StoredItem& s = store_.at(slot);

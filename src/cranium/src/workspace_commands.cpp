@@ -115,12 +115,14 @@ void WorkspaceCore::rekey_locked(bool relevance_changed, bool growth_changed) {
   // a pass made for the command (Relevance::specialized)
   Relevance(context_, params_.neutral_relevance).specialized([&](const auto& relevance) {
     const auto rekey = [&]<bool Growth>() {
-      store_.rekey([&](StoredItem& s, std::span<const Referent> referents, TimeMs index_time)
-                       __attribute__((always_inline)) {
+      // by value: the store works on a copy, whose fields stay in registers (see rekey())
+      const TimeMs epoch = epoch_;
+      store_.rekey([relevance, weight, epoch, decay](StoredItem& s, std::span<const Referent> referents,
+                                                     TimeMs index_time) __attribute__((always_inline)) {
         // only a command with dimension weights reads the item itself
         const double r = relevance(referents, index_time, [&](Dimension d) { return s.item->index.get(d); });
         s.base = base_activation(s.salience, r, weight);
-        if constexpr (Growth) s.growth = growth_since(epoch_, s.created_ms, decay);
+        if constexpr (Growth) s.growth = growth_since(epoch, s.created_ms, decay);
       });
     };
     if (growth_changed) rekey.template operator()<true>();

@@ -200,6 +200,8 @@ class WorkspaceCore {
   // posting (workspace.cpp)
   std::uint32_t type_index_of(ItemType type) const;  // UINT32_MAX when unknown
   void check_submission(ItemType type, const Payload* payload, const PostOptions& options) const;
+  [[noreturn, gnu::cold]] void reject_submission(ItemType type, const Payload* payload,
+                                                 const PostOptions& options) const;
   // The item of a post, built outside the lock; options are taken by reference: the context
   // index is copied once, into the item, and the provenance is moved.
   Submission prepare(std::uint32_t type_index, std::shared_ptr<const Payload>&& payload,
@@ -212,7 +214,10 @@ class WorkspaceCore {
     if (store_.may_expire(now)) expire_some_locked(now, fx);  // mostly not: one comparison
   }
   void expire_some_locked(TimeMs now, Effects& fx);
-  void evict_to_capacity_locked(TimeMs now, Effects& fx);
+  void evict_to_capacity_locked(TimeMs now, Effects& fx) {
+    if (store_.size() > params_.capacity) evict_some_locked(now, fx);  // one item, every commit when full
+  }
+  void evict_some_locked(TimeMs now, Effects& fx);
   double activation_locked(const StoredItem& s, TimeMs now) const {
     return activation_at(s.base, s.created_ms, now, params_.decay_rate_per_s);
   }
@@ -237,7 +242,30 @@ class WorkspaceCore {
   void schedule_locked(ProcessorSlot& p, double activation, Effects& fx);
   void reschedule_all_locked(TimeMs now, Effects& fx);
   double pending_activation_locked(ProcessorSlot& p, TimeMs now);
-  std::optional<double> take_inputs_locked(ProcessorSlot& p, TimeMs now);
+  // The input of p's next invocation (p.inputs) and its activation; empty when it does not run.
+  // Inline: the common case, one pending item, is a few loads and compares.
+  std::optional<double> take_inputs_locked(ProcessorSlot& p, TimeMs now) {
+    if (p.pending.size() != 1) return take_several_inputs_locked(p, now);
+    p.inputs.clear();
+    // the rules of take_several_inputs_locked() without the sort and the searches
+    const StoredItem* s = store_.get(p.pending.front());
+    if (s == nullptr || s->expires_ms <= now) {
+      p.pending.clear();
+      return std::nullopt;
+    }
+    const double a = activation_locked(*s, now);
+    if (a < params_.processor_threshold) return std::nullopt;  // stays pending
+    p.pending.clear();
+    if (a < params_.item_threshold) {
+      ++stats_.below_threshold;
+      return std::nullopt;
+    }
+    p.inputs.push_back(ItemView{s->item, a});
+    ++stats_.invocations;
+    ++stats_.delivered;
+    return a;
+  }
+  std::optional<double> take_several_inputs_locked(ProcessorSlot& p, TimeMs now);
   void record_error_locked(ProcessorSlot& p, std::exception_ptr error);
   // p's invocation has ended (with `error`, if it threw): idle again, and queued again if
   // input above threshold arrived meanwhile.

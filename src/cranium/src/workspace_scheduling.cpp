@@ -64,27 +64,8 @@ double WorkspaceCore::pending_activation_locked(ProcessorSlot& p, TimeMs now) {
   return best;
 }
 
-std::optional<double> WorkspaceCore::take_inputs_locked(ProcessorSlot& p, TimeMs now) {
+std::optional<double> WorkspaceCore::take_several_inputs_locked(ProcessorSlot& p, TimeMs now) {
   p.inputs.clear();
-  if (p.pending.size() == 1) {
-    // the common case, the same rules without the sort and the searches
-    const StoredItem* s = store_.get(p.pending.front());
-    if (s == nullptr || s->expires_ms <= now) {
-      p.pending.clear();
-      return std::nullopt;
-    }
-    const double a = activation_locked(*s, now);
-    if (a < params_.processor_threshold) return std::nullopt;  // stays pending
-    p.pending.clear();
-    if (a < params_.item_threshold) {
-      ++stats_.below_threshold;
-      return std::nullopt;
-    }
-    p.inputs.push_back(ItemView{s->item, a});
-    ++stats_.invocations;
-    ++stats_.delivered;
-    return a;
-  }
   double best = 0.0;
   std::erase_if(p.pending, [&](ItemRef r) {
     const StoredItem* s = store_.get(r);
