@@ -11,6 +11,7 @@ cera_add_gtest(NAME cranium_tests
     item_store_model_test.cpp
     item_test.cpp
     json_writer_test.cpp
+    ordered_queue_test.cpp
     trace_test.cpp
     trace_writer_test.cpp
     workspace_builder_test.cpp
