@@ -238,8 +238,25 @@ class WorkspaceCore {
   double new_growth_locked(TimeMs created);
 
   // pending input and the processors' state, shared by the schedulers (workspace_scheduling.cpp)
-  void offer_locked(std::uint32_t processor, ItemRef item, double activation, Effects& fx);
-  void schedule_locked(ProcessorSlot& p, double activation, Effects& fx);
+  // Inline, as the commit that calls them for every consumer of every item.
+  void offer_locked(std::uint32_t processor, ItemRef item, double activation, Effects& fx) {
+    ProcessorSlot& p = *processors_[processor];
+    p.pending.push_back(item);
+    if (p.pending.size() >= p.compact_pending_at) compact_pending_locked(p);
+    if (activation < params_.processor_threshold) return;
+    if (p.state == ProcessorSlot::RunState::idle) {
+      schedule_locked(p, activation, fx);
+    } else if (p.state == ProcessorSlot::RunState::queued) {
+      scheduler_->input_locked(p, activation, fx);  // its priority may rise
+    }
+  }
+  void schedule_locked(ProcessorSlot& p, double activation, Effects& fx) {
+    if (closing_) return;
+    p.state = ProcessorSlot::RunState::queued;
+    scheduler_->queue_locked(p, activation, fx);
+  }
+  // input of a processor kept under threshold: forget what has gone from the workspace
+  void compact_pending_locked(ProcessorSlot& p);
   void reschedule_all_locked(TimeMs now, Effects& fx);
   double pending_activation_locked(ProcessorSlot& p, TimeMs now);
   // The input of p's next invocation (p.inputs) and its activation; empty when it does not run.

@@ -15,27 +15,9 @@
 
 namespace cranium::detail {
 
-void WorkspaceCore::offer_locked(std::uint32_t processor, ItemRef item, double activation,
-                                 Effects& fx) {
-  ProcessorSlot& p = *processors_[processor];
-  p.pending.push_back(item);
-  if (p.pending.size() >= p.compact_pending_at) {
-    // input of a processor kept under threshold: forget what has gone from the workspace
-    std::erase_if(p.pending, [&](ItemRef r) { return store_.get(r) == nullptr; });
-    p.compact_pending_at = std::max<std::size_t>(16, 2 * p.pending.size());
-  }
-  if (activation < params_.processor_threshold) return;
-  if (p.state == ProcessorSlot::RunState::idle) {
-    schedule_locked(p, activation, fx);
-  } else if (p.state == ProcessorSlot::RunState::queued) {
-    scheduler_->input_locked(p, activation, fx);  // its priority may rise
-  }
-}
-
-void WorkspaceCore::schedule_locked(ProcessorSlot& p, double activation, Effects& fx) {
-  if (closing_) return;
-  p.state = ProcessorSlot::RunState::queued;
-  scheduler_->queue_locked(p, activation, fx);
+void WorkspaceCore::compact_pending_locked(ProcessorSlot& p) {
+  std::erase_if(p.pending, [&](ItemRef r) { return store_.get(r) == nullptr; });
+  p.compact_pending_at = std::max<std::size_t>(16, 2 * p.pending.size());
 }
 
 void WorkspaceCore::reschedule_all_locked(TimeMs now, Effects& fx) {
