@@ -15,27 +15,9 @@
 
 namespace cranium::detail {
 
-void WorkspaceCore::offer_locked(std::uint32_t processor, ItemRef item, double activation,
-                                 Effects& fx) {
-  ProcessorSlot& p = *processors_[processor];
-  p.pending.push_back(item);
-  if (p.pending.size() >= p.compact_pending_at) {
-    // input of a processor kept under threshold: forget what has gone from the workspace
-    std::erase_if(p.pending, [&](ItemRef r) { return store_.get(r) == nullptr; });
-    p.compact_pending_at = std::max<std::size_t>(16, 2 * p.pending.size());
-  }
-  if (activation < params_.processor_threshold) return;
-  if (p.state == ProcessorSlot::RunState::idle) {
-    schedule_locked(p, activation, fx);
-  } else if (p.state == ProcessorSlot::RunState::queued) {
-    scheduler_->input_locked(p, activation, fx);  // its priority may rise
-  }
-}
-
-void WorkspaceCore::schedule_locked(ProcessorSlot& p, double activation, Effects& fx) {
-  if (closing_) return;
-  p.state = ProcessorSlot::RunState::queued;
-  scheduler_->queue_locked(p, activation, fx);
+void WorkspaceCore::compact_pending_locked(ProcessorSlot& p) {
+  std::erase_if(p.pending, [&](ItemRef r) { return store_.get(r) == nullptr; });
+  p.compact_pending_at = std::max<std::size_t>(16, 2 * p.pending.size());
 }
 
 void WorkspaceCore::reschedule_all_locked(TimeMs now, Effects& fx) {
@@ -64,27 +46,8 @@ double WorkspaceCore::pending_activation_locked(ProcessorSlot& p, TimeMs now) {
   return best;
 }
 
-std::optional<double> WorkspaceCore::take_inputs_locked(ProcessorSlot& p, TimeMs now) {
+std::optional<double> WorkspaceCore::take_several_inputs_locked(ProcessorSlot& p, TimeMs now) {
   p.inputs.clear();
-  if (p.pending.size() == 1) {
-    // the common case, the same rules without the sort and the searches
-    const StoredItem* s = store_.get(p.pending.front());
-    if (s == nullptr || s->expires_ms <= now) {
-      p.pending.clear();
-      return std::nullopt;
-    }
-    const double a = activation_locked(*s, now);
-    if (a < params_.processor_threshold) return std::nullopt;  // stays pending
-    p.pending.clear();
-    if (a < params_.item_threshold) {
-      ++stats_.below_threshold;
-      return std::nullopt;
-    }
-    p.inputs.push_back(ItemView{s->item, a});
-    ++stats_.invocations;
-    ++stats_.delivered;
-    return a;
-  }
   double best = 0.0;
   std::erase_if(p.pending, [&](ItemRef r) {
     const StoredItem* s = store_.get(r);
