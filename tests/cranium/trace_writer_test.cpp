@@ -309,5 +309,98 @@ TEST_F(TraceFormatTest, NoLineIsFormattedWithoutASinkOrWhenFilteredOut) {
   EXPECT_EQ(run(&sink, kTracePost), 1);
 }
 
+
+// A sink that formats later, as a writer thread would: it keeps what it is handed, in order,
+// and formats the makers only when asked.
+class LaterSink final : public TraceSink {
+ public:
+  void write_line(std::string_view line) override { queued_.push_back({std::string(line), nullptr}); }
+  bool formats_later() const override { return true; }
+  void write_later(LineMaker make) override {
+    ++makers_;
+    queued_.push_back({std::string(), std::move(make)});
+  }
+  int makers() const { return makers_; }
+  std::vector<std::string> format() const {
+    std::vector<std::string> lines;
+    for (const auto& [line, make] : queued_) {
+      if (!make) {
+        lines.push_back(line);
+        continue;
+      }
+      JsonWriter out;
+      make(out);
+      lines.push_back(out.str());
+    }
+    return lines;
+  }
+
+ private:
+  std::vector<std::pair<std::string, LineMaker>> queued_;
+  int makers_ = 0;
+};
+
+// Two linked workspaces posting, dropping for capacity and age, forwarding, dispatching, taking a
+// command and an error, all traced to `sink`; the workspaces are gone when it returns.
+void run_every_event(AgentClock& clock, Executor& executor, TraceSink& sink) {
+  WorkspaceParams p;
+  p.capacity = 2;
+  p.item_ttl_ms = 100;
+  auto mission = WorkspaceBuilder("mission", clock, executor).set_trace(&sink).accept_external<Composite>().build();
+  auto ws = WorkspaceBuilder("physical", clock, executor)
+                .set_trace(&sink)
+                .set_params(p)
+                .accept_external<Ping>()
+                .accept_external<Counted>()
+                .add(processor("aggregator_with_a_long_name",
+                               {.inputs = {type_of<Ping>()}, .outputs = {type_of<Composite>()}},
+                               [](ProcessorContext& ctx, std::span<const ItemView> in) {
+                                 if (in[0]->as<Ping>().n < 0) throw std::runtime_error("bad ping");
+                                 ctx.post(Composite(in[0]->as<Ping>().n));
+                               }))
+                .build();
+  ws->link(*mission, {type_of<Composite>()}, LinkPolicy::every_item);
+  clock.advance_to(10);
+  PostOptions o = located(1.25, -2);
+  o.index.set(Dimension("range"), 0.1 + 0.2);
+  o.provenance = {3};
+  ws->post(Ping(1), o);
+  ws->post(Counted());
+  ws->post(Ping(2));
+  ws->command(focus_on(0, 0));
+  ws->run_cycle();
+  mission->run_cycle();
+  clock.advance_to(250);
+  ws->run_cycle();
+  ws->post(Ping(-1));
+  EXPECT_THROW(ws->run_cycle(), std::runtime_error);
+  mission->run_cycle();
+}
+
+TEST_F(TraceFormatTest, ASinkThatFormatsLaterGetsTheSameLinesFromMakersThatHoldTheirValues) {
+  run_every_event(clock, executor, sink);
+  const std::vector<std::string> now = sink.lines();
+  std::set<std::string> seen;
+  for (const std::string& line : now) seen.insert(json::parse(line)["ev"].get<std::string>());
+  EXPECT_EQ(seen, (std::set<std::string>{"post", "evict", "expire", "forward", "dispatch", "context", "activation",
+                                          "win", "competition", "error"}));
+
+  AgentClock later_clock;
+  LaterSink later;
+  Counted::described = 0;
+  run_every_event(later_clock, executor, later);
+  EXPECT_EQ(Counted::described.load(), 0);  // no post was formatted while the workspaces ran
+  int deferred = 0;  // posts, drops, forwards, dispatches and competition records come as makers
+  for (const std::string& line : now) {
+    const std::string ev = json::parse(line)["ev"];
+    if (ev == "post" || ev == "evict" || ev == "expire" || ev == "forward" || ev == "dispatch" || ev == "competition") {
+      ++deferred;
+    }
+  }
+  EXPECT_EQ(later.makers(), deferred);
+  EXPECT_EQ(later.format(), now);            // formatted after the workspaces have gone: the same bytes
+  EXPECT_EQ(Counted::described.load(), 1);
+}
+
 }  // namespace
 }  // namespace cranium
