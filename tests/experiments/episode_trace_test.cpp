@@ -47,7 +47,7 @@ TEST(EpisodeTrace, FormatsLinesMadeLaterOnItsOwnThreadInTheOrderTheyCameWithTheF
     }
     trace.commit(true);
   }
-  EXPECT_EQ(read_trace(dir), expected);
+  EXPECT_EQ(testing::read_trace(dir), expected);
   ASSERT_EQ(formatted_on.size(), 2000u);
   for (const std::thread::id id : formatted_on) EXPECT_NE(id, std::this_thread::get_id());
   fs::remove_all(dir);

@@ -117,14 +117,11 @@ std::optional<std::string> EpisodeTrace::io_error() const {
 }
 
 EpisodeTrace::~EpisodeTrace() {
-  if (!formatter_.joinable()) return;
   {
     std::lock_guard lock(queue_mutex_);
-    stopping_ = true;
-    queue_.clear();
+    queue_.clear();  // not committed: what is still queued is dropped
   }
-  queue_changed_.notify_all();
-  formatter_.join();
+  stop_formatting();
 }
 
 void EpisodeTrace::write_line(std::string_view line) {
