@@ -161,6 +161,9 @@ namespace {
 // Lines queued before a tracing thread waits for the formatting thread: a bound on memory that
 // a steady episode never reaches (its lines come in bursts of a few hundred a cycle).
 constexpr std::size_t kMaxQueuedLines = 1u << 16;
+// A waiting formatting thread is woken once this many lines wait (or by drain() and commit()):
+// a wake-up per cycle's few dozen lines cost more system time than the formatting saved.
+constexpr std::size_t kWakeLines = 512;
 }  // namespace
 
 void EpisodeTrace::enqueue(Queued q) {
@@ -170,7 +173,7 @@ void EpisodeTrace::enqueue(Queued q) {
   }
   if (stopping_) return;  // after commit: a hung thread's lines are dropped, as the file's would be
   queue_.push_back(std::move(q));
-  if (waiting_) {
+  if (waiting_ && queue_.size() >= kWakeLines) {
     waiting_ = false;
     lock.unlock();
     queue_changed_.notify_all();
@@ -217,6 +220,10 @@ void EpisodeTrace::format_lines() {
 void EpisodeTrace::drain() {
   if (!queueing_.load()) return;
   std::unique_lock lock(queue_mutex_);
+  if (waiting_ && !queue_.empty()) {  // fewer than kWakeLines wait: the thread sleeps on them
+    waiting_ = false;
+    queue_changed_.notify_all();
+  }
   queue_changed_.wait(lock, [&] { return (queue_.empty() && in_hand_ == 0) || stopping_; });
 }
 
