@@ -30,8 +30,8 @@ constexpr cranium::TimeMs kReflexHoldMs = 2000;
 // A replanned waypoint this close to the one already sent is not sent again.
 constexpr double kResendDistanceM = 0.15;
 // Plans keep this much more than the robot's radius from obstacles where they can (a shortest
-// path otherwise skims every door jamb at the inflation border), relaxed near their two ends,
-// where targets often lie close to walls.
+// path otherwise skims every door jamb at the inflation border), relaxed near an end that has
+// not that room itself (targets often lie close to walls, and reflexes leave the robot there).
 constexpr double kClearanceMarginM = 0.1;
 constexpr double kRelaxNearEndsM = 0.8;
 
@@ -73,12 +73,17 @@ std::vector<Vec2> waypoints_along(const OccupancyGrid& grid, const std::vector<s
 }
 
 // The traversable cells to plan on: those with the clearance margin, plus the nominal ones
-// within kRelaxNearEndsM of the start or the goal.
+// within kRelaxNearEndsM of the start or the goal when that end's own cell lacks the margin.
+// An end with the margin needs no relaxing, and relaxing round it anyway let the plan skim a
+// door jamb near it at the inflation border: the robot then crept past the jamb a few
+// centimetres off it, the avoidance reflex turned it away, the go_to turned it back, until the
+// mission stalled (office, frontier, seed 10, 35-42 s).
 std::vector<std::uint8_t> clear_with_ends(const OccupancyGrid& grid, const std::vector<std::uint8_t>& nominal,
                                           const std::vector<std::uint8_t>& clear, GridCell start, GridCell goal) {
   std::vector<std::uint8_t> mask = clear;
   const int r = static_cast<int>(std::ceil(kRelaxNearEndsM / grid.resolution()));
   for (GridCell end : {start, goal}) {
+    if (clear[static_cast<std::size_t>(end.iy) * grid.width() + end.ix]) continue;  // room enough there
     for (int y = std::max(0, end.iy - r); y <= std::min(grid.height() - 1, end.iy + r); ++y) {
       for (int x = std::max(0, end.ix - r); x <= std::min(grid.width() - 1, end.ix + r); ++x) {
         const std::size_t i = static_cast<std::size_t>(y) * grid.width() + x;

@@ -223,6 +223,57 @@ TEST_F(DecomposerTest, AGapWithoutRoomToSpareIsStillPassable) {
   }
 }
 
+// A wall at x = 3 m with a 1 m door (y 1.5 m to 2.5 m), like the office's; the goal lies
+// beyond it, 0.7 m from the door's lower jamb but itself with room to spare (0.5 m from the
+// wall). Coming down from the top left, the shortest way through the door skims that jamb.
+OccupancyGrid wall_with_door() {
+  std::vector<std::string> rows = blank_rows(60, 40, '.');
+  for (int y = 0; y < 40; ++y) {
+    if (y < 15 || y > 24) put(rows, 30, y, '#');
+  }
+  return draw_grid(rows);
+}
+
+TEST_F(DecomposerTest, ADoorNearAGoalWithRoomToSpareIsPassedWithRoomToSpare) {
+  const OccupancyGrid g = wall_with_door();
+  at(0, {1.0, 3.5, 0.0});
+  map(0, g);
+  explore(0, {3.55, 1.0});
+  run(0);
+  const Drive d = drive(100, 60000);
+  ASSERT_EQ(last_outcome(), BehaviorOutcome::completed);
+  Vec2 from{1.0, 3.5};
+  for (const Vec2& w : d.waypoints) {
+    EXPECT_FALSE(near_obstacle(g, from, w, 0.38)) << "leg to (" << w.x() << ", " << w.y() << ")";
+    from = w;
+  }
+}
+
+TEST_F(DecomposerTest, ARobotWithoutRoomToSpareWhereItStandsStillGetsOut) {
+  // The robot stands at the closed end of a 0.6 m wide dead end (walls at y = 1.5 m and
+  // 2.2 m, closed at x = 0.6 m): no cell around it has the extra clearance, so the plan out
+  // may pass as close as the robot's radius near it, and the mission completes.
+  std::vector<std::string> rows = blank_rows(60, 40, '.');
+  for (int x = 6; x <= 30; ++x) {
+    put(rows, x, 15, '#');
+    put(rows, x, 22, '#');
+  }
+  for (int y = 15; y <= 22; ++y) put(rows, 6, y, '#');
+  const OccupancyGrid g = draw_grid(rows);
+  at(0, {1.2, 1.9, 0.0});
+  map(0, g);
+  explore(0, {4.5, 3.5});
+  run(0);
+  const Drive d = drive(100, 60000);
+  ASSERT_EQ(last_outcome(), BehaviorOutcome::completed);
+  EXPECT_LE((pose_.position() - Vec2{4.5, 3.5}).norm(), 0.4);
+  Vec2 from{1.2, 1.9};
+  for (const Vec2& w : d.waypoints) {
+    EXPECT_FALSE(near_obstacle(g, from, w, 0.2)) << "leg to (" << w.x() << ", " << w.y() << ")";
+    from = w;
+  }
+}
+
 TEST_F(DecomposerTest, AGoalInUnknownSpaceSnapsToTheNearestReachableCell) {
   // Known space ends at x = 3 m; the target lies in the unknown beyond.
   std::vector<std::string> rows = blank_rows(60, 40, '?');
