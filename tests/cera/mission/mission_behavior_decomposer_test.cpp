@@ -123,6 +123,23 @@ class DecomposerTest : public ::testing::Test {
     return d;
   }
 
+  // Sends the robot from `start` to `target` on `g` (drive()); the mission completes and no leg
+  // of its plan passes within `clearance` of an occupied cell.
+  void expect_trip_keeps(const OccupancyGrid& g, const Vec2& start, const Vec2& target, double clearance) {
+    at(0, {start.x(), start.y(), 0.0});
+    map(0, g);
+    explore(0, target);
+    run(0);
+    const Drive d = drive(100, 60000);
+    ASSERT_EQ(last_outcome(), BehaviorOutcome::completed);
+    EXPECT_LE((pose_.position() - target).norm(), 0.4);
+    Vec2 from = start;
+    for (const Vec2& w : d.waypoints) {
+      EXPECT_FALSE(near_obstacle(g, from, w, clearance)) << "leg to (" << w.x() << ", " << w.y() << ")";
+      from = w;
+    }
+  }
+
   Pose2 pose_;
   MissionBench bench_;
 };
@@ -190,17 +207,7 @@ TEST_F(DecomposerTest, PathsKeepExtraClearanceWhereTheMapAllows) {
   std::vector<std::string> rows = blank_rows(60, 40, '.');
   for (int y = 0; y <= 20; ++y) put(rows, 30, y, '#');
   const OccupancyGrid g = draw_grid(rows);
-  at(0, {1.0, 1.0, 0.0});
-  map(0, g);
-  explore(0, {5.0, 1.0});
-  run(0);
-  const Drive d = drive(100, 60000);
-  ASSERT_EQ(last_outcome(), BehaviorOutcome::completed);
-  Vec2 from{1.0, 1.0};
-  for (const Vec2& w : d.waypoints) {
-    EXPECT_FALSE(near_obstacle(g, from, w, 0.38)) << "leg to (" << w.x() << ", " << w.y() << ")";
-    from = w;
-  }
+  expect_trip_keeps(g, {1.0, 1.0}, {5.0, 1.0}, 0.38);
 }
 
 TEST_F(DecomposerTest, AGapWithoutRoomToSpareIsStillPassable) {
@@ -210,17 +217,7 @@ TEST_F(DecomposerTest, AGapWithoutRoomToSpareIsStillPassable) {
     if (y < 17 || y > 23) put(rows, 30, y, '#');
   }
   const OccupancyGrid g = draw_grid(rows);
-  at(0, {1.0, 2.0, 0.0});
-  map(0, g);
-  explore(0, {5.0, 2.0});
-  run(0);
-  const Drive d = drive(100, 60000);
-  ASSERT_EQ(last_outcome(), BehaviorOutcome::completed);
-  Vec2 from{1.0, 2.0};
-  for (const Vec2& w : d.waypoints) {
-    EXPECT_FALSE(near_obstacle(g, from, w, 0.25)) << "leg to (" << w.x() << ", " << w.y() << ")";
-    from = w;
-  }
+  expect_trip_keeps(g, {1.0, 2.0}, {5.0, 2.0}, 0.25);
 }
 
 // A wall at x = 3 m with a 1 m door (y 1.5 m to 2.5 m), like the office's; the goal lies
@@ -236,17 +233,7 @@ OccupancyGrid wall_with_door() {
 
 TEST_F(DecomposerTest, ADoorNearAGoalWithRoomToSpareIsPassedWithRoomToSpare) {
   const OccupancyGrid g = wall_with_door();
-  at(0, {1.0, 3.5, 0.0});
-  map(0, g);
-  explore(0, {3.55, 1.0});
-  run(0);
-  const Drive d = drive(100, 60000);
-  ASSERT_EQ(last_outcome(), BehaviorOutcome::completed);
-  Vec2 from{1.0, 3.5};
-  for (const Vec2& w : d.waypoints) {
-    EXPECT_FALSE(near_obstacle(g, from, w, 0.38)) << "leg to (" << w.x() << ", " << w.y() << ")";
-    from = w;
-  }
+  expect_trip_keeps(g, {1.0, 3.5}, {3.55, 1.0}, 0.38);
 }
 
 TEST_F(DecomposerTest, ARobotWithoutRoomToSpareWhereItStandsStillGetsOut) {
@@ -260,18 +247,7 @@ TEST_F(DecomposerTest, ARobotWithoutRoomToSpareWhereItStandsStillGetsOut) {
   }
   for (int y = 15; y <= 22; ++y) put(rows, 6, y, '#');
   const OccupancyGrid g = draw_grid(rows);
-  at(0, {1.2, 1.9, 0.0});
-  map(0, g);
-  explore(0, {4.5, 3.5});
-  run(0);
-  const Drive d = drive(100, 60000);
-  ASSERT_EQ(last_outcome(), BehaviorOutcome::completed);
-  EXPECT_LE((pose_.position() - Vec2{4.5, 3.5}).norm(), 0.4);
-  Vec2 from{1.2, 1.9};
-  for (const Vec2& w : d.waypoints) {
-    EXPECT_FALSE(near_obstacle(g, from, w, 0.2)) << "leg to (" << w.x() << ", " << w.y() << ")";
-    from = w;
-  }
+  expect_trip_keeps(g, {1.2, 1.9}, {4.5, 3.5}, 0.2);
 }
 
 TEST_F(DecomposerTest, AGoalInUnknownSpaceSnapsToTheNearestReachableCell) {
