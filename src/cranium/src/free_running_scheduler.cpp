@@ -222,13 +222,7 @@ void FreeRunningScheduler::run_drain() {
           posters[posters_count++] = p;
         }
       }
-      for (ProcessorSlot* p : batch) {
-        if (!p->error && p->pending.empty()) {
-          p->state = ProcessorSlot::RunState::idle;  // finish_locked()'s common case: nothing to record or queue
-        } else {
-          ws_.finish_locked(*p, std::exchange(p->error, nullptr), now, fx);
-        }
-      }
+      for (ProcessorSlot* p : batch) ws_.finish_locked(*p, now, fx);
       running_ -= batch.size();
       batch.clear();
     }

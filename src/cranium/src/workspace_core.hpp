@@ -19,6 +19,7 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "cranium/executor.hpp"
@@ -284,9 +285,15 @@ class WorkspaceCore {
   }
   std::optional<double> take_several_inputs_locked(ProcessorSlot& p, TimeMs now);
   void record_error_locked(ProcessorSlot& p, std::exception_ptr error);
-  // p's invocation has ended (with `error`, if it threw): idle again, and queued again if
-  // input above threshold arrived meanwhile.
-  void finish_locked(ProcessorSlot& p, std::exception_ptr error, TimeMs now, Effects& fx);
+  // p's invocation has ended (with p.error, if it threw: recorded and cleared): idle again, and
+  // queued again if input above threshold arrived meanwhile. Inline: mostly there is neither.
+  void finish_locked(ProcessorSlot& p, TimeMs now, Effects& fx) {
+    if (p.error) [[unlikely]] record_error_locked(p, std::exchange(p.error, nullptr));
+    p.state = ProcessorSlot::RunState::idle;
+    if (!p.pending.empty()) requeue_pending_locked(p, now, fx);
+  }
+  // input that arrived while p ran: queued again if above threshold
+  void requeue_pending_locked(ProcessorSlot& p, TimeMs now, Effects& fx);
 
   // competition and links (workspace_competition.cpp)
   std::vector<ItemView> compete_locked(TimeMs now, Effects& fx);

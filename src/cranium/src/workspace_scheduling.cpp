@@ -84,15 +84,9 @@ void WorkspaceCore::record_error_locked(ProcessorSlot& p, std::exception_ptr err
   if (trace_.wants(kTraceError)) trace_.error(p.processor->name(), describe_exception(error));
 }
 
-void WorkspaceCore::finish_locked(ProcessorSlot& p, std::exception_ptr error, TimeMs now,
-                                  Effects& fx) {
-  if (error) record_error_locked(p, error);
-  p.state = ProcessorSlot::RunState::idle;
-  // input that arrived while it ran: queue it again
-  if (!p.pending.empty()) {
-    const double a = pending_activation_locked(p, now);
-    if (!p.pending.empty() && a >= params_.processor_threshold) schedule_locked(p, a, fx);
-  }
+void WorkspaceCore::requeue_pending_locked(ProcessorSlot& p, TimeMs now, Effects& fx) {
+  const double a = pending_activation_locked(p, now);
+  if (!p.pending.empty() && a >= params_.processor_threshold) schedule_locked(p, a, fx);
 }
 
 }  // namespace cranium::detail
