@@ -2,11 +2,7 @@
 // Formats a workspace's trace lines (the format is documented in cranium/trace.hpp). Callers
 // ask wants(event) first, so that with no sink, or with the event filtered out, no line is
 // formatted at all. Not thread-safe: the workspace holds its lock around every call.
-// To a sink that formats_later(), posts, drops, forwards, dispatches and competition records go
-// as line makers that hold their values (the item itself, for a post), formatted on the sink's
-// thread.
 #include <cstdint>
-#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -33,16 +29,11 @@ class TraceWriter {
  public:
   TraceWriter(TraceSink* sink, std::uint32_t events, const std::string& workspace,
               const AgentClock& clock)
-      : sink_(sink),
-        events_(events),
-        workspace_(workspace),
-        clock_(clock),
-        later_(sink != nullptr && sink->formats_later()),
-        name_(later_ ? std::make_shared<const std::string>(workspace) : nullptr) {}
+      : sink_(sink), events_(events), workspace_(workspace), clock_(clock) {}
 
   bool wants(std::uint32_t event) const { return sink_ != nullptr && (events_ & event) != 0; }
 
-  void post(const ItemPtr& item, double activation);
+  void post(const ContentItem& item, double activation);
   void activations(std::span<const std::pair<ItemId, double>> items);
   void win(std::span<const ItemView> winners);
   void context(const ContextCommand& command);
@@ -58,17 +49,14 @@ class TraceWriter {
  private:
   JsonWriter& begin(std::string_view event);
   void end();
-  // The line `format(out, workspace name)` writes: now, or on the sink's thread when it
-  // formats later (`format` then holds copies of everything it shows).
-  template <class Format>
-  void emit(Format format);
+  void referents(const ContextIndex* index);  // "j": [[x,y,z], ...], empty without an index
+  // "j", "time" and "dims" fields; "time" is left out when asked and equal to the line's "t"
+  void index(const ContextIndex& index, bool time_unless_line_time);
 
   TraceSink* sink_;
   std::uint32_t events_;
   const std::string& workspace_;
   const AgentClock& clock_;
-  bool later_;                               // the sink formats_later()
-  std::shared_ptr<const std::string> name_;  // the workspace's name, for lines formatted later
   TimeMs line_time_ = 0;  // the current line's "t"
   JsonWriter out_;  // reused, so a line costs no allocation once the buffer has grown
 };

@@ -2,7 +2,6 @@
 
 #include <cerrno>
 #include <cstring>
-#include <utility>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -91,8 +90,6 @@ EpisodeTrace::EpisodeTrace(const std::filesystem::path& dir, TraceLevel level, T
   if (level == TraceLevel::none) return;
   if (summarize) summary_ = std::make_unique<EpisodeSummary>(dir / name_);
   file_.emplace(temporary_path(dir / name_), name_, file_options(format, summary_.get()));
-  formatter_ = std::thread([this] { format_lines(); });
-  queueing_.store(true);
 } catch (const std::runtime_error&) {
   throw OutputError((dir / trace_file_name(format)).string() + ": cannot write the file: " + std::strerror(errno));
 }
@@ -116,14 +113,6 @@ std::optional<std::string> EpisodeTrace::io_error() const {
   return io_error_;
 }
 
-EpisodeTrace::~EpisodeTrace() {
-  {
-    std::lock_guard lock(queue_mutex_);
-    queue_.clear();  // not committed: what is still queued is dropped
-  }
-  stop_formatting();
-}
-
 void EpisodeTrace::write_line(std::string_view line) {
   // every line starts {"t":..,"ws":"..","ev":"..": look no further than the first few fields
   if (line.substr(0, 96).find("\"ev\":\"error\"") != std::string_view::npos) {
@@ -138,16 +127,6 @@ void EpisodeTrace::write_line(std::string_view line) {
       }
     }
   }
-  if (queueing_.load(std::memory_order_relaxed)) return enqueue(Queued{std::string(line), nullptr});
-  deliver(line);
-}
-
-void EpisodeTrace::write_later(LineMaker make) {
-  if (!queueing_.load(std::memory_order_relaxed)) return TraceSink::write_later(std::move(make));
-  enqueue(Queued{std::string(), std::move(make)});
-}
-
-void EpisodeTrace::deliver(std::string_view line) {
   posts_.observe(line);
   if (!file_ || failed_.load()) return;
   try {
@@ -157,89 +136,7 @@ void EpisodeTrace::deliver(std::string_view line) {
   }
 }
 
-namespace {
-// Lines queued before a tracing thread waits for the formatting thread: a bound on memory that
-// a steady episode never reaches (its lines come in bursts of a few hundred a cycle).
-constexpr std::size_t kMaxQueuedLines = 1u << 16;
-// A waiting formatting thread is woken once this many lines wait (or by drain() and commit()):
-// a wake-up per cycle's few dozen lines cost more system time than the formatting saved.
-constexpr std::size_t kWakeLines = 512;
-}  // namespace
-
-void EpisodeTrace::enqueue(Queued q) {
-  std::unique_lock lock(queue_mutex_);
-  if (queue_.size() >= kMaxQueuedLines) {
-    queue_changed_.wait(lock, [&] { return queue_.size() < kMaxQueuedLines || stopping_; });
-  }
-  if (stopping_) return;  // after commit: a hung thread's lines are dropped, as the file's would be
-  queue_.push_back(std::move(q));
-  if (waiting_ && queue_.size() >= kWakeLines) {
-    waiting_ = false;
-    lock.unlock();
-    queue_changed_.notify_all();
-  }
-}
-
-void EpisodeTrace::format_lines() {
-  std::vector<Queued> batch;
-  cranium::JsonWriter out;
-  std::unique_lock lock(queue_mutex_);
-  while (true) {
-    if (queue_.empty()) {
-      if (stopping_) return;
-      waiting_ = true;
-      queue_changed_.wait(lock, [&] { return !queue_.empty() || stopping_; });
-      waiting_ = false;
-      continue;
-    }
-    batch.swap(queue_);
-    in_hand_ = batch.size();
-    lock.unlock();
-    queue_changed_.notify_all();  // room again for a tracing thread that waits
-    for (Queued& q : batch) {
-      if (!q.make) {
-        deliver(q.line);
-        continue;
-      }
-      out.clear();
-      try {
-        q.make(out);
-      } catch (const std::exception& e) {
-        write_failed(std::string("a trace line could not be formatted: ") + e.what());
-        continue;
-      }
-      deliver(out.str());
-    }
-    batch.clear();  // the items the lines held go here, outside the lock
-    lock.lock();
-    in_hand_ = 0;
-    queue_changed_.notify_all();  // for drain()
-  }
-}
-
-void EpisodeTrace::drain() {
-  if (!queueing_.load()) return;
-  std::unique_lock lock(queue_mutex_);
-  if (waiting_ && !queue_.empty()) {  // fewer than kWakeLines wait: the thread sleeps on them
-    waiting_ = false;
-    queue_changed_.notify_all();
-  }
-  queue_changed_.wait(lock, [&] { return (queue_.empty() && in_hand_ == 0) || stopping_; });
-}
-
-void EpisodeTrace::stop_formatting() {
-  if (!queueing_.load()) return;
-  {
-    std::lock_guard lock(queue_mutex_);
-    stopping_ = true;  // the thread delivers what is queued, then ends
-    queueing_.store(false);  // later lines (a hung thread's) go straight to the sealed file
-  }
-  queue_changed_.notify_all();
-  formatter_.join();
-}
-
 void EpisodeTrace::flush() {
-  drain();
   if (!file_ || failed_.load()) return;
   try {
     file_->flush();
@@ -250,7 +147,6 @@ void EpisodeTrace::flush() {
 
 void EpisodeTrace::commit(bool close) {
   if (!file_) return;  // trace level none: an empty zstd file would not even decompress
-  stop_formatting();
   std::optional<tracing::TraceIndex> index;
   if (!failed_.load()) {
     try {

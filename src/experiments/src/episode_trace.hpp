@@ -12,18 +12,13 @@
 // and traces an "error" line); this is where the runner learns of it and ends the episode as a
 // model error. A write that fails (a full disk) is an io_error(), never an exception into the
 // agent: the lines after it are dropped and the trace is not committed.
-// With a trace file, the sink formats the workspaces' lines on a thread of its own
-// (formats_later): the tracing thread only queues what each line shows, and that thread
-// formats the lines, in order, to the bytes they would have had, then watches and files them.
 #include <atomic>
-#include <condition_variable>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "cera/occupancy_grid.hpp"
@@ -57,12 +52,7 @@ class EpisodeTrace final : public cranium::TraceSink {
   // `summarize`: build the report's trace summary from the lines as they are written.
   EpisodeTrace(const std::filesystem::path& dir, TraceLevel level, TraceFormat format,
                const std::vector<Expectation>& expectations = {}, bool summarize = false);
-  ~EpisodeTrace() override;  // stops the formatting thread; lines still queued are dropped
-  EpisodeTrace(const EpisodeTrace&) = delete;
-  EpisodeTrace& operator=(const EpisodeTrace&) = delete;
   void write_line(std::string_view json_object) override;
-  bool formats_later() const override { return file_.has_value(); }
-  void write_later(LineMaker make) override;  // any thread; formatted on the sink's own
   void flush() override;
   // Every line so far into the file, then the file and its index under their final names.
   // `close`: close the file; false when a hung thread may still write (later lines are dropped).
@@ -84,22 +74,11 @@ class EpisodeTrace final : public cranium::TraceSink {
 
   // "<processor> in <workspace>: <what>" of the first error line, if any. Thread-safe.
   std::optional<std::string> first_processor_error() const;
-  // PostWatch::first_matches() of the lines delivered so far (all of them after commit()).
-  // Thread-safe.
+  // PostWatch::first_matches(). Thread-safe.
   std::vector<std::optional<TimeMs>> first_posts() const { return posts_.first_matches(); }
 
  private:
-  // A queued line: formatted already (line) or to be formatted (make).
-  struct Queued {
-    std::string line;
-    LineMaker make;
-  };
   void write_failed(const std::string& what);
-  void deliver(std::string_view line);  // watched for posts, then into the file
-  void enqueue(Queued q);
-  void drain();                         // returns once every line queued so far is delivered
-  void stop_formatting();               // drain(), then the thread ends; later lines are dropped
-  void format_lines();                  // the formatting thread
 
   std::filesystem::path dir_;
   std::string name_;
@@ -115,16 +94,6 @@ class EpisodeTrace final : public cranium::TraceSink {
   TimeMs next_ground_truth_ms_ = 0;
   TimeMs next_map_ms_ = 0;
   std::shared_ptr<const cera::OccupancyGrid> last_map_;
-
-  // the formatting thread's queue (with a trace file only)
-  std::mutex queue_mutex_;
-  std::condition_variable queue_changed_;   // lines queued, a batch delivered, or stopping
-  std::vector<Queued> queue_;               // oldest first
-  std::size_t in_hand_ = 0;                 // lines the thread has taken and not yet delivered
-  bool waiting_ = false;                    // the thread waits for lines
-  bool stopping_ = false;
-  std::atomic<bool> queueing_{false};       // lines go through the queue (the thread runs)
-  std::thread formatter_;                   // last: starts when the rest is ready
 };
 
 }  // namespace experiments::detail

@@ -52,14 +52,11 @@
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
-#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include "cranium/json_writer.hpp"
 
 namespace cranium {
 
@@ -79,23 +76,9 @@ enum TraceEvent : std::uint32_t {
 
 class TraceSink {
  public:
-  // Writes one line into the writer it is given (the whole object, from begin_object on).
-  using LineMaker = std::function<void(JsonWriter& out)>;
-
   virtual ~TraceSink() = default;
   virtual void write_line(std::string_view json_object) = 0;  // without the newline
   virtual void flush() {}
-  // A sink with a thread of its own for formatting says so: then workspaces hand it most lines
-  // as makers (write_later), which hold what the line shows (the item, its activation, the
-  // clock's time), and the sink formats them on that thread, in the order they came together
-  // with write_line's lines, to the same bytes. The tracing thread only queues them.
-  virtual bool formats_later() const { return false; }
-  // Default: the line formatted at once, through write_line.
-  virtual void write_later(LineMaker make) {
-    JsonWriter out;
-    make(out);
-    write_line(out.str());
-  }
 };
 
 // Appends lines to a file. Throws std::runtime_error naming the path if it cannot be opened
