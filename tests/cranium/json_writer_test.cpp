@@ -2,8 +2,10 @@
 #include <cranium/random.hpp>
 #include <gtest/gtest.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <nlohmann/json.hpp>
@@ -45,6 +47,35 @@ TEST(JsonWriter, RandomDoublesRoundTripExactly) {
   for (std::size_t i = 0; i < written.size(); ++i) EXPECT_EQ(parsed[i].get<double>(), written[i]);
 }
 
+std::string to_chars_string(double d) {
+  char buf[32];
+  const auto result = std::to_chars(buf, buf + sizeof buf, d);
+  return std::string(buf, result.ptr);
+}
+
+// The writer has a fast path for short decimals (at most 3 fraction digits, 5 digits in
+// all); every double it can take is the nearest double to some m / 10^k with m < 100000
+// and k <= 3, so this covers all of them, both signs, plus their neighbours.
+TEST(JsonWriter, ShortDecimalsMatchToCharsExactly) {
+  const double scales[] = {1.0, 10.0, 100.0, 1000.0};
+  JsonWriter w;
+  for (const double scale : scales) {
+    for (std::uint32_t m = 0; m < 100000; ++m) {
+      const double d = static_cast<double>(m) / scale;
+      for (const double x : {d, -d, std::nextafter(d, 1e6), std::nextafter(d, -1e6)}) {
+        w.clear();
+        w.value(x);
+        ASSERT_EQ(w.str(), to_chars_string(x)) << m << " / " << scale;
+      }
+    }
+  }
+  for (const double x : {1e5, 99999.5, 100000.25, 0.0001, 0.0005, 123456.0, 1e-300}) {
+    w.clear();
+    w.value(x);
+    EXPECT_EQ(w.str(), to_chars_string(x));
+  }
+}
+
 TEST(JsonWriter, NaNAndInfinitiesAreNull) {
   JsonWriter w;
   w.begin_array()
@@ -61,6 +92,45 @@ TEST(JsonWriter, EscapesStrings) {
   EXPECT_EQ(w.str(), "{\"k\\\"ey\":\"a\\\"b\\\\c\\nd\\te\\u0001\\u001f\\r\\b\\f \xc3\xa9/\"}");
   const nlohmann::json parsed = nlohmann::json::parse(w.str());
   EXPECT_EQ(parsed["k\"ey"].get<std::string>(), "a\"b\\c\nd\te\x01\x1f\r\b\f \xc3\xa9/");
+}
+
+// Reference escaper, one character at a time, as JSON defines it.
+std::string escaped_reference(std::string_view s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '"') out += "\\\"";
+    else if (c == '\\') out += "\\\\";
+    else if (c == '\b') out += "\\b";
+    else if (c == '\f') out += "\\f";
+    else if (c == '\n') out += "\\n";
+    else if (c == '\r') out += "\\r";
+    else if (c == '\t') out += "\\t";
+    else if (u < 0x20) {
+      char code[7];
+      std::snprintf(code, sizeof code, "\\u%04x", u);
+      out += code;
+    } else out += c;
+  }
+  return out + "\"";
+}
+
+// Strings are scanned for characters to escape eight bytes at a time: put every byte value
+// at every position of strings of lengths 1 to 80 (short and long paths, whole words and tails)
+TEST(JsonWriter, EveryByteAtEveryPositionEscapesAsTheReference) {
+  JsonWriter w;
+  for (std::size_t length = 1; length <= 80; ++length) {
+    for (std::size_t at = 0; at < length; ++at) {
+      for (int byte = 0; byte < 256; ++byte) {
+        std::string s(length, 'a');
+        s[at] = static_cast<char>(byte);
+        if (length > 2 && at + 1 < length) s[length - 1] = static_cast<char>(0x7f + (byte & 1) * 0x21);  // DEL or 0xa0
+        w.clear();
+        w.value(std::string_view(s));
+        ASSERT_EQ(w.str(), escaped_reference(s)) << "length " << length << " at " << at << " byte " << byte;
+      }
+    }
+  }
 }
 
 TEST(JsonWriter, StringsAfterACommaShortLongAndEscapedAlike) {

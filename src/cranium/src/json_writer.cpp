@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 namespace cranium {
@@ -21,6 +22,28 @@ void append_number(std::string& out, Number n) {
 bool needs_escape(char c) {
   const auto u = static_cast<unsigned char>(c);
   return u < 0x20 || c == '"' || c == '\\';
+}
+
+// Index of the first character of s that needs escaping, or s.size(). Eight characters at a
+// time: a word has one iff some byte is below 0x20 or equals '"' or '\\' (the exact
+// "has a byte less than n" and "has a zero byte" word tests).
+std::size_t first_escape(std::string_view s) {
+  constexpr std::uint64_t kOnes = 0x0101010101010101ull;
+  constexpr std::uint64_t kHigh = 0x8080808080808080ull;
+  const char* p = s.data();
+  std::size_t i = 0;
+  for (; i + 8 <= s.size(); i += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, p + i, sizeof w);
+    const std::uint64_t quote = w ^ (kOnes * '"');
+    const std::uint64_t backslash = w ^ (kOnes * '\\');
+    const std::uint64_t hits =
+        (((w - kOnes * 0x20) & ~w) | ((quote - kOnes) & ~quote) | ((backslash - kOnes) & ~backslash)) & kHigh;
+    if (hits != 0) break;
+  }
+  for (; i < s.size(); ++i)
+    if (needs_escape(p[i])) return i;
+  return s.size();
 }
 
 void append_escaped(std::string& out, char c) {
@@ -48,7 +71,8 @@ void append_escaped(std::string& out, char c) {
 // trace line has a dozen of them.
 void append_string(std::string& out, std::string_view s, char before = 0, char after = 0) {
   constexpr std::size_t kShort = 64;
-  if (s.size() <= kShort && std::none_of(s.begin(), s.end(), needs_escape)) {
+  const std::size_t first = first_escape(s);
+  if (s.size() <= kShort && first == s.size()) {
     char buf[kShort + 4];
     std::size_t n = 0;
     if (before != 0) buf[n++] = before;
@@ -63,11 +87,11 @@ void append_string(std::string& out, std::string_view s, char before = 0, char a
   if (before != 0) out += before;
   out += '"';
   std::size_t plain = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (!needs_escape(s[i])) continue;
+  for (std::size_t i = first; i < s.size();) {
     out.append(s.data() + plain, i - plain);
     append_escaped(out, s[i]);
     plain = i + 1;
+    i = plain + first_escape(s.substr(plain));
   }
   out.append(s.data() + plain, s.size() - plain);
   out += '"';
@@ -118,9 +142,49 @@ JsonWriter& JsonWriter::value(std::string_view s) {
   return *this;
 }
 
+namespace {
+
+// A double that is exactly the nearest double to a decimal with at most 3 fraction digits
+// and at most 5 significant digits in all (0, 0.5, 12.25, 400, -3): std::to_chars's shortest
+// form of it is those digits in fixed notation, written here without its digit search.
+// Returns false for every other double (then to_chars writes it). json_writer_test compares
+// this with to_chars for every double it accepts.
+bool append_short_decimal(std::string& out, double d) {
+  static constexpr double kScale[] = {1.0, 10.0, 100.0, 1000.0};
+  const double a = std::fabs(d);
+  if (!(a < 1e5)) return false;  // also NaN
+  for (int k = 0; k < 4; ++k) {
+    const double m = a * kScale[k];
+    if (!(m < 1e5)) return false;
+    auto digits = static_cast<std::uint32_t>(m);
+    if (static_cast<double>(digits) != m || static_cast<double>(digits) / kScale[k] != a) continue;
+    int places = k;
+    while (places > 0 && digits % 10 == 0) {
+      digits /= 10;
+      --places;
+    }
+    char buf[16];
+    char* end = buf + sizeof buf;
+    char* p = end;
+    for (int i = 0; i < places; ++i, digits /= 10) *--p = static_cast<char>('0' + digits % 10);
+    if (places > 0) *--p = '.';
+    do {
+      *--p = static_cast<char>('0' + digits % 10);
+      digits /= 10;
+    } while (digits != 0);
+    if (std::signbit(d)) *--p = '-';
+    out.append(p, end);
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 JsonWriter& JsonWriter::value(double d) {
   comma();
-  if (std::isfinite(d)) append_number(out_, d);
+  if (append_short_decimal(out_, d)) {
+  } else if (std::isfinite(d)) append_number(out_, d);
   else out_ += "null";  // JSON has no NaN or infinity
   need_comma_ = true;
   return *this;
