@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <cstdint>
 #include <utility>
 
@@ -126,17 +127,47 @@ std::vector<FittedSegment> fit_segments(std::span<const EchoPoint> points, const
   // Vote once; spent spots take their votes back, so each proposal costs one scan for the peak.
   std::vector<std::uint8_t> active(spots.size(), 1);
   std::vector<int> votes(static_cast<std::size_t>(kThetaBins) * rho_bins, 0);
-  const auto vote = [&](std::size_t i, int delta) {
+  // Each spot's rho cells, kept from its vote for taking the vote back.
+  std::vector<std::array<int, kThetaBins>> spot_rho(spots.size());
+  for (std::size_t i = 0; i < spots.size(); ++i) {
     rho_cells(spots[i].position);
-    for (int k = 0; k < kThetaBins; ++k) votes[static_cast<std::size_t>(k) * rho_bins + rho[k]] += delta;
+    spot_rho[i] = rho;
+    for (int k = 0; k < kThetaBins; ++k) ++votes[static_cast<std::size_t>(k) * rho_bins + rho[k]];
+  }
+  // The most votes in each angle's row. Votes only fall after the first count, so a row's
+  // maximum changes only where a vote is taken from a cell that held it: such a row is
+  // marked stale and counted again before the next peak search.
+  std::array<int, kThetaBins> row_most{};
+  std::array<std::uint8_t, kThetaBins> stale{};
+  stale.fill(1);
+  const auto unvote = [&](std::size_t i) {
+    for (int k = 0; k < kThetaBins; ++k) {
+      int& v = votes[static_cast<std::size_t>(k) * rho_bins + spot_rho[i][k]];
+      if (v == row_most[k]) stale[k] = 1;
+      --v;
+    }
   };
-  for (std::size_t i = 0; i < spots.size(); ++i) vote(i, +1);
   for (int proposal = 0; proposal < kMaxLines; ++proposal) {
     // The strongest cell (ties: the lowest angle, then the lowest rho): the first one holding the
-    // most votes, found in two passes that vectorise.
-    int most = votes.front();
-    for (const int v : votes) most = std::max(most, v);
-    const auto best = std::find(votes.begin(), votes.end(), most);
+    // most votes in row-major order. The first row holding the largest row maximum, then the
+    // first cell of that row holding it.
+    int most = std::numeric_limits<int>::min();
+    int best_row = 0;
+    for (int k = 0; k < kThetaBins; ++k) {
+      if (stale[k]) {
+        const auto row = votes.begin() + static_cast<std::ptrdiff_t>(k) * rho_bins;
+        int m = *row;
+        for (auto v = row; v != row + rho_bins; ++v) m = std::max(m, *v);
+        row_most[k] = m;
+        stale[k] = 0;
+      }
+      if (row_most[k] > most) {
+        most = row_most[k];
+        best_row = k;
+      }
+    }
+    const auto row = votes.begin() + static_cast<std::ptrdiff_t>(best_row) * rho_bins;
+    const auto best = std::find(row, row + rho_bins, most);
     if (*best < params.min_support) break;
     const std::size_t cell = static_cast<std::size_t>(best - votes.begin());
     const int k = static_cast<int>(cell / rho_bins), r = static_cast<int>(cell % rho_bins);
@@ -154,7 +185,7 @@ std::vector<FittedSegment> fit_segments(std::span<const EchoPoint> points, const
     if (members.empty()) members = inliers_of(spots, active, line, rho_bin);
     for (std::size_t i : members) {  // whatever happens, this line is spent
       active[i] = 0;
-      vote(i, -1);
+      unvote(i);
     }
     if (members.empty()) break;
 
