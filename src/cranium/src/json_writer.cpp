@@ -24,26 +24,39 @@ bool needs_escape(char c) {
   return u < 0x20 || c == '"' || c == '\\';
 }
 
-// Index of the first character of s that needs escaping, or s.size(). Eight characters at a
-// time: a word has one iff some byte is below 0x20 or equals '"' or '\\' (the exact
+// Whether some byte of w needs escaping: is below 0x20 or equals '"' or '\\' (the exact
 // "has a byte less than n" and "has a zero byte" word tests).
-std::size_t first_escape(std::string_view s) {
+bool word_needs_escape(std::uint64_t w) {
   constexpr std::uint64_t kOnes = 0x0101010101010101ull;
   constexpr std::uint64_t kHigh = 0x8080808080808080ull;
+  const std::uint64_t quote = w ^ (kOnes * '"');
+  const std::uint64_t backslash = w ^ (kOnes * '\\');
+  return ((((w - kOnes * 0x20) & ~w) | ((quote - kOnes) & ~quote) | ((backslash - kOnes) & ~backslash)) & kHigh) != 0;
+}
+
+// Index of the first character of s that needs escaping, or s.size(). Eight characters at a
+// time, the last eight (overlapping the word before) for the tail; one at a time under eight
+// and in the word that has one.
+std::size_t first_escape(std::string_view s) {
   const char* p = s.data();
+  const std::size_t n = s.size();
   std::size_t i = 0;
-  for (; i + 8 <= s.size(); i += 8) {
+  if (n >= 8) {
     std::uint64_t w;
-    std::memcpy(&w, p + i, sizeof w);
-    const std::uint64_t quote = w ^ (kOnes * '"');
-    const std::uint64_t backslash = w ^ (kOnes * '\\');
-    const std::uint64_t hits =
-        (((w - kOnes * 0x20) & ~w) | ((quote - kOnes) & ~quote) | ((backslash - kOnes) & ~backslash)) & kHigh;
-    if (hits != 0) break;
+    for (; i + 8 <= n; i += 8) {
+      std::memcpy(&w, p + i, sizeof w);
+      if (word_needs_escape(w)) break;
+    }
+    if (i + 8 > n) {
+      if (i == n) return n;
+      std::memcpy(&w, p + n - 8, sizeof w);
+      if (!word_needs_escape(w)) return n;
+      i = n - 8;
+    }
   }
-  for (; i < s.size(); ++i)
+  for (; i < n; ++i)
     if (needs_escape(p[i])) return i;
-  return s.size();
+  return n;
 }
 
 void append_escaped(std::string& out, char c) {
