@@ -19,7 +19,7 @@ void append_number(std::string& out, Number n) {
   out.append(buf, result.ptr);
 }
 
-bool needs_escape(char c) {
+inline bool needs_escape(char c) {
   const auto u = static_cast<unsigned char>(c);
   return u < 0x20 || c == '"' || c == '\\';
 }
@@ -35,13 +35,20 @@ bool word_needs_escape(std::uint64_t w) {
 }
 
 // Index of the first character of s that needs escaping, or s.size(). Eight characters at a
-// time, the last eight (overlapping the word before) for the tail; one at a time under eight
-// and in the word that has one.
+// time, the last eight (overlapping the word before) for the tail, or the first and last four
+// under eight; one at a time under four and in the word that has one.
 std::size_t first_escape(std::string_view s) {
   const char* p = s.data();
   const std::size_t n = s.size();
   std::size_t i = 0;
-  if (n >= 8) {
+  if (n < 8) {
+    if (n >= 4) {  // the first four and the last four, overlapping, as one word
+      std::uint32_t head, tail;
+      std::memcpy(&head, p, sizeof head);
+      std::memcpy(&tail, p + n - 4, sizeof tail);
+      if (!word_needs_escape(head | (std::uint64_t{tail} << 32))) return n;
+    }
+  } else {
     std::uint64_t w;
     for (; i + 8 <= n; i += 8) {
       std::memcpy(&w, p + i, sizeof w);
