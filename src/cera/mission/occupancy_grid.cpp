@@ -109,27 +109,41 @@ OccupancyGrid OccupancyGrid::crop(GridCell lo, GridCell hi) const {
                                 " leave nothing of the " + std::to_string(width_) + " x " + std::to_string(height_) +
                                 " grid");
   }
-  OccupancyGrid out(origin_ + Vec2{x0 * resolution_, y0 * resolution_}, x1 - x0 + 1, y1 - y0 + 1, resolution_);
+  const int w = x1 - x0 + 1, h = y1 - y0 + 1;
+  // A one-cell grid made the crop's size: its cells are written once each below, not zeroed first.
+  OccupancyGrid out(origin_ + Vec2{x0 * resolution_, y0 * resolution_}, 1, 1, resolution_);
+  out.width_ = w;
+  out.height_ = h;
   out.free_log_odds_ = free_log_odds_;
   out.occupied_log_odds_ = occupied_log_odds_;
   out.clamp_ = clamp_;
   // Only the rows and columns that can hold evidence need copying: the rest is 0 in both.
   const GridBox kept{{std::max(x0, evidence_.lo.ix), std::max(y0, evidence_.lo.iy)},
                      {std::min(x1, evidence_.hi.ix), std::min(y1, evidence_.hi.iy)}};
-  if (kept.empty()) return out;
+  std::vector<float>& cells = out.cells_;
+  if (kept.empty()) {
+    cells.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0.0f);
+    return out;
+  }
+  cells.clear();
+  cells.reserve(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  cells.insert(cells.end(), static_cast<std::size_t>(kept.lo.iy - y0) * w, 0.0f);  // rows above
   for (int y = kept.lo.iy; y <= kept.hi.iy; ++y) {
     const auto row = cells_.begin() + static_cast<std::ptrdiff_t>(index({kept.lo.ix, y}));
-    std::copy(row, row + kept.width(),
-              out.cells_.begin() + static_cast<std::ptrdiff_t>(out.index({kept.lo.ix - x0, y - y0})));
+    cells.insert(cells.end(), static_cast<std::size_t>(kept.lo.ix - x0), 0.0f);
+    cells.insert(cells.end(), row, row + kept.width());
+    cells.insert(cells.end(), static_cast<std::size_t>(x1 - kept.hi.ix), 0.0f);
   }
+  cells.insert(cells.end(), static_cast<std::size_t>(y1 - kept.hi.iy) * w, 0.0f);  // rows below
   out.evidence_ = {{kept.lo.ix - x0, kept.lo.iy - y0}, {kept.hi.ix - x0, kept.hi.iy - y0}};
   // A current kept clearance holds for the crop too when every cell with evidence (every
   // occupied one) is inside it.
   if (clearance_ && occupancy_changes_.empty() && kept == evidence_) {
-    auto part = std::make_shared<std::vector<std::uint8_t>>(out.cells_.size());
+    auto part = std::make_shared<std::vector<std::uint8_t>>();
+    part->reserve(out.cells_.size());
     for (int y = y0; y <= y1; ++y) {
       const auto row = clearance_->begin() + static_cast<std::ptrdiff_t>(index({x0, y}));
-      std::copy(row, row + (x1 - x0 + 1), part->begin() + static_cast<std::ptrdiff_t>(out.index({0, y - y0})));
+      part->insert(part->end(), row, row + w);
     }
     out.clearance_ = std::move(part);
   }
