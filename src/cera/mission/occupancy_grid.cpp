@@ -110,7 +110,8 @@ OccupancyGrid OccupancyGrid::crop(GridCell lo, GridCell hi) const {
                                 " grid");
   }
   const int w = x1 - x0 + 1, h = y1 - y0 + 1;
-  // A one-cell grid made the crop's size: its cells are written once each below, not zeroed first.
+  // A one-cell grid made the crop's size: its cells are written once each below, not zeroed
+  // first (resize's zeros are a memset, where inserting copies of 0.0f is not).
   OccupancyGrid out(origin_ + Vec2{x0 * resolution_, y0 * resolution_}, 1, 1, resolution_);
   out.width_ = w;
   out.height_ = h;
@@ -127,14 +128,14 @@ OccupancyGrid OccupancyGrid::crop(GridCell lo, GridCell hi) const {
   }
   cells.clear();
   cells.reserve(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
-  cells.insert(cells.end(), static_cast<std::size_t>(kept.lo.iy - y0) * w, 0.0f);  // rows above
+  cells.resize(cells.size() + static_cast<std::size_t>(kept.lo.iy - y0) * w);  // rows above
   for (int y = kept.lo.iy; y <= kept.hi.iy; ++y) {
     const auto row = cells_.begin() + static_cast<std::ptrdiff_t>(index({kept.lo.ix, y}));
-    cells.insert(cells.end(), static_cast<std::size_t>(kept.lo.ix - x0), 0.0f);
+    cells.resize(cells.size() + static_cast<std::size_t>(kept.lo.ix - x0));
     cells.insert(cells.end(), row, row + kept.width());
-    cells.insert(cells.end(), static_cast<std::size_t>(x1 - kept.hi.ix), 0.0f);
+    cells.resize(cells.size() + static_cast<std::size_t>(x1 - kept.hi.ix));
   }
-  cells.insert(cells.end(), static_cast<std::size_t>(y1 - kept.hi.iy) * w, 0.0f);  // rows below
+  cells.resize(cells.size() + static_cast<std::size_t>(y1 - kept.hi.iy) * w);  // rows below
   out.evidence_ = {{kept.lo.ix - x0, kept.lo.iy - y0}, {kept.hi.ix - x0, kept.hi.iy - y0}};
   // A current kept clearance holds for the crop too when every cell with evidence (every
   // occupied one) is inside it.
