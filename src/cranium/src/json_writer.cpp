@@ -203,9 +203,8 @@ bool append_short_decimal(std::string& out, double d) {
 
 JsonWriter& JsonWriter::value(double d) {
   comma();
-  if (append_short_decimal(out_, d)) {
-  } else if (std::isfinite(d)) append_number(out_, d);
-  else out_ += "null";  // JSON has no NaN or infinity
+  if (!std::isfinite(d)) out_ += "null";  // JSON has no NaN or infinity
+  else if (!append_short_decimal(out_, d)) append_number(out_, d);
   need_comma_ = true;
   return *this;
 }
