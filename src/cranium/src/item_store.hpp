@@ -21,6 +21,7 @@
 // way, a BestSet per type.
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -129,9 +130,10 @@ class ItemStore {
     std::decay_t<Set> set(set_in);
     // every item goes to the blocks; the FIFO and the heap start again empty
     activation_heap_.clear();
-    rekeyed_blocks_.clear();
     const std::uint32_t used = used_;
-    rekeyed_blocks_.reserve(used / kRekeyBlock + 1);
+    // written through a pointer (a push_back per block cost more than the block's minimum)
+    rekeyed_blocks_.resize(used / kRekeyBlock + 1);
+    RekeyedBlock* out = rekeyed_blocks_.data();
     StoredItem* const slots = slots_.data();
     const Place* const places = places_.data();
     for (std::uint32_t begin = 0; begin < used; begin += kRekeyBlock) {
@@ -159,18 +161,26 @@ class ItemStore {
         const double key = s.base * s.growth;
         s.key = key;
         s.activation = StoredItem::Order::rekeyed;
-        if (!any || key < best_key || (key == best_key && s.sequence < best_sequence)) {
-          best_key = key;
-          best_sequence = s.sequence;
-          best_slot = slot;
-        }
+        // without a branch on the key: it is known only at the end of the item's long chain of
+        // arithmetic, so a mispredicted branch on it threw away the next items' work in flight
+        // (GCC makes branches of plain ?: selects here: masks instead, opaque to it; the one
+        // branch left is on a tie, which is rare and so predicted)
+        bool take = !any | (key < best_key);
+        if (key == best_key) [[unlikely]] take = take | (s.sequence < best_sequence);
+        std::uint64_t mask = std::uint64_t{0} - take;
+        asm("" : "+r"(mask));
+        best_key = std::bit_cast<double>((std::bit_cast<std::uint64_t>(key) & mask) |
+                                         (std::bit_cast<std::uint64_t>(best_key) & ~mask));
+        best_sequence = (s.sequence & mask) | (best_sequence & ~mask);
+        best_slot = (slot & static_cast<std::uint32_t>(mask)) | (best_slot & ~static_cast<std::uint32_t>(mask));
         any = true;
       }
       if (any) {
         const Ranked best{best_key, best_sequence, best_slot, slots[best_slot].generation};
-        rekeyed_blocks_.push_back({best, begin / static_cast<std::uint32_t>(kRekeyBlock)});
+        *out++ = RekeyedBlock{best, begin / static_cast<std::uint32_t>(kRekeyBlock)};
       }
     }
+    rekeyed_blocks_.resize(static_cast<std::size_t>(out - rekeyed_blocks_.data()));
     rekeyed_used_ = used;
     std::make_heap(rekeyed_blocks_.begin(), rekeyed_blocks_.end(), BlockLater{});
     activation_fifo_.clear();
