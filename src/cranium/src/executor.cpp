@@ -67,6 +67,13 @@ struct ThreadPoolExecutor::State {
   std::vector<Batch*> batches;   // batches that want helpers, oldest first
   std::uint64_t submitted = 0;
   std::size_t sleeping = 0;      // workers waiting on work_ready
+  // Under the mutex: by worker, whether it is spinning for work (spin_for_work()) and not yet
+  // counted on to take something published; `spinners` of them. A publication counts on
+  // spinners before it wakes sleepers: waking one when a spinner takes the work cost the
+  // publisher a system call, and the woken worker found nothing and spun on a core that the
+  // others wanted (in rounds with 2 workers, each batch wakes the worker it does not need).
+  std::vector<char> spinning;
+  std::size_t spinners = 0;
   std::atomic<std::uint64_t> published{0};  // raised with each batch or task made available
   std::atomic<std::size_t> waiting{0};      // queue.size(), for has_waiting_tasks()
   bool stopping = false;
@@ -122,7 +129,7 @@ struct ThreadPoolExecutor::State {
     }
   }
 
-  void work() {
+  void work(std::size_t self) {
     std::unique_lock lock(mutex);
     for (;;) {
       // batch tasks first: a caller is blocked on them
@@ -146,9 +153,17 @@ struct ThreadPoolExecutor::State {
       }
       if (stopping) return;
       const std::uint64_t seen = published.load(std::memory_order_acquire);
+      spinning[self] = 1;
+      ++spinners;
       lock.unlock();
       const bool maybe = spin_for_work(seen);
       lock.lock();
+      // not counted on by a publication (its work, if any, is taken by whoever comes first:
+      // each worker looks again under the mutex before it sleeps)
+      if (spinning[self]) {
+        spinning[self] = 0;
+        --spinners;
+      }
       if (maybe || !batches.empty() || !queue.empty() || stopping) continue;
       ++sleeping;
       work_ready.wait(lock);
@@ -156,9 +171,16 @@ struct ThreadPoolExecutor::State {
     }
   }
 
-  // Under the lock: something new for the workers; wakes up to n sleeping ones.
+  // Under the lock: something new for n workers; counts on spinning ones first, then wakes
+  // sleeping ones for the rest.
   void publish_locked(std::size_t n) {
     published.fetch_add(1, std::memory_order_release);
+    for (std::size_t w = 0; w < spinning.size() && n > 0 && spinners > 0; ++w) {
+      if (!spinning[w]) continue;
+      spinning[w] = 0;
+      --spinners;
+      --n;
+    }
     for (std::size_t i = 0; i < n && i < sleeping; ++i) work_ready.notify_one();
   }
 };
@@ -166,7 +188,8 @@ struct ThreadPoolExecutor::State {
 ThreadPoolExecutor::ThreadPoolExecutor(std::size_t workers) : state_(std::make_unique<State>()) {
   if (workers < 1) throw std::invalid_argument("ThreadPoolExecutor: needs at least 1 worker, got 0");
   state_->workers.reserve(workers);
-  for (std::size_t i = 0; i < workers; ++i) state_->workers.emplace_back([s = state_.get()] { s->work(); });
+  state_->spinning.assign(workers, 0);
+  for (std::size_t i = 0; i < workers; ++i) state_->workers.emplace_back([s = state_.get(), i] { s->work(i); });
 }
 
 ThreadPoolExecutor::~ThreadPoolExecutor() {

@@ -262,6 +262,9 @@ class ItemStore {
   static constexpr std::size_t kRekeyBlock = 8;
   static constexpr std::uint32_t kRekeyPrefetch = 16;
   struct RekeyedBlock {
+    // left uninitialised, so that rekey()'s resize() does not write the blocks twice
+    RekeyedBlock() {}  // NOLINT(modernize-use-equals-default): = default would zero them
+    RekeyedBlock(const Ranked& b, std::uint32_t i) : best(b), block(i) {}
     Ranked best;
     std::uint32_t block;
   };
