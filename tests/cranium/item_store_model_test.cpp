@@ -221,16 +221,26 @@ TEST(ItemStoreModel, MoreItemsThanTheStoreKeepsReadyForTheCompetition) {
   run_against_model(14, 300, 0.0, 120, 30);  // no decay: the most salient win until they expire
 }
 
-TEST(ItemStoreModel, FastDecayOverALongRunMovesTheEpochSafely) {
-  // 50 per second over minutes of agent time: growth would overflow without epoch moves
+// A workspace of pings alone, with no threshold on items.
+struct Pings {
+  Pings(std::size_t capacity, double decay_rate_per_s, TimeMs ttl_ms) {
+    WorkspaceParams p;
+    p.capacity = capacity;
+    p.decay_rate_per_s = decay_rate_per_s;
+    p.item_ttl_ms = ttl_ms;
+    p.item_threshold = 0.0;
+    ws = WorkspaceBuilder("physical", clock, executor).set_params(p).accept_external<Ping>().build();
+  }
   AgentClock clock;
   SequentialExecutor executor;
-  WorkspaceParams p;
-  p.capacity = 3;
-  p.decay_rate_per_s = 50.0;
-  p.item_ttl_ms = 1'000'000;
-  p.item_threshold = 0.0;
-  auto ws = WorkspaceBuilder("physical", clock, executor).set_params(p).accept_external<Ping>().build();
+  std::unique_ptr<Workspace> ws;
+};
+
+TEST(ItemStoreModel, FastDecayOverALongRunMovesTheEpochSafely) {
+  // 50 per second over minutes of agent time: growth would overflow without epoch moves
+  Pings pings(3, 50.0, 1'000'000);
+  AgentClock& clock = pings.clock;
+  Workspace* ws = pings.ws.get();
   for (int n = 0; n < 200; ++n) {
     ws->post(Ping(n), with_salience(n % 2 ? 1.0 : 0.0));
     ws->run_cycle();
@@ -246,6 +256,34 @@ TEST(ItemStoreModel, FastDecayOverALongRunMovesTheEpochSafely) {
   ws->post(Ping(1000), with_salience(1.0));
   ws->run_cycle();
   EXPECT_DOUBLE_EQ(ws->items().at(0).activation, 0.75);
+}
+
+TEST(ItemStoreModel, EqualActivationsAfterAContextCommandGoOldestFirst) {
+  // Freed slots are used again newest first, so the store's first slots come to hold newer
+  // items than the next ones; with every activation equal, a context command's re-ordering
+  // (by blocks of slots, each with its lowest item) must still evict the oldest first.
+  Pings pings(16, 0.0, 100000);
+  Workspace& ws = *pings.ws;
+  const auto post = [&](int n, TimeMs ttl) {
+    PostOptions o = located(1.0, 1.0);
+    o.salience = 0.5;
+    o.ttl_ms = ttl;
+    ws.post(Ping(n), o);
+  };
+  for (int n = 0; n < 4; ++n) post(n, 10);        // the first slots, soon free again
+  for (int n = 4; n < 16; ++n) post(n, 100000);
+  pings.clock.advance_by(20);
+  ws.run_cycle();                                 // 0..3 expire
+  for (int n = 16; n < 20; ++n) post(n, 100000);  // into the first slots
+  ws.command(focus_on(0.0, 0.0, Kernel{Kernel::Shape::inverse, 2.0}));
+  for (int n = 20; n < 24; ++n) post(n, 100000);  // each evicts the oldest: 4, 5, 6, 7
+  ws.run_cycle();
+  std::vector<int> left;
+  for (const ItemView& v : ws.items()) left.push_back(v->as<Ping>().n);
+  std::sort(left.begin(), left.end());
+  std::vector<int> expected;
+  for (int n = 8; n < 24; ++n) expected.push_back(n);
+  EXPECT_EQ(left, expected);
 }
 
 }  // namespace
