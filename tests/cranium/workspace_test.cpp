@@ -110,14 +110,25 @@ TEST_F(WorkspaceTest, PostingATypeNotAcceptedFromOutsideIsAWiringError) {
 
 TEST_F(WorkspaceTest, BadPostsAreRejectedWithTheReason) {
   auto ws = pings();
-  EXPECT_THROW(ws->post(type_of<Ping>(), nullptr), std::invalid_argument);
-  EXPECT_THROW(ws->post(Ping(), with_salience(1.5)), std::invalid_argument);
-  EXPECT_THROW(ws->post(Ping(), with_salience(-0.1)), std::invalid_argument);
-  EXPECT_THROW(ws->post(Ping(), with_salience(NAN)), std::invalid_argument);
+  const auto rejected_for = [](auto post, const std::string& reason) {
+    try {
+      post();
+      ADD_FAILURE() << "accepted; expected a rejection for: " << reason;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
+    }
+  };
+  rejected_for([&] { ws->post(type_of<Ping>(), nullptr); }, "has no payload");
+  rejected_for([&] { ws->post(Ping(), with_salience(1.5)); }, "expected a value in [0, 1]");
+  rejected_for([&] { ws->post(Ping(), with_salience(-0.1)); }, "expected a value in [0, 1]");
+  rejected_for([&] { ws->post(Ping(), with_salience(NAN)); }, "expected a value in [0, 1]");
   PostOptions zero_ttl;
   zero_ttl.ttl_ms = 0;
-  EXPECT_THROW(ws->post(Ping(), zero_ttl), std::invalid_argument);
-  EXPECT_THROW(ws->post(Ping(), located(NAN, 0)), std::invalid_argument);
+  rejected_for([&] { ws->post(Ping(), zero_ttl); }, "has ttl 0 ms; expected a ttl > 0");
+  rejected_for([&] { ws->post(Ping(), located(NAN, 0)); }, "context index with a NaN or infinite value");
+  PostOptions two_wrongs = with_salience(2.0);  // the first problem is the one told
+  two_wrongs.ttl_ms = -1;
+  rejected_for([&] { ws->post(Ping(), two_wrongs); }, "has salience 2");
   ws->run_cycle();
   EXPECT_EQ(ws->stats().posted, 0u);
 }

@@ -172,24 +172,36 @@ std::uint32_t WorkspaceCore::type_index_of(ItemType type) const {
   return it == type_lookup_.end() ? kUnknownType : it->second;
 }
 
+namespace {
+
+// What is wrong with a post, in the order the message tells it (none: nothing). Inline: every
+// post asks; the message, when there is one, is built out of line.
+enum class PostProblem { none, no_payload, salience, ttl, index };
+inline PostProblem post_problem(const Payload* payload, const PostOptions& options) {
+  if (payload == nullptr) [[unlikely]] return PostProblem::no_payload;
+  if (options.salience && !(*options.salience >= 0.0 && *options.salience <= 1.0)) [[unlikely]] return PostProblem::salience;
+  if (options.ttl_ms && *options.ttl_ms <= 0) [[unlikely]] return PostProblem::ttl;
+  if (!is_finite(options.index)) [[unlikely]] return PostProblem::index;
+  return PostProblem::none;
+}
+
+}  // namespace
+
 inline void WorkspaceCore::check_submission(ItemType type, const Payload* payload,
                                             const PostOptions& options) const {
-  // the checks inline (every post makes them); the message, when one fails, out of line
-  const bool ok = payload != nullptr && (!options.salience || (*options.salience >= 0.0 && *options.salience <= 1.0)) &&
-                  (!options.ttl_ms || *options.ttl_ms > 0) && is_finite(options.index);
-  if (!ok) [[unlikely]] reject_submission(type, payload, options);
+  if (post_problem(payload, options) != PostProblem::none) [[unlikely]] reject_submission(type, payload, options);
 }
 
 void WorkspaceCore::reject_submission(ItemType type, const Payload* payload, const PostOptions& options) const {
   std::string what;
-  if (payload == nullptr) {
-    what = "has no payload";
-  } else if (options.salience && !(*options.salience >= 0.0 && *options.salience <= 1.0)) {
-    what = "has salience " + std::to_string(*options.salience) + "; expected a value in [0, 1]";
-  } else if (options.ttl_ms && *options.ttl_ms <= 0) {
-    what = "has ttl " + std::to_string(*options.ttl_ms) + " ms; expected a ttl > 0";
-  } else {
-    what = "has a context index with a NaN or infinite value";  // what is left of check_submission
+  switch (post_problem(payload, options)) {
+    case PostProblem::no_payload: what = "has no payload"; break;
+    case PostProblem::salience:
+      what = "has salience " + std::to_string(*options.salience) + "; expected a value in [0, 1]";
+      break;
+    case PostProblem::ttl: what = "has ttl " + std::to_string(*options.ttl_ms) + " ms; expected a ttl > 0"; break;
+    case PostProblem::index: what = "has a context index with a NaN or infinite value"; break;
+    case PostProblem::none: throw std::logic_error("reject_submission: the post has nothing wrong");
   }
   throw std::invalid_argument("workspace '" + name_ + "': a post of type '" + type_name(type) + "' " + what);
 }
