@@ -39,10 +39,6 @@ OccupancyGrid::OccupancyGrid(Vec2 origin, int width, int height, double resoluti
   set_thresholds(0.35, 0.65, 6.0f);
 }
 
-Vec2 OccupancyGrid::center_of(GridCell c) const {
-  return {origin_.x() + (c.ix + 0.5) * resolution_, origin_.y() + (c.iy + 0.5) * resolution_};
-}
-
 void OccupancyGrid::add_evidence(GridCell c, float delta) {
   if (!contains(c)) {
     throw std::out_of_range("OccupancyGrid::add_evidence: cell " + cell_text(c) + " is outside the " +

@@ -334,13 +334,10 @@ void MapperMemory::integrate_reading(const Pose2& robot_pose, const SonarScanPer
   // a box cell surely off the cone needs no angle (the cone's edge is decided by it, as before)
   const bool sided = alpha > 0.0 && alpha < 0.5 * kPi;
   const double sin_alpha = std::sin(alpha), cos_alpha = std::cos(alpha);
-  // cell centres as grid.center_of computes them, the row's y once per row
-  const Vec2 grid_origin = grid.origin();
   for (int y = box.y0; y <= box.y1; ++y) {
-    const double center_y = grid_origin.y() + (y + 0.5) * res;
     for (int x = box.x0; x <= box.x1; ++x) {
       const GridCell cell{x, y};
-      const Vec2 v{grid_origin.x() + (x + 0.5) * res - o.x(), center_y - o.y()};
+      const Vec2 v = grid.center_of(cell) - o;
       const double d = v.norm();
       if (d > reach) continue;
       const double along = v.dot(axis);

@@ -47,7 +47,10 @@ class OccupancyGrid {
     if (!(gx >= 0.0 && gy >= 0.0 && gx < width_ && gy < height_)) return std::nullopt;
     return GridCell{static_cast<int>(gx), static_cast<int>(gy)};
   }
-  Vec2 center_of(GridCell c) const;
+  // inline: the mapper asks for every cell of every sonar cone
+  Vec2 center_of(GridCell c) const {
+    return {origin_.x() + (c.ix + 0.5) * resolution_, origin_.y() + (c.iy + 0.5) * resolution_};
+  }
 
   // Log-odds evidence, clamped to [-clamp, clamp]; 0 is unknown.
   float log_odds(GridCell c) const { return cells_[index(c)]; }
