@@ -11,13 +11,19 @@
 //
 // A second drain pays only when invocations take long enough: with short ones the work is
 // mostly the critical section, which drains take in turn, and each turn moves the
-// workspace's data to the other core's cache. The drains keep an average of an invocation's
-// time; more than one runs at once only while it is at least kParallelInvocationNs, and a
-// drain beyond that number stops at the end of its batch. A batch's time counts for at most
-// kMaxRise times the average (which so rises by 3/8 at most a batch): invocations that have
-// become long raise it within a few batches, one preempted batch does not. While the average
-// is short, one batch in kTimedBatches is timed (reading the clock cost as much as a short
-// invocation), and the drain's time slice is judged from the last timed batch.
+// workspace's data to the other core's cache. The drains time their batches and judge an
+// invocation's time by the last kTimings timed batches: the mean of their times per
+// invocation, less the two longest. More than one drain runs at once only while it is at
+// least kParallelInvocationNs, and a drain beyond that number stops at the end of its batch.
+// A batch can look longer than its work (its thread descheduled by a busy machine, its data
+// in the other core's cache after a drain moved), never shorter: leaving the longest out,
+// such spikes do not start a second drain (a moving average of every batch did, often, with
+// short invocations on two workers: each time the drains took the lock in turn and moved the
+// data between caches), while batches long for their work (a mix of short and long
+// invocations) still count, and invocations that have become long start it within
+// kTimings - 2 timed batches. While invocations are short, one batch in kTimedBatches is
+// timed (reading the clock cost as much as a short invocation), and the drain's time slice is
+// judged from the last timed batch.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -68,7 +74,7 @@ class FreeRunningScheduler final : public Scheduler {
   static constexpr std::chrono::milliseconds kDrainSlice{1};
   static constexpr std::size_t kMaxTake = 8;
   static constexpr double kParallelInvocationNs = 1000.0;
-  static constexpr double kMaxRise = 4.0;
+  static constexpr std::size_t kTimings = 8;
   static constexpr double kTimeEveryBatchNs = kParallelInvocationNs / 2;
   static constexpr unsigned kTimedBatches = 4;
 
@@ -114,7 +120,11 @@ class FreeRunningScheduler final : public Scheduler {
   std::size_t running_ = 0;  // processors taken by drains, not yet finished
   std::size_t drains_ = 0;   // drain tasks submitted or running
   const std::size_t max_drains_;
-  double invocation_ns_ = kParallelInvocationNs;  // a moving average, from the drains' batches
+  // an invocation's time (see the top): from the last kTimings timed batches' times per
+  // invocation (timings_, the oldest at next_timing_; at first, kParallelInvocationNs)
+  double invocation_ns_ = kParallelInvocationNs;
+  std::array<double, kTimings> timings_{};
+  std::size_t next_timing_ = 0;
   std::condition_variable idle_;  // drains_ reached 0
 };
 
@@ -126,7 +136,9 @@ FreeRunningScheduler::FreeRunningScheduler(WorkspaceCore& ws)
     : ws_(ws),
       queue_state_(ws.processors_.size()),
       invocation_effects_(ws.processors_.size()),
-      max_drains_(std::max<std::size_t>(1, ws.executor_.worker_count())) {}
+      max_drains_(std::max<std::size_t>(1, ws.executor_.worker_count())) {
+  timings_.fill(kParallelInvocationNs);
+}
 
 void FreeRunningScheduler::submit(Submission s) {
   Effects fx;
@@ -306,10 +318,16 @@ void FreeRunningScheduler::run_drain() {
     const double ns = std::chrono::duration<double, std::nano>(batch_ended - batch_started).count() /
                       static_cast<double>(batch.size());
     lock_soon(lock);
-    // a batch counts for at most kMaxRise times the average: a drain's thread descheduled
-    // mid-batch (a busy machine) made short invocations look long for a while, and a second
-    // drain start only to take the lock in turn with the first
-    invocation_ns_ += (std::min(ns, kMaxRise * invocation_ns_) - invocation_ns_) / 8.0;
+    timings_[next_timing_] = ns;
+    next_timing_ = (next_timing_ + 1) % kTimings;
+    // the mean without the two longest, in one pass (a sort of the eight was dearer)
+    double sum = 0.0, longest = 0.0, second = 0.0;
+    for (const double t : timings_) {
+      sum += t;
+      second = std::max(second, std::min(t, longest));
+      longest = std::max(longest, t);
+    }
+    invocation_ns_ = (sum - longest - second) / static_cast<double>(kTimings - 2);
   }
   // fx is empty and nothing is running: the workspace may be destroyed once drains_ is 0
   item_blocks.release();
