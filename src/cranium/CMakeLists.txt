@@ -10,6 +10,9 @@ add_library(cranium
   src/producer_names.cpp
   src/rounds_scheduler.cpp
   src/trace.cpp
+  src/trace_fields.cpp
+  src/trace_queue.cpp
+  src/trace_records.cpp
   src/trace_writer.cpp
   src/workspace.cpp
   src/workspace_builder.cpp

@@ -26,6 +26,7 @@ target_include_directories(cranium_tests PRIVATE ${CERA_SOURCE_DIR}/src/cranium/
 cera_add_gtest(NAME cranium_threaded_tests
   SOURCES
     executor_test.cpp
+    trace_queue_test.cpp
     workspace_scheduling_test.cpp
-  LIBS cranium
+  LIBS cranium nlohmann_json::nlohmann_json
   LABELS threaded)

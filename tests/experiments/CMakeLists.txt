@@ -31,6 +31,7 @@ cera_add_gtest(NAME experiments_episode_test
     episode_events_test.cpp
     episode_expectations_test.cpp
     episode_runner_test.cpp
+    episode_trace_test.cpp
     episode_watchdog_test.cpp
     regression_scenarios_test.cpp
     report_command_test.cpp

@@ -273,7 +273,7 @@ void FreeRunningScheduler::run_drain() {
       --queued_;
       if (const std::optional<double> activation = ws_.take_inputs_locked(p, ws_.clock_.now())) {
         p.state = ProcessorSlot::RunState::running;
-        if (ws_.trace_.wants(kTraceDispatch)) ws_.trace_.dispatch(p.processor->name(), *activation, p.inputs);
+        if (ws_.trace_.wants(kTraceDispatch)) ws_.trace_.dispatch(p.producer, *activation, p.inputs);
         batch.push_back(&p);
         ++running_;
       } else {

@@ -120,7 +120,7 @@ int RoundsScheduler::run_cycle_locked(std::unique_lock<std::mutex>& lock, Effect
     tasks.clear();
     for (const auto& [activation, slot] : dispatched) {
       const ProcessorSlot& p = *ws_.processors_[slot];
-      if (ws_.trace_.wants(kTraceDispatch)) ws_.trace_.dispatch(p.processor->name(), activation, p.inputs);
+      if (ws_.trace_.wants(kTraceDispatch)) ws_.trace_.dispatch(p.producer, activation, p.inputs);
       tasks.push_back(Task{this, slot, activation});
     }
     ++rounds;

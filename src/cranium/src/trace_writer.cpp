@@ -1,25 +1,11 @@
 #include "trace_writer.hpp"
 
+#include "producer_names.hpp"
+#include "trace_fields.hpp"
+
 namespace cranium::detail {
 
 namespace {
-
-std::string_view to_string(Kernel::Shape s) {
-  switch (s) {
-    case Kernel::Shape::inverse: return "inverse";
-    case Kernel::Shape::gaussian: return "gaussian";
-    case Kernel::Shape::linear: return "linear";
-  }
-  return "unknown";
-}
-
-std::string_view to_string(LocationMetric m) {
-  return m == LocationMetric::euclidean ? "euclidean" : "bearing";
-}
-
-std::string_view to_string(LinkPolicy p) {
-  return p == LinkPolicy::every_item ? "every_item" : "winners";
-}
 
 // [[id, activation], ...]
 template <class Pairs>
@@ -33,63 +19,53 @@ void id_activation_pairs(JsonWriter& out, const Pairs& pairs) {
 
 }  // namespace
 
+TraceWriter::TraceWriter(TraceSink* sink, std::uint32_t events, const std::string& workspace,
+                         const AgentClock& clock)
+    : sink_(sink),
+      queue_(sink ? sink->queue() : nullptr),
+      events_(events),
+      workspace_(producer_name(workspace)),  // a queued line may outlive the workspace
+      clock_(clock) {}
+
+// --- recorded ------------------------------------------------------------------------------
+
+void TraceWriter::post(const ItemPtr& item, double activation) {
+  record([&](TraceRecords& r, LineHead h) { r.post(h, item, activation); });
+}
+
+void TraceWriter::evict(const ContentItem& item, double activation) {
+  record([&](TraceRecords& r, LineHead h) { r.evict(h, item.id, item.type->name, activation); });
+}
+
+void TraceWriter::expire(const ContentItem& item) {
+  record([&](TraceRecords& r, LineHead h) { r.expire(h, item.id, item.type->name); });
+}
+
+void TraceWriter::dispatch(std::string_view processor, double activation, std::span<const ItemView> inputs) {
+  record([&](TraceRecords& r, LineHead h) { r.dispatch(h, processor, activation, inputs); });
+}
+
+void TraceWriter::forward(const ContentItem& item, std::string_view target, LinkPolicy policy) {
+  record([&](TraceRecords& r, LineHead h) { r.forward(h, item.id, item.type->name, target, policy); });
+}
+
+void TraceWriter::competition(double threshold, const std::optional<ContextCommand>& context,
+                              std::span<const ItemView> winners, std::span<const CompetingType> types) {
+  record([&](TraceRecords& r, LineHead h) {
+    r.competition(h, threshold, context ? &context->target : nullptr, winners, types);
+  });
+}
+
+// --- formatted at once ---------------------------------------------------------------------
+
 JsonWriter& TraceWriter::begin(std::string_view event) {
-  out_.clear();
-  out_.begin_object();
-  line_time_ = clock_.now();
-  out_.field("t", static_cast<std::int64_t>(line_time_));
-  out_.field("ws", std::string_view(workspace_));
-  out_.field("ev", event);
+  begin_line(out_, clock_.now(), workspace_, event);
   return out_;
 }
 
 void TraceWriter::end() {
   out_.end_object();
   sink_->write_line(out_.str());
-}
-
-void TraceWriter::referents(const ContextIndex* index) {
-  out_.key("j").begin_array();
-  if (index) {
-    for (const Referent& r : index->referents()) {
-      const double xyz[3] = {r.x, r.y, r.z};
-      out_.values(xyz);
-    }
-  }
-  out_.end_array();
-}
-
-void TraceWriter::index(const ContextIndex& index, bool time_unless_line_time) {
-  referents(&index);
-  if (const auto t = index.time(); t && !(time_unless_line_time && *t == line_time_)) {
-    out_.field("time", static_cast<std::int64_t>(*t));
-  }
-  if (index.dimension_count() > 0) {
-    out_.key("dims").begin_object();
-    for (std::size_t i = 0; i < index.dimension_count(); ++i) {
-      const auto [dim, value] = index.dimension(i);
-      out_.field(dim.name(), value);
-    }
-    out_.end_object();
-  }
-}
-
-void TraceWriter::post(const ContentItem& item, double activation) {
-  begin("post");
-  out_.field("id", static_cast<std::uint64_t>(item.id));
-  out_.field("type", item.type->name);
-  out_.field("by", item.producer);
-  out_.field("activation", activation);
-  out_.field("salience", item.salience);
-  if (item.signal != Signal::none) out_.field("signal", cranium::to_string(item.signal));
-  out_.key("from").begin_array();
-  for (const ItemId id : item.provenance) out_.value(static_cast<std::uint64_t>(id));
-  out_.end_array();
-  index(item.index, true);  // most items are indexed at the time they are posted
-  out_.key("data").begin_object();
-  if (item.payload) item.payload->describe(out_);
-  out_.end_object();
-  end();
 }
 
 void TraceWriter::activations(std::span<const std::pair<ItemId, double>> items) {
@@ -112,7 +88,7 @@ void TraceWriter::win(std::span<const ItemView> winners) {
 void TraceWriter::context(const ContextCommand& command) {
   begin("context");
   out_.key("target").begin_object();
-  index(command.target, false);
+  write_index(out_, command.target, nullptr);
   out_.end_object();
   out_.key("weights").begin_object();
   out_.field("location", command.weights.location);
@@ -140,69 +116,10 @@ void TraceWriter::parameters(const ParameterCommand& c) {
   end();
 }
 
-void TraceWriter::dispatch(std::string_view processor, double activation,
-                           std::span<const ItemView> inputs) {
-  begin("dispatch");
-  out_.field("proc", processor);
-  out_.field("activation", activation);
-  out_.key("inputs").begin_array();
-  for (const ItemView& v : inputs) out_.value(static_cast<std::uint64_t>(v->id));
-  out_.end_array();
-  end();
-}
-
-void TraceWriter::evict(const ContentItem& item, double activation) {
-  begin("evict");
-  out_.field("id", static_cast<std::uint64_t>(item.id));
-  out_.field("type", item.type->name);
-  out_.field("activation", activation);
-  end();
-}
-
-void TraceWriter::expire(const ContentItem& item) {
-  begin("expire");
-  out_.field("id", static_cast<std::uint64_t>(item.id));
-  out_.field("type", item.type->name);
-  end();
-}
-
-void TraceWriter::forward(const ContentItem& item, std::string_view target, LinkPolicy policy) {
-  begin("forward");
-  out_.field("id", static_cast<std::uint64_t>(item.id));
-  out_.field("type", item.type->name);
-  out_.field("to", target);
-  out_.field("policy", to_string(policy));
-  end();
-}
-
 void TraceWriter::error(std::string_view processor, std::string_view what) {
   begin("error");
   out_.field("proc", processor);
   out_.field("what", what);
-  end();
-}
-
-void TraceWriter::competition(double threshold, const std::optional<ContextCommand>& context,
-                              std::span<const ItemView> winners, std::span<const CompetingType> types) {
-  begin("competition");
-  out_.field("threshold", threshold);
-  referents(context ? &context->target : nullptr);
-  out_.key("winners").begin_array();
-  for (const ItemView& w : winners) out_.value(static_cast<std::uint64_t>(w->id));
-  out_.end_array();
-  out_.key("candidates").begin_object();
-  for (const CompetingType& t : types) {
-    out_.key(t.type).begin_object();
-    out_.field("n", static_cast<std::uint64_t>(t.count));
-    out_.key("best").begin_array();
-    for (const auto& [id, activation] : t.best) {
-      // 3 decimals: what a reader compares; every further digit is new each cycle and costs
-      // a tenth of the record's compressed size
-      out_.begin_array().value(static_cast<std::uint64_t>(id)).decimal(activation, 3).end_array();
-    }
-    out_.end_array().end_object();
-  }
-  out_.end_object();
   end();
 }
 

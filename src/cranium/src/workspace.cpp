@@ -284,11 +284,10 @@ void WorkspaceCore::commit_locked(Submission& submission, TimeMs now, Effects& f
   const double r = Relevance(context_, params_.neutral_relevance)(
       index.referents(), *index.time(), [&](Dimension d) { return index.get(d); });
   const double base = base_activation(item.salience, r, params_.salience_weight);
-  const ContentItem& committed = item;
   const ItemRef ref = store_.insert(std::move(submission.item), type_index, base, growth_locked(now));
   ++stats_.posted;
   ++committed_since_cycle_;
-  if (trace_.wants(kTracePost)) trace_.post(committed, base);
+  if (trace_.wants(kTracePost)) trace_.post(store_.at(ref.slot).item, base);
   for (const std::uint32_t link : info.every_item_links) forward_locked(link, store_.at(ref.slot), fx);
   for (const auto& observer : info.observers) {
     fx.observations.push_back(Observation{observer, ItemView{store_.at(ref.slot).item, base}});

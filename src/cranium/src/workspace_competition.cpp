@@ -125,7 +125,7 @@ void WorkspaceCore::forward_locked(std::uint32_t link, const StoredItem& s, Effe
   if (l.reindex) index = l.reindex(*s.item);  // first: if it throws, nothing is counted
   ++l.target->forwards_in_flight_;  // before this lock is released: the target waits for it
   ++stats_.forwarded;
-  if (trace_.wants(kTraceForward)) trace_.forward(*s.item, l.target->name(), l.policy);
+  if (trace_.wants(kTraceForward)) trace_.forward(*s.item, l.target_name, l.policy);
   fx.forwards.push_back(Forward{l.target, l.producer, s.item, std::move(index)});
 }
 
@@ -154,7 +154,7 @@ void WorkspaceCore::link(WorkspaceCore& target, const std::vector<ItemType>& typ
   target.add_source(*this);
   std::lock_guard lock(mutex_);
   const auto index = static_cast<std::uint32_t>(links_.size());
-  links_.push_back(Link{&target, producer, policy, std::move(reindex)});
+  links_.push_back(Link{&target, producer_name(target.name_), producer, policy, std::move(reindex)});
   for (const std::uint32_t t : source_types) {
     auto& links = policy == LinkPolicy::every_item ? types_[t].every_item_links
                                                    : types_[t].winner_links;

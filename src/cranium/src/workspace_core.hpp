@@ -80,6 +80,7 @@ struct Effects {
 
 struct Link {
   WorkspaceCore* target = nullptr;
+  std::string_view target_name;  // producer_name(): a trace line may be formatted after the target has gone
   std::string_view producer;
   LinkPolicy policy = LinkPolicy::every_item;
   Workspace::Reindex reindex;  // empty: the copy keeps the original's index

@@ -87,9 +87,11 @@ EpisodeTrace::EpisodeTrace(const std::filesystem::path& dir, TraceLevel level, T
       name_(trace_file_name(format)),
       episode_lines_(level == TraceLevel::standard || level == TraceLevel::full),
       posts_(expectations) {
-  if (level == TraceLevel::none) return;
-  if (summarize) summary_ = std::make_unique<EpisodeSummary>(dir / name_);
-  file_.emplace(temporary_path(dir / name_), name_, file_options(format, summary_.get()));
+  if (level != TraceLevel::none) {
+    if (summarize) summary_ = std::make_unique<EpisodeSummary>(dir / name_);
+    file_.emplace(temporary_path(dir / name_), name_, file_options(format, summary_.get()));
+  }
+  formatter_ = std::thread([this] { queue_.run(); });
 } catch (const std::runtime_error&) {
   throw OutputError((dir / trace_file_name(format)).string() + ": cannot write the file: " + std::strerror(errno));
 }
@@ -104,13 +106,25 @@ void EpisodeTrace::write_failed(const std::string& what) {
   failed_.store(true);
 }
 
+EpisodeTrace::~EpisodeTrace() { stop_formatting(); }
+
+void EpisodeTrace::stop_formatting() {
+  queue_.close();
+  if (formatter_.joinable()) formatter_.join();
+}
+
 EpisodeSummary* EpisodeTrace::report_summary() {
   return committed_ && summary_ && summary_->ok() ? summary_.get() : nullptr;
 }
 
 std::optional<std::string> EpisodeTrace::io_error() const {
-  std::lock_guard lock(mutex_);
-  return io_error_;
+  {
+    std::lock_guard lock(mutex_);
+    if (io_error_) return io_error_;
+  }
+  // a line that could not be formatted (a payload's describe() threw): the trace is incomplete
+  if (const std::optional<std::string> e = queue_.error()) return (dir_ / name_).string() + ": " + *e;
+  return std::nullopt;
 }
 
 void EpisodeTrace::write_line(std::string_view line) {
@@ -127,28 +141,40 @@ void EpisodeTrace::write_line(std::string_view line) {
       }
     }
   }
-  posts_.observe(line);
-  if (!file_ || failed_.load()) return;
+  queue_.write_line(line);
+}
+
+void EpisodeTrace::Lines::write_line(std::string_view line) {
+  trace_.posts_.observe(line);
+  if (!trace_.file_ || trace_.failed_.load()) return;
   try {
-    file_->write_line(line);
+    trace_.file_->write_line(line);
   } catch (const std::exception& e) {  // the writer's thread could not write a frame
-    write_failed(e.what());
+    trace_.write_failed(e.what());
+  }
+}
+
+void EpisodeTrace::Lines::flush() {
+  if (!trace_.file_ || trace_.failed_.load()) return;
+  try {
+    trace_.file_->flush();
+  } catch (const std::exception& e) {
+    trace_.write_failed(e.what());
   }
 }
 
 void EpisodeTrace::flush() {
-  if (!file_ || failed_.load()) return;
   try {
-    file_->flush();
-  } catch (const std::exception& e) {
-    write_failed(e.what());
+    queue_.flush();
+  } catch (const std::exception&) {  // a line could not be formatted: io_error() tells it
   }
 }
 
 void EpisodeTrace::commit(bool close) {
+  stop_formatting();  // lines written from now on (a hung thread's) are dropped
   if (!file_) return;  // trace level none: an empty zstd file would not even decompress
   std::optional<tracing::TraceIndex> index;
-  if (!failed_.load()) {
+  if (!failed()) {
     try {
       index = close ? file_->close() : file_->seal();
     } catch (const std::exception& e) {

@@ -12,6 +12,12 @@
 // and traces an "error" line); this is where the runner learns of it and ends the episode as a
 // model error. A write that fails (a full disk) is an io_error(), never an exception into the
 // agent: the lines after it are dropped and the trace is not committed.
+//
+// The lines are formatted on a thread of the trace's own (a cranium::TraceQueue's formatter):
+// the workspaces only record their frequent events, under their locks, and the lines reach the
+// file in the order they were written, byte for byte what formatting them at once gave. Error
+// lines are watched as they are written (the runner asks after every cycle), the post
+// expectations and the file as the lines are formatted; commit() formats what is left first.
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
@@ -19,10 +25,12 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cera/occupancy_grid.hpp"
 #include "cranium/trace.hpp"
+#include "cranium/trace_queue.hpp"
 #include "episode_expectations.hpp"
 #include "report_data.hpp"
 #include "experiments/scenario.hpp"
@@ -52,8 +60,12 @@ class EpisodeTrace final : public cranium::TraceSink {
   // `summarize`: build the report's trace summary from the lines as they are written.
   EpisodeTrace(const std::filesystem::path& dir, TraceLevel level, TraceFormat format,
                const std::vector<Expectation>& expectations = {}, bool summarize = false);
+  ~EpisodeTrace() override;  // stops the formatting thread (the lines not committed stay temporary)
+  EpisodeTrace(const EpisodeTrace&) = delete;
+  EpisodeTrace& operator=(const EpisodeTrace&) = delete;
   void write_line(std::string_view json_object) override;
   void flush() override;
+  cranium::TraceQueue* queue() override { return &queue_; }
   // Every line so far into the file, then the file and its index under their final names.
   // `close`: close the file; false when a hung thread may still write (later lines are dropped).
   // Once a write failed (now or before) neither is committed, their temporary files are removed
@@ -70,7 +82,7 @@ class EpisodeTrace final : public cranium::TraceSink {
 
   // "<final trace path>: REASON" once a write failed. Thread-safe.
   std::optional<std::string> io_error() const;
-  bool failed() const { return failed_.load(); }  // io_error() is set; lock-free
+  bool failed() const { return failed_.load() || queue_.failed(); }  // io_error() is set; lock-free
 
   // "<processor> in <workspace>: <what>" of the first error line, if any. Thread-safe.
   std::optional<std::string> first_processor_error() const;
@@ -78,7 +90,18 @@ class EpisodeTrace final : public cranium::TraceSink {
   std::vector<std::optional<TimeMs>> first_posts() const { return posts_.first_matches(); }
 
  private:
+  // The formatted lines, in order, on the formatting thread: the post watch, then the file.
+  class Lines final : public cranium::TraceSink {
+   public:
+    explicit Lines(EpisodeTrace& trace) : trace_(trace) {}
+    void write_line(std::string_view json_object) override;
+    void flush() override;
+
+   private:
+    EpisodeTrace& trace_;
+  };
   void write_failed(const std::string& what);
+  void stop_formatting();  // every line so far formatted, the thread ended
 
   std::filesystem::path dir_;
   std::string name_;
@@ -94,6 +117,9 @@ class EpisodeTrace final : public cranium::TraceSink {
   TimeMs next_ground_truth_ms_ = 0;
   TimeMs next_map_ms_ = 0;
   std::shared_ptr<const cera::OccupancyGrid> last_map_;
+  Lines lines_{*this};
+  cranium::TraceQueue queue_{lines_};  // into lines_
+  std::thread formatter_;              // last: runs queue_.run() once the rest is ready
 };
 
 }  // namespace experiments::detail

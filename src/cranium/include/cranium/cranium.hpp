@@ -9,4 +9,5 @@
 #include "cranium/random.hpp"
 #include "cranium/processor.hpp"
 #include "cranium/trace.hpp"
+#include "cranium/trace_queue.hpp"
 #include "cranium/workspace.hpp"

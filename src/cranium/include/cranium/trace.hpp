@@ -74,11 +74,18 @@ enum TraceEvent : std::uint32_t {
   kTraceAll = 0xffffffffu,
 };
 
+class TraceQueue;  // cranium/trace_queue.hpp
+
 class TraceSink {
  public:
   virtual ~TraceSink() = default;
   virtual void write_line(std::string_view json_object) = 0;  // without the newline
   virtual void flush() {}
+  // A sink whose lines go through a TraceQueue returns it: workspaces then record their
+  // frequent events there, to be formatted on the queue's thread, and write only their rare
+  // lines (and the layers above theirs) through write_line(). Null: every line is formatted
+  // when it happens and given to write_line().
+  virtual TraceQueue* queue() { return nullptr; }
 };
 
 // Appends lines to a file. Throws std::runtime_error naming the path if it cannot be opened
