@@ -77,7 +77,7 @@ TEST(EpisodeTrace, ALineThatCannotBeFormattedLeavesNoTrace) {
   EXPECT_NO_THROW(trace_a_workspace<Unprintable>(trace, 20));  // nothing of it reaches the agent
   trace.commit(true);
   ASSERT_TRUE(trace.io_error());
-  EXPECT_EQ(*trace.io_error(), (dir / "trace.jsonl.zst").string() + ": cannot describe it");
+  EXPECT_EQ(*trace.io_error(), (dir / "trace.jsonl.zst").string() + ": a trace line could not be formatted: cannot describe it");
   EXPECT_TRUE(trace.failed());
   EXPECT_FALSE(trace.report_summary());
   EXPECT_FALSE(std::filesystem::exists(dir / "trace.jsonl.zst"));

@@ -123,7 +123,9 @@ std::optional<std::string> EpisodeTrace::io_error() const {
     if (io_error_) return io_error_;
   }
   // a line that could not be formatted (a payload's describe() threw): the trace is incomplete
-  if (const std::optional<std::string> e = queue_.error()) return (dir_ / name_).string() + ": " + *e;
+  if (const std::optional<std::string> e = queue_.error()) {
+    return (dir_ / name_).string() + ": a trace line could not be formatted: " + *e;
+  }
   return std::nullopt;
 }
 
