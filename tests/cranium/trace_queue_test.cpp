@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <chrono>
 #include <set>
 #include <stdexcept>
 #include <thread>
@@ -196,11 +197,11 @@ TEST(TraceQueue, ALineTheSinkCannotTakeEndsTheLines) {
   EXPECT_EQ(out.lines, (std::vector<std::string>{R"({"a":1})"}));
 }
 
-TEST(TraceQueue, FreeRunningWorkersTraceIntoOneQueue) {
+TEST(TraceQueue, FreeRunningWorkersTraceIntoOneQueueInTheOrderOfTheirCommits) {
   AgentClock clock;
   ThreadPoolExecutor pool(2);
   MemoryTraceSink out;
-  TraceQueue queue(out, 64);
+  TraceQueue queue(out);  // larger than a batch: the formatting thread formats most lines
   std::thread formatter([&] { queue.run(); });
   WorkspaceStats stats;
   {
@@ -208,24 +209,111 @@ TEST(TraceQueue, FreeRunningWorkersTraceIntoOneQueue) {
                   .set_scheduling(Scheduling::free_running)
                   .set_trace(&queue)
                   .accept_external<Ping>()
-                  .add(echo_pings_as_pongs())
+                  .add(processor("echo", {.inputs = {type_of<Ping>()}, .outputs = {type_of<Pong>()}},
+                                 [](ProcessorContext& ctx, std::span<const ItemView> in) {
+                                   for (const ItemView& v : in) {
+                                     PostOptions o;
+                                     o.provenance = {v->id};
+                                     ctx.post(Pong(v->as<Ping>().n), o);
+                                   }
+                                 }))
                   .add(processor("sink", {.inputs = {type_of<Pong>()}}, [](ProcessorContext&, std::span<const ItemView>) {}))
                   .build();
-    for (int n = 0; n < 500; ++n) ws->post(Ping(n), located(n, 0));
+    for (int n = 0; n < 2000; ++n) {
+      ws->post(Ping(n), located(n, 0));
+      queue.write_line(R"({"t":0,"ws":"episode","ev":"layer","n":)" + std::to_string(n) + "}");
+    }
     ws->wait_idle();
     stats = ws->stats();
   }
   queue.close();
   formatter.join();
-  std::size_t posts = 0, dispatches = 0;
+  // Every line once, and each after what it refers to: a dispatch's inputs and a post's sources
+  // were posted before it; the layer's lines in the order written.
+  std::set<std::uint64_t> posted;
+  std::size_t posts = 0, dispatches = 0, layers = 0;
   for (const std::string& line : out.lines()) {
     const nlohmann::json j = nlohmann::json::parse(line);
-    posts += j["ev"] == "post";
-    dispatches += j["ev"] == "dispatch";
+    if (j["ev"] == "post") {
+      ++posts;
+      for (const auto& from : j["from"]) EXPECT_TRUE(posted.count(from.get<std::uint64_t>())) << line;
+      EXPECT_TRUE(posted.insert(j["id"].get<std::uint64_t>()).second) << line;
+    } else if (j["ev"] == "dispatch") {
+      ++dispatches;
+      for (const auto& in : j["inputs"]) EXPECT_TRUE(posted.count(in.get<std::uint64_t>())) << line;
+    } else if (j["ev"] == "layer") {
+      EXPECT_EQ(j["n"], layers) << line;
+      ++layers;
+    }
   }
   EXPECT_EQ(posts, stats.posted);
   EXPECT_EQ(dispatches, stats.invocations);
-  EXPECT_GE(posts, 500u);
+  EXPECT_GE(posts, 2000u);
+  EXPECT_EQ(layers, 2000u);
+}
+
+// A woken formatting thread may find the lines already taken (by a flush, or by a writer that
+// found the queue full) and sleep again: the next batch still wakes it. Only it can format the
+// second batch of each round below (no writer fills the queue, nothing flushes it).
+TEST(TraceQueue, TheFormattingThreadWakesForEveryBatchEvenAfterItsLinesWereTakenBeforeIt) {
+  MemoryTraceSink out;
+  TraceQueue queue(out);
+  std::thread formatter([&] { queue.run(); });
+  std::size_t written = 0;
+  const auto batch = [&] {
+    for (int i = 0; i < 256; ++i) queue.write_line(R"({"n":)" + std::to_string(written++) + "}");
+  };
+  // (without the fix this failed within 28 rounds; each round takes well under a millisecond)
+  int slept_through = -1;
+  for (int round = 0; round < 200 && slept_through < 0; ++round) {
+    batch();
+    queue.flush();  // most often before the thread it woke has looked
+    batch();
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (out.lines().size() < written && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    if (out.lines().size() < written) slept_through = round;
+  }
+  queue.close();
+  formatter.join();
+  EXPECT_EQ(slept_through, -1) << "the formatting thread slept through a batch";
+  const std::vector<std::string> lines = out.lines();
+  for (std::size_t n = 0; n < lines.size(); ++n) EXPECT_EQ(lines[n], R"({"n":)" + std::to_string(n) + "}");
+}
+
+// A queue smaller than a batch is formatted by its thread too, when half full.
+TEST(TraceQueue, ASmallQueueWakesItsThreadBeforeItIsFull) {
+  MemoryTraceSink out;
+  TraceQueue queue(out, 8);
+  std::thread formatter([&] { queue.run(); });
+  for (int i = 0; i < 4; ++i) queue.write_line(R"({"a":1})");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (out.lines().size() < 4 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  const std::size_t formatted_by_the_thread = out.lines().size();
+  queue.close();
+  formatter.join();
+  EXPECT_EQ(formatted_by_the_thread, 4u);
+}
+
+// Formatting at once (no queue), a line the sink could not take is not written again with the
+// next one.
+TEST(TraceQueue, WithoutAQueueALineThatFailedIsNotWrittenAgain) {
+  FailingSink out(2);
+  AgentClock clock;
+  SequentialExecutor executor;
+  auto ws = WorkspaceBuilder("physical", clock, executor).set_trace(&out, kTracePost).accept_external<Ping>().build();
+  ws->post(Ping(1));
+  ws->run_cycle();
+  ws->post(Ping(2));
+  EXPECT_THROW(ws->run_cycle(), std::runtime_error);
+  ws->post(Ping(3));
+  ws->run_cycle();
+  ASSERT_EQ(out.lines.size(), 2u);
+  EXPECT_NE(out.lines[0].find(R"("data":{"n":1})"), std::string::npos);
+  EXPECT_NE(out.lines[1].find(R"("data":{"n":3})"), std::string::npos);
 }
 
 }  // namespace

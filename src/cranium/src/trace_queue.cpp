@@ -1,5 +1,6 @@
 #include "cranium/trace_queue.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <mutex>
@@ -11,22 +12,24 @@
 namespace cranium {
 
 namespace {
-// run() is woken when this many lines wait: one wake-up (a system call) per batch, not per line
+// run() is woken when this many lines wait: one wake-up (a system call) per batch, not per
+// line; a smaller queue wakes it when half full, before its writers find it full
 constexpr std::size_t kBatch = 256;
 }  // namespace
 
 struct TraceQueue::State {
-  State(TraceSink& o, std::size_t c) : out(o), capacity(c) {}
+  State(TraceSink& o, std::size_t c) : out(o), capacity(c), wake_at(std::clamp<std::size_t>(c / 2, 1, kBatch)) {}
 
   TraceSink& out;
   const std::size_t capacity;
+  const std::size_t wake_at;  // lines waiting that wake run()
 
   std::mutex mutex;              // guards what follows, up to `formatting`
   std::condition_variable wake;  // for run(): a batch waits, or the queue is closed
   detail::TraceRecords waiting;  // written, not yet taken for formatting
   bool closed = false;
   int sleepers = 0;              // run()s waiting on wake
-  bool woken = false;            // wake notified since a sleeper last woke
+  bool woken = false;            // wake notified since the waiting lines were last taken
   std::optional<std::string> error;
   std::atomic<bool> failed{false};
 
@@ -47,6 +50,9 @@ struct TraceQueue::State {
     {
       std::lock_guard lock(mutex);
       batch.swap(waiting);
+      // A notified run() that finds the lines taken (a writer formatted a full queue, or a
+      // flush did) sleeps again: the next batch must wake it anew.
+      woken = false;
     }
     if (!failed.load()) {
       try {
@@ -68,7 +74,7 @@ struct TraceQueue::State {
       lock.unlock();
       std::lock_guard f(formatting);
       format_waiting();
-    } else if (n >= kBatch && sleepers > 0 && !woken) {
+    } else if (n >= wake_at && sleepers > 0 && !woken) {
       woken = true;
       wake.notify_one();
     }
@@ -123,7 +129,7 @@ void TraceQueue::run() {
     {
       std::unique_lock lock(s.mutex);
       ++s.sleepers;
-      s.wake.wait(lock, [&] { return s.closed || s.waiting.size() >= kBatch; });
+      s.wake.wait(lock, [&] { return s.closed || s.waiting.size() >= s.wake_at; });
       --s.sleepers;
       s.woken = false;
       if (s.closed) return;  // close() formats what waits

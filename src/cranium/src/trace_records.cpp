@@ -1,5 +1,7 @@
 #include "trace_records.hpp"
 
+#include <algorithm>
+
 #include "trace_fields.hpp"
 
 namespace cranium::detail {
@@ -105,6 +107,12 @@ void TraceRecords::clear() {
   records_.clear();
   words_.clear();
   text_.clear();
+}
+
+void TraceRecords::truncate(Mark m) {
+  records_.resize(std::min(records_.size(), m.records));
+  words_.resize(std::min(words_.size(), m.words));
+  text_.resize(std::min(text_.size(), m.text));
 }
 
 void TraceRecords::swap(TraceRecords& other) noexcept {

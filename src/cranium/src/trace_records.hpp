@@ -56,6 +56,13 @@ class TraceRecords {
   void write_to(TraceSink& sink, JsonWriter& out) const;
   // Lets go of the records (and the items they keep); the storage stays.
   void clear();
+  // Where the records end now, and taking back what was recorded since: a record whose
+  // recording threw (out of memory) is taken back whole, never left half written.
+  struct Mark {
+    std::size_t records, words, text;
+  };
+  Mark mark() const { return {records_.size(), words_.size(), text_.size()}; }
+  void truncate(Mark m);
   void swap(TraceRecords& other) noexcept;
 
  private:

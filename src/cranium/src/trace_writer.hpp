@@ -47,19 +47,31 @@ class TraceWriter {
 
  private:
   // add(records, head) records one line: in the queue, or here, formatted and written at once.
+  // Whatever throws (a payload's describe(), the sink, memory), the queue is unlocked and
+  // holds no part of the line, and the writer's own records are empty for the next line.
   template <class Add>
   void record(Add&& add) {
     const LineHead head{clock_.now(), workspace_};
     if (queue_ != nullptr) {
       if (TraceRecords* queued = queue_->begin_records()) {
-        add(*queued, head);
+        const TraceRecords::Mark before = queued->mark();
+        try {
+          add(*queued, head);
+        } catch (...) {
+          queued->truncate(before);
+          queue_->end_records();
+          throw;
+        }
         queue_->end_records();
       }
       return;
     }
+    struct ClearAfter {
+      TraceRecords& records;
+      ~ClearAfter() { records.clear(); }
+    } clear_after{now_};
     add(now_, head);
     now_.write_to(*sink_, out_);
-    now_.clear();
   }
   JsonWriter& begin(std::string_view event);
   void end();

@@ -21,8 +21,9 @@
 //
 // Since a post is formatted after it was committed, its payload's describe() runs on another
 // thread than the post (items are immutable once committed: describe() only reads), and the
-// item lives until its line is formatted. Dimension names must outlive the lines (literals, as
-// Dimension's own comment asks).
+// item lives until its line is formatted. Dimension names and item types (their names) must
+// outlive the lines: literals, as Dimension's own comment asks, and type_of<T>()'s statics; a
+// type made at run time must live until the queue is flushed or closed.
 //
 // Errors: the first exception that formatting or `out` throws is kept (error()); the lines after
 // it are dropped, and flush() throws it. Nothing of it reaches a workspace.
