@@ -87,10 +87,9 @@ EpisodeTrace::EpisodeTrace(const std::filesystem::path& dir, TraceLevel level, T
       name_(trace_file_name(format)),
       episode_lines_(level == TraceLevel::standard || level == TraceLevel::full),
       posts_(expectations) {
-  if (level != TraceLevel::none) {
-    if (summarize) summary_ = std::make_unique<EpisodeSummary>(dir / name_);
-    file_.emplace(temporary_path(dir / name_), name_, file_options(format, summary_.get()));
-  }
+  if (level == TraceLevel::none) return;  // error lines only, watched as written: no thread for them
+  if (summarize) summary_ = std::make_unique<EpisodeSummary>(dir / name_);
+  file_.emplace(temporary_path(dir / name_), name_, file_options(format, summary_.get()));
   formatter_ = std::thread([this] { queue_.run(); });
 } catch (const std::runtime_error&) {
   throw OutputError((dir / trace_file_name(format)).string() + ": cannot write the file: " + std::strerror(errno));

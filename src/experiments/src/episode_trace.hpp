@@ -119,7 +119,8 @@ class EpisodeTrace final : public cranium::TraceSink {
   std::shared_ptr<const cera::OccupancyGrid> last_map_;
   Lines lines_{*this};
   cranium::TraceQueue queue_{lines_};  // into lines_
-  std::thread formatter_;              // last: runs queue_.run() once the rest is ready
+  std::thread formatter_;              // last: runs queue_.run() once the rest is ready (none at
+                                       // trace level none: commit() formats its few lines)
 };
 
 }  // namespace experiments::detail
