@@ -95,11 +95,17 @@ TEST(EpisodeFolder, EpisodeFoldersCanBeWrittenAgain) {
 
 // Two runs at once into one folder: in 2 of 3 trials the folder that looked complete mixed one
 // model's metrics.json with the other's scenario.xml. One holds the folder; the other exits 2.
+// In real time, so that the two surely overlap: in lockstep without a trace, 3 s of episode
+// took about 50 ms, and now and then the first had ended before the second began (both exit 0).
 TEST(EpisodeFolder, TwoRunsAtOnceIntoOneFolderCannotMix) {
   testing::TempDir dir;
   const std::filesystem::path ep = dir / "ep";
-  const Process a = launch({"run", own_scenario(dir.path(), "a.xml", "null", 3.0).string(), "--out", ep.string()}, dir.path(), "a");
-  const Process b = launch({"run", own_scenario(dir.path(), "b.xml", "frontier", 3.0).string(), "--out", ep.string()}, dir.path(), "b");
+  const auto run = [&](const std::string& name, const std::string& model) {
+    return launch({"run", own_scenario(dir.path(), name + ".xml", model, 3.0).string(), "--mode", "realtime", "--out", ep.string()},
+                  dir.path(), name);
+  };
+  const Process a = run("a", "null");
+  const Process b = run("b", "frontier");
   const int code_a = a.wait(), code_b = b.wait();
   EXPECT_EQ(std::min(code_a, code_b), 0) << testing::read_file(a.err) << testing::read_file(b.err);
   EXPECT_EQ(std::max(code_a, code_b), 2);
